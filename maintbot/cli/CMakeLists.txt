@@ -1,0 +1,27 @@
+# The command-line tool: the only place that catches every error and maps it to an exit code.
+add_library(maintbot_cli_lib STATIC commands.cpp)
+add_library(maintbot::cli ALIAS maintbot_cli_lib)
+target_include_directories(maintbot_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(maintbot_cli_lib PUBLIC maintbot::model nlohmann_json::nlohmann_json
+                                       PRIVATE CLI11::CLI11 fmt::fmt spdlog::spdlog)
+target_compile_definitions(maintbot_cli_lib PRIVATE MAINTBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+maintbot_project_options(maintbot_cli_lib)
+
+add_executable(maintbot main.cpp)
+target_link_libraries(maintbot PRIVATE maintbot::cli)
+maintbot_project_options(maintbot)
+
+if(MAINTBOT_BUILD_TESTS)
+  # End-to-end checks of the command line contract (exit codes, stdout/stderr separation).
+  file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cpp)
+  add_executable(maintbot_cli_test ${cli_tests})
+  target_link_libraries(maintbot_cli_test PRIVATE maintbot::cli GTest::gtest_main GTest::gmock)
+  target_compile_definitions(maintbot_cli_test PRIVATE
+    MAINTBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MAINTBOT_EXE="$<TARGET_FILE:maintbot>"
+    MAINTBOT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/maintbot/model/test/data")
+  maintbot_project_options(maintbot_cli_test)
+  add_dependencies(maintbot_cli_test maintbot)
+  gtest_discover_tests(maintbot_cli_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 120 PROPERTIES LABELS cli)
+endif()

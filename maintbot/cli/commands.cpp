@@ -1,0 +1,122 @@
+#include "maintbot/cli/commands.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "maintbot/core/error.hpp"
+#include "maintbot/core/log.hpp"
+#include "maintbot/model/loader.hpp"
+#include "maintbot/model/summary.hpp"
+
+namespace maintbot::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Where a bare scenario name ("valve") is looked up: ./scenarios, $MAINTBOT_SCENARIOS, and the
+// source tree this binary was built from.
+std::vector<fs::path> scenario_search_dirs() {
+  std::vector<fs::path> dirs{fs::current_path() / "scenarios"};
+  if (const char* env = std::getenv("MAINTBOT_SCENARIOS")) dirs.emplace_back(env);
+  dirs.emplace_back(fs::path(MAINTBOT_SOURCE_DIR) / "scenarios");
+  return dirs;
+}
+
+model::Assembly load_scenario(const std::string& argument) {
+  return model::load_assembly(model::resolve_scenario(argument, scenario_search_dirs()));
+}
+
+nlohmann::json vec_json(const Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json assembly_json(const model::Assembly& a) {
+  nlohmann::json components = nlohmann::json::array();
+  for (std::size_t i = 0; i < a.components().size(); ++i) {
+    const model::Component& c = a.component(i);
+    components.push_back({{"name", c.name},
+                          {"kind", model::to_string(c.kind)},
+                          {"mass", c.mass},
+                          {"position", vec_json(a.X_WC(i).translation())},
+                          {"features", c.features.size()},
+                          {"markers", c.markers_C.size()}});
+  }
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const model::Contact& k : a.contacts()) {
+    contacts.push_back({{"name", k.name},
+                        {"type", model::to_string(k.type)},
+                        {"a", a.component(k.component_a).name},
+                        {"b", a.component(k.component_b).name}});
+  }
+  nlohmann::json tools = nlohmann::json::array();
+  for (const model::Tool& t : a.tools()) {
+    tools.push_back({{"name", t.name}, {"kind", model::to_string(t.kind)}});
+  }
+  return {{"name", a.name()},
+          {"valid", true},
+          {"components", components},
+          {"contacts", contacts},
+          {"tools", tools}};
+}
+
+}  // namespace
+
+int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CLI::App app{"maintbot: autonomous disassembly and assembly for maintenance with a robot arm",
+               "maintbot"};
+  app.require_subcommand(1);
+  std::string log_level = "warn";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
+
+  std::string file;
+  bool json = false;
+  CLI::App* validate = app.add_subcommand("validate", "check an assembly model and summarize it");
+  validate->add_option("assembly", file, "assembly.yaml, or a scenario folder or name")->required();
+  validate->add_flag("--json", json, "print one JSON document on stdout");
+
+  // CLI11 wants argv-order arguments, last first.
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  try {
+    app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    out << app.help();
+    return kSuccess;
+  } catch (const CLI::CallForAllHelp&) {
+    out << app.help("", CLI::AppFormatMode::All);
+    return kSuccess;
+  } catch (const CLI::ParseError& e) {
+    err << "maintbot: " << e.what() << "\n" << "run 'maintbot --help' for the usage\n";
+    return kBadInput;
+  }
+
+  try {
+    setup_logging(parse_log_level(log_level));
+    if (validate->parsed()) {
+      const model::Assembly assembly = load_scenario(file);
+      if (json) {
+        out << assembly_json(assembly).dump(2) << "\n";
+      } else {
+        out << model::summarize(assembly) << "valid\n";
+      }
+      return kSuccess;
+    }
+  } catch (const InputError& e) {
+    err << e.what() << "\n";
+    return kBadInput;
+  } catch (const ScenarioError& e) {
+    err << "maintbot: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    err << "maintbot: internal error: " << e.what() << "\n";
+    return kTaskFailed;
+  }
+  err << "maintbot: no command given\n";
+  return kBadInput;
+}
+
+}  // namespace maintbot::cli

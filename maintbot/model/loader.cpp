@@ -1,0 +1,434 @@
+#include "maintbot/model/loader.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <optional>
+#include <sstream>
+#include <utility>
+
+#include "maintbot/core/units.hpp"
+
+namespace maintbot::model {
+namespace {
+
+// Walks a YAML document with the file name at hand, so every error can say where it is.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[nodiscard]] const std::string& file() const { return file_; }
+
+  [[nodiscard]] SourceLocation at(const YAML::Node& node) const {
+    const YAML::Mark mark = node.Mark();
+    if (mark.line < 0) return {file_, 0, 0};
+    return {file_, static_cast<std::size_t>(mark.line) + 1,
+            static_cast<std::size_t>(mark.column) + 1};
+  }
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& message,
+                         std::string subject = {}) const {
+    throw InputError(at(node), message, std::move(subject));
+  }
+
+  void expect_map(const YAML::Node& node, std::string_view context) const {
+    if (!node.IsMap()) fail(node, fmt::format("{}: wrong type, expected a mapping", context));
+  }
+
+  void expect_sequence(const YAML::Node& node, std::string_view context) const {
+    if (!node.IsSequence()) fail(node, fmt::format("{}: wrong type, expected a list", context));
+  }
+
+  // Rejects keys outside `allowed` (typos would otherwise be silently ignored).
+  void check_keys(const YAML::Node& map, std::initializer_list<std::string_view> allowed,
+                  std::string_view context) const {
+    expect_map(map, context);
+    for (const auto& entry : map) {
+      const std::string key = entry.first.Scalar();
+      bool known = false;
+      for (std::string_view a : allowed) known = known || key == a;
+      if (!known) {
+        std::string list;
+        for (std::string_view a : allowed) list += fmt::format("{}{}", list.empty() ? "" : ", ", a);
+        fail(entry.first, fmt::format("{}: unknown key '{}' (allowed: {})", context, key, list),
+             key);
+      }
+    }
+  }
+
+  [[nodiscard]] YAML::Node require(const YAML::Node& map, std::string_view key,
+                                   std::string_view context) const {
+    const YAML::Node value = map[std::string(key)];
+    if (!value) fail(map, fmt::format("{}: missing field '{}'", context, key), std::string(key));
+    return value;
+  }
+
+  [[nodiscard]] double number(const YAML::Node& node, std::string_view what) const {
+    if (node.IsScalar()) {
+      try {
+        return node.as<double>();
+      } catch (const YAML::Exception&) {
+      }
+    }
+    fail(node, fmt::format("{}: wrong type, expected a number", what), std::string(what));
+  }
+
+  [[nodiscard]] double finite_number(const YAML::Node& node, std::string_view what) const {
+    const double v = number(node, what);
+    if (!std::isfinite(v)) fail(node, fmt::format("{}: must be finite", what), std::string(what));
+    return v;
+  }
+
+  [[nodiscard]] double non_negative(const YAML::Node& node, std::string_view what) const {
+    const double v = finite_number(node, what);
+    if (v < 0.0) fail(node, fmt::format("{}: must not be negative (got {})", what, v),
+                      std::string(what));
+    return v;
+  }
+
+  [[nodiscard]] double positive(const YAML::Node& node, std::string_view what) const {
+    const double v = finite_number(node, what);
+    if (!(v > 0.0)) fail(node, fmt::format("{}: must be positive (got {})", what, v),
+                         std::string(what));
+    return v;
+  }
+
+  [[nodiscard]] int positive_int(const YAML::Node& node, std::string_view what) const {
+    if (node.IsScalar()) {
+      try {
+        const int v = node.as<int>();
+        if (v > 0) return v;
+      } catch (const YAML::Exception&) {
+      }
+    }
+    fail(node, fmt::format("{}: wrong type, expected a positive integer", what), std::string(what));
+  }
+
+  [[nodiscard]] std::string string(const YAML::Node& node, std::string_view what) const {
+    if (!node.IsScalar()) fail(node, fmt::format("{}: wrong type, expected a string", what));
+    return node.Scalar();
+  }
+
+  [[nodiscard]] Vector3 vector3(const YAML::Node& node, std::string_view what) const {
+    if (!node.IsSequence() || node.size() != 3) {
+      fail(node, fmt::format("{}: wrong type, expected a list of three numbers", what),
+           std::string(what));
+    }
+    return {finite_number(node[0], what), finite_number(node[1], what),
+            finite_number(node[2], what)};
+  }
+
+  // A direction: non-zero and finite, returned normalized.
+  [[nodiscard]] Vector3 direction(const YAML::Node& node, std::string_view what) const {
+    const Vector3 v = vector3(node, what);
+    if (v.norm() < 1e-12) {
+      fail(node, fmt::format("{}: zero vector, a direction needs a length", what),
+           std::string(what));
+    }
+    return v.normalized();
+  }
+
+  // {xyz: [x, y, z], rpy_deg: [r, p, y]}, both optional.
+  [[nodiscard]] Pose pose(const YAML::Node& node, std::string_view what) const {
+    check_keys(node, {"xyz", "rpy_deg"}, what);
+    Vector3 p = Vector3::Zero();
+    Vector3 rpy = Vector3::Zero();
+    if (node["xyz"]) p = vector3(node["xyz"], fmt::format("{}.xyz", what));
+    if (node["rpy_deg"]) {
+      const Vector3 deg = vector3(node["rpy_deg"], fmt::format("{}.rpy_deg", what));
+      rpy = Vector3(deg_to_rad(deg.x()), deg_to_rad(deg.y()), deg_to_rad(deg.z()));
+    }
+    return pose_from_xyz_rpy(p, rpy);
+  }
+
+  template <typename Enum, std::size_t N>
+  [[nodiscard]] Enum choice(const YAML::Node& node, const std::pair<std::string_view, Enum> (
+                                                        &options)[N],
+                            std::string_view what) const {
+    const std::string value = string(node, what);
+    std::string list;
+    for (const auto& [name, e] : options) {
+      if (name == value) return e;
+      list += fmt::format("{}{}", list.empty() ? "" : ", ", name);
+    }
+    fail(node, fmt::format("{}: unknown value '{}' (expected one of {})", what, value, list),
+         value);
+  }
+
+ private:
+  std::string file_;
+};
+
+constexpr std::pair<std::string_view, ComponentKind> kComponentKinds[] = {
+    {"base", ComponentKind::kBase},   {"part", ComponentKind::kPart},
+    {"peg", ComponentKind::kPeg},     {"screw", ComponentKind::kScrew},
+    {"hose", ComponentKind::kHose},   {"cover", ComponentKind::kCover}};
+constexpr std::pair<std::string_view, FeatureType> kFeatureTypes[] = {
+    {"plane", FeatureType::kPlane}, {"axis", FeatureType::kAxis}, {"point", FeatureType::kPoint}};
+constexpr std::pair<std::string_view, ContactType> kContactTypes[] = {
+    {"planar", ContactType::kPlanar},
+    {"concentric", ContactType::kConcentric},
+    {"screwed", ContactType::kScrewed},
+    {"point", ContactType::kPoint}};
+constexpr std::pair<std::string_view, ToolKind> kToolKinds[] = {
+    {"gripper", ToolKind::kGripper}, {"screwdriver", ToolKind::kScrewdriver}};
+constexpr std::pair<std::string_view, ShapeType> kShapeTypes[] = {{"box", ShapeType::kBox},
+                                                                  {"cylinder", ShapeType::kCylinder}};
+
+Shape read_shape(const Reader& r, const YAML::Node& node, const std::string& ctx) {
+  r.check_keys(node, {"type", "size", "radius", "length"}, ctx);
+  Shape shape;
+  shape.type = r.choice(r.require(node, "type", ctx), kShapeTypes, ctx + ".type");
+  if (shape.type == ShapeType::kBox) {
+    const YAML::Node size = r.require(node, "size", ctx);
+    shape.box_size = r.vector3(size, ctx + ".size");
+    if (!(shape.box_size.minCoeff() > 0.0)) {
+      r.fail(size, ctx + ".size: every extent must be positive", "size");
+    }
+  } else {
+    shape.radius = r.positive(r.require(node, "radius", ctx), ctx + ".radius");
+    shape.length = r.positive(r.require(node, "length", ctx), ctx + ".length");
+  }
+  return shape;
+}
+
+Feature read_feature(const Reader& r, const YAML::Node& node, const std::string& component) {
+  const std::string ctx0 = fmt::format("component '{}' feature", component);
+  r.check_keys(node, {"name", "type", "point", "normal", "direction", "radius"}, ctx0);
+  Feature f;
+  f.where = r.at(node);
+  f.name = r.string(r.require(node, "name", ctx0), ctx0 + ".name");
+  const std::string ctx = fmt::format("feature '{}.{}'", component, f.name);
+  f.type = r.choice(r.require(node, "type", ctx), kFeatureTypes, ctx + ".type");
+  if (node["point"]) f.p_CF = r.vector3(node["point"], ctx + ".point");
+  // Axes have a direction; planes and points have a normal.
+  const char* key = f.type == FeatureType::kAxis ? "direction" : "normal";
+  const char* wrong = f.type == FeatureType::kAxis ? "normal" : "direction";
+  if (node[wrong]) {
+    r.fail(node[wrong], fmt::format("{}: a {} feature takes '{}', not '{}'", ctx,
+                                    to_string(f.type), key, wrong),
+           wrong);
+  }
+  f.n_C = r.direction(r.require(node, key, ctx), fmt::format("{}.{}", ctx, key));
+  if (const YAML::Node radius = node["radius"]) {
+    if (f.type != FeatureType::kAxis) {
+      r.fail(radius, fmt::format("{}: only axis features take a 'radius'", ctx), "radius");
+    }
+    f.radius = r.positive(radius, ctx + ".radius");
+  }
+  return f;
+}
+
+Component read_component(const Reader& r, const YAML::Node& node) {
+  r.check_keys(node,
+               {"name", "kind", "mass", "pose", "shape", "features", "grasps", "markers",
+                "storage"},
+               "component");
+  Component c;
+  c.where = r.at(node);
+  c.name = r.string(r.require(node, "name", "component"), "component.name");
+  const std::string ctx = fmt::format("component '{}'", c.name);
+  c.kind = r.choice(r.require(node, "kind", ctx), kComponentKinds, ctx + ".kind");
+  c.mass = r.non_negative(r.require(node, "mass", ctx), ctx + ".mass");
+  if (node["pose"]) c.X_AC = r.pose(node["pose"], ctx + ".pose");
+  c.shape = read_shape(r, r.require(node, "shape", ctx), ctx + ".shape");
+  if (const YAML::Node features = node["features"]) {
+    r.expect_sequence(features, ctx + ".features");
+    for (const auto& f : features) c.features.push_back(read_feature(r, f, c.name));
+  }
+  if (const YAML::Node grasps = node["grasps"]) {
+    r.expect_sequence(grasps, ctx + ".grasps");
+    for (const auto& g : grasps) {
+      r.check_keys(g, {"name", "pose"}, ctx + " grasp");
+      GraspFrame grasp;
+      grasp.name = r.string(r.require(g, "name", ctx + " grasp"), ctx + " grasp.name");
+      grasp.X_CG = r.pose(r.require(g, "pose", ctx + " grasp"), ctx + " grasp.pose");
+      c.grasps.push_back(grasp);
+    }
+  }
+  if (const YAML::Node markers = node["markers"]) {
+    r.expect_sequence(markers, ctx + ".markers");
+    for (const auto& m : markers) c.markers_C.push_back(r.vector3(m, ctx + ".markers"));
+    if (c.markers_C.size() < 4) {
+      r.fail(markers, fmt::format("{}.markers: {} points given; visual servoing needs at least four",
+                                  ctx, c.markers_C.size()),
+             "markers");
+    }
+  }
+  if (const YAML::Node storage = node["storage"]) c.X_WS = r.pose(storage, ctx + ".storage");
+  if (!c.is_base() && !c.X_WS) {
+    r.fail(node, fmt::format("{}: missing field 'storage' (a removable component needs a storage "
+                             "pose)", ctx),
+           "storage");
+  }
+  return c;
+}
+
+// "component.feature" -> indices, with the reference's own location on failure.
+std::pair<std::size_t, std::size_t> resolve_feature_ref(const Reader& r, const YAML::Node& node,
+                                                        const std::vector<Component>& components,
+                                                        const std::string& ctx) {
+  const std::string ref = r.string(node, ctx);
+  const auto dot = ref.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == ref.size()) {
+    r.fail(node, fmt::format("{}: '{}' must be written component.feature", ctx, ref), ref);
+  }
+  const std::string component = ref.substr(0, dot);
+  const std::string feature = ref.substr(dot + 1);
+  for (std::size_t i = 0; i < components.size(); ++i) {
+    if (components[i].name != component) continue;
+    if (const auto f = components[i].find_feature(feature)) return {i, *f};
+    r.fail(node, fmt::format("{}: component '{}' has no feature '{}'", ctx, component, feature),
+           feature);
+  }
+  r.fail(node, fmt::format("{}: no component named '{}'", ctx, component), component);
+}
+
+Contact read_contact(const Reader& r, const YAML::Node& node,
+                     const std::vector<Component>& components) {
+  r.check_keys(node, {"name", "type", "a", "b", "pitch", "thread_length", "retention_force_N"},
+               "contact");
+  Contact k;
+  k.where = r.at(node);
+  k.name = r.string(r.require(node, "name", "contact"), "contact.name");
+  const std::string ctx = fmt::format("contact '{}'", k.name);
+  k.type = r.choice(r.require(node, "type", ctx), kContactTypes, ctx + ".type");
+  std::tie(k.component_a, k.feature_a) =
+      resolve_feature_ref(r, r.require(node, "a", ctx), components, ctx + ".a");
+  std::tie(k.component_b, k.feature_b) =
+      resolve_feature_ref(r, r.require(node, "b", ctx), components, ctx + ".b");
+  if (k.type == ContactType::kScrewed) {
+    k.pitch = r.positive(r.require(node, "pitch", ctx), ctx + ".pitch");
+    k.thread_length = r.positive(r.require(node, "thread_length", ctx), ctx + ".thread_length");
+  } else {
+    for (const char* key : {"pitch", "thread_length"}) {
+      if (node[key]) {
+        r.fail(node[key], fmt::format("{}: '{}' applies only to screwed contacts", ctx, key), key);
+      }
+    }
+  }
+  if (node["retention_force_N"]) {
+    k.retention_force = r.non_negative(node["retention_force_N"], ctx + ".retention_force_N");
+  }
+  return k;
+}
+
+Tool read_tool(const Reader& r, const YAML::Node& node) {
+  r.check_keys(node,
+               {"name", "kind", "rack_pose", "mass", "max_torque_Nm", "max_opening", "grip_force_N"},
+               "tool");
+  Tool t;
+  t.where = r.at(node);
+  t.name = r.string(r.require(node, "name", "tool"), "tool.name");
+  const std::string ctx = fmt::format("tool '{}'", t.name);
+  t.kind = r.choice(r.require(node, "kind", ctx), kToolKinds, ctx + ".kind");
+  t.X_WR = r.pose(r.require(node, "rack_pose", ctx), ctx + ".rack_pose");
+  t.mass = r.non_negative(r.require(node, "mass", ctx), ctx + ".mass");
+  if (t.kind == ToolKind::kScrewdriver) {
+    t.max_torque = r.positive(r.require(node, "max_torque_Nm", ctx), ctx + ".max_torque_Nm");
+  } else {
+    t.max_opening = r.positive(r.require(node, "max_opening", ctx), ctx + ".max_opening");
+    t.grip_force = r.positive(r.require(node, "grip_force_N", ctx), ctx + ".grip_force_N");
+  }
+  return t;
+}
+
+AssemblyData read_document(const Reader& r, const YAML::Node& root) {
+  if (root.IsNull() || !root.IsDefined()) {
+    throw InputError({r.file(), 1, 1}, "empty file: expected an assembly mapping");
+  }
+  r.check_keys(root,
+               {"name", "description", "assembly_pose", "camera", "uncertainty", "tools",
+                "components", "contacts"},
+               "assembly");
+  AssemblyData data;
+  data.source_file = r.file();
+  data.name = r.string(r.require(root, "name", "assembly"), "name");
+  if (root["description"]) data.description = r.string(root["description"], "description");
+  if (root["assembly_pose"]) data.X_WA = r.pose(root["assembly_pose"], "assembly_pose");
+  if (const YAML::Node cam = root["camera"]) {
+    r.check_keys(cam, {"width", "height", "fx", "fy", "cx", "cy", "rate_hz"}, "camera");
+    CameraIntrinsics& c = data.camera;
+    if (cam["width"]) c.width = r.positive_int(cam["width"], "camera.width");
+    if (cam["height"]) c.height = r.positive_int(cam["height"], "camera.height");
+    if (cam["fx"]) c.fx = r.positive(cam["fx"], "camera.fx");
+    if (cam["fy"]) c.fy = r.positive(cam["fy"], "camera.fy");
+    if (cam["cx"]) c.cx = r.finite_number(cam["cx"], "camera.cx");
+    if (cam["cy"]) c.cy = r.finite_number(cam["cy"], "camera.cy");
+    if (cam["rate_hz"]) c.rate_hz = r.positive(cam["rate_hz"], "camera.rate_hz");
+  }
+  if (const YAML::Node u = root["uncertainty"]) {
+    r.check_keys(u, {"position_m", "rotation_deg"}, "uncertainty");
+    if (u["position_m"]) data.uncertainty.position = r.non_negative(u["position_m"], "uncertainty.position_m");
+    if (u["rotation_deg"]) {
+      data.uncertainty.rotation =
+          deg_to_rad(r.non_negative(u["rotation_deg"], "uncertainty.rotation_deg"));
+    }
+  }
+  if (const YAML::Node tools = root["tools"]) {
+    r.expect_sequence(tools, "tools");
+    for (const auto& t : tools) data.tools.push_back(read_tool(r, t));
+  }
+  const YAML::Node components = r.require(root, "components", "assembly");
+  r.expect_sequence(components, "components");
+  if (components.size() == 0) r.fail(components, "components: the assembly has no components");
+  for (const auto& c : components) data.components.push_back(read_component(r, c));
+  if (const YAML::Node contacts = root["contacts"]) {
+    r.expect_sequence(contacts, "contacts");
+    for (const auto& k : contacts) data.contacts.push_back(read_contact(r, k, data.components));
+  }
+  return data;
+}
+
+}  // namespace
+
+Assembly load_assembly_from_string(std::string_view yaml, std::string file_label) {
+  const Reader reader(std::move(file_label));
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml));
+  } catch (const YAML::ParserException& e) {
+    const SourceLocation where{reader.file(), static_cast<std::size_t>(std::max(e.mark.line, 0)) + 1,
+                               static_cast<std::size_t>(std::max(e.mark.column, 0)) + 1};
+    throw InputError(where, "YAML syntax error: " + e.msg);
+  }
+  return Assembly(read_document(reader, root));
+}
+
+Assembly load_assembly(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in || std::filesystem::is_directory(file)) {
+    throw InputError({file.string(), 0, 0}, "cannot read the file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_assembly_from_string(text.str(), file.string());
+}
+
+std::filesystem::path resolve_scenario(std::string_view argument,
+                                       const std::vector<std::filesystem::path>& search_dirs) {
+  namespace fs = std::filesystem;
+  const fs::path arg{std::string(argument)};
+  std::error_code ec;
+  if (fs::is_regular_file(arg, ec)) return arg;
+  if (fs::is_directory(arg, ec) && fs::is_regular_file(arg / "assembly.yaml", ec)) {
+    return arg / "assembly.yaml";
+  }
+  std::string looked;
+  if (arg.has_filename() && !arg.has_parent_path()) {
+    for (const fs::path& dir : search_dirs) {
+      const fs::path candidate = dir / arg / "assembly.yaml";
+      if (fs::is_regular_file(candidate, ec)) return candidate;
+      looked += fmt::format("{}{}", looked.empty() ? "" : ", ", (dir / arg).string());
+    }
+  }
+  throw InputError({std::string(argument), 0, 0},
+                   looked.empty() ? "no such scenario file or folder"
+                                  : fmt::format("no such scenario (looked in {})", looked),
+                   std::string(argument));
+}
+
+}  // namespace maintbot::model
