@@ -1,0 +1,740 @@
+#include "maintbot/skills/interpreter.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+#include "maintbot/skills/rules.hpp"
+
+namespace maintbot::skills {
+
+std::string_view to_string(ApOutcome outcome) {
+  switch (outcome) {
+    case ApOutcome::kSuccess: return "success";
+    case ApOutcome::kFailed: return "failed";
+    case ApOutcome::kTimeout: return "timeout";
+  }
+  return "?";
+}
+
+std::string_view to_string(FailureCause cause) {
+  switch (cause) {
+    case FailureCause::kNone: return "none";
+    case FailureCause::kPlanning: return "planning";
+    case FailureCause::kSenseAndControl: return "sense_and_control";
+    case FailureCause::kDevice: return "device";
+  }
+  return "?";
+}
+
+std::string_view to_string(ApResult::Signal signal) {
+  using S = ApResult::Signal;
+  switch (signal) {
+    case S::kNone: return "none";
+    case S::kGoalNotReached: return "goal_not_reached";
+    case S::kFeaturesLost: return "features_lost";
+    case S::kForceLimit: return "force_limit";
+    case S::kContactNotFound: return "contact_not_found";
+    case S::kTorqueLimit: return "torque_limit";
+    case S::kCamOut: return "cam_out";
+    case S::kGraspLost: return "grasp_lost";
+    case S::kToolChangerFault: return "tool_changer_fault";
+    case S::kNoPath: return "no_path";
+  }
+  return "?";
+}
+
+FailureCause classify_failure(const SkillPrimitive& ap, const ApResult& result) {
+  using S = ApResult::Signal;
+  if (result.outcome == ApOutcome::kSuccess) return FailureCause::kNone;
+  switch (result.signal) {
+    case S::kNoPath: return FailureCause::kPlanning;
+    case S::kGoalNotReached:
+    case S::kFeaturesLost:
+    case S::kForceLimit:
+    case S::kContactNotFound: return FailureCause::kSenseAndControl;
+    case S::kTorqueLimit:
+    case S::kCamOut:
+    case S::kGraspLost:
+    case S::kToolChangerFault: return FailureCause::kDevice;
+    case S::kNone: break;
+  }
+  // A time-out without a signal: the tool did not finish (device) or the motion did not converge.
+  const bool tool_ap = ap.kind == ApKind::kGetTool || ap.kind == ApKind::kPutTool ||
+                       (!moves(ap.hm.control) && ap.tau.cmd != ToolCmd::kNone);
+  return tool_ap ? FailureCause::kDevice : FailureCause::kSenseAndControl;
+}
+
+namespace {
+
+using planning::Mp;
+using planning::PlanSense;
+using planning::PlanStep;
+
+Pose translated(const Pose& X, const Vector3& d_W) {
+  Pose Y = X;
+  Y.translation() += d_W;
+  return Y;
+}
+
+Pose rotated_about_tool_z(const Pose& X, double angle) {
+  Pose Y = X;
+  Y.linear() = X.linear() * Eigen::AngleAxisd(angle, Vector3::UnitZ()).toRotationMatrix();
+  return Y;
+}
+
+constexpr int kX = 0, kY = 1, kZ = 2;
+
+AxisModes force_along_z() {
+  AxisModes m = all_axes(ControlMode::kPos);
+  m[kZ] = ControlMode::kFtc;
+  return m;
+}
+
+Predicate pose_reached(const SkillParameters& p) {
+  return {PredicateKind::kPoseReached, kZ, 0.0, p.position_tolerance, p.angle_tolerance};
+}
+
+Predicate force_above(int axis, double threshold) {
+  return {PredicateKind::kForceAbove, axis, threshold, 0.0, 0.0};
+}
+
+Predicate travelled(double distance) {
+  return {PredicateKind::kTravelled, kZ, 0.0, distance, 0.0};
+}
+
+Predicate tool_done() { return {PredicateKind::kToolDone, kZ, 0.0, 0.0, 0.0}; }
+Predicate tool_fault() { return {PredicateKind::kToolFault, kZ, 0.0, 0.0, 0.0}; }
+
+// Where a failed manipulation primitive is re-entered.
+enum class Phase { kTool, kGetObj, kMove, kProcess, kPut, kPutTool };
+
+struct StepFailure {
+  Phase phase = Phase::kTool;
+  SkillPrimitive ap;
+  ApResult result;
+};
+
+// One run of a plan: the mutable state of Interpreter::run.
+class Session {
+ public:
+  Session(const Interpreter& interpreter, const model::Assembly& assembly, Executor& executor,
+          WorldState& world, double t0)
+      : in_(interpreter),
+        a_(assembly),
+        p_(interpreter.parameters()),
+        executor_(executor),
+        world_(world),
+        t_(t0) {}
+
+  RunResult run(const planning::Plan& initial, const Replanner& replanner) {
+    planning::Plan plan = initial;
+    std::size_t i = 0;
+    bool all_done = true;
+    while (i < plan.steps.size()) {
+      const PlanStep& step = plan.steps[i];
+      const PlanStep* next = i + 1 < plan.steps.size() ? &plan.steps[i + 1] : nullptr;
+      if (execute_step(plan.sense, step, next, i)) {
+        ++i;
+        continue;
+      }
+      all_done = false;
+      const std::size_t c = step.component;
+      if (plan.sense == PlanSense::kDisassembly) {
+        if (std::find(result_.unremovable.begin(), result_.unremovable.end(), c) ==
+            result_.unremovable.end()) {
+          result_.unremovable.push_back(c);
+        }
+        if (replanner && result_.replans < p_.max_replans) {
+          ++result_.replans;
+          if (!result_.failures.empty()) {
+            result_.failures.back().recovery +=
+                fmt::format("; replanned around '{}'", a_.component(c).name);
+          }
+          std::optional<planning::Plan> again = replanner(world_, result_.unremovable);
+          if (!again || again->steps.empty()) break;
+          plan = std::move(*again);
+          i = 0;
+          continue;
+        }
+      }
+      ++i;  // assembly: the component stays out, the rest goes on
+    }
+    result_.success = all_done && result_.unremovable.empty();
+    if (!result_.success && result_.reason.empty()) {
+      std::string names;
+      for (std::size_t c : result_.unremovable) {
+        names += fmt::format("{}'{}'", names.empty() ? "" : ", ", a_.component(c).name);
+      }
+      result_.reason = names.empty() ? "a manipulation primitive failed after its retries"
+                                     : fmt::format("could not remove {}", names);
+    }
+    return std::move(result_);
+  }
+
+ private:
+  // --- helpers on the state -------------------------------------------------------------------
+  [[nodiscard]] std::optional<std::size_t> tool_index(model::ToolKind kind) const {
+    return a_.find_tool(kind);
+  }
+  [[nodiscard]] bool holding(std::size_t c) const { return world_.robot.held_object == c; }
+  [[nodiscard]] Pose work_grasp(std::size_t c) const {
+    return world_.objects[c].X_WC * in_.grasp_frame(c);
+  }
+
+  // --- AP factories -----------------------------------------------------------------------------
+  SkillPrimitive base(ApKind kind, std::string name, std::string rule,
+                      std::optional<std::size_t> component) const {
+    SkillPrimitive ap;
+    ap.kind = kind;
+    ap.name = std::move(name);
+    ap.rule = std::move(rule);
+    ap.component = component;
+    ap.mp_index = mp_index_;
+    return ap;
+  }
+
+  SkillPrimitive rough_pos(const Pose& X_WG, std::optional<std::size_t> c, std::string rule) const {
+    // eq. (7): TF = world, all axes pos, d = the goal pose, λ = p_g reached.
+    SkillPrimitive ap = base(ApKind::kRoughPos, "roughPos", std::move(rule), c);
+    ap.hm.frame = TaskFrame::kWorld;
+    ap.hm.control = all_axes(ControlMode::kPos);
+    ap.hm.X_WG = X_WG;
+    ap.lambda.success = {pose_reached(p_)};
+    ap.lambda.timeout = p_.timeout_rough;
+    return ap;
+  }
+
+  SkillPrimitive tool_change(bool get, std::size_t tool, std::string rule) const {
+    SkillPrimitive ap = base(get ? ApKind::kGetTool : ApKind::kPutTool,
+                             get ? "getTool" : "putTool", std::move(rule), std::nullopt);
+    ap.hm.frame = TaskFrame::kWorld;
+    ap.hm.control = all_axes(ControlMode::kPos);
+    ap.hm.X_WG = a_.tools()[tool].X_WR;
+    ap.tau = {tool, get ? ToolCmd::kAttach : ToolCmd::kDetach, 0.0, true};
+    ap.lambda.success = {tool_done()};
+    ap.lambda.failure = {tool_fault()};
+    ap.lambda.timeout = p_.timeout_rough + p_.timeout_tool;
+    return ap;
+  }
+
+  // A straight stroke of the TCP to X_WG in the tool frame, all axes position-controlled.
+  SkillPrimitive stroke(std::string name, const Pose& X_WG, std::size_t c, std::string rule,
+                        std::vector<Predicate> failure = {}) const {
+    SkillPrimitive ap = base(ApKind::kProcess, std::move(name), std::move(rule), c);
+    ap.hm.frame = TaskFrame::kTcp;
+    ap.hm.control = all_axes(ControlMode::kPos);
+    ap.hm.X_WG = X_WG;
+    ap.lambda.success = {pose_reached(p_)};
+    ap.lambda.failure = std::move(failure);
+    ap.lambda.timeout = p_.timeout_contact;
+    return ap;
+  }
+
+  // Force-controlled motion along the tool axis until contact: z ftc at `force`, x y and the
+  // rotations held in position.
+  SkillPrimitive contact(ApKind kind, std::string name, const Pose& X_WG_expected, double force,
+                         double max_travel, std::size_t c, std::string rule) const {
+    SkillPrimitive ap = base(kind, std::move(name), std::move(rule), c);
+    ap.hm.frame = TaskFrame::kTool;
+    ap.hm.control = force_along_z();
+    ap.hm.X_WG = X_WG_expected;
+    ap.hm.F_des[kZ] = force;
+    ap.lambda.success = {force_above(kZ, 0.8 * force)};
+    ap.lambda.failure = {travelled(max_travel)};
+    ap.lambda.timeout = p_.timeout_contact;
+    return ap;
+  }
+
+  SkillPrimitive tool_only(std::string name, std::size_t tool, ToolCmd cmd, std::size_t c,
+                           std::string rule, double value = 0.0) const {
+    SkillPrimitive ap = base(ApKind::kProcess, std::move(name), std::move(rule), c);
+    ap.hm.frame = TaskFrame::kTcp;
+    ap.hm.X_WG = world_.robot.X_WT;
+    ap.tau = {tool, cmd, value, false};
+    ap.lambda.success = {tool_done()};
+    ap.lambda.failure = {tool_fault()};
+    ap.lambda.timeout = p_.timeout_tool;
+    return ap;
+  }
+
+  // --- execution ---------------------------------------------------------------------------------
+  // Runs one AP, logs it and updates the world state. Returns false (and fills `failure`) when
+  // the AP did not succeed.
+  bool exec(SkillPrimitive ap, Phase phase, std::optional<StepFailure>& failure) {
+    const ApResult r = executor_.execute(ap, world_);
+    ApRecord rec;
+    rec.ap = std::move(ap);
+    rec.result = r;
+    rec.t_start = t_;
+    t_ += r.times.total();
+    rec.t_end = t_;
+    rec.attempt = attempt_;
+    rec.cause = classify_failure(rec.ap, r);
+    result_.times += r.times;
+    apply(rec.ap, r);
+    result_.log.push_back(rec);
+    if (r.outcome == ApOutcome::kSuccess) return true;
+    failure = StepFailure{phase, rec.ap, r};
+    return false;
+  }
+
+  // World-state update after an AP, from the executor's readings (section V-D).
+  void apply(const SkillPrimitive& ap, const ApResult& r) {
+    RobotState& robot = world_.robot;
+    const std::optional<std::size_t> held_before = robot.held_object;
+    robot.X_WT = r.X_WT;
+    robot.mounted_tool = r.mounted_tool;
+    robot.held_object = r.held_object;
+    if (r.held_object && r.held_object != held_before) {  // grasped
+      ObjectState& o = world_.objects[*r.held_object];
+      if (r.X_WC_observed) o.X_WC = *r.X_WC_observed;
+      robot.X_TO = robot.X_WT.inverse() * o.X_WC;
+      o.status = ObjectStatus::kHeld;
+    }
+    if (held_before && held_before != r.held_object) {  // released
+      ObjectState& o = world_.objects[*held_before];
+      o.X_WC = r.X_WC_observed && ap.component == held_before ? *r.X_WC_observed
+                                                              : robot.X_WT * robot.X_TO;
+      const bool intended = ap.tau.cmd == ToolCmd::kOpen && ap.component == held_before;
+      o.status = !intended ? ObjectStatus::kLoose
+                 : ap.kind == ApKind::kPutObj ? ObjectStatus::kStored
+                                              : ObjectStatus::kInPlace;
+      o.source = o.status == ObjectStatus::kStored ? PoseSource::kPredefined : PoseSource::kPerceived;
+      if (o.status == ObjectStatus::kInPlace && sense_ == PlanSense::kAssembly) {
+        o.source = PoseSource::kVerified;
+      }
+    }
+    if (robot.held_object) {
+      world_.objects[*robot.held_object].X_WC = robot.X_WT * robot.X_TO;
+    }
+    if (ap.kind == ApKind::kFinePos && r.outcome == ApOutcome::kSuccess && ap.hm.vsc_component) {
+      // The features match at the pre-pose: the servoed component sits where the TCP says.
+      ObjectState& o = world_.objects[*ap.hm.vsc_component];
+      const Pose X_CPre = o.X_WC.inverse() * ap.hm.X_WG;
+      o.X_WC = robot.X_WT * X_CPre.inverse();
+      o.source = PoseSource::kVerified;
+    } else if (r.X_WC_observed && ap.component && !robot.held_object && !held_before) {
+      world_.objects[*ap.component].X_WC = *r.X_WC_observed;
+      world_.objects[*ap.component].source = PoseSource::kPerceived;
+    }
+  }
+
+  // --- the general sequences ------------------------------------------------------------------
+  bool execute_step(PlanSense sense, const PlanStep& step, const PlanStep* next,
+                    std::size_t index) {
+    sense_ = sense;
+    mp_index_ = index;
+    Phase entry = Phase::kTool;
+    torque_scale_ = 1.0;
+    for (attempt_ = 0; attempt_ <= p_.max_retries; ++attempt_) {
+      std::optional<StepFailure> failure;
+      if (run_phases(step, next, entry, failure)) return true;
+      if (!failure) return false;
+      FailureRecord rec;
+      rec.ap_index = result_.log.size() - 1;
+      rec.component = step.component;
+      rec.cause = classify_failure(failure->ap, failure->result);
+      rec.signal = failure->result.signal;
+      rec.detail = failure->result.detail;
+      rec.t = t_;
+      const bool last_try = attempt_ == p_.max_retries;
+      bool retry = false;
+      if (last_try) {
+        rec.recovery = "gave up after " + std::to_string(p_.max_retries) + " retries";
+      } else {
+        retry = recover(step, *failure, entry, rec.recovery);
+      }
+      result_.failures.push_back(rec);
+      if (!retry) return false;
+    }
+    return false;
+  }
+
+  // Chooses the re-entry point for a retry and prepares the state. Returns false when a retry
+  // cannot help; `what` says what was done or why not.
+  bool recover(const PlanStep& step, const StepFailure& f, Phase& entry, std::string& what) {
+    using S = ApResult::Signal;
+    const std::size_t c = step.component;
+    ObjectState& o = world_.objects[c];
+    switch (f.result.signal) {
+      case S::kNoPath:
+        what = "no path: a planning error, left to replanning";
+        return false;
+      case S::kTorqueLimit: {
+        const auto tool = tool_index(step.tool);
+        const double max = tool ? a_.tools()[*tool].max_torque : 0.0;
+        const double current = p_.screw_torque_fraction * max * torque_scale_;
+        if (current >= max - 1e-9) {
+          what = fmt::format("gave up: already at the tool's torque limit {:.2f} N·m", max);
+          return false;
+        }
+        torque_scale_ = std::min(torque_scale_ * p_.torque_boost, 1.0 / p_.screw_torque_fraction);
+        entry = Phase::kMove;
+        what = fmt::format("retry with torque limit {:.2f} N·m",
+                           p_.screw_torque_fraction * max * torque_scale_);
+        return true;
+      }
+      case S::kGraspLost:
+        if (!holding(c) && o.status == ObjectStatus::kHeld) o.status = ObjectStatus::kLoose;
+        o.source = PoseSource::kPerceived;
+        entry = f.phase == Phase::kGetObj ? Phase::kGetObj : Phase::kMove;
+        what = "re-perceive the component and re-grasp it";
+        return true;
+      case S::kToolChangerFault:
+        entry = f.phase == Phase::kPutTool ? Phase::kPutTool : Phase::kTool;
+        what = "retry the tool change";
+        return true;
+      default: break;
+    }
+    // Sense-and-control failures: the estimate was off. Re-localize and re-approach.
+    if (!holding(c)) o.source = PoseSource::kPerceived;
+    entry = f.phase == Phase::kPut ? Phase::kPut
+            : f.phase == Phase::kGetObj ? Phase::kGetObj
+            : f.phase == Phase::kTool || f.phase == Phase::kPutTool ? f.phase
+                                                                    : Phase::kMove;
+    what = "re-perceive and re-approach";
+    return true;
+  }
+
+  bool run_phases(const PlanStep& step, const PlanStep* next, Phase entry,
+                  std::optional<StepFailure>& failure) {
+    const std::size_t c = step.component;
+    const std::optional<std::size_t> tool = tool_index(step.tool);
+    if (!tool) {
+      result_.reason = fmt::format("no {} in the tool rack for '{}'", model::to_string(step.tool),
+                                   a_.component(c).name);
+      return false;
+    }
+    if (entry <= Phase::kTool) {
+      // A different tool left on the flange (after a replan or a failure) goes back first.
+      const auto mounted = world_.robot.mounted_tool;
+      if (mounted && mounted != tool && !world_.robot.held_object &&
+          !exec(tool_change(false, *mounted, "(10) tool_{i+1} != tool_i"), Phase::kTool, failure)) {
+        return false;
+      }
+      if (rule_get_tool(tool, world_.robot.mounted_tool) &&
+          !exec(tool_change(true, *tool, "(9) tool_i != tool_{i-1}"), Phase::kTool, failure)) {
+        return false;
+      }
+    }
+    if (entry <= Phase::kGetObj && rule_get_obj(sense_, holding(c)) &&
+        (step.mp != Mp::kPut || sense_ == PlanSense::kAssembly)) {
+      if (!get_obj(c, *tool, failure)) return false;
+    }
+    if (step.mp == Mp::kPut) {
+      // An explicit put: (6) [putObj] [move]. In assembly its inverse is the fetch above.
+      if (sense_ == PlanSense::kDisassembly && entry <= Phase::kPut && holding(c) &&
+          !put(c, *tool, failure)) {
+        return false;
+      }
+    } else {
+      if (entry <= Phase::kMove && !approach(step, failure)) return false;
+      if (entry <= Phase::kProcess && !process(step, *tool, failure)) return false;
+      // (4) ... move put: only when the next primitive is on another component, rule (13).
+      if (entry <= Phase::kPut &&
+          rule_put_obj(next ? std::optional(next->component) : std::nullopt, c, holding(c)) &&
+          !put(c, *tool, failure)) {
+        return false;
+      }
+    }
+    const std::optional<std::size_t> tool_next =
+        next ? tool_index(next->tool) : std::optional<std::size_t>();
+    if (rule_put_tool(world_.robot.mounted_tool, tool_next, next == nullptr) &&
+        !world_.robot.held_object &&
+        !exec(tool_change(false, *world_.robot.mounted_tool,
+                          next ? "(10) tool_{i+1} != tool_i" : "(10) MP_{i+1} = {}"),
+              Phase::kPutTool, failure)) {
+      return false;
+    }
+    return true;
+  }
+
+  // (14) getObj: take the component from its storage place.
+  bool get_obj(std::size_t c, std::size_t tool, std::optional<StepFailure>& failure) {
+    const Pose X_WG = world_.objects[c].X_WC * in_.grasp_frame(c);
+    const Pose X_pre = translated(X_WG, Vector3(0, 0, p_.approach_distance));
+    if (rule_rough_pos(X_pre, world_.robot.X_WT, p_.position_tolerance, p_.angle_tolerance) &&
+        !exec(rough_pos(X_pre, c, "(11) p_g != p_robot"), Phase::kGetObj, failure)) {
+      return false;
+    }
+    SkillPrimitive ap = contact(ApKind::kGetObj, "getObj", X_WG, p_.place_force,
+                                p_.approach_distance + 0.01, c, "(14) MP in assemblySequence");
+    ap.tau = {tool, ToolCmd::kClose, 0.0, true};
+    return exec(ap, Phase::kGetObj, failure);
+  }
+
+  // (5) move → [roughPos] [finePos] to the pre-pose of the work.
+  bool approach(const PlanStep& step, std::optional<StepFailure>& failure) {
+    const std::size_t c = step.component;
+    const Pose X_pre = translated(work_start(step), -step_direction_into(step) * p_.approach_distance);
+    if (rule_rough_pos(X_pre, world_.robot.X_WT, p_.position_tolerance, p_.angle_tolerance) &&
+        !exec(rough_pos(X_pre, c, "(11) p_g != p_robot"), Phase::kMove, failure)) {
+      return false;
+    }
+    const std::optional<std::size_t> target = in_.servo_target(c, sense_);
+    if (!target) return true;
+    const ObjectState& t = world_.objects[*target];
+    if (!rule_fine_pos(t.source, !a_.component(*target).markers_C.empty())) return true;
+    // eq. (8): TF = rgbd, all axes vsc, d = the desired image features, λ = f̂_g.
+    SkillPrimitive ap = base(ApKind::kFinePos, "finePos", "(12) p_g != p_vp", c);
+    ap.hm.frame = TaskFrame::kRgbd;
+    ap.hm.control = all_axes(ControlMode::kVsc);
+    ap.hm.X_WG = X_pre;
+    ap.hm.vsc_component = target;
+    ap.hm.features_des = in_.project_markers(*target, t.X_WC, X_pre * p_.X_TCam);
+    ap.lambda.success = {{PredicateKind::kFeatureError, kZ, 0.0, p_.feature_tolerance, 0.0}};
+    ap.lambda.timeout = p_.timeout_fine;
+    return exec(ap, Phase::kMove, failure);
+  }
+
+  // Unit world direction in which the TCP moves to do the work: into the part.
+  [[nodiscard]] Vector3 step_direction_into(const PlanStep& step) const {
+    // Disassembly: the tool comes in against the removal direction; assembly: along the joining
+    // direction.
+    return sense_ == PlanSense::kDisassembly ? Vector3(-step.direction_W)
+                                             : Vector3(step.direction_W);
+  }
+
+  // TCP pose where the work starts: the grasp on the component (disassembly), or the grasp at
+  // the entrance of the joint (assembly).
+  [[nodiscard]] Pose work_start(const PlanStep& step) const {
+    const std::size_t c = step.component;
+    if (sense_ == PlanSense::kDisassembly) return work_grasp(c);
+    const Pose X_WGt = in_.assembled_pose(c, world_) * in_.grasp_frame(c);
+    return translated(X_WGt, -step.direction_W * step.travel);
+  }
+
+  bool process(const PlanStep& step, std::size_t tool, std::optional<StepFailure>& failure) {
+    const std::size_t c = step.component;
+    const bool screwdriver = a_.tools()[tool].kind == model::ToolKind::kScrewdriver;
+    const Vector3 into = step_direction_into(step);
+    const Pose X_start = work_start(step);
+    const std::string rule = fmt::format("(4) processObj {}", planning::to_string(step.mp));
+    const auto run = [&](SkillPrimitive ap) { return exec(std::move(ap), Phase::kProcess, failure); };
+    const double torque = p_.screw_torque_fraction * a_.tools()[tool].max_torque * torque_scale_;
+    const double turns = step.pitch > 0.0 ? step.travel / step.pitch : 0.0;
+
+    if (sense_ == PlanSense::kDisassembly) {
+      const Vector3 out = step.direction_W;
+      if (screwdriver) {
+        // Approach along the screw axis, engage the bit under force control, turn out while
+        // following the thread, retract holding the screw.
+        if (!run(stroke("approach", translated(X_start, -into * p_.standoff), c, rule))) return false;
+        if (!run(contact(ApKind::kProcess, "engage", X_start, p_.engage_force,
+                         p_.standoff + 0.005, c, rule))) {
+          return false;
+        }
+        SkillPrimitive turn = contact(ApKind::kProcess, "turn", translated(X_start, out * step.travel),
+                                      p_.follow_force, 0.0, c, rule);
+        turn.tau = {tool, ToolCmd::kUnscrew, torque, false};
+        turn.lambda.success = {tool_done()};
+        turn.lambda.failure = {tool_fault()};
+        turn.lambda.timeout = 2.0 * turns * 2.0 * std::numbers::pi / p_.turn_rate + 5.0;
+        if (!run(turn)) return false;
+        return run(stroke("retract", translated(X_start, out * (step.travel + p_.lift_clearance)),
+                          c, rule));
+      }
+      if (!run(stroke("approach", X_start, c, rule))) return false;
+      if (!run(tool_only("grasp", tool, ToolCmd::kClose, c, rule))) return false;
+      if (step.mp == Mp::kTwist && !turn_strokes(step, tool, ToolCmd::kTurnOut, c, rule, failure)) {
+        return false;
+      }
+      SkillPrimitive lift = stroke(step.mp == Mp::kPull ? "pull" : "lift",
+                                   translated(X_start, out * (step.travel + p_.lift_clearance)), c,
+                                   rule, {force_above(kZ, p_.pull_guard_force)});
+      return run(lift);
+    }
+
+    // Assembly: the component is held at the pre-pose above its joint.
+    const Pose X_target = translated(X_start, into * step.travel);
+    if (!run(stroke("approach", translated(X_start, -into * p_.standoff), c, rule))) return false;
+    if (screwdriver) {
+      if (!run(contact(ApKind::kProcess, "engage", X_start, p_.engage_force, p_.standoff + 0.005, c,
+                       rule))) {
+        return false;
+      }
+      SkillPrimitive turn = contact(ApKind::kProcess, "turn", X_target, p_.follow_force, 0.0, c, rule);
+      turn.tau = {tool, ToolCmd::kScrew, torque, false};
+      turn.lambda.success = {tool_done()};
+      turn.lambda.failure = {tool_fault()};
+      turn.lambda.timeout = 2.0 * turns * 2.0 * std::numbers::pi / p_.turn_rate + 5.0;
+      if (!run(turn)) return false;
+    } else if (step.mp == Mp::kPull) {
+      // Insertion: force along the axis, compliant (zero force) across it.
+      SkillPrimitive insert = contact(ApKind::kProcess, "insert", X_target, p_.insert_force, 0.0, c, rule);
+      insert.hm.control = {ControlMode::kFtc, ControlMode::kFtc, ControlMode::kFtc,
+                           ControlMode::kPos, ControlMode::kPos, ControlMode::kPos};
+      insert.lambda.success = {force_above(kZ, 0.8 * p_.insert_force),
+                               travelled(p_.standoff + step.travel - 0.001)};
+      insert.lambda.all_of = true;
+      insert.lambda.failure = {};
+      insert.lambda.timeout = p_.timeout_contact + 10.0 * step.travel / 0.01;
+      if (!run(insert)) return false;
+    } else {
+      if (!run(contact(ApKind::kProcess, "place", X_start, p_.place_force, p_.standoff + 0.01, c,
+                       rule))) {
+        return false;
+      }
+      if (step.mp == Mp::kTwist && !turn_strokes(step, tool, ToolCmd::kTurnIn, c, rule, failure)) {
+        return false;
+      }
+    }
+    if (!run(tool_only("release", tool, ToolCmd::kOpen, c, rule))) return false;
+    return run(stroke("retract", translated(X_target, -into * p_.approach_distance), c, rule));
+  }
+
+  // {processObj}: gripper turning strokes, repeated until the thread lets go (or is seated).
+  bool turn_strokes(const PlanStep& step, std::size_t tool, ToolCmd cmd, std::size_t c,
+                    const std::string& rule, std::optional<StepFailure>& failure) {
+    const double sign = cmd == ToolCmd::kTurnOut ? 1.0 : -1.0;
+    for (int stroke_index = 0; stroke_index < p_.max_strokes; ++stroke_index) {
+      const double total_angle =
+          step.pitch > 0.0 ? 2.0 * std::numbers::pi * step.travel / step.pitch : 0.0;
+      const double remaining = std::max(0.0, total_angle - stroke_index * p_.turn_stroke);
+      const double angle = std::min(p_.turn_stroke, remaining);
+      const Vector3 out = sense_ == PlanSense::kDisassembly ? Vector3(step.direction_W)
+                                                            : Vector3(-step.direction_W);
+      const double rise = sign * angle / (2.0 * std::numbers::pi) * step.pitch;
+      SkillPrimitive turn = base(ApKind::kProcess, "turn", rule, c);
+      turn.hm.frame = TaskFrame::kTool;
+      turn.hm.control = force_along_z();
+      turn.hm.F_des[kZ] = p_.follow_force;
+      turn.hm.X_WG = rotated_about_tool_z(translated(world_.robot.X_WT, out * rise), sign * angle);
+      turn.tau = {tool, cmd, sign * p_.turn_stroke, false};
+      turn.lambda.success = {tool_done()};
+      turn.lambda.failure = {tool_fault()};
+      turn.lambda.timeout = p_.timeout_contact;
+      if (!exec(turn, Phase::kProcess, failure)) return false;
+      if (result_.log.back().result.process_done) return true;
+      // Regrip: open, turn the wrist back, close again.
+      if (!exec(tool_only("open", tool, ToolCmd::kOpen, c, rule), Phase::kProcess, failure)) {
+        return false;
+      }
+      SkillPrimitive back = stroke("rotate_back",
+                                   rotated_about_tool_z(world_.robot.X_WT, -sign * angle), c, rule);
+      back.hm.frame = TaskFrame::kTool;
+      if (!exec(back, Phase::kProcess, failure)) return false;
+      if (!exec(tool_only("grasp", tool, ToolCmd::kClose, c, rule), Phase::kProcess, failure)) {
+        return false;
+      }
+    }
+    failure = StepFailure{Phase::kProcess, result_.log.back().ap, result_.log.back().result};
+    failure->result.outcome = ApOutcome::kFailed;
+    failure->result.signal = ApResult::Signal::kTorqueLimit;
+    failure->result.detail = "the thread did not let go within the stroke budget";
+    return false;
+  }
+
+  // (6) put → [putObj] [move]: carry to the storage, place with contact detection, release,
+  // and the release move.
+  bool put(std::size_t c, std::size_t tool, std::optional<StepFailure>& failure) {
+    const Component& comp = a_.component(c);
+    const Pose X_WG = *comp.X_WS * in_.grasp_frame(c);
+    const Pose X_pre = translated(X_WG, Vector3(0, 0, p_.approach_distance));
+    if (rule_rough_pos(X_pre, world_.robot.X_WT, p_.position_tolerance, p_.angle_tolerance) &&
+        !exec(rough_pos(X_pre, c, "(11) p_g != p_robot"), Phase::kPut, failure)) {
+      return false;
+    }
+    SkillPrimitive ap = contact(ApKind::kPutObj, "putObj", X_WG, p_.place_force,
+                                p_.approach_distance + 0.01, c, "(13) C_{i+1} != C_i");
+    ap.tau = {tool, ToolCmd::kOpen, 0.0, true};
+    if (!exec(ap, Phase::kPut, failure)) return false;
+    SkillPrimitive release = rough_pos(X_pre, c, "(11) p_g != p_robot");
+    release.kind = ApKind::kRelease;
+    release.name = "release";
+    return exec(release, Phase::kPut, failure);
+  }
+
+  using Component = model::Component;
+
+  const Interpreter& in_;
+  const model::Assembly& a_;
+  const SkillParameters& p_;
+  Executor& executor_;
+  WorldState& world_;
+  double t_;
+  RunResult result_;
+  PlanSense sense_ = PlanSense::kDisassembly;
+  std::size_t mp_index_ = 0;
+  int attempt_ = 0;
+  double torque_scale_ = 1.0;
+};
+
+}  // namespace
+
+Interpreter::Interpreter(const model::Assembly& assembly, SkillParameters parameters)
+    : assembly_(assembly), parameters_(std::move(parameters)) {}
+
+RunResult Interpreter::run(const planning::Plan& plan, Executor& executor, WorldState& world,
+                           const Replanner& replanner, double t0) const {
+  if (world.objects.size() != assembly_.components().size()) {
+    throw ScenarioError(fmt::format("world state has {} objects, the assembly {} components",
+                                    world.objects.size(), assembly_.components().size()));
+  }
+  Session session(*this, assembly_, executor, world, t0);
+  return session.run(plan, replanner);
+}
+
+Pose Interpreter::grasp_frame(std::size_t component) const {
+  const model::Component& c = assembly_.component(component);
+  if (!c.grasps.empty()) return c.grasps.front().X_CG;
+  const double top = c.shape.type == model::ShapeType::kBox ? 0.5 * c.shape.box_size.z()
+                                                            : 0.5 * c.shape.length;
+  return pose_from_xyz_rpy(Vector3(0, 0, top), Vector3(std::numbers::pi, 0, 0));
+}
+
+Pose Interpreter::assembled_pose(std::size_t component, const WorldState& world) const {
+  // The partner that locates the component: a threaded or concentric one first, else a plane.
+  std::optional<std::size_t> partner;
+  for (int pass = 0; pass < 2 && !partner; ++pass) {
+    for (std::size_t k : assembly_.contacts_of(component)) {
+      const model::Contact& contact = assembly_.contact(k);
+      const bool axial = contact.type == model::ContactType::kScrewed ||
+                         contact.type == model::ContactType::kConcentric;
+      if ((pass == 0) != axial) continue;
+      const std::size_t other = contact.other(component);
+      // The partner must be one that stays: a base, or a part placed before this one.
+      if (assembly_.component(other).is_base() ||
+          world.objects[other].status == ObjectStatus::kInPlace) {
+        partner = other;
+        break;
+      }
+    }
+  }
+  if (!partner) return assembly_.X_WC(component);
+  const Pose X_PC = assembly_.X_WC(*partner).inverse() * assembly_.X_WC(component);
+  return world.objects[*partner].X_WC * X_PC;
+}
+
+std::optional<std::size_t> Interpreter::servo_target(std::size_t component,
+                                                     planning::PlanSense sense) const {
+  if (sense == planning::PlanSense::kDisassembly) {
+    if (!assembly_.component(component).markers_C.empty()) return component;
+    return std::nullopt;
+  }
+  // Assembly: servo on the partner the component is joined to, if it carries markers.
+  for (std::size_t k : assembly_.contacts_of(component)) {
+    const std::size_t other = assembly_.contact(k).other(component);
+    if (!assembly_.component(other).markers_C.empty()) return other;
+  }
+  return std::nullopt;
+}
+
+std::vector<Eigen::Vector2d> Interpreter::project_markers(std::size_t component, const Pose& X_WC,
+                                                          const Pose& X_WCam) const {
+  const model::CameraIntrinsics& cam = assembly_.camera();
+  std::vector<Eigen::Vector2d> out;
+  const Pose X_CamC = X_WCam.inverse() * X_WC;
+  for (const Vector3& m : assembly_.component(component).markers_C) {
+    const Vector3 p = X_CamC * m;
+    const double z = std::max(p.z(), 1e-6);
+    out.emplace_back(cam.cx + cam.fx * p.x() / z, cam.cy + cam.fy * p.y() / z);
+  }
+  return out;
+}
+
+}  // namespace maintbot::skills

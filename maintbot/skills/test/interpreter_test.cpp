@@ -1,0 +1,274 @@
+#include "maintbot/skills/interpreter.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "maintbot/model/loader.hpp"
+#include "maintbot/skills/dry_run.hpp"
+
+namespace maintbot::skills {
+namespace {
+
+using planning::Mp;
+using planning::Plan;
+using planning::PlanSense;
+using planning::PlanStep;
+
+model::Assembly load(const std::string& name) {
+  return model::load_assembly(std::string(MAINTBOT_SOURCE_DIR) + "/scenarios/" + name +
+                              "/assembly.yaml");
+}
+
+PlanStep step(const model::Assembly& a, Mp mp, const char* component, model::ToolKind tool,
+              double travel = 0.0, double pitch = 0.0) {
+  PlanStep s;
+  s.mp = mp;
+  s.component = *a.find_component(component);
+  s.tool = tool;
+  s.direction_W = Vector3::UnitZ();
+  s.travel = travel;
+  s.pitch = pitch;
+  return s;
+}
+
+// The valve disassembly as the planner gives it: both screws, the hose, the block.
+Plan valve_disassembly(const model::Assembly& a) {
+  using model::ToolKind;
+  return {PlanSense::kDisassembly,
+          {step(a, Mp::kTwist, "screw_1", ToolKind::kScrewdriver, 0.008, 0.0007),
+           step(a, Mp::kTwist, "screw_2", ToolKind::kScrewdriver, 0.008, 0.0007),
+           step(a, Mp::kPull, "hose", ToolKind::kGripper, 0.012),
+           step(a, Mp::kMove, "valve", ToolKind::kGripper)}};
+}
+
+Plan inverse(Plan p) {
+  std::reverse(p.steps.begin(), p.steps.end());
+  for (PlanStep& s : p.steps) s.direction_W = -s.direction_W;
+  p.sense = PlanSense::kAssembly;
+  return p;
+}
+
+std::vector<std::string> names(const RunResult& r) {
+  std::vector<std::string> out;
+  for (const ApRecord& rec : r.log) out.push_back(rec.ap.name);
+  return out;
+}
+
+Pose home() { return pose_from_xyz_rpy(Vector3(0.3, 0.0, 0.4), Vector3(3.14159265, 0, 0)); }
+
+TEST(Interpreter, PaperFig5SingleTwistDecomposesIntoTheWalkedThroughSequence) {
+  // Section V-D: twist(screwdriver, S) from an empty flange. (9) true → getTool; (14) false;
+  // (11) and (12) true → rough and fine positioning; the screwing process; (11) to the storage;
+  // (13) putObj; the release move (11); (10) putTool.
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, {.X_WT_home = home()});
+  NominalExecutor executor(a);
+  WorldState world = WorldState::nominal(a, home());
+  const Plan plan{PlanSense::kDisassembly,
+                  {step(a, Mp::kTwist, "screw_1", model::ToolKind::kScrewdriver, 0.008, 0.0007)}};
+  const RunResult r = interpreter.run(plan, executor, world);
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_THAT(names(r), ::testing::ElementsAre("getTool", "roughPos", "finePos", "approach",
+                                               "engage", "turn", "retract", "roughPos", "putObj",
+                                               "release", "putTool"));
+  EXPECT_EQ(r.log[0].ap.rule.substr(0, 3), "(9)");
+  EXPECT_EQ(r.log[1].ap.rule.substr(0, 4), "(11)");
+  EXPECT_EQ(r.log[2].ap.rule.substr(0, 4), "(12)");
+  EXPECT_EQ(r.log[8].ap.rule.substr(0, 4), "(13)");
+  EXPECT_EQ(r.log[10].ap.rule.substr(0, 4), "(10)");
+  // eq. (7) and (8): rough positioning in the world frame, all pos; fine in rgbd, all vsc.
+  EXPECT_EQ(r.log[1].ap.hm.frame, TaskFrame::kWorld);
+  EXPECT_EQ(r.log[1].ap.hm.control, all_axes(ControlMode::kPos));
+  EXPECT_EQ(r.log[2].ap.hm.frame, TaskFrame::kRgbd);
+  EXPECT_EQ(r.log[2].ap.hm.control, all_axes(ControlMode::kVsc));
+  EXPECT_EQ(r.log[2].ap.hm.features_des.size(), 4u);  // four point features
+  // The screw ends at its storage place, the tool back in the rack.
+  const std::size_t s = *a.find_component("screw_1");
+  EXPECT_EQ(world.objects[s].status, ObjectStatus::kStored);
+  EXPECT_LT(translation_distance(world.objects[s].X_WC, *a.component(s).X_WS), 1e-9);
+  EXPECT_FALSE(world.robot.mounted_tool.has_value());
+  EXPECT_FALSE(world.robot.held_object.has_value());
+}
+
+TEST(Interpreter, EveryApCarriesATimeoutAndItsStopCondition) {
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, {.X_WT_home = home()});
+  NominalExecutor executor(a);
+  WorldState world = WorldState::nominal(a, home());
+  const RunResult r = interpreter.run(valve_disassembly(a), executor, world);
+  ASSERT_TRUE(r.success) << r.reason;
+  for (const ApRecord& rec : r.log) {
+    EXPECT_GT(rec.ap.lambda.timeout, 0.0) << rec.ap.name;
+    EXPECT_FALSE(rec.ap.lambda.success.empty()) << rec.ap.name;
+    EXPECT_FALSE(rec.ap.rule.empty()) << rec.ap.name;
+  }
+}
+
+int count(const RunResult& r, const std::string& name) {
+  return static_cast<int>(std::count_if(r.log.begin(), r.log.end(),
+                                        [&](const ApRecord& rec) { return rec.ap.name == name; }));
+}
+
+TEST(Interpreter, ValveProgramFetchesTheScrewdriverOnceAndChangesToolOnce) {
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, {.X_WT_home = home()});
+  NominalExecutor executor(a);
+  WorldState world = WorldState::nominal(a, home());
+  const RunResult dis = interpreter.run(valve_disassembly(a), executor, world);
+  ASSERT_TRUE(dis.success) << dis.reason;
+  // getTool(screwdriver), putTool(screwdriver), getTool(gripper), putTool(gripper).
+  EXPECT_EQ(count(dis, "getTool"), 2);
+  EXPECT_EQ(count(dis, "putTool"), 2);
+  const std::size_t screwdriver = *a.find_tool(model::ToolKind::kScrewdriver);
+  const std::size_t gripper = *a.find_tool(model::ToolKind::kGripper);
+  std::vector<std::optional<std::size_t>> changes;
+  for (const ApRecord& rec : dis.log) {
+    if (rec.ap.kind == ApKind::kGetTool) changes.push_back(rec.ap.tau.tool);
+  }
+  EXPECT_THAT(changes, ::testing::ElementsAre(screwdriver, gripper));
+  EXPECT_EQ(dis.log.back().ap.name, "putTool");  // the tool is put back at the end
+  EXPECT_EQ(count(dis, "putObj"), 4);            // every component to its storage
+  for (std::size_t c = 0; c < a.components().size(); ++c) {
+    if (!a.component(c).is_base()) {
+      EXPECT_EQ(world.objects[c].status, ObjectStatus::kStored);
+    }
+  }
+
+  // The assembly half mirrors it: gripper first (valve, hose), then the screwdriver.
+  const RunResult as = interpreter.run(inverse(valve_disassembly(a)), executor, world);
+  ASSERT_TRUE(as.success) << as.reason;
+  changes.clear();
+  for (const ApRecord& rec : as.log) {
+    if (rec.ap.kind == ApKind::kGetTool) changes.push_back(rec.ap.tau.tool);
+  }
+  EXPECT_THAT(changes, ::testing::ElementsAre(gripper, screwdriver));
+  EXPECT_EQ(count(as, "getObj"), 4);  // (14): every component fetched from its storage
+  EXPECT_EQ(count(as, "putObj"), 0);
+  EXPECT_EQ(as.log.back().ap.name, "putTool");
+  // Everything is back where the model says, within 1 µm in the nominal world.
+  for (std::size_t c = 0; c < a.components().size(); ++c) {
+    EXPECT_LT(translation_distance(world.objects[c].X_WC, a.X_WC(c)), 1e-6) << a.component(c).name;
+    EXPECT_EQ(world.objects[c].status, ObjectStatus::kInPlace) << a.component(c).name;
+  }
+}
+
+TEST(Interpreter, ModeTimesAddUpToTheLoggedDuration) {
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, {.X_WT_home = home()});
+  NominalExecutor executor(a);
+  WorldState world = WorldState::nominal(a, home());
+  const RunResult r = interpreter.run(valve_disassembly(a), executor, world);
+  EXPECT_NEAR(r.times.total(), r.log.back().t_end, 1e-9);
+  EXPECT_GT(r.times.vsc, 0.0);   // four finePos
+  EXPECT_GT(r.times.ftc, 0.0);   // engaging, turning, placing
+  EXPECT_GT(r.times.idle, 0.0);  // tool changes and grasps
+}
+
+TEST(Interpreter, CapIsUnscrewedInRepeatedGripperStrokes) {
+  // Two turns of thread (6 mm at 3 mm pitch) = 4π rad = 12.57 rad; strokes of 3.0 rad (below π,
+  // inside the wrist's ±120°) → 5 strokes (4 × 3.0 + 0.57), with four regrips between them.
+  const model::Assembly a = load("cooling_lubricant");
+  const Interpreter interpreter(a, {.X_WT_home = home()});
+  NominalExecutor executor(a);
+  WorldState world = WorldState::nominal(a, home());
+  const Plan plan{PlanSense::kDisassembly,
+                  {step(a, Mp::kTwist, "cap", model::ToolKind::kGripper, 0.006, 0.003)}};
+  const RunResult r = interpreter.run(plan, executor, world);
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(count(r, "turn"), 5);
+  EXPECT_EQ(count(r, "rotate_back"), 4);
+  EXPECT_EQ(world.objects[*a.find_component("cap")].status, ObjectStatus::kStored);
+}
+
+TEST(Interpreter, FailedFinePositioningIsRetriedAfterReLocalization) {
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, {.X_WT_home = home()});
+  NominalExecutor executor(a);
+  int fine_seen = 0;
+  executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
+    if (ap.kind != ApKind::kFinePos || fine_seen++ > 0) return std::nullopt;
+    ApResult fail;
+    fail.outcome = ApOutcome::kTimeout;
+    fail.signal = ApResult::Signal::kFeaturesLost;
+    fail.detail = "two of four markers occluded";
+    fail.times.vsc = 5.0;
+    return fail;
+  });
+  WorldState world = WorldState::nominal(a, home());
+  const Plan plan{PlanSense::kDisassembly,
+                  {step(a, Mp::kTwist, "screw_1", model::ToolKind::kScrewdriver, 0.008, 0.0007)}};
+  const RunResult r = interpreter.run(plan, executor, world);
+  ASSERT_TRUE(r.success) << r.reason;
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_EQ(r.failures[0].cause, FailureCause::kSenseAndControl);
+  EXPECT_EQ(r.failures[0].recovery, "re-perceive and re-approach");
+  EXPECT_EQ(count(r, "finePos"), 2);
+  EXPECT_EQ(count(r, "getTool"), 1);  // the retry re-enters at the move, not at the tool
+}
+
+TEST(Interpreter, StuckScrewIsRetriedWithMoreTorqueThenReplannedAround) {
+  // screw_2 needs more torque than the screwdriver has: one retry with 1.25× more torque
+  // (2.4 → 3.0 N·m, the tool's limit); more cannot help, so it is given up and the planner is
+  // asked for the rest.
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, {.X_WT_home = home()});
+  NominalExecutor executor(a);
+  const std::size_t stuck = *a.find_component("screw_2");
+  std::vector<double> torques;
+  executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
+    if (ap.name != "turn" || ap.component != stuck) return std::nullopt;
+    torques.push_back(ap.tau.value);
+    ApResult fail;
+    fail.outcome = ApOutcome::kFailed;
+    fail.signal = ApResult::Signal::kTorqueLimit;
+    fail.detail = "screw did not turn";
+    return fail;
+  });
+  WorldState world = WorldState::nominal(a, home());
+  std::vector<std::size_t> asked_unremovable;
+  const Replanner replanner = [&](const WorldState& w, const std::vector<std::size_t>& unremovable)
+      -> std::optional<Plan> {
+    asked_unremovable = unremovable;
+    // The rest of the task: with screw_2 in place the hose can still come out; the block cannot.
+    EXPECT_EQ(w.objects[*a.find_component("screw_1")].status, ObjectStatus::kStored);
+    return Plan{PlanSense::kDisassembly,
+                {step(a, Mp::kPull, "hose", model::ToolKind::kGripper, 0.012)}};
+  };
+  const RunResult r = interpreter.run(valve_disassembly(a), executor, world, replanner);
+  EXPECT_FALSE(r.success);
+  EXPECT_THAT(r.reason, ::testing::HasSubstr("screw_2"));
+  ASSERT_EQ(torques.size(), 2u);
+  EXPECT_NEAR(torques[0], 2.4, 1e-9);  // 0.8 × 3.0 N·m
+  EXPECT_NEAR(torques[1], 3.0, 1e-9);  // 2.4 × 1.25, the tool's limit
+  ASSERT_EQ(r.failures.size(), 2u);
+  EXPECT_THAT(r.failures[1].recovery, ::testing::HasSubstr("torque limit 3.00"));
+  EXPECT_THAT(r.failures[1].recovery, ::testing::HasSubstr("replanned around 'screw_2'"));
+  EXPECT_THAT(asked_unremovable, ::testing::ElementsAre(stuck));
+  EXPECT_EQ(r.replans, 1);
+  for (const FailureRecord& f : r.failures) EXPECT_EQ(f.cause, FailureCause::kDevice);
+  // The run went on with the replanned rest: the hose was removed.
+  EXPECT_EQ(world.objects[*a.find_component("hose")].status, ObjectStatus::kStored);
+  EXPECT_EQ(world.objects[stuck].status, ObjectStatus::kInPlace);
+  EXPECT_FALSE(world.robot.mounted_tool.has_value());
+}
+
+TEST(Interpreter, ClassifiesFailuresAsThePaperDoes) {
+  SkillPrimitive ap;
+  ApResult r;
+  r.outcome = ApOutcome::kFailed;
+  r.signal = ApResult::Signal::kNoPath;
+  EXPECT_EQ(classify_failure(ap, r), FailureCause::kPlanning);
+  r.signal = ApResult::Signal::kContactNotFound;  // put-down position not detected
+  EXPECT_EQ(classify_failure(ap, r), FailureCause::kSenseAndControl);
+  r.signal = ApResult::Signal::kGraspLost;  // component not held due to friction
+  EXPECT_EQ(classify_failure(ap, r), FailureCause::kDevice);
+  r.outcome = ApOutcome::kSuccess;
+  EXPECT_EQ(classify_failure(ap, r), FailureCause::kNone);
+}
+
+}  // namespace
+}  // namespace maintbot::skills
