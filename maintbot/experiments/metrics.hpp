@@ -1,0 +1,87 @@
+// The metrics of the paper's section VII-A (Table II): execution time and its split by control
+// mode, the number of manipulation primitives, the success rate and the failures by type.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "maintbot/skills/executor.hpp"
+#include "maintbot/skills/interpreter.hpp"
+
+namespace maintbot::experiments {
+
+struct MeanStd {
+  double mean = 0.0;
+  double std = 0.0;  // sample standard deviation (n − 1), 0 for a single value
+};
+
+[[nodiscard]] MeanStd mean_std(const std::vector<double>& values);
+
+// One fault or failure seen during a trial, with what was done about it.
+struct FailureEvent {
+  std::string component;
+  std::string cause;   // planning | sense_and_control | device
+  std::string signal;  // what the executor observed
+  std::string detail;
+  std::string recovery;
+  double t = 0.0;  // s since the trial started
+};
+
+struct ComponentCheck {
+  std::string component;
+  double position_error = 0.0;  // m, final pose vs. the assembled target
+  double angle_error = 0.0;     // rad
+  bool within_tolerance = false;
+};
+
+struct TrialRecord {
+  int index = 0;
+  std::uint64_t seed = 0;
+  bool success = false;
+  std::string failure_cause;  // empty on success, else planning | sense_and_control | device
+  std::string reason;
+  skills::ModeTimes times;  // t_path, t_vsc, t_ftc, t_n
+  double t_exe = 0.0;       // s, all of them
+  int mp_count = 0;         // |MP| executed (disassembly + assembly)
+  int ap_count = 0;         // skill primitives executed
+  double planning_time_ms = 0.0;
+  double wall_time_s = 0.0;  // how long the trial took to simulate
+  std::vector<FailureEvent> events;
+  std::vector<ComponentCheck> final_state;
+};
+
+struct ScenarioMetrics {
+  std::string name;
+  MeanStd t_exe, t_path, t_vsc, t_ftc, t_n;
+  int mp_count = 0;
+  double success_rate = 0.0;
+  int failures_planning = 0;
+  int failures_sense_and_control = 0;
+  int failures_device = 0;
+  std::vector<TrialRecord> trials;
+};
+
+// Aggregates the trials of one scenario (mean and standard deviation over all trials, as the
+// paper's Table II).
+[[nodiscard]] ScenarioMetrics aggregate(std::string name, std::vector<TrialRecord> trials);
+
+// Table II of the paper, for side-by-side reporting.
+struct PaperRow {
+  const char* scenario;
+  const char* label;
+  double t_exe, t_path, t_vsc, t_ftc, t_n, sigma_exe;
+  int mp_count;
+  double success_rate;
+};
+inline constexpr PaperRow kPaperTableII[] = {
+    {"peg_in_hole", "peg in hole", 271.456, 96.338, 14.876, 137.145, 23.097, 14.116, 4, 0.8},
+    {"panel", "panel assembly", 466.574, 321.079, 21.926, 93.632, 29.937, 8.770, 10, 0.8},
+    {"cooling_lubricant", "cooling lubricant", 505.517, 448.965, 5.369, 31.125, 20.057, 3.326, 2,
+     1.0},
+    {"valve", "valve assembly", 544.385, 363.753, 35.473, 107.796, 37.362, 6.264, 12, 0.8},
+};
+
+[[nodiscard]] const PaperRow* paper_row(const std::string& scenario);
+
+}  // namespace maintbot::experiments

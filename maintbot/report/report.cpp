@@ -1,0 +1,343 @@
+#include "maintbot/report/report.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "maintbot/core/error.hpp"
+#include "maintbot/report/svg.hpp"
+
+namespace maintbot::report {
+namespace {
+
+using experiments::CampaignResult;
+using experiments::MeanStd;
+using experiments::ScenarioMetrics;
+using experiments::TrialRecord;
+using nlohmann::json;
+
+json ms(const MeanStd& v) { return {{"mean", v.mean}, {"std", v.std}}; }
+
+std::string esc(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else out += c;
+  }
+  return out;
+}
+
+constexpr const char* kStyle = R"(
+body{font-family:sans-serif;max-width:1180px;margin:24px auto;color:#222;line-height:1.4}
+h1{font-size:24px}h2{font-size:19px;margin-top:32px;border-bottom:1px solid #ccc}
+table{border-collapse:collapse;margin:8px 0;font-size:13px}
+td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}
+th{background:#f3f3f3}td.l,th.l{text-align:left}
+.paper{color:#777}.ok{color:#1a7f37}.bad{color:#b3261e}
+.grid{display:flex;flex-wrap:wrap;gap:12px}
+.note{color:#555;font-size:13px}
+)";
+
+
+std::string table_ii(const CampaignResult& c) {
+  std::string h =
+      "<table><tr><th class=l>application</th><th></th><th>t_exe [s]</th><th>t_path</th>"
+      "<th>t_vsc</th><th>t_ftc</th><th>t_n</th><th>σ_exe</th><th>|MP|</th><th>S</th>"
+      "<th>planning / s&amp;c / device failures</th></tr>\n";
+  for (const ScenarioMetrics& m : c.scenarios) {
+    h += fmt::format(
+        "<tr><td class=l rowspan=2>{}</td><td class=l>maintbot</td><td>{:.1f}</td><td>{:.1f}</td>"
+        "<td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.2f}</td><td>{}</td>"
+        "<td class={}>{:.2f}</td><td>{} / {} / {}</td></tr>\n",
+        esc(m.name), m.t_exe.mean, m.t_path.mean, m.t_vsc.mean, m.t_ftc.mean, m.t_n.mean,
+        m.t_exe.std, m.mp_count, m.success_rate >= 0.95 ? "ok" : "bad", m.success_rate,
+        m.failures_planning, m.failures_sense_and_control, m.failures_device);
+    if (const auto* p = experiments::paper_row(m.name)) {
+      h += fmt::format(
+          "<tr class=paper><td class=l>paper</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td>"
+          "<td>{:.1f}</td><td>{:.1f}</td><td>{:.2f}</td><td>{}</td><td>{:.2f}</td><td></td></tr>\n",
+          p->t_exe, p->t_path, p->t_vsc, p->t_ftc, p->t_n, p->sigma_exe, p->mp_count,
+          p->success_rate);
+    } else {
+      h += "<tr class=paper><td class=l>paper</td><td colspan=9>—</td></tr>\n";
+    }
+  }
+  return h + "</table>\n";
+}
+
+std::string mode_charts(const CampaignResult& c) {
+  std::vector<BarGroup> ours, paper;
+  for (const ScenarioMetrics& m : c.scenarios) {
+    ours.push_back({m.name, {m.t_path.mean, m.t_vsc.mean, m.t_ftc.mean, m.t_n.mean}});
+    if (const auto* p = experiments::paper_row(m.name)) {
+      paper.push_back({m.name, {p->t_path, p->t_vsc, p->t_ftc, p->t_n}});
+    }
+  }
+  const std::vector<std::string> labels{"t_path (pos)", "t_vsc (vision)", "t_ftc (force)",
+                                        "t_n (no motion)"};
+  return "<div class=grid>" +
+         stacked_bar_chart(ours, labels, {"maintbot: mean time by control mode", "", "s"}) +
+         stacked_bar_chart(paper, labels, {"paper (Table II)", "", "s"}) + "</div>\n";
+}
+
+std::string admittance_charts(const CampaignResult& c) {
+  if (c.admittance.empty()) return "<p class=note>No admittance experiment in this run.</p>\n";
+  std::vector<LineSeries> force, command;
+  for (const auto& r : c.admittance) {
+    force.push_back({fmt::format("F_des = {:.0f} N", r.F_des), r.t, r.force});
+    command.push_back({fmt::format("F_des = {:.0f} N", r.F_des), r.t, r.command});
+  }
+  for (const auto& r : c.admittance) {
+    force.push_back({"", {r.t.front(), r.t.back()}, {r.F_des, r.F_des}, true});
+  }
+  std::string rows;
+  for (const auto& r : c.admittance) {
+    rows += fmt::format("<tr><td>{:.0f}</td><td>{:.2f}</td><td>{:.2f} %</td></tr>", r.F_des,
+                        r.settled_force, 100.0 * (r.settled_force - r.F_des) / r.F_des);
+  }
+  return "<div class=grid>" +
+         line_chart(command, {"controller output u_A (tool z)", "t [s]", "m/s"}) +
+         line_chart(force, {"actual and desired force", "t [s]", "N"}) + "</div>\n" +
+         "<table><tr><th>F_des [N]</th><th>settled force [N]</th><th>error</th></tr>" + rows +
+         "</table>\n";
+}
+
+std::string ibvs_charts(const CampaignResult& c) {
+  if (c.ibvs.empty()) return "<p class=note>No visual-servoing experiment in this run.</p>\n";
+  std::vector<LineSeries> paths_xy, paths_xz, error;
+  std::string rows;
+  double sum = 0.0;
+  for (const auto& r : c.ibvs) {
+    LineSeries xy{fmt::format("pose {}", r.pose), {}, {}}, xz = xy;
+    for (const Vector3& p : r.path) {
+      xy.x.push_back(p.x());
+      xy.y.push_back(p.y());
+      xz.x.push_back(p.x());
+      xz.y.push_back(p.z());
+    }
+    paths_xy.push_back(xy);
+    paths_xz.push_back(xz);
+    error.push_back({fmt::format("pose {}", r.pose), r.t, r.error_px});
+    rows += fmt::format("<tr><td>{}</td><td>({:.3f}, {:.3f}, {:.3f})</td><td>{:.2f}</td></tr>",
+                        r.pose, r.start_offset.x(), r.start_offset.y(), r.start_offset.z(),
+                        r.final_error * 1e3);
+    sum += r.final_error;
+  }
+  // The image-plane trajectory of the last pose (the paper shows pose four).
+  const auto& last = c.ibvs.back();
+  std::vector<LineSeries> uv;
+  if (!last.features.empty()) {
+    for (std::size_t k = 0; k < last.features.front().size(); ++k) {
+      LineSeries s{fmt::format("point {}", k + 1), {}, {}};
+      for (const auto& sample : last.features) {
+        if (k < sample.size()) {
+          s.x.push_back(sample[k].x());
+          s.y.push_back(sample[k].y());
+        }
+      }
+      uv.push_back(s);
+    }
+  }
+  ChartOptions plane{"Cartesian paths (x-y, relative to the goal)", "x [m]", "y [m]"};
+  plane.equal_aspect = true;
+  ChartOptions side{"Cartesian paths (x-z)", "x [m]", "z [m]"};
+  side.equal_aspect = true;
+  ChartOptions image{fmt::format("u-v trajectory, pose {}", last.pose), "u [px]", "v [px]"};
+  image.y_down = true;
+  return "<div class=grid>" + line_chart(paths_xy, plane) + line_chart(paths_xz, side) +
+         line_chart(uv, image) +
+         line_chart(error, {"mean feature error", "t [s]", "px"}) + "</div>\n" +
+         "<table><tr><th>pose</th><th>start offset [m]</th><th>final error [mm]</th></tr>" + rows +
+         fmt::format("<tr><td>mean</td><td></td><td>{:.2f} (paper: 1.2)</td></tr></table>\n",
+                     1e3 * sum / c.ibvs.size());
+}
+
+std::string trials_table(const ScenarioMetrics& m) {
+  std::string h = fmt::format(
+      "<h3>{}</h3><table><tr><th>trial</th><th>seed</th><th>result</th><th>t_exe</th>"
+      "<th>t_path</th><th>t_vsc</th><th>t_ftc</th><th>t_n</th><th>APs</th><th>worst final "
+      "error [mm]</th><th class=l>events</th></tr>\n",
+      esc(m.name));
+  for (const TrialRecord& t : m.trials) {
+    double worst = 0.0;
+    for (const auto& c : t.final_state) worst = std::max(worst, c.position_error);
+    std::string events;
+    for (const auto& e : t.events) {
+      events += fmt::format("{:.1f} s {} {} ({}): {}; {}<br>", e.t, esc(e.component), e.cause,
+                            e.signal, esc(e.detail), esc(e.recovery));
+    }
+    h += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td class={}>{}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}"
+        "</td><td>{:.1f}</td><td>{:.1f}</td><td>{}</td><td>{:.2f}</td><td class=l>{}</td></tr>\n",
+        t.index, t.seed, t.success ? "ok" : "bad", t.success ? "success" : esc(t.reason), t.t_exe,
+        t.times.path, t.times.vsc, t.times.ftc, t.times.idle, t.ap_count, worst * 1e3, events);
+  }
+  return h + "</table>\n";
+}
+
+}  // namespace
+
+json to_json(const TrialRecord& t) {
+  json events = json::array();
+  for (const auto& e : t.events) {
+    events.push_back({{"component", e.component},
+                      {"cause", e.cause},
+                      {"signal", e.signal},
+                      {"detail", e.detail},
+                      {"recovery", e.recovery},
+                      {"t", e.t}});
+  }
+  json final_state = json::array();
+  for (const auto& c : t.final_state) {
+    final_state.push_back({{"component", c.component},
+                           {"position_error", c.position_error},
+                           {"angle_error", c.angle_error},
+                           {"within_tolerance", c.within_tolerance}});
+  }
+  return {{"index", t.index},
+          {"seed", t.seed},
+          {"success", t.success},
+          {"failure_cause", t.failure_cause},
+          {"reason", t.reason},
+          {"t_exe", t.t_exe},
+          {"t_path", t.times.path},
+          {"t_vsc", t.times.vsc},
+          {"t_ftc", t.times.ftc},
+          {"t_n", t.times.idle},
+          {"mp_count", t.mp_count},
+          {"ap_count", t.ap_count},
+          {"planning_time_ms", t.planning_time_ms},
+          {"wall_time_s", t.wall_time_s},
+          {"events", events},
+          {"final_state", final_state}};
+}
+
+json to_json(const CampaignResult& c) {
+  json scenarios = json::object();
+  for (const ScenarioMetrics& m : c.scenarios) {
+    json trials = json::array();
+    for (const TrialRecord& t : m.trials) trials.push_back(to_json(t));
+    json entry = {{"t_exe", ms(m.t_exe)},
+                  {"t_path", ms(m.t_path)},
+                  {"t_vsc", ms(m.t_vsc)},
+                  {"t_ftc", ms(m.t_ftc)},
+                  {"t_n", ms(m.t_n)},
+                  {"mp_count", m.mp_count},
+                  {"success_rate", m.success_rate},
+                  {"failures",
+                   {{"planning", m.failures_planning},
+                    {"sense_and_control", m.failures_sense_and_control},
+                    {"device", m.failures_device}}},
+                  {"trials", trials}};
+    if (const auto* p = experiments::paper_row(m.name)) {
+      entry["paper"] = {{"t_exe", p->t_exe},         {"t_path", p->t_path},
+                        {"t_vsc", p->t_vsc},         {"t_ftc", p->t_ftc},
+                        {"t_n", p->t_n},             {"sigma_exe", p->sigma_exe},
+                        {"mp_count", p->mp_count},   {"success_rate", p->success_rate}};
+    }
+    scenarios[m.name] = entry;
+  }
+  json admittance = json::array();
+  for (const auto& r : c.admittance) {
+    admittance.push_back({{"F_des", r.F_des},
+                          {"settled_force", r.settled_force},
+                          {"t", r.t},
+                          {"force", r.force},
+                          {"command", r.command}});
+  }
+  json ibvs = json::array();
+  for (const auto& r : c.ibvs) {
+    json path = json::array();
+    for (const Vector3& p : r.path) path.push_back({p.x(), p.y(), p.z()});
+    ibvs.push_back({{"pose", r.pose},
+                    {"start_offset", {r.start_offset.x(), r.start_offset.y(), r.start_offset.z()}},
+                    {"final_error", r.final_error},
+                    {"t", r.t},
+                    {"error_px", r.error_px},
+                    {"path", path}});
+  }
+  return {{"profile", c.profile},
+          {"seed", c.seed},
+          {"trials_per_scenario", c.trials_per_scenario},
+          {"wall_time_s", c.wall_time_s},
+          {"machine", c.machine},
+          {"scenarios", scenarios},
+          {"figures", {{"admittance", admittance}, {"ibvs", ibvs}}}};
+}
+
+std::string to_html(const CampaignResult& c) {
+  std::string h = "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>maintbot report</title>"
+                  "<style>";
+  h += kStyle;
+  h += "</style></head><body>\n<h1>maintbot — disassembly and assembly on the simulated cell</h1>\n";
+  h += fmt::format(
+      "<p class=note>profile <b>{}</b>, seed {}, {} trial(s) per scenario, simulated on {} in "
+      "{:.1f} s wall time. Each trial randomizes the work piece pose, localization and sensor "
+      "noise, then plans, decomposes at run time and executes the disassembly and the assembly "
+      "through the interpreter, the switching controller and the MuJoCo cell.</p>\n",
+      esc(c.profile), c.seed, c.trials_per_scenario, esc(c.machine), c.wall_time_s);
+  h += "<h2>Table II — ours beside the paper's</h2>\n" + table_ii(c);
+  h += "<h2>Execution time by control mode (paper Fig. 10)</h2>\n" + mode_charts(c);
+  h += "<h2>Admittance control, F_des ∈ {10, 20, 30} N (paper Fig. 7)</h2>\n" +
+       admittance_charts(c);
+  h += "<h2>Image-based visual servoing from four start poses (paper Fig. 8)</h2>\n" +
+       ibvs_charts(c);
+  h += "<h2>Trials</h2>\n";
+  for (const ScenarioMetrics& m : c.scenarios) h += trials_table(m);
+  return h + "</body></html>\n";
+}
+
+void write_report(const CampaignResult& campaign, const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError({dir.string(), 0, 0}, "cannot create the output folder: " + ec.message());
+  const auto write = [&](const std::filesystem::path& file, const std::string& text) {
+    std::ofstream out(file, std::ios::binary);
+    out << text;
+    if (!out) throw InputError({file.string(), 0, 0}, "cannot write the report");
+  };
+  write(dir / "report.json", to_json(campaign).dump(2) + "\n");
+  write(dir / "report.html", to_html(campaign));
+}
+
+std::string check_shape(const json& r) {
+  const auto is_ms = [](const json& v) {
+    return v.is_object() && v.contains("mean") && v.contains("std") && v["mean"].is_number() &&
+           v["std"].is_number();
+  };
+  if (!r.is_object()) return "the report is not an object";
+  if (!r.contains("profile") || !r["profile"].is_string()) return "missing string 'profile'";
+  if (!r.contains("seed") || !r["seed"].is_number_integer()) return "missing integer 'seed'";
+  if (!r.contains("scenarios") || !r["scenarios"].is_object()) return "missing object 'scenarios'";
+  for (const auto& [name, s] : r["scenarios"].items()) {
+    for (const char* key : {"t_exe", "t_path", "t_vsc", "t_ftc", "t_n"}) {
+      if (!s.contains(key) || !is_ms(s[key])) {
+        return fmt::format("scenarios.{}.{} is not {{mean, std}}", name, key);
+      }
+    }
+    if (!s.contains("mp_count") || !s["mp_count"].is_number_integer()) {
+      return fmt::format("scenarios.{}.mp_count is not an integer", name);
+    }
+    if (!s.contains("success_rate") || !s["success_rate"].is_number() ||
+        s["success_rate"].get<double>() < 0.0 || s["success_rate"].get<double>() > 1.0) {
+      return fmt::format("scenarios.{}.success_rate is not in [0, 1]", name);
+    }
+    if (!s.contains("failures") || !s["failures"].is_object()) {
+      return fmt::format("scenarios.{}.failures is missing", name);
+    }
+    for (const char* key : {"planning", "sense_and_control", "device"}) {
+      if (!s["failures"].contains(key) || !s["failures"][key].is_number_integer()) {
+        return fmt::format("scenarios.{}.failures.{} is not an integer", name, key);
+      }
+    }
+    if (!s.contains("trials") || !s["trials"].is_array()) {
+      return fmt::format("scenarios.{}.trials is not a list", name);
+    }
+  }
+  return {};
+}
+
+}  // namespace maintbot::report
