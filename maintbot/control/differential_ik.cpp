@@ -1,0 +1,107 @@
+#include "maintbot/control/differential_ik.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace maintbot::control {
+
+namespace {
+constexpr std::string_view kComponent = "control.differential_ik";
+}  // namespace
+
+void DifferentialIk::configure(const DifferentialIkParams& params, const JointLimits& limits,
+                               double period) {
+  validate_joint_limits(limits, kComponent);
+  internal::require_positive(period, kComponent, "period");
+  internal::require_positive(params.singular_value_threshold, kComponent,
+                             "singular_value_threshold");
+  internal::require_non_negative(params.max_damping, kComponent, "max_damping");
+  internal::require_non_negative(params.joint_limit_margin, kComponent, "joint_limit_margin");
+  const double smallest_range = (limits.position_max - limits.position_min).minCoeff();
+  if (2.0 * params.joint_limit_margin >= smallest_range) {
+    internal::throw_config_error(kComponent, "joint_limit_margin leaves no joint range");
+  }
+  params_ = params;
+  limits_ = limits;
+  period_ = period;
+  configured_ = true;
+}
+
+void DifferentialIk::solve(const JointMatrix* J_free, const Twist& V, double lambda2,
+                           JointVector& x) noexcept {
+  if (J_free != nullptr) svd_.compute(*J_free, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const auto& sigma = svd_.singularValues();
+  Vector6 projected = Vector6::Zero();
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double s = sigma(i);
+    const double denominator = s * s + lambda2;
+    if (denominator > 0.0 && s > 0.0) projected(i) = s / denominator * svd_.matrixU().col(i).dot(V);
+  }
+  x = svd_.matrixV() * projected;
+}
+
+ControlStatus DifferentialIk::update(const JointMatrix& J, const JointVector& q, const Twist& V_WT,
+                                     JointVector& qd) noexcept {
+  qd.setZero();
+  saturated_ = 0;
+  if (!configured_) return ControlStatus::kNotConfigured;
+  if (!internal::all_finite(J) || !internal::all_finite(q) || !internal::all_finite(V_WT)) {
+    return ControlStatus::kStoppedNonFinite;
+  }
+  JointVector lo;
+  JointVector hi;
+  internal::joint_velocity_box(limits_, q, params_.joint_limit_margin, period_, lo, hi);
+
+  // Adaptive damping from the conditioning of the full Jacobian.
+  svd_.compute(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  min_singular_value_ = svd_.singularValues()(kNumJoints - 1);
+  const double eps = params_.singular_value_threshold;
+  const double ratio = min_singular_value_ / eps;
+  const double lambda2 =
+      ratio < 1.0 ? params_.max_damping * params_.max_damping * (1.0 - ratio * ratio) : 0.0;
+  damping_ = std::sqrt(lambda2);
+
+  std::array<bool, kNumJoints> free{};
+  free.fill(true);
+  JointMatrix J_free = J;
+  JointVector fixed = JointVector::Zero();  // velocities of the saturated joints
+  JointVector x;
+  for (int iteration = 0; iteration < kNumJoints; ++iteration) {
+    const Twist residual = V_WT - J * fixed;
+    // The first pass reuses the decomposition of J made for the damping.
+    solve(iteration == 0 ? nullptr : &J_free, residual, lambda2, x);
+    // The free joint furthest outside its box, measured as how far it must be scaled back.
+    int worst = -1;
+    double worst_excess = 1.0;
+    for (int i = 0; i < kNumJoints; ++i) {
+      if (!free[static_cast<std::size_t>(i)]) continue;
+      double excess = 0.0;
+      if (x(i) > hi(i)) excess = hi(i) > 0.0 ? x(i) / hi(i) : HUGE_VAL;
+      if (x(i) < lo(i)) excess = lo(i) < 0.0 ? x(i) / lo(i) : HUGE_VAL;
+      if (excess > worst_excess) {
+        worst_excess = excess;
+        worst = i;
+      }
+    }
+    if (worst < 0) break;
+    fixed(worst) = std::clamp(x(worst), lo(worst), hi(worst));
+    free[static_cast<std::size_t>(worst)] = false;
+    J_free.col(worst).setZero();
+    x(worst) = 0.0;
+    ++saturated_;
+  }
+  // A joint freed of its excess above may be pushed out by the last re-solve only through
+  // round-off; the clamp makes the box exact.
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double v = free[static_cast<std::size_t>(i)] ? x(i) : fixed(i);
+    qd(i) = std::clamp(v, lo(i), hi(i));
+  }
+  if (!internal::all_finite(qd)) {
+    qd.setZero();
+    return ControlStatus::kStoppedNonFinite;
+  }
+  return saturated_ > 0 ? ControlStatus::kLimited : ControlStatus::kOk;
+}
+
+}  // namespace maintbot::control

@@ -1,0 +1,59 @@
+// Differential inverse kinematics for the 6-DoF arm: a Cartesian twist to joint velocities by
+// damped least squares with adaptive damping, within joint velocity and position limits.
+#pragma once
+
+#include <Eigen/SVD>
+
+#include "maintbot/control/control_status.hpp"
+#include "maintbot/control/limits.hpp"
+
+namespace maintbot::control {
+
+struct DifferentialIkParams {
+  // Adaptive damping (Nakamura & Hanafusa; Chiaverini): λ² = λ_max² (1 − (σ_min/ε)²) when the
+  // smallest singular value σ_min of J is below ε, else 0. With λ > 0 no joint speed exceeds
+  // |V| / (2λ), the maximum of σ/(σ² + λ²).
+  double singular_value_threshold = 0.04;  // ε (J mixes m/rad and rad/rad: a 4 cm lever)
+  double max_damping = 0.04;               // λ_max
+  double joint_limit_margin = 0.05;        // rad kept free in front of every position limit
+};
+
+class DifferentialIk {
+ public:
+  // Throws InputError for invalid limits, a non-positive period or threshold, a negative damping
+  // or margin, or a margin that leaves no room between the limits.
+  void configure(const DifferentialIkParams& params, const JointLimits& limits, double period);
+
+  // Joint velocities qd with J·qd ≈ V_WT, where J is the 6×6 geometric Jacobian of the tool
+  // frame T (V_WT = J·q̇: [velocity of T's origin; angular velocity], both in W). Each joint stays
+  // inside a box from its speed limit and its braking distance to the position limits (minus the
+  // margin): a non-redundant arm has no null space to steer away from a limit with, so the joint
+  // that leaves its box the most is held at the box edge and the remaining twist
+  // V − J_sat·qd_sat is solved again by the free joints (saturation in the null space,
+  // Flacco et al. 2012), until every joint is inside. Returns kLimited when a joint saturated,
+  // kStoppedNonFinite (qd = 0) for non-finite inputs.
+  [[nodiscard]] ControlStatus update(const JointMatrix& J, const JointVector& q, const Twist& V_WT,
+                                     JointVector& qd) noexcept;
+
+  // Damping λ and smallest singular value of the last update.
+  [[nodiscard]] double damping() const noexcept { return damping_; }
+  [[nodiscard]] double min_singular_value() const noexcept { return min_singular_value_; }
+  [[nodiscard]] int saturated_joints() const noexcept { return saturated_; }
+
+ private:
+  // Damped least-squares solution of J_free·x = V (λ² added to the squared singular values);
+  // joints not free have zero columns in J_free and get x = 0. J_free == nullptr reuses the
+  // decomposition already held in svd_.
+  void solve(const JointMatrix* J_free, const Twist& V, double lambda2, JointVector& x) noexcept;
+
+  DifferentialIkParams params_;
+  JointLimits limits_;
+  double period_ = 0.0;
+  bool configured_ = false;
+  Eigen::JacobiSVD<JointMatrix> svd_;
+  double damping_ = 0.0;
+  double min_singular_value_ = 0.0;
+  int saturated_ = 0;
+};
+
+}  // namespace maintbot::control

@@ -1,0 +1,76 @@
+// Joint limits shared by the differential IK and the safety filter, and the small numeric helpers
+// both use to turn position limits into velocity bounds that an acceleration-limited stop can keep.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <string_view>
+
+#include "maintbot/core/pose.hpp"
+
+namespace maintbot::control {
+
+inline constexpr int kNumJoints = 6;
+using JointVector = Vector6;
+using JointMatrix = Matrix6;
+
+// Limits of the 6-DoF arm. Defaults are the Schunk LWA4p (DESIGN.md, "Facts to build on"): joints
+// 1, 3, 5 within ±2π rad, joints 2, 4, 6 within ±2.094 rad, all 2.0 rad/s. The URDF gives no
+// acceleration limit; 4 rad/s² (2 rad/s reached in 0.5 s) is our choice for a gentle arm.
+struct JointLimits {
+  JointVector position_min = (JointVector() << -2 * std::numbers::pi, -2.094, -2 * std::numbers::pi,
+                              -2.094, -2 * std::numbers::pi, -2.094)
+                                 .finished();                 // rad
+  JointVector position_max = -position_min;                   // rad
+  JointVector velocity_max = JointVector::Constant(2.0);      // rad/s
+  JointVector acceleration_max = JointVector::Constant(4.0);  // rad/s²
+};
+
+// Throws InputError (subject `component`) unless min < max, velocities and accelerations are
+// positive and everything is finite.
+void validate_joint_limits(const JointLimits& limits, std::string_view component);
+
+namespace internal {
+
+// Throws InputError naming `component` and the field.
+[[noreturn]] void throw_config_error(std::string_view component, const std::string& message);
+void require_positive(double value, std::string_view component, std::string_view name);
+void require_non_negative(double value, std::string_view component, std::string_view name);
+void require_finite_pose(const Pose& X, std::string_view component, std::string_view name);
+
+template <typename Derived>
+[[nodiscard]] bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
+  // (m - m) is NaN exactly where m holds a NaN or an infinity.
+  return ((m - m).array() == (m - m).array()).all();
+}
+
+// Largest speed toward a bound `distance` away from which a stop that lowers the speed by a·T per
+// cycle (a = `acceleration`, T = `period`) still ends before the bound, for positions integrated
+// as q += v·T. The travel of that stop is at most v²/(2a) + v·T/2, so v solves v² + a·T·v = 2·a·d.
+// Following the bound from one cycle to the next needs exactly a·T of deceleration, so a command
+// that respects it can always keep respecting it under the acceleration limit. Zero for d <= 0.
+[[nodiscard]] inline double braking_speed(double distance, double acceleration,
+                                          double period) noexcept {
+  if (!(distance > 0.0)) return 0.0;
+  const double c = 0.5 * acceleration * period;
+  return std::sqrt(c * c + 2.0 * acceleration * distance) - c;
+}
+
+// Per-joint velocity box [lo, hi] from the speed limit and the braking distance to the position
+// limits shrunk by `margin` on each side; lo <= 0 <= hi always.
+void joint_velocity_box(const JointLimits& limits, const JointVector& q, double margin,
+                        double period, JointVector& lo, JointVector& hi) noexcept;
+
+// Largest s in [0, 1] with lo <= s * v <= hi, given lo <= 0 <= hi.
+[[nodiscard]] double scale_into_box(const JointVector& v, const JointVector& lo,
+                                    const JointVector& hi) noexcept;
+
+// Largest s in [0, 1] with |s * v| <= bound (bound > 0).
+[[nodiscard]] inline double norm_scale(double norm, double bound) noexcept {
+  return norm > bound ? bound / norm : 1.0;
+}
+
+}  // namespace internal
+}  // namespace maintbot::control
