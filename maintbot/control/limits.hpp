@@ -48,14 +48,16 @@ template <typename Derived>
 
 // Largest speed toward a bound `distance` away from which a stop that lowers the speed by a·T per
 // cycle (a = `acceleration`, T = `period`) still ends before the bound, for positions integrated
-// as q += v·T. The travel of that stop is at most v²/(2a) + v·T/2, so v solves v² + a·T·v = 2·a·d.
-// Following the bound from one cycle to the next needs exactly a·T of deceleration, so a command
-// that respects it can always keep respecting it under the acceleration limit. Zero for d <= 0.
+// as q += v·T. Such a stop from v = n·a·T + r (0 <= r < a·T) travels
+// D(v) = T·(n + 1)·(v − a·T·n/2); D is continuous, increasing and D(v) = v·T + D(v − a·T), so a
+// command at the bound this cycle can stay at the bound next cycle with exactly a·T less speed:
+// the bound is always reachable under the acceleration limit. This inverts D. Zero for d <= 0.
 [[nodiscard]] inline double braking_speed(double distance, double acceleration,
                                           double period) noexcept {
   if (!(distance > 0.0)) return 0.0;
-  const double c = 0.5 * acceleration * period;
-  return std::sqrt(c * c + 2.0 * acceleration * distance) - c;
+  const double aT2 = acceleration * period * period;
+  const double n = std::floor(0.5 * (std::sqrt(1.0 + 8.0 * distance / aT2) - 1.0));
+  return distance / (period * (n + 1.0)) + 0.5 * acceleration * period * n;
 }
 
 // Per-joint velocity box [lo, hi] from the speed limit and the braking distance to the position

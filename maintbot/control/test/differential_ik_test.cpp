@@ -1,0 +1,165 @@
+#include "maintbot/control/differential_ik.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "maintbot/control/test/arm_kinematics.hpp"
+#include "maintbot/core/error.hpp"
+
+namespace maintbot::control {
+namespace {
+
+using testing::ArmKinematics;
+
+constexpr double kT = 0.02;
+
+JointVector well_conditioned_q() {
+  JointVector q;
+  q << 0.3, 0.7, 0.2, 1.1, -0.4, 0.9;
+  return q;
+}
+
+TEST(ArmKinematics, JacobianMatchesFiniteDifferencesOfForwardKinematics) {
+  // The test kinematics themselves: column j of J is the twist of T for q̇ = e_j.
+  const ArmKinematics arm;
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> angle(-2.0, 2.0);
+  constexpr double kH = 1e-6;
+  for (int trial = 0; trial < 20; ++trial) {
+    JointVector q;
+    for (int i = 0; i < 6; ++i) q(i) = angle(rng);
+    const JointMatrix J = arm.jacobian(q);
+    for (int j = 0; j < 6; ++j) {
+      const Pose plus = arm.forward(q + kH * JointVector::Unit(j));
+      const Pose minus = arm.forward(q - kH * JointVector::Unit(j));
+      Twist numeric;
+      numeric.head<3>() = (plus.translation() - minus.translation()) / (2 * kH);
+      numeric.tail<3>() = rotation_vector(plus.linear() * minus.linear().transpose()) / (2 * kH);
+      EXPECT_LT((numeric - J.col(j)).norm(), 1e-8);
+    }
+  }
+}
+
+DifferentialIk make_ik(const JointLimits& limits = JointLimits{},
+                       const DifferentialIkParams& params = DifferentialIkParams{}) {
+  DifferentialIk ik;
+  ik.configure(params, limits, kT);
+  return ik;
+}
+
+TEST(DifferentialIk, TracksTwistExactlyAwayFromSingularities) {
+  const ArmKinematics arm;
+  DifferentialIk ik = make_ik();
+  const JointVector q = well_conditioned_q();
+  const JointMatrix J = arm.jacobian(q);
+  Twist V;
+  V << 0.05, -0.02, 0.03, 0.1, 0.05, -0.2;
+  JointVector qd;
+  ASSERT_EQ(ik.update(J, q, V, qd), ControlStatus::kOk);
+  ASSERT_GT(ik.min_singular_value(), DifferentialIkParams{}.singular_value_threshold);
+  EXPECT_EQ(ik.damping(), 0.0);
+  // Undamped and unsaturated: the exact inverse.
+  EXPECT_LT((J * qd - V).norm(), 1e-10);
+}
+
+TEST(DifferentialIk, StaysBoundedNearTheStretchedSingularity) {
+  // q2 = q4 = q6 ≈ 0 stands the arm straight up with the rolls 1, 3, 5 aligned (rank 4 at q=0).
+  const ArmKinematics arm;
+  JointLimits loose;
+  loose.velocity_max.setConstant(1e6);  // see the pure DLS bound, not the speed limit
+  const DifferentialIkParams params;
+  DifferentialIk ik = make_ik(loose, params);
+  JointVector q;
+  q << 0.1, 1e-5, 0.2, 1e-5, -0.3, 1e-5;
+  const JointMatrix J = arm.jacobian(q);
+  // Sideways translation and a twist about the arm axis: both need the lost directions.
+  for (int direction = 0; direction < 6; ++direction) {
+    const Twist V = 0.1 * Twist::Unit(direction);
+    JointVector qd;
+    ASSERT_NE(ik.update(J, q, V, qd), ControlStatus::kStoppedNonFinite);
+    ASSERT_LT(ik.min_singular_value(), 1e-3);
+    // λ² = λ_max² (1 − (σ/ε)²) ≈ λ_max², and no gain exceeds max σ/(σ²+λ²) = 1/(2λ).
+    EXPECT_NEAR(ik.damping(), params.max_damping, 1e-3);
+    EXPECT_LE(qd.norm(), V.norm() / (2.0 * ik.damping()) * (1 + 1e-9)) << direction;
+  }
+  // With the LWA4p's 2 rad/s limits every joint stays within them.
+  DifferentialIk limited = make_ik();
+  JointVector qd;
+  (void)limited.update(J, q, Twist::Constant(0.1), qd);
+  EXPECT_LE(qd.cwiseAbs().maxCoeff(), 2.0 + 1e-12);
+}
+
+TEST(DifferentialIk, RespectsJointPositionAndVelocityLimits) {
+  // Push joint 2 (limit 2.094 rad) into its limit with a twist that only it could deliver,
+  // integrating the commands for 10 s at 50 Hz: it stops short of the limit minus the margin.
+  const ArmKinematics arm;
+  const JointLimits limits;
+  const DifferentialIkParams params;
+  DifferentialIk ik = make_ik(limits, params);
+  JointVector q = well_conditioned_q();
+  q(1) = 1.9;
+  double max_q2 = q(1);
+  int saturated_cycles = 0;
+  for (int k = 0; k < 500; ++k) {
+    const JointMatrix J = arm.jacobian(q);
+    const Twist V = J.col(1) * 1.5;  // 1.5 rad/s on joint 2 alone, if it could
+    JointVector qd;
+    const ControlStatus status = ik.update(J, q, V, qd);
+    ASSERT_FALSE(is_stop(status));
+    if (status == ControlStatus::kLimited) ++saturated_cycles;
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_LE(std::abs(qd(i)), limits.velocity_max(i) + 1e-12);
+    }
+    q += qd * kT;
+    max_q2 = std::max(max_q2, q(1));
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_LE(q(i), limits.position_max(i) - params.joint_limit_margin + 1e-9) << i;
+      EXPECT_GE(q(i), limits.position_min(i) + params.joint_limit_margin - 1e-9) << i;
+    }
+  }
+  EXPECT_GT(saturated_cycles, 0);
+  // It did get close: the braking bound lets it approach the margin asymptotically.
+  EXPECT_GT(max_q2, limits.position_max(1) - params.joint_limit_margin - 0.01);
+}
+
+TEST(DifferentialIk, SaturatedJointLeavesTheRestOfTheTaskToTheOthers) {
+  // Joint 1 capped at 0.05 rad/s; a twist needing 0.5 rad/s on joint 1 and others. The others
+  // are re-solved for the residual, so the error is smaller than plain uniform scaling leaves.
+  const ArmKinematics arm;
+  JointLimits limits;
+  limits.velocity_max(0) = 0.05;
+  DifferentialIk ik = make_ik(limits);
+  const JointVector q = well_conditioned_q();
+  const JointMatrix J = arm.jacobian(q);
+  JointVector wanted;
+  wanted << 0.5, 0.2, -0.1, 0.1, 0.3, -0.2;
+  const Twist V = J * wanted;
+  JointVector qd;
+  ASSERT_EQ(ik.update(J, q, V, qd), ControlStatus::kLimited);
+  EXPECT_NEAR(qd(0), 0.05, 1e-12);
+  const JointVector scaled = wanted * (0.05 / 0.5);
+  EXPECT_LT((J * qd - V).norm(), (J * scaled - V).norm());
+}
+
+TEST(DifferentialIk, RejectsNonFiniteInputsAndBadParameters) {
+  const ArmKinematics arm;
+  DifferentialIk ik = make_ik();
+  const JointVector q = well_conditioned_q();
+  JointMatrix J = arm.jacobian(q);
+  J(2, 3) = std::nan("");
+  JointVector qd = JointVector::Ones();
+  EXPECT_EQ(ik.update(J, q, Twist::Zero(), qd), ControlStatus::kStoppedNonFinite);
+  EXPECT_TRUE(qd.isZero());
+
+  DifferentialIk bad;
+  JointLimits limits;
+  limits.position_min(2) = limits.position_max(2);
+  EXPECT_THROW(bad.configure(DifferentialIkParams{}, limits, kT), InputError);
+  DifferentialIkParams params;
+  params.max_damping = -0.1;
+  EXPECT_THROW(bad.configure(params, JointLimits{}, kT), InputError);
+}
+
+}  // namespace
+}  // namespace maintbot::control
