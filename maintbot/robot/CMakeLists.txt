@@ -1,0 +1,4 @@
+maintbot_module(robot
+  SOURCES kinematics.cpp robot_interface.cpp
+  DEPS maintbot::core Eigen3::Eigen)
+maintbot_module_tests(robot)
