@@ -1,0 +1,38 @@
+// Reads the arm's kinematic chain out of its compiled MJCF, so robot::SerialChain and the
+// simulated arm share one source of truth (robots/lwa4p/lwa4p.xml). Choice documented in
+// docs/sim.md: MuJoCo parses the MJCF here, the robot module stays free of MuJoCo.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "maintbot/robot/kinematics.hpp"
+#include "maintbot/sim/mujoco_support.hpp"
+
+namespace maintbot::sim {
+
+// MJCF names the sim module relies on in an arm file (see the header of lwa4p.xml).
+inline constexpr std::array<const char*, 6> kArmJoints{"j1", "j2", "j3", "j4", "j5", "j6"};
+inline constexpr std::array<const char*, 6> kArmActuators{"a1", "a2", "a3", "a4", "a5", "a6"};
+inline constexpr const char* kFlangeBody = "flange";
+inline constexpr const char* kFlangeSite = "flange_site";  // the flange face: frame F
+inline constexpr const char* kForceTorqueSite = "ft";
+inline constexpr const char* kForceSensor = "ft_force";
+inline constexpr const char* kTorqueSensor = "ft_torque";
+inline constexpr const char* kWristCamera = "wrist_camera";
+
+// The chain of the arm joints in `m`. Joint frames are taken from the bodies at qpos0 (the arm
+// joints must have zero reference and their anchor at the body origin); velocity limits come from
+// `velocity_limit` (MJCF has no field for them), efforts from the actuators' ctrlrange. The
+// camera frame is the optical (OpenCV) frame: MuJoCo's camera frame turned by pi about x.
+[[nodiscard]] robot::SerialChain arm_chain_from_model(const mjModel* m, double velocity_limit);
+
+// Compiles an arm MJCF file and reads its chain (2.0 rad/s velocity limit of the LWA4p).
+[[nodiscard]] robot::SerialChain load_arm_kinematics(const std::string& mjcf_path);
+
+// The LWA4p arm file of this repository.
+[[nodiscard]] std::string default_arm_mjcf_path();
+
+inline constexpr double kLwa4pVelocityLimit = 2.0;  // rad/s, all joints (DESIGN.md)
+
+}  // namespace maintbot::sim

@@ -1,0 +1,507 @@
+#include "maintbot/sim/cell.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "maintbot/core/error.hpp"
+
+namespace maintbot::sim {
+namespace {
+
+using model::Assembly;
+using model::Component;
+using model::ComponentKind;
+using model::ContactType;
+using model::FeatureType;
+
+// Tool geometry in the coupling frame K (z from the flange towards the tool tip).
+constexpr double kGripperHousingHalf[3] = {0.04, 0.03, 0.03};   // spans K z 0..0.06
+constexpr double kGripperFingerHalf[3] = {0.005, 0.012, 0.03};  // finger bodies from z 0.06
+constexpr double kGripperFingerMass = 0.05;
+constexpr double kGripperTcpZ = 0.105;                          // between the finger pads
+constexpr double kDriverHousingHalf[3] = {0.025, 0.025, 0.05};  // spans K z 0..0.10
+constexpr double kDriverBitLength = 0.035;
+constexpr double kDriverBitRadius = 0.002;
+constexpr double kDriverBitMass = 0.02;
+constexpr double kDriverTcpZ = 0.10 + kDriverBitLength;  // bit tip
+constexpr double kRailHalfWidth = 0.006;
+
+// Collision classes: the arm is contype 2 / conaffinity 1 (lwa4p.xml); the cell is 1 / 3, so
+// cell-cell and arm-cell pairs collide and arm-arm pairs do not.
+constexpr const char* kNoCollision = R"(contype="0" conaffinity="0")";
+
+std::string vec(const Vector3& v) {
+  return fmt::format("{:.9g} {:.9g} {:.9g}", v.x(), v.y(), v.z());
+}
+
+std::string pose_attributes(const Pose& X) {
+  const Eigen::Quaterniond q(X.linear());
+  return fmt::format(R"(pos="{}" quat="{:.12g} {:.12g} {:.12g} {:.12g}")", vec(X.translation()),
+                     q.w(), q.x(), q.y(), q.z());
+}
+
+Pose translation(double x, double y, double z) {
+  Pose X = Pose::Identity();
+  X.translation() = Vector3(x, y, z);
+  return X;
+}
+
+// Diagonal inertia of a solid box (full size) or cylinder about its centre.
+Vector3 shape_inertia(const model::Shape& s, double mass) {
+  if (s.type == model::ShapeType::kBox) {
+    const Vector3& a = s.box_size;
+    return mass / 12.0 *
+           Vector3(a.y() * a.y() + a.z() * a.z(), a.x() * a.x() + a.z() * a.z(),
+                   a.x() * a.x() + a.y() * a.y());
+  }
+  const double r2 = s.radius * s.radius;
+  const double l2 = s.length * s.length;
+  const double side = mass * (3.0 * r2 + l2) / 12.0;
+  return {side, side, 0.5 * mass * r2};
+}
+
+double half_height(const model::Shape& s) {
+  return s.type == model::ShapeType::kBox ? 0.5 * s.box_size.z() : 0.5 * s.length;
+}
+
+std::string shape_geom(const std::string& name, const model::Shape& s, double z_low, double z_high,
+                       double radius_override, const std::string& extra) {
+  const double center = 0.5 * (z_low + z_high);
+  const double half = 0.5 * (z_high - z_low);
+  if (s.type == model::ShapeType::kBox) {
+    return fmt::format(
+        R"(<geom name="{}" type="box" size="{:.9g} {:.9g} {:.9g}" pos="0 0 {:.9g}" {}/>)", name,
+        0.5 * s.box_size.x(), 0.5 * s.box_size.y(), half, center, extra);
+  }
+  const double r = radius_override > 0.0 ? radius_override : s.radius;
+  return fmt::format(
+      R"(<geom name="{}" type="cylinder" size="{:.9g} {:.9g}" pos="0 0 {:.9g}" {}/>)", name, r,
+      half, center, extra);
+}
+
+// The plane feature of `c` whose outward normal is -z (a head's or shoulder's underside), as its
+// z in C; nullopt when there is none.
+std::optional<double> downward_plane_z(const Component& c) {
+  for (const model::Feature& f : c.features) {
+    if (f.type == FeatureType::kPlane && f.n_C.z() < -0.999 && f.p_CF.head<2>().norm() < 1e-9) {
+      return f.p_CF.z();
+    }
+  }
+  return std::nullopt;
+}
+
+struct Thread {
+  std::size_t base = 0;
+  const model::Feature* axis = nullptr;  // on the threaded component
+  double pitch = 0.0;
+  double length = 0.0;
+};
+
+std::optional<Thread> thread_of(const Assembly& a, std::size_t c) {
+  for (const std::size_t k : a.contacts_of(c)) {
+    const model::Contact& contact = a.contact(k);
+    if (contact.type != ContactType::kScrewed) continue;
+    const std::size_t other = contact.other(c);
+    const std::size_t feature = contact.component_a == c ? contact.feature_a : contact.feature_b;
+    if (!a.component(other).is_base()) {
+      throw InputError(contact.where,
+                       "the simulated cell only threads components into base components",
+                       contact.name);
+    }
+    const model::Feature& axis = a.component(c).features[feature];
+    if (axis.n_C.z() < 0.999 || axis.p_CF.head<2>().norm() > 1e-9) {
+      throw InputError(contact.where,
+                       "the simulated cell needs a thread axis along the component's +z through "
+                       "its origin",
+                       contact.name);
+    }
+    return Thread{other, &axis, contact.pitch, contact.thread_length};
+  }
+  return std::nullopt;
+}
+
+struct Retention {
+  std::size_t holder = 0;
+  double force = 0.0;
+  Vector3 axis_C = Vector3::UnitZ();
+};
+
+std::optional<Retention> retention_of(const Assembly& a, std::size_t c) {
+  for (const std::size_t k : a.contacts_of(c)) {
+    const model::Contact& contact = a.contact(k);
+    if (contact.retention_force <= 0.0) continue;
+    const std::size_t feature = contact.component_a == c ? contact.feature_a : contact.feature_b;
+    return Retention{contact.other(c), contact.retention_force,
+                     a.component(c).features[feature].n_C};
+  }
+  return std::nullopt;
+}
+
+// A peg bore in a base: the base's axis feature in a concentric contact with a peg.
+struct Bore {
+  Vector3 p_C;
+  double radius = 0.0;
+  double bottom_z = 0.0;  // in C
+};
+
+std::vector<Bore> bores_of(const Assembly& a, std::size_t base) {
+  std::vector<Bore> bores;
+  const Component& c = a.component(base);
+  for (const std::size_t k : a.contacts_of(base)) {
+    const model::Contact& contact = a.contact(k);
+    const std::size_t other = contact.other(base);
+    if (contact.type != ContactType::kConcentric ||
+        a.component(other).kind != ComponentKind::kPeg) {
+      continue;
+    }
+    const std::size_t feature = contact.component_a == base ? contact.feature_a : contact.feature_b;
+    const model::Feature& axis = c.features[feature];
+    if (c.shape.type != model::ShapeType::kBox || axis.n_C.z() < 0.999 || axis.radius <= 0.0) {
+      throw InputError(contact.where,
+                       "the simulated cell bores peg holes only along +z of a box base, with a "
+                       "radius",
+                       contact.name);
+    }
+    Bore bore{axis.p_CF, axis.radius, -half_height(c.shape) + 0.005};
+    // The hole bottom is the base's plane the peg stands on, if the model has that contact.
+    for (const std::size_t j : a.contacts_of(base)) {
+      const model::Contact& floor = a.contact(j);
+      if (floor.type != ContactType::kPlanar || floor.other(base) != other) continue;
+      const std::size_t f = floor.component_a == base ? floor.feature_a : floor.feature_b;
+      bore.bottom_z = c.features[f].p_CF.z();
+    }
+    bores.push_back(bore);
+  }
+  return bores;
+}
+
+// A box base with octagonal bores: a floor slab under the bores, a square frame around each
+// bore's square opening of half-width r, and four corner blocks turned 45 degrees whose inner
+// faces complete the octagon inscribed... circumscribing the bore circle (every face at distance
+// r from the axis, so the clearance is exact on all eight faces).
+std::string bored_box_geoms(const std::string& body, const Component& c, const Bore& bore,
+                            const std::string& cls) {
+  const Vector3 half = 0.5 * c.shape.box_size;
+  const double top = half.z();
+  const double r = bore.radius;
+  const double wall_half_z = 0.5 * (top - bore.bottom_z);
+  const double wall_z = 0.5 * (top + bore.bottom_z);
+  const double x0 = bore.p_C.x();
+  const double y0 = bore.p_C.y();
+  std::string xml;
+  xml += fmt::format(
+      R"(<geom name="{}_floor" type="box" size="{:.9g} {:.9g} {:.9g}" pos="0 0 {:.9g}" {}/>)", body,
+      half.x(), half.y(), 0.5 * (bore.bottom_z + half.z()), 0.5 * (bore.bottom_z - half.z()), cls);
+  auto box = [&](const std::string& name, double cx, double cy, double hx, double hy,
+                 double angle) {
+    if (hx <= 0.0 || hy <= 0.0) return;
+    xml += fmt::format(
+        R"(<geom name="{}_{}" type="box" size="{:.9g} {:.9g} {:.9g}" pos="{:.9g} {:.9g} {:.9g}" euler="0 0 {:.9g}" {}/>)",
+        body, name, hx, hy, wall_half_z, cx, cy, wall_z, angle, cls);
+  };
+  box("wall_px", 0.5 * (x0 + r + half.x()), 0.0, 0.5 * (half.x() - x0 - r), half.y(), 0.0);
+  box("wall_nx", 0.5 * (x0 - r - half.x()), 0.0, 0.5 * (half.x() + x0 - r), half.y(), 0.0);
+  box("wall_py", x0, 0.5 * (y0 + r + half.y()), r, 0.5 * (half.y() - y0 - r), 0.0);
+  box("wall_ny", x0, 0.5 * (y0 - r - half.y()), r, 0.5 * (half.y() + y0 - r), 0.0);
+  const double thickness_half = 0.5 * (std::numbers::sqrt2 - 1.0) * r;
+  const double tangent_half = (std::numbers::sqrt2 - 1.0) * r;
+  for (int k = 0; k < 4; ++k) {
+    const double angle = std::numbers::pi / 4.0 + k * std::numbers::pi / 2.0;
+    const double d = r + thickness_half;
+    box(fmt::format("corner{}", k), x0 + d * std::cos(angle), y0 + d * std::sin(angle),
+        thickness_half, tangent_half, angle);
+  }
+  return xml;
+}
+
+std::string inertial(const Component& c, double z_center) {
+  const Vector3 I = shape_inertia(c.shape, c.mass);
+  return fmt::format(R"(<inertial pos="0 0 {:.9g}" mass="{:.9g}" diaginertia="{}"/>)", z_center,
+                     c.mass, vec(I));
+}
+
+// Lowest z (in C) of a component's colliding geometry: screws collide with their head only,
+// hoses with their sleeve above the shoulder.
+double colliding_bottom_z(const Component& c) {
+  if (c.kind == ComponentKind::kScrew || c.kind == ComponentKind::kHose) {
+    if (const auto z = downward_plane_z(c)) return *z;
+  }
+  return -half_height(c.shape);
+}
+
+std::string component_geoms(const Assembly& a, std::size_t i, const std::string& body) {
+  const Component& c = a.component(i);
+  const double h = half_height(c.shape);
+  const std::string cls = R"(class="cell")";
+  std::string xml;
+  if (c.kind == ComponentKind::kScrew || c.kind == ComponentKind::kHose) {
+    // Head or sleeve collides; the shank or plug inside the other part does not (the thread
+    // equality or the retention weld holds it there instead of a modelled bore).
+    const double split = colliding_bottom_z(c);
+    double inner_radius = 0.5 * c.shape.radius;
+    for (const model::Feature& f : c.features) {
+      if (f.type == FeatureType::kAxis && f.radius > 0.0) inner_radius = f.radius;
+    }
+    xml += shape_geom(body + "_outer", c.shape, split, h, 0.0, cls);
+    if (split > -h) {
+      xml += shape_geom(body + "_inner", c.shape, -h, split, inner_radius,
+                        std::string(kNoCollision) + R"( rgba="0.6 0.6 0.55 1")");
+    }
+    return xml;
+  }
+  return shape_geom(body + "_geom", c.shape, -h, h, 0.0, cls);
+}
+
+void add_tool(std::string& world, std::string& equality, std::string& actuators,
+              std::string& contact, const model::Tool& tool, ToolLayout& layout) {
+  const std::string body = "tool_" + tool.name;
+  const bool gripper = tool.kind == model::ToolKind::kGripper;
+  layout.name = tool.name;
+  layout.type = gripper ? ToolType::kGripper : ToolType::kScrewdriver;
+  layout.X_KT = translation(0, 0, gripper ? kGripperTcpZ : kDriverTcpZ);
+  layout.X_WR = tool.X_WR;
+  layout.max_torque_nm = tool.max_torque;
+  layout.max_opening_m = tool.max_opening;
+  layout.grip_force_n = tool.grip_force;
+  const Pose X_WK = tool.X_WR * layout.X_KT.inverse();
+  if ((X_WK.linear() * Vector3::UnitZ()).z() > -0.999) {
+    throw InputError(tool.where, "the simulated rack needs tools parked pointing straight down",
+                     tool.name);
+  }
+  const double* housing = gripper ? kGripperHousingHalf : kDriverHousingHalf;
+  const double moving_mass = gripper ? 2.0 * kGripperFingerMass : kDriverBitMass;
+  const double housing_mass = std::max(tool.mass - moving_mass, 0.05);
+  world += fmt::format(R"(<body name="{}" {}><freejoint name="{}_free"/>)", body,
+                       pose_attributes(X_WK), body);
+  world += fmt::format(R"(<inertial pos="0 0 {:.9g}" mass="{:.9g}" diaginertia="{}"/>)", housing[2],
+                       housing_mass,
+                       vec(housing_mass / 3.0 *
+                           Vector3(housing[1] * housing[1] + housing[2] * housing[2],
+                                   housing[0] * housing[0] + housing[2] * housing[2],
+                                   housing[0] * housing[0] + housing[1] * housing[1])));
+  world += fmt::format(
+      R"(<geom name="{}_housing" type="box" size="{:.9g} {:.9g} {:.9g}" pos="0 0 {:.9g}" class="cell" rgba="0.15 0.35 0.65 1"/>)",
+      body, housing[0], housing[1], housing[2], housing[2]);
+  world += fmt::format(R"(<site name="{}_coupling" pos="0 0 0"/>)", body);
+  const double base_z = 2.0 * housing[2];
+  if (gripper) {
+    const double travel = 0.5 * tool.max_opening;
+    for (const char* side : {"l", "r"}) {
+      const double s = side[0] == 'l' ? 1.0 : -1.0;
+      world += fmt::format(
+          R"(<body name="{0}_finger_{1}_body" pos="0 0 {2:.9g}"><joint name="{0}_finger_{1}" type="slide" axis="{3:.1f} 0 0" range="0 {4:.9g}" damping="2" armature="0.01"/>)"
+          R"(<geom name="{0}_pad_{1}" type="box" size="{5:.9g} {6:.9g} {7:.9g}" pos="{8:.9g} 0 {7:.9g}" mass="{9:.9g}" class="cell" friction="1.2 0.01 0.001" rgba="0.2 0.2 0.2 1"/></body>)",
+          body, side, base_z, s, travel, kGripperFingerHalf[0], kGripperFingerHalf[1],
+          kGripperFingerHalf[2], s * kGripperFingerHalf[0], kGripperFingerMass);
+      actuators += fmt::format(
+          R"(<motor name="{0}_finger_{1}_motor" joint="{0}_finger_{1}" ctrlrange="{2:.9g} {3:.9g}"/>)",
+          body, side, -tool.grip_force, tool.grip_force);
+    }
+    world += fmt::format(R"(<site name="{}_tcp" pos="0 0 {:.9g}"/>)", body, kGripperTcpZ);
+  } else {
+    world += fmt::format(
+        R"(<body name="{0}_bit" pos="0 0 {1:.9g}">)"
+        R"(<joint name="{0}_bit_push" type="slide" axis="0 0 1" range="-0.006 0" stiffness="400" springref="0.005" damping="5" armature="0.01"/>)"
+        R"(<joint name="{0}_bit_spin" type="hinge" axis="0 0 1" damping="0.001" armature="0.001"/>)"
+        R"(<geom name="{0}_bit_geom" type="capsule" size="{2:.9g}" fromto="0 0 0 0 0 {3:.9g}" mass="{4:.9g}" class="cell" rgba="0.7 0.7 0.72 1"/>)"
+        R"(<site name="{0}_tip" pos="0 0 {5:.9g}"/></body>)",
+        body, base_z, kDriverBitRadius, kDriverBitLength - kDriverBitRadius, kDriverBitMass,
+        kDriverBitLength);
+    actuators += fmt::format(
+        R"(<motor name="{0}_bit_motor" joint="{0}_bit_spin" ctrlrange="{1:.9g} {2:.9g}"/>)", body,
+        -tool.max_torque, tool.max_torque);
+    world += fmt::format(R"(<site name="{}_tcp" pos="0 0 {:.9g}"/>)", body, kDriverTcpZ);
+  }
+  world += "</body>\n";
+  // Rack: two rails under the housing, clear of the fingers or the bit.
+  const double rail_y = housing[1] - kRailHalfWidth - 0.003;
+  const double housing_bottom_W = X_WK.translation().z() - base_z;
+  for (const double s : {1.0, -1.0}) {
+    const Vector3 p_W =
+        X_WK * Vector3(0.0, s * rail_y, base_z) - Vector3(0.0, 0.0, 0.5 * housing_bottom_W);
+    world += fmt::format(
+        R"(<geom name="rack_{}_{}" type="box" size="{:.9g} {:.9g} {:.9g}" pos="{}" class="cell" rgba="0.4 0.4 0.4 1"/>)",
+        tool.name, s > 0 ? "a" : "b", housing[0], kRailHalfWidth, 0.5 * housing_bottom_W, vec(p_W));
+  }
+  // Mount weld: the coupling face K on the flange face (site flange_site, 0.02 m above the
+  // flange body origin in lwa4p.xml).
+  equality += fmt::format(
+      R"(<weld name="mount_{}" body1="flange" body2="{}" relpose="0 0 0.02 1 0 0 0" active="false" solref="0.004 1" solimp="0.99 0.999 0.001"/>)",
+      tool.name, body);
+  for (const char* arm_body : {"flange", "link6"}) {
+    contact += fmt::format(R"(<exclude body1="{}" body2="{}"/>)", arm_body, body);
+  }
+}
+
+std::string header(const std::string& name, const robot::CameraIntrinsics& cam) {
+  return fmt::format(
+      R"(<mujoco model="{}"><include file="arm.xml"/>)"
+      R"(<size nconmax="400" njmax="1200"/>)"
+      R"(<visual><global offwidth="{}" offheight="{}"/><map znear="0.01" zfar="20"/><quality shadowsize="0"/></visual>)"
+      R"(<default><default class="cell"><geom contype="1" conaffinity="3" solref="0.004 1" solimp="0.95 0.99 0.001" rgba="0.7 0.65 0.5 1"/></default></default>)"
+      R"(<asset><texture name="sky" type="skybox" builtin="flat" rgb1="0.9 0.9 0.9" rgb2="0.9 0.9 0.9" width="8" height="8"/></asset>)"
+      "\n",
+      name, std::max(cam.width, 64), std::max(cam.height, 64));
+}
+
+std::string table() {
+  return R"(<light pos="0.4 0 2" dir="0 0 -1" directional="true"/>)"
+         R"(<geom name="table" type="box" size="0.7 0.7 0.02" pos="0.3 0 -0.02" class="cell" rgba="0.55 0.5 0.45 1"/>)"
+         "\n";
+}
+
+robot::CameraIntrinsics intrinsics_of(const model::CameraIntrinsics& c) {
+  return {c.fx, c.fy, c.cx, c.cy, c.width, c.height};
+}
+
+// Looking straight down over x = 0.45 m with the wrist centre 0.47 m high (docs/sim.md).
+robot::VectorX home_configuration() {
+  return (robot::VectorX(6) << 0.0, -0.437, -0.993, 0.0, -1.712, 0.0).finished();
+}
+
+}  // namespace
+
+CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) {
+  CellDescription cell;
+  CellLayout& layout = cell.layout;
+  layout.name = a.name();
+  layout.camera = intrinsics_of(a.camera());
+  layout.camera_rate_hz = a.camera().rate_hz;
+  layout.q_home = home_configuration();
+
+  std::string world = table();
+  std::string equality;
+  std::string actuators;
+  std::string contact;
+  const double two_pi = 2.0 * std::numbers::pi;
+
+  for (std::size_t i = 0; i < a.components().size(); ++i) {
+    const Component& c = a.component(i);
+    const std::string body = "c_" + c.name;
+    ComponentLayout info;
+    info.name = c.name;
+    info.kind = c.kind;
+    info.markers_C = c.markers_C;
+    info.graspable = !c.is_base() && !c.grasps.empty();
+    const Pose X_WC = a.X_WC(i);
+    if (c.is_base()) {
+      info.role = ComponentRole::kStatic;
+      world += fmt::format(R"(<body name="{}" {}>)", body, pose_attributes(X_WC));
+      const std::vector<Bore> bores = bores_of(a, i);
+      if (bores.size() > 1) {
+        throw InputError(c.where, "the simulated cell bores at most one peg hole a base", c.name);
+      }
+      world += bores.empty() ? component_geoms(a, i, body)
+                             : bored_box_geoms(body, c, bores.front(), R"(class="cell")");
+      world += "</body>\n";
+    } else if (const auto thread = thread_of(a, i)) {
+      info.role = ComponentRole::kThreaded;
+      info.thread = ThreadLayout{thread->pitch, thread->length, kDefaultThreadFriction};
+      info.drivable = c.kind == ComponentKind::kScrew;
+      world += fmt::format(R"(<body name="{}" {}>)", body, pose_attributes(X_WC));
+      const char* axes[3] = {"1 0 0", "0 1 0", "0 0 1"};
+      const char* names[3] = {"x", "y", "z"};
+      for (int k = 0; k < 3; ++k) {
+        // The axial slide gets the seat as its lower limit (switched on while threaded).
+        const std::string range =
+            k == 2 ? fmt::format(R"( range="0 {:.9g}")", thread->length + 0.05) : "";
+        world += fmt::format(R"(<joint name="{}_t{}" type="slide" axis="{}" armature="0.0001"{}/>)",
+                             body, names[k], axes[k], range);
+      }
+      for (int k = 0; k < 3; ++k) {
+        world += fmt::format(R"(<joint name="{}_r{}" type="hinge" axis="{}" armature="0.0001"/>)",
+                             body, names[k], axes[k]);
+      }
+      world += inertial(c, 0.0) + component_geoms(a, i, body);
+      world +=
+          fmt::format(R"(<site name="{}_head" pos="0 0 {:.9g}"/>)", body, half_height(c.shape));
+      world += "</body>\n";
+      // DESIGN.md: a joint-equality thread is inert without hinge armature and a stiff solref.
+      constexpr const char* kStiff = R"(solref="0.005 1" solimp="0.99 0.999 0.001")";
+      equality += fmt::format(
+          R"(<joint name="{0}_thread" joint1="{0}_tz" joint2="{0}_rz" polycoef="0 {1:.12g} 0 0 0" {2}/>)",
+          body, thread->pitch / two_pi, kStiff);
+      for (const char* lock : {"tx", "ty", "rx", "ry"}) {
+        equality +=
+            fmt::format(R"(<joint name="{0}_lock_{1}" joint1="{0}_{1}" polycoef="0 0 0 0 0" {2}/>)",
+                        body, lock, kStiff);
+      }
+      contact += fmt::format(R"(<exclude body1="{}" body2="c_{}"/>)", body,
+                             a.component(thread->base).name);
+    } else {
+      info.role = ComponentRole::kFree;
+      world += fmt::format(R"(<body name="{}" {}><freejoint name="{}_free"/>)", body,
+                           pose_attributes(X_WC), body);
+      world += inertial(c, 0.0) + component_geoms(a, i, body);
+      if (const auto retention = retention_of(a, i)) {
+        info.retention_force_n = retention->force;
+        info.retention_axis_C = retention->axis_C;
+        equality += fmt::format(
+            R"(<weld name="{}_retain" body1="c_{}" body2="{}" solref="0.004 1" solimp="0.99 0.999 0.001"/>)",
+            body, a.component(retention->holder).name, body);
+      }
+      world += "</body>\n";
+    }
+    // A storage holder where the component's colliding geometry would not reach the table.
+    if (c.X_WS && !c.is_base()) {
+      const double support_z = (*c.X_WS * Vector3(0.0, 0.0, colliding_bottom_z(c))).z();
+      if (support_z > 0.002) {
+        const double half = std::max(1.5 * c.shape.radius, 0.008);
+        world += fmt::format(
+            R"(<geom name="holder_{}" type="box" size="{:.9g} {:.9g} {:.9g}" pos="{:.9g} {:.9g} {:.9g}" class="cell" rgba="0.35 0.35 0.4 1"/>)",
+            c.name, half, half, 0.5 * support_z, c.X_WS->translation().x(),
+            c.X_WS->translation().y(), 0.5 * support_z);
+      }
+    }
+    layout.components.push_back(std::move(info));
+  }
+
+  for (const model::Tool& tool : a.tools()) {
+    ToolLayout info;
+    add_tool(world, equality, actuators, contact, tool, info);
+    layout.tools.push_back(info);
+  }
+  for (const model::Tool& tool : a.tools()) {
+    for (const ComponentLayout& c : layout.components) {
+      if (tool.kind == model::ToolKind::kGripper && c.graspable) {
+        equality += fmt::format(
+            R"(<weld name="grasp_{0}_{1}" body1="tool_{0}" body2="c_{1}" active="false" solref="0.004 1" solimp="0.99 0.999 0.001"/>)",
+            tool.name, c.name);
+      }
+      if (tool.kind == model::ToolKind::kScrewdriver && c.drivable) {
+        equality += fmt::format(
+            R"(<weld name="bit_{0}_{1}" body1="tool_{0}_bit" body2="c_{1}" active="false" solref="0.004 1" solimp="0.99 0.999 0.001"/>)",
+            tool.name, c.name);
+      }
+    }
+  }
+
+  std::string xml = header(a.name(), layout.camera);
+  xml += "<worldbody>\n" + world + "</worldbody>\n";
+  if (!equality.empty()) xml += "<equality>" + equality + "</equality>\n";
+  if (!actuators.empty()) xml += "<actuator>" + actuators + "</actuator>\n";
+  if (!contact.empty()) xml += "<contact>" + contact + "</contact>\n";
+  xml += "</mujoco>\n";
+
+  cell.mjcf.main_file = "cell.xml";
+  cell.mjcf.files = {{"cell.xml", std::move(xml)}, {"arm.xml", read_text_file(arm_mjcf_path)}};
+  return cell;
+}
+
+CellDescription build_arm_cell(const std::string& arm_mjcf_path) {
+  CellDescription cell;
+  cell.layout.name = "arm";
+  cell.layout.camera = {300.0, 300.0, 160.0, 120.0, 320, 240};
+  cell.layout.q_home = home_configuration();
+  std::string xml = header("arm", cell.layout.camera);
+  xml += "<worldbody>\n" + table() + "</worldbody></mujoco>\n";
+  cell.mjcf.main_file = "cell.xml";
+  cell.mjcf.files = {{"cell.xml", std::move(xml)}, {"arm.xml", read_text_file(arm_mjcf_path)}};
+  return cell;
+}
+
+}  // namespace maintbot::sim

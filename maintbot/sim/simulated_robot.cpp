@@ -1,0 +1,853 @@
+#include "maintbot/sim/simulated_robot.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "maintbot/core/error.hpp"
+#include "maintbot/sim/arm_kinematics.hpp"
+#include "maintbot/sim/rgbd_renderer.hpp"
+
+namespace maintbot::sim {
+namespace {
+
+using robot::ToolActivity;
+using robot::VectorX;
+
+// Tool changer: the flange face must be on the tool's coupling face within these (pins centre
+// the rest).
+constexpr double kMountPositionTolerance = 0.003;  // m
+constexpr double kMountAngleTolerance = 0.0524;    // rad, 3 degrees
+// Screwdriver bit: engages a screw head only when aligned within these.
+constexpr double kBitLateralTolerance = 0.001;  // m from the head's axis
+constexpr double kBitAxialTolerance = 0.0015;   // m from the head's top
+constexpr double kBitAngleTolerance = 0.0524;   // rad
+constexpr double kBitKp = 0.05;                 // N m s/rad
+constexpr double kBitKi = 2.0;                  // N m/rad
+constexpr double kStallTime = 0.15;             // s at the clutch limit without turning
+// Gripper finger position loop.
+constexpr double kFingerKp = 3000.0;         // N/m
+constexpr double kFingerKd = 30.0;           // N s/m
+constexpr double kFingerStallSpeed = 0.002;  // m/s
+constexpr double kFingerSettleTime = 0.05;   // s
+// Threads: re-engage a free threaded part when it sits on its hole axis within these.
+constexpr double kThreadLateralTolerance = 0.0005;  // m
+constexpr double kThreadAngleTolerance = 0.035;     // rad, 2 degrees
+constexpr double kThreadReengageFraction = 0.3;     // of a pitch below the thread start
+// Retention (push-in fittings): re-seat within these of the seated pose, after backing out by
+// kRetentionRearm first.
+constexpr double kRetentionLateralTolerance = 0.0005;
+constexpr double kRetentionAxialTolerance = 0.001;
+constexpr double kRetentionAngleTolerance = 0.0524;
+constexpr double kRetentionRearm = 0.002;
+
+Pose pose_of(const double* pos, const double* mat) {
+  Pose X = Pose::Identity();
+  X.translation() = Vector3(pos[0], pos[1], pos[2]);
+  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mat);
+  return X;
+}
+
+void write_relpose(double* eq_data, const Pose& X_12) {
+  const Eigen::Quaterniond q(X_12.linear());
+  eq_data[3] = X_12.translation().x();
+  eq_data[4] = X_12.translation().y();
+  eq_data[5] = X_12.translation().z();
+  eq_data[6] = q.w();
+  eq_data[7] = q.x();
+  eq_data[8] = q.y();
+  eq_data[9] = q.z();
+}
+
+Pose read_relpose(const double* eq_data) {
+  Pose X = Pose::Identity();
+  X.translation() = Vector3(eq_data[3], eq_data[4], eq_data[5]);
+  X.linear() = Eigen::Quaterniond(eq_data[6], eq_data[7], eq_data[8], eq_data[9])
+                   .normalized()
+                   .toRotationMatrix();
+  return X;
+}
+
+int find_id(const mjModel* m, mjtObj type, const std::string& name) {
+  return mj_name2id(m, type, name.c_str());
+}
+
+}  // namespace
+
+struct SimulatedRobot::Impl {
+  struct Thread {
+    int tz_qpos = -1, rz_qpos = -1;
+    int tx_qpos = -1, ty_qpos = -1, rx_qpos = -1, ry_qpos = -1;
+    int tz_joint = -1;
+    int rz_dof = -1;
+    int eq_thread = -1;
+    std::array<int, 4> eq_locks{};
+    double c1 = 0.0;  // m/rad
+    double length = 0.0;
+    double pitch = 0.0;
+    double friction = 0.0;
+    bool engaged = true;
+  };
+  struct Component {
+    int body = -1;
+    int head_site = -1;
+    std::optional<Thread> thread;
+    int eq_retain = -1;
+    int retain_holder_body = -1;
+    Pose X_HC_seated = Pose::Identity();  // in the holder's frame
+    bool retained = false;
+    bool retention_armed = false;
+  };
+  struct Tool {
+    ToolLayout layout;
+    int body = -1;
+    int coupling_site = -1;
+    int eq_mount = -1;
+    // Gripper.
+    std::array<int, 2> finger_qpos{-1, -1};
+    std::array<int, 2> finger_dof{-1, -1};
+    std::array<int, 2> finger_actuator{-1, -1};
+    std::array<int, 2> pad_geom{-1, -1};
+    std::vector<int> eq_grasp;  // per component, -1 where not graspable
+    // Screwdriver.
+    int bit_body = -1;
+    int bit_spin_qpos = -1;
+    int bit_spin_dof = -1;
+    int bit_actuator = -1;
+    int tip_site = -1;
+    std::vector<int> eq_bit;  // per component, -1 where not drivable
+  };
+
+  CellLayout layout;
+  ModelPtr model;
+  DataPtr data;
+  std::unique_ptr<robot::SerialChain> chain;
+  SimConfig config;
+  double dt = 1e-3;
+
+  // Arm.
+  std::array<int, 6> arm_qpos{};
+  std::array<int, 6> arm_dof{};
+  std::array<int, 6> arm_actuator{};
+  JointCascade cascade;
+  VectorX q, qd, tau, qd_command;
+  int flange_body = -1, flange_site = -1, link6_body = -1, camera = -1;
+  int force_adr = -1, torque_adr = -1;
+
+  // Cell.
+  std::vector<std::string> names;
+  std::vector<Component> components;
+  std::vector<Tool> tools;
+
+  // Tool state.
+  int mounted = -1;  // index into tools
+  ToolActivity activity = ToolActivity::kIdle;
+  std::string message;
+  bool gripper_closed = false;
+  double finger_still_time = 0.0;
+  int held = -1;  // component held by the gripper or on the bit
+  double held_since = 0.0;
+  bool slipped = false;
+  bool turning = false;
+  double turn_sign = 0.0;  // bit velocity sign about the bit z
+  double turn_speed = 0.0;
+  double turn_torque_limit = 0.0;
+  double turn_angle_goal = 0.0;
+  double turn_start_angle = 0.0;
+  double bit_integral = 0.0;
+  double bit_torque = 0.0;
+  double stall_time = 0.0;
+  bool stalled = false;
+  robot::TurnDirection turn_direction = robot::TurnDirection::kLoosen;
+
+  // Sensors.
+  std::mt19937_64 rng;
+  std::normal_distribution<double> unit_normal{0.0, 1.0};
+  std::uniform_real_distribution<double> unit_uniform{0.0, 1.0};
+  Wrench wrench = Wrench::Zero();
+  int camera_period_steps = 50;
+  long step_count = 0;
+  robot::CameraFrame frame;
+  bool have_frame = false;
+  std::uint64_t frames_taken = 0;
+  std::unique_ptr<RgbdRenderer> renderer;
+  bool renderer_failed = false;
+
+  // --- construction ---------------------------------------------------------------------------
+  void resolve() {
+    const mjModel* m = model.get();
+    for (std::size_t i = 0; i < 6; ++i) {
+      const int j = require_id(m, mjOBJ_JOINT, kArmJoints[i]);
+      arm_qpos[i] = m->jnt_qposadr[j];
+      arm_dof[i] = m->jnt_dofadr[j];
+      arm_actuator[i] = require_id(m, mjOBJ_ACTUATOR, kArmActuators[i]);
+    }
+    flange_body = require_id(m, mjOBJ_BODY, kFlangeBody);
+    flange_site = require_id(m, mjOBJ_SITE, kFlangeSite);
+    link6_body = require_id(m, mjOBJ_BODY, "link6");
+    camera = require_id(m, mjOBJ_CAMERA, kWristCamera);
+    force_adr = m->sensor_adr[require_id(m, mjOBJ_SENSOR, kForceSensor)];
+    torque_adr = m->sensor_adr[require_id(m, mjOBJ_SENSOR, kTorqueSensor)];
+
+    for (const ComponentLayout& c : layout.components) {
+      const std::string body = "c_" + c.name;
+      names.push_back(c.name);
+      Component info;
+      info.body = require_id(m, mjOBJ_BODY, body);
+      info.head_site = find_id(m, mjOBJ_SITE, body + "_head");
+      if (c.thread) {
+        Thread t;
+        auto qadr = [&](const char* axis) {
+          return m->jnt_qposadr[require_id(m, mjOBJ_JOINT, body + "_" + axis)];
+        };
+        t.tx_qpos = qadr("tx");
+        t.ty_qpos = qadr("ty");
+        t.tz_qpos = qadr("tz");
+        t.rx_qpos = qadr("rx");
+        t.ry_qpos = qadr("ry");
+        t.rz_qpos = qadr("rz");
+        t.tz_joint = require_id(m, mjOBJ_JOINT, body + "_tz");
+        t.rz_dof = m->jnt_dofadr[require_id(m, mjOBJ_JOINT, body + "_rz")];
+        t.eq_thread = require_id(m, mjOBJ_EQUALITY, body + "_thread");
+        const char* locks[4] = {"tx", "ty", "rx", "ry"};
+        for (int k = 0; k < 4; ++k) {
+          t.eq_locks[static_cast<std::size_t>(k)] =
+              require_id(m, mjOBJ_EQUALITY, body + "_lock_" + locks[k]);
+        }
+        t.pitch = c.thread->pitch_m;
+        t.c1 = c.thread->pitch_m / (2.0 * std::numbers::pi);
+        t.length = c.thread->thread_length_m;
+        t.friction = c.thread->friction_torque_nm;
+        info.thread = t;
+      }
+      if (c.retention_force_n > 0.0) {
+        info.eq_retain = require_id(m, mjOBJ_EQUALITY, body + "_retain");
+        info.retain_holder_body = m->eq_obj1id[info.eq_retain];
+        info.X_HC_seated = read_relpose(m->eq_data + mjNEQDATA * info.eq_retain);
+        info.retained = m->eq_active[info.eq_retain] != 0;
+      }
+      components.push_back(info);
+    }
+    for (const ToolLayout& t : layout.tools) {
+      Tool tool;
+      tool.layout = t;
+      const std::string body = "tool_" + t.name;
+      tool.body = require_id(m, mjOBJ_BODY, body);
+      tool.coupling_site = require_id(m, mjOBJ_SITE, body + "_coupling");
+      tool.eq_mount = require_id(m, mjOBJ_EQUALITY, "mount_" + t.name);
+      if (t.type == ToolType::kGripper) {
+        const char* sides[2] = {"l", "r"};
+        for (std::size_t k = 0; k < 2; ++k) {
+          const int j = require_id(m, mjOBJ_JOINT, body + "_finger_" + sides[k]);
+          tool.finger_qpos[k] = m->jnt_qposadr[j];
+          tool.finger_dof[k] = m->jnt_dofadr[j];
+          tool.finger_actuator[k] =
+              require_id(m, mjOBJ_ACTUATOR, body + "_finger_" + sides[k] + "_motor");
+          tool.pad_geom[k] = require_id(m, mjOBJ_GEOM, body + "_pad_" + sides[k]);
+        }
+      } else {
+        tool.bit_body = require_id(m, mjOBJ_BODY, body + "_bit");
+        const int spin = require_id(m, mjOBJ_JOINT, body + "_bit_spin");
+        tool.bit_spin_qpos = m->jnt_qposadr[spin];
+        tool.bit_spin_dof = m->jnt_dofadr[spin];
+        tool.bit_actuator = require_id(m, mjOBJ_ACTUATOR, body + "_bit_motor");
+        tool.tip_site = require_id(m, mjOBJ_SITE, body + "_tip");
+      }
+      for (const ComponentLayout& c : layout.components) {
+        tool.eq_grasp.push_back(find_id(m, mjOBJ_EQUALITY, "grasp_" + t.name + "_" + c.name));
+        tool.eq_bit.push_back(find_id(m, mjOBJ_EQUALITY, "bit_" + t.name + "_" + c.name));
+      }
+      tools.push_back(std::move(tool));
+    }
+  }
+
+  void apply_faults() {
+    mjModel* m = model.get();
+    for (std::size_t i = 0; i < components.size(); ++i) {
+      if (!components[i].thread) continue;
+      Thread& t = *components[i].thread;
+      t.friction = layout.components[i].thread->friction_torque_nm;
+      for (const auto& [name, torque] : config.faults.thread_friction_nm) {
+        if (name == names[i]) t.friction = torque;
+      }
+      m->dof_frictionloss[t.rz_dof] = t.engaged ? t.friction : 0.0;
+    }
+  }
+
+  // --- per cycle ------------------------------------------------------------------------------
+  [[nodiscard]] Pose site_pose(int site) const {
+    return pose_of(data->site_xpos + 3 * site, data->site_xmat + 9 * site);
+  }
+  [[nodiscard]] Pose body_pose(int body) const {
+    return pose_of(data->xpos + 3 * body, data->xmat + 9 * body);
+  }
+
+  void read_arm() noexcept {
+    for (std::size_t i = 0; i < 6; ++i) {
+      q[static_cast<Eigen::Index>(i)] = data->qpos[arm_qpos[i]];
+      qd[static_cast<Eigen::Index>(i)] = data->qvel[arm_dof[i]];
+    }
+  }
+
+  void control_tools() noexcept {
+    for (Tool& tool : tools) {
+      if (tool.layout.type == ToolType::kGripper) {
+        const bool slipping = slipped && held < 0;
+        const double open_target = 0.5 * tool.layout.max_opening_m;
+        const bool closing =
+            gripper_closed && mounted >= 0 && &tools[static_cast<std::size_t>(mounted)] == &tool;
+        const double limit = tool.layout.grip_force_n * (slipping ? 0.1 : 1.0);
+        for (std::size_t k = 0; k < 2; ++k) {
+          const double x = data->qpos[tool.finger_qpos[k]];
+          const double v = data->qvel[tool.finger_dof[k]];
+          const double target = closing ? 0.0 : open_target;
+          data->ctrl[tool.finger_actuator[k]] =
+              std::clamp(kFingerKp * (target - x) - kFingerKd * v, -limit, limit);
+        }
+      } else {
+        const double omega = data->qvel[tool.bit_spin_dof];
+        const bool active = mounted >= 0 && &tools[static_cast<std::size_t>(mounted)] == &tool;
+        const double omega_ref = (active && turning) ? turn_sign * turn_speed : 0.0;
+        const double tau_max = active && turning ? turn_torque_limit : tool.layout.max_torque_nm;
+        const double e = omega_ref - omega;
+        const double unsat = kBitKp * e + kBitKi * (bit_integral + e * dt);
+        if (std::abs(unsat) < tau_max || unsat * e < 0.0) bit_integral += e * dt;
+        bit_torque = std::clamp(unsat, -tau_max, tau_max);
+        data->ctrl[tool.bit_actuator] = active ? bit_torque : 0.0;
+      }
+    }
+  }
+
+  void update_force_torque() noexcept {
+    // MuJoCo reports what the parent (wrist) applies on the flange side; the interface reports
+    // what the tool side applies on the sensor: the opposite.
+    Wrench F;
+    for (int k = 0; k < 3; ++k) {
+      F[k] = -data->sensordata[force_adr + k];
+      F[3 + k] = -data->sensordata[torque_adr + k];
+    }
+    const ForceTorqueFaults& f = config.faults.force_torque;
+    F += f.bias;
+    if (f.force_noise_n > 0.0 || f.torque_noise_nm > 0.0) {
+      for (int k = 0; k < 3; ++k) {
+        F[k] += f.force_noise_n * unit_normal(rng);
+        F[3 + k] += f.torque_noise_nm * unit_normal(rng);
+      }
+    }
+    if (f.spike_probability > 0.0 && unit_uniform(rng) < f.spike_probability) {
+      F[static_cast<Eigen::Index>(rng() % 3)] +=
+          (unit_uniform(rng) < 0.5 ? -1.0 : 1.0) * f.spike_force_n;
+    }
+    wrench = F;
+  }
+
+  void set_weld(int eq, bool active, const Pose* X_12) noexcept {
+    if (eq < 0) return;
+    if (active && X_12 != nullptr) write_relpose(model->eq_data + mjNEQDATA * eq, *X_12);
+    model->eq_active[eq] = active ? 1 : 0;
+  }
+
+  [[nodiscard]] Pose relative_pose(int body1, int body2) const {
+    return body_pose(body1).inverse() * body_pose(body2);
+  }
+
+  void update_gripper(Tool& tool) noexcept {
+    if (!gripper_closed) return;
+    const double speed =
+        std::abs(data->qvel[tool.finger_dof[0]]) + std::abs(data->qvel[tool.finger_dof[1]]);
+    finger_still_time = speed < kFingerStallSpeed ? finger_still_time + dt : 0.0;
+    if (held < 0 && !slipped && finger_still_time >= kFingerSettleTime) {
+      // Weld on grasp: both pads must touch the same graspable component.
+      std::array<int, 2> touched{-1, -1};
+      for (int c = 0; c < data->ncon; ++c) {
+        const mjContact& con = data->contact[c];
+        for (std::size_t k = 0; k < 2; ++k) {
+          int other = -1;
+          if (con.geom1 == tool.pad_geom[k]) other = con.geom2;
+          if (con.geom2 == tool.pad_geom[k]) other = con.geom1;
+          if (other < 0) continue;
+          const int body = model->geom_bodyid[other];
+          for (std::size_t i = 0; i < components.size(); ++i) {
+            if (components[i].body == body && tool.eq_grasp[i] >= 0)
+              touched[k] = static_cast<int>(i);
+          }
+        }
+      }
+      if (touched[0] >= 0 && touched[0] == touched[1]) {
+        held = touched[0];
+        held_since = data->time;
+        const int eq = tool.eq_grasp[static_cast<std::size_t>(held)];
+        const Pose X_12 = relative_pose(tool.body, components[static_cast<std::size_t>(held)].body);
+        set_weld(eq, true, &X_12);
+      }
+      if (activity == ToolActivity::kBusy) activity = ToolActivity::kDone;
+    }
+    if (held >= 0 && config.faults.grasp_slip_after_s >= 0.0 &&
+        data->time - held_since >= config.faults.grasp_slip_after_s) {
+      set_weld(tool.eq_grasp[static_cast<std::size_t>(held)], false, nullptr);
+      held = -1;
+      slipped = true;
+    }
+  }
+
+  void update_screwdriver(Tool& tool) noexcept {
+    const double angle = data->qpos[tool.bit_spin_qpos];
+    if (!turning) return;
+    if (held < 0) {
+      // Engage a screw head only when the bit is aligned with it within tolerance.
+      const Pose X_WB = site_pose(tool.tip_site);
+      const Vector3 bit_axis_W = X_WB.linear().col(2);
+      for (std::size_t i = 0; i < components.size(); ++i) {
+        if (tool.eq_bit[i] < 0 || components[i].head_site < 0) continue;
+        const Pose X_WH = site_pose(components[i].head_site);
+        const Vector3 n_W = X_WH.linear().col(2);
+        const Vector3 d = X_WB.translation() - X_WH.translation();
+        const double axial = d.dot(n_W);
+        const double lateral = (d - axial * n_W).norm();
+        const double angle_error = std::acos(std::clamp(-bit_axis_W.dot(n_W), -1.0, 1.0));
+        if (lateral < kBitLateralTolerance && std::abs(axial) < kBitAxialTolerance &&
+            angle_error < kBitAngleTolerance) {
+          held = static_cast<int>(i);
+          const Pose X_12 = relative_pose(tool.bit_body, components[i].body);
+          set_weld(tool.eq_bit[i], true, &X_12);
+          turn_start_angle = angle;
+          break;
+        }
+      }
+    }
+    const double turned = std::abs(angle - turn_start_angle);
+    const double omega = data->qvel[tool.bit_spin_dof];
+    const bool at_limit = std::abs(bit_torque) >= 0.98 * turn_torque_limit;
+    stall_time = (at_limit && std::abs(omega) < 0.2 * turn_speed) ? stall_time + dt : 0.0;
+    if (stall_time >= kStallTime) {
+      stalled = true;
+      turning = false;
+      const bool tightened = turn_direction == robot::TurnDirection::kTighten;
+      activity = tightened ? ToolActivity::kDone : ToolActivity::kFailed;
+      message = tightened ? "" : "the screw needs more torque than the clutch limit";
+    } else if (held >= 0 && turn_angle_goal > 0.0 && turned >= turn_angle_goal) {
+      turning = false;
+      activity = ToolActivity::kDone;
+    }
+  }
+
+  void update_threads() noexcept {
+    mjModel* m = model.get();
+    for (Component& c : components) {
+      if (!c.thread) continue;
+      Thread& t = *c.thread;
+      const double tz = data->qpos[t.tz_qpos];
+      if (t.engaged && tz >= t.length) {
+        set_thread(t, false);  // run out of the thread: a free body from here on
+      } else if (!t.engaged && tz >= 0.0 && tz <= t.length - kThreadReengageFraction * t.pitch &&
+                 std::abs(data->qpos[t.tx_qpos]) < kThreadLateralTolerance &&
+                 std::abs(data->qpos[t.ty_qpos]) < kThreadLateralTolerance &&
+                 std::abs(data->qpos[t.rx_qpos]) < kThreadAngleTolerance &&
+                 std::abs(data->qpos[t.ry_qpos]) < kThreadAngleTolerance) {
+        // Back on its hole axis at the thread start: the thread catches where it is.
+        m->eq_data[mjNEQDATA * t.eq_thread] = tz - t.c1 * data->qpos[t.rz_qpos];
+        set_thread(t, true);
+      }
+    }
+  }
+
+  void set_thread(Thread& t, bool engaged) noexcept {
+    mjModel* m = model.get();
+    t.engaged = engaged;
+    m->eq_active[t.eq_thread] = engaged ? 1 : 0;
+    for (const int eq : t.eq_locks) m->eq_active[eq] = engaged ? 1 : 0;
+    m->jnt_limited[t.tz_joint] = engaged ? 1 : 0;
+    m->dof_frictionloss[t.rz_dof] = engaged ? t.friction : 0.0;
+  }
+
+  void update_retention() noexcept {
+    for (Component& c : components) {
+      if (c.eq_retain < 0) continue;
+      const std::size_t index = static_cast<std::size_t>(&c - components.data());
+      const ComponentLayout& info = layout.components[index];
+      const Pose X_HC = relative_pose(c.retain_holder_body, c.body);
+      const Vector3 a_H = c.X_HC_seated.linear() * info.retention_axis_C;
+      if (c.retained) {
+        // Axial part of the weld's translational constraint force (world frame rows).
+        Vector3 f = Vector3::Zero();
+        int row = 0;
+        for (int r = 0; r < data->nefc && row < 3; ++r) {
+          if (data->efc_type[r] == mjCNSTR_EQUALITY && data->efc_id[r] == c.eq_retain) {
+            f[row++] = data->efc_force[r];
+          }
+        }
+        const Vector3 a_W = body_pose(c.retain_holder_body).linear() * a_H;
+        if (std::abs(f.dot(a_W)) > info.retention_force_n) {
+          set_weld(c.eq_retain, false, nullptr);
+          c.retained = false;
+          c.retention_armed = false;
+        }
+      } else {
+        const Vector3 d = X_HC.translation() - c.X_HC_seated.translation();
+        const double axial = d.dot(a_H);
+        if (axial > kRetentionRearm) c.retention_armed = true;
+        const double lateral = (d - axial * a_H).norm();
+        const double angle =
+            Eigen::AngleAxisd(c.X_HC_seated.linear().transpose() * X_HC.linear()).angle();
+        if (c.retention_armed && lateral < kRetentionLateralTolerance &&
+            std::abs(axial) < kRetentionAxialTolerance && angle < kRetentionAngleTolerance) {
+          set_weld(c.eq_retain, true, &c.X_HC_seated);  // clicks into its seat
+          c.retained = true;
+        }
+      }
+    }
+  }
+
+  void update_camera() {
+    if (step_count % camera_period_steps != 0) return;
+    if (config.faults.camera.drop_probability > 0.0 &&
+        unit_uniform(rng) < config.faults.camera.drop_probability) {
+      return;
+    }
+    const mjModel* m = model.get();
+    Pose X_WC = pose_of(data->cam_xpos + 3 * camera, data->cam_xmat + 9 * camera);
+    X_WC.linear() =
+        X_WC.linear() * Eigen::AngleAxisd(std::numbers::pi, Vector3::UnitX()).toRotationMatrix();
+    const Pose X_CW = X_WC.inverse();
+    const robot::CameraIntrinsics& K = layout.camera;
+    frame.points.clear();
+    for (std::size_t i = 0; i < components.size(); ++i) {
+      const Pose X_WB = body_pose(components[i].body);
+      const auto& markers = layout.components[i].markers_C;
+      for (std::size_t k = 0; k < markers.size(); ++k) {
+        const Vector3 p_WM = X_WB * markers[k];
+        const Vector3 p_CM = X_CW * p_WM;
+        if (p_CM.z() < 0.02) continue;
+        Eigen::Vector2d uv(K.fx * p_CM.x() / p_CM.z() + K.cx, K.fy * p_CM.y() / p_CM.z() + K.cy);
+        if (uv.x() < 0.0 || uv.y() < 0.0 || uv.x() >= K.width || uv.y() >= K.height) continue;
+        // Occlusion: the first surface on the ray from the camera must be the marker's own.
+        const Vector3 ray = p_WM - X_WC.translation();
+        const double range = ray.norm();
+        const Vector3 dir = ray / range;
+        int geom = -1;
+        const double hit = mj_ray(m, data.get(), X_WC.translation().data(), dir.data(), nullptr, 1,
+                                  link6_body, &geom);
+        const bool own = geom >= 0 && m->geom_bodyid[geom] == components[i].body;
+        if (hit >= 0.0 && hit < range - (own ? 0.003 : 0.001)) continue;
+        if (config.faults.camera.pixel_noise_px > 0.0) {
+          uv.x() += config.faults.camera.pixel_noise_px * unit_normal(rng);
+          uv.y() += config.faults.camera.pixel_noise_px * unit_normal(rng);
+        }
+        frame.points.push_back({static_cast<int>(i), static_cast<int>(k), uv, p_CM.z()});
+      }
+    }
+    frame.time_s = data->time;
+    frame.X_WC = X_WC;
+    frame.sequence = ++frames_taken;
+    have_frame = true;
+  }
+};
+
+SimulatedRobot::SimulatedRobot(const CellDescription& cell, SimConfig config)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.layout = cell.layout;
+  s.config = std::move(config);
+  s.model = compile_mjcf(cell.mjcf, cell.layout.name + "/cell.xml");
+  s.chain = std::make_unique<robot::SerialChain>(
+      arm_chain_from_model(s.model.get(), kLwa4pVelocityLimit));
+  s.dt = s.model->opt.timestep;
+  // Pinhole intrinsics from the scenario: MuJoCo renders with a vertical field of view.
+  const int cam = require_id(s.model.get(), mjOBJ_CAMERA, kWristCamera);
+  s.model->cam_fovy[cam] =
+      2.0 * std::atan(0.5 * s.layout.camera.height / s.layout.camera.fy) * 180.0 / std::numbers::pi;
+  s.data.reset(mj_makeData(s.model.get()));
+  s.resolve();
+  s.rng.seed(s.config.seed);
+  s.camera_period_steps =
+      std::max(1, static_cast<int>(std::lround(1.0 / (s.layout.camera_rate_hz * s.dt))));
+  std::size_t markers = 0;
+  for (const ComponentLayout& c : s.layout.components) markers += c.markers_C.size();
+  s.frame.points.reserve(markers);
+  s.q = VectorX::Zero(6);
+  s.qd = VectorX::Zero(6);
+  s.tau = VectorX::Zero(6);
+  s.qd_command = VectorX::Zero(6);
+
+  const VectorX q0 = s.config.q_initial.value_or(s.layout.q_home);
+  if (q0.size() != 6) throw InputError({}, "initial joint vector needs 6 values");
+  for (std::size_t i = 0; i < 6; ++i)
+    s.data->qpos[s.arm_qpos[i]] = q0[static_cast<Eigen::Index>(i)];
+  // Open grippers at the start.
+  for (const Impl::Tool& tool : s.tools) {
+    if (tool.layout.type != ToolType::kGripper) continue;
+    for (const int adr : tool.finger_qpos) s.data->qpos[adr] = 0.5 * tool.layout.max_opening_m;
+  }
+  mj_forward(s.model.get(), s.data.get());
+  if (!s.config.initial_tool.empty()) {
+    auto it = std::find_if(s.tools.begin(), s.tools.end(), [&](const Impl::Tool& t) {
+      return t.layout.name == s.config.initial_tool;
+    });
+    if (it == s.tools.end()) throw InputError({}, "no tool named '" + s.config.initial_tool + "'");
+    // Initial condition: the tool's coupling face on the flange face.
+    const Pose X_WK = s.site_pose(s.flange_site);
+    const int qadr = s.model->jnt_qposadr[s.model->body_jntadr[it->body]];
+    const Eigen::Quaterniond quat(X_WK.linear());
+    for (int k = 0; k < 3; ++k) s.data->qpos[qadr + k] = X_WK.translation()[k];
+    s.data->qpos[qadr + 3] = quat.w();
+    s.data->qpos[qadr + 4] = quat.x();
+    s.data->qpos[qadr + 5] = quat.y();
+    s.data->qpos[qadr + 6] = quat.z();
+    s.model->eq_active[it->eq_mount] = 1;
+    s.mounted = static_cast<int>(it - s.tools.begin());
+    mj_forward(s.model.get(), s.data.get());
+  }
+  s.apply_faults();
+
+  // Cascade gains from the joint-space inertia at the start (armature included).
+  std::vector<mjtNum> M(static_cast<std::size_t>(s.model->nv) * s.model->nv);
+  mj_fullM(s.model.get(), M.data(), s.data->qM);
+  VectorX inertia(6);
+  for (std::size_t i = 0; i < 6; ++i) {
+    inertia[static_cast<Eigen::Index>(i)] =
+        M[static_cast<std::size_t>(s.arm_dof[i]) * s.model->nv + s.arm_dof[i]];
+  }
+  s.cascade.configure(cascade_gains_for_inertia(inertia, s.config.velocity_bandwidth),
+                      s.chain->limits(), s.dt, s.config.max_acceleration);
+  s.read_arm();
+  // qfrc_bias at rest is the gravity torque the drives take over from the brakes.
+  VectorX tau_hold(6);
+  for (std::size_t i = 0; i < 6; ++i) {
+    tau_hold[static_cast<Eigen::Index>(i)] = s.data->qfrc_bias[s.arm_dof[i]];
+  }
+  s.cascade.reset(s.q, tau_hold);
+  s.update_force_torque();
+}
+
+SimulatedRobot::~SimulatedRobot() = default;
+
+const robot::Kinematics& SimulatedRobot::kinematics() const noexcept { return *impl_->chain; }
+std::span<const std::string> SimulatedRobot::component_names() const noexcept {
+  return impl_->names;
+}
+const robot::CameraIntrinsics& SimulatedRobot::camera_intrinsics() const noexcept {
+  return impl_->layout.camera;
+}
+double SimulatedRobot::control_period_s() const noexcept { return impl_->dt; }
+double SimulatedRobot::time_s() const noexcept { return impl_->data->time; }
+const robot::VectorX& SimulatedRobot::joint_positions() const noexcept { return impl_->q; }
+const CellLayout& SimulatedRobot::layout() const noexcept { return impl_->layout; }
+const mjModel* SimulatedRobot::model() const noexcept { return impl_->model.get(); }
+const mjData* SimulatedRobot::data() const noexcept { return impl_->data.get(); }
+
+void SimulatedRobot::read_joint_state(robot::JointState& out) const {
+  out.time_s = impl_->data->time;
+  out.q = impl_->q;
+  out.qd = impl_->qd;
+  out.tau = impl_->tau;
+}
+
+Wrench SimulatedRobot::wrist_wrench() const noexcept { return impl_->wrench; }
+
+bool SimulatedRobot::read_camera(robot::CameraFrame& out) const {
+  if (!impl_->have_frame) return false;
+  out.time_s = impl_->frame.time_s;
+  out.sequence = impl_->frame.sequence;
+  out.X_WC = impl_->frame.X_WC;
+  out.points.assign(impl_->frame.points.begin(), impl_->frame.points.end());
+  return true;
+}
+
+std::optional<robot::RgbdImage> SimulatedRobot::capture_rgbd() {
+  Impl& s = *impl_;
+  if (s.renderer_failed) return std::nullopt;
+  if (!s.renderer) {
+    try {
+      s.renderer = std::make_unique<RgbdRenderer>(s.model.get(), s.layout.camera);
+    } catch (const RenderError& e) {
+      spdlog::warn("RGB-D rendering unavailable: {}", e.what());
+      s.renderer_failed = true;
+      return std::nullopt;
+    }
+  }
+  robot::RgbdImage image = s.renderer->render(s.model.get(), s.data.get(), s.camera);
+  image.time_s = s.data->time;
+  return image;
+}
+
+robot::CommandResult SimulatedRobot::command_joint_velocity(const robot::VectorX& qd) noexcept {
+  if (qd.size() != 6 || !qd.allFinite()) return robot::CommandResult::kRejected;
+  impl_->qd_command = qd;
+  return robot::CommandResult::kAccepted;
+}
+
+robot::CommandResult SimulatedRobot::command_tool(const robot::ToolCommand& command) {
+  Impl& s = *impl_;
+  auto reject = [&](std::string why) {
+    s.message = std::move(why);
+    s.activity = ToolActivity::kFailed;
+    return robot::CommandResult::kRejected;
+  };
+  Impl::Tool* tool = s.mounted >= 0 ? &s.tools[static_cast<std::size_t>(s.mounted)] : nullptr;
+  s.message.clear();
+  switch (command.action) {
+    case robot::ToolAction::kAttach: {
+      if (tool != nullptr) return reject("a tool is already mounted");
+      auto it = std::find_if(s.tools.begin(), s.tools.end(),
+                             [&](const Impl::Tool& t) { return t.layout.name == command.tool; });
+      if (it == s.tools.end()) return reject("no tool named '" + command.tool + "'");
+      const Pose X_WF = s.site_pose(s.flange_site);
+      const Pose X_WK = s.site_pose(it->coupling_site);
+      if (translation_distance(X_WF, X_WK) > kMountPositionTolerance ||
+          rotation_angle(X_WF, X_WK) > kMountAngleTolerance) {
+        return reject("the flange is not at the tool's coupling");
+      }
+      s.model->eq_active[it->eq_mount] = 1;
+      s.mounted = static_cast<int>(it - s.tools.begin());
+      s.activity = ToolActivity::kDone;
+      return robot::CommandResult::kAccepted;
+    }
+    case robot::ToolAction::kRelease:
+      if (tool == nullptr) return reject("no tool mounted");
+      s.model->eq_active[tool->eq_mount] = 0;
+      s.mounted = -1;
+      s.turning = false;
+      s.activity = ToolActivity::kDone;
+      return robot::CommandResult::kAccepted;
+    case robot::ToolAction::kOpenGripper:
+    case robot::ToolAction::kCloseGripper: {
+      if (tool == nullptr || tool->layout.type != ToolType::kGripper) {
+        return reject("no gripper mounted");
+      }
+      const bool close = command.action == robot::ToolAction::kCloseGripper;
+      if (!close && s.held >= 0) {
+        s.set_weld(tool->eq_grasp[static_cast<std::size_t>(s.held)], false, nullptr);
+        s.held = -1;
+      }
+      s.gripper_closed = close;
+      s.slipped = false;
+      s.finger_still_time = 0.0;
+      s.activity = close ? ToolActivity::kBusy : ToolActivity::kDone;
+      return robot::CommandResult::kAccepted;
+    }
+    case robot::ToolAction::kTurn:
+      if (tool == nullptr || tool->layout.type != ToolType::kScrewdriver) {
+        return reject("no screwdriver mounted");
+      }
+      if (!(command.speed_rad_s > 0.0) || !(command.torque_limit_nm > 0.0)) {
+        return reject("turn needs a positive speed and torque limit");
+      }
+      s.turning = true;
+      s.turn_direction = command.direction;
+      // Bit z points into the screw, the thread axis out of it: loosening turns positively
+      // about the thread axis, so negatively about the bit.
+      s.turn_sign = command.direction == robot::TurnDirection::kLoosen ? -1.0 : 1.0;
+      s.turn_speed = command.speed_rad_s;
+      s.turn_torque_limit = std::min(command.torque_limit_nm, tool->layout.max_torque_nm);
+      s.turn_angle_goal = command.angle_rad;
+      s.turn_start_angle = s.data->qpos[tool->bit_spin_qpos];
+      s.stall_time = 0.0;
+      s.stalled = false;
+      s.bit_integral = 0.0;
+      s.activity = ToolActivity::kBusy;
+      return robot::CommandResult::kAccepted;
+    case robot::ToolAction::kStopTurn:
+      if (tool == nullptr || tool->layout.type != ToolType::kScrewdriver) {
+        return reject("no screwdriver mounted");
+      }
+      s.turning = false;
+      s.activity = ToolActivity::kDone;
+      return robot::CommandResult::kAccepted;
+    case robot::ToolAction::kDisengage:
+      if (tool == nullptr || tool->layout.type != ToolType::kScrewdriver) {
+        return reject("no screwdriver mounted");
+      }
+      if (s.held >= 0) s.set_weld(tool->eq_bit[static_cast<std::size_t>(s.held)], false, nullptr);
+      s.held = -1;
+      s.turning = false;
+      s.activity = ToolActivity::kDone;
+      return robot::CommandResult::kAccepted;
+  }
+  return reject("unknown tool action");
+}
+
+robot::ToolStatus SimulatedRobot::tool_status() const {
+  const Impl& s = *impl_;
+  robot::ToolStatus status;
+  status.activity = s.activity;
+  status.message = s.message;
+  status.held_component = s.held;
+  if (s.mounted < 0) return status;
+  const Impl::Tool& tool = s.tools[static_cast<std::size_t>(s.mounted)];
+  status.mounted_tool = tool.layout.name;
+  status.X_FT = tool.layout.X_KT;
+  if (tool.layout.type == ToolType::kGripper) {
+    status.gripper_closed = s.gripper_closed;
+    status.gripper_opening_m =
+        s.data->qpos[tool.finger_qpos[0]] + s.data->qpos[tool.finger_qpos[1]];
+  } else {
+    status.bit_engaged = s.held >= 0;
+    status.bit_angle_rad = std::abs(s.data->qpos[tool.bit_spin_qpos] - s.turn_start_angle);
+    status.bit_torque_nm = s.bit_torque;
+    status.bit_stalled = s.stalled;
+  }
+  return status;
+}
+
+void SimulatedRobot::step() {
+  Impl& s = *impl_;
+  s.read_arm();
+  (void)s.cascade.update(s.q, s.qd, s.qd_command, s.tau);
+  for (std::size_t i = 0; i < 6; ++i)
+    s.data->ctrl[s.arm_actuator[i]] = s.tau[static_cast<Eigen::Index>(i)];
+  s.control_tools();
+  mj_step(s.model.get(), s.data.get());
+  ++s.step_count;
+  s.read_arm();
+  s.update_force_torque();
+  if (s.mounted >= 0) {
+    Impl::Tool& tool = s.tools[static_cast<std::size_t>(s.mounted)];
+    if (tool.layout.type == ToolType::kGripper) {
+      s.update_gripper(tool);
+    } else {
+      s.update_screwdriver(tool);
+    }
+  }
+  s.update_threads();
+  s.update_retention();
+  s.update_camera();
+}
+
+void SimulatedRobot::set_faults(const SimFaults& faults) {
+  impl_->config.faults = faults;
+  impl_->apply_faults();
+}
+
+int SimulatedRobot::component_index(const std::string& name) const {
+  const auto& names = impl_->names;
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw InputError({}, "no component named '" + name + "'", name);
+  return static_cast<int>(it - names.begin());
+}
+
+Pose SimulatedRobot::component_pose(int component) const {
+  return impl_->body_pose(impl_->components.at(static_cast<std::size_t>(component)).body);
+}
+
+bool SimulatedRobot::thread_engaged(int component) const {
+  const auto& c = impl_->components.at(static_cast<std::size_t>(component));
+  return c.thread && c.thread->engaged;
+}
+
+double SimulatedRobot::thread_travel_m(int component) const {
+  const auto& c = impl_->components.at(static_cast<std::size_t>(component));
+  return c.thread ? impl_->data->qpos[c.thread->tz_qpos] : 0.0;
+}
+
+double SimulatedRobot::thread_turn_rad(int component) const {
+  const auto& c = impl_->components.at(static_cast<std::size_t>(component));
+  return c.thread ? impl_->data->qpos[c.thread->rz_qpos] : 0.0;
+}
+
+bool SimulatedRobot::retained(int component) const {
+  return impl_->components.at(static_cast<std::size_t>(component)).retained;
+}
+
+}  // namespace maintbot::sim

@@ -1,0 +1,105 @@
+// The embedded robot: a MuJoCo cell behind robot::RobotInterface. One instance owns one
+// simulation; every control period (1 ms) it runs the joint PI-PI cascade, the tool logic, one
+// physics step and the sensors (F/T every step, point features at the camera rate).
+//
+// Model and data: the compiled cell (mjModel) is copied per instance and only the run-time
+// switches MuJoCo 2.2.2 keeps on the model are written after construction: eq_active / eq_data
+// (tool mount, grasp, bit and retention welds, thread equalities), jnt_limited of a thread's seat
+// and dof_frictionloss of a thread (fault injection). Everything else that changes per cycle lives
+// in mjData and in preallocated members.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "maintbot/robot/robot_interface.hpp"
+#include "maintbot/sim/cell.hpp"
+#include "maintbot/sim/joint_cascade.hpp"
+#include "maintbot/sim/mujoco_support.hpp"
+
+namespace maintbot::sim {
+
+class RgbdRenderer;
+
+struct ForceTorqueFaults {
+  double force_noise_n = 0.0;      // standard deviation per axis
+  double torque_noise_nm = 0.0;    // standard deviation per axis
+  Wrench bias = Wrench::Zero();    // added to every sample
+  double spike_probability = 0.0;  // per sample
+  double spike_force_n = 0.0;      // magnitude of a spike along a random axis
+};
+
+struct CameraFaults {
+  double pixel_noise_px = 0.0;    // standard deviation of u and v
+  double drop_probability = 0.0;  // a frame is not delivered
+};
+
+// Fault injection hooks (experiments use them to reproduce the paper's failure classes).
+struct SimFaults {
+  ForceTorqueFaults force_torque;
+  CameraFaults camera;
+  // Thread friction of named components (N m); above the screwdriver's torque it cannot loosen.
+  std::vector<std::pair<std::string, double>> thread_friction_nm;
+  // A grasp slips: this long after the gripper has closed on a part it loses its hold (the
+  // grasp weld releases and the squeeze drops to a tenth). Negative: never.
+  double grasp_slip_after_s = -1.0;
+};
+
+struct SimConfig {
+  std::uint64_t seed = 1;
+  double velocity_bandwidth = 80.0;  // rad/s of the cascade's velocity loop
+  double max_acceleration = 10.0;    // rad/s^2 ramp of commanded joint velocities
+  SimFaults faults;
+  std::optional<robot::VectorX> q_initial;  // default: the cell's home configuration
+  // A tool already on the flange at t = 0 (initial condition, like a tool changed before).
+  std::string initial_tool;
+};
+
+class SimulatedRobot final : public robot::RobotInterface {
+ public:
+  explicit SimulatedRobot(const CellDescription& cell, SimConfig config = {});
+  ~SimulatedRobot() override;
+  SimulatedRobot(const SimulatedRobot&) = delete;
+  SimulatedRobot& operator=(const SimulatedRobot&) = delete;
+
+  // RobotInterface.
+  [[nodiscard]] const robot::Kinematics& kinematics() const noexcept override;
+  [[nodiscard]] std::span<const std::string> component_names() const noexcept override;
+  [[nodiscard]] const robot::CameraIntrinsics& camera_intrinsics() const noexcept override;
+  [[nodiscard]] double control_period_s() const noexcept override;
+  [[nodiscard]] double time_s() const noexcept override;
+  void read_joint_state(robot::JointState& out) const override;
+  [[nodiscard]] Wrench wrist_wrench() const noexcept override;
+  bool read_camera(robot::CameraFrame& out) const override;
+  [[nodiscard]] std::optional<robot::RgbdImage> capture_rgbd() override;
+  [[nodiscard]] robot::CommandResult command_joint_velocity(
+      const robot::VectorX& qd) noexcept override;
+  [[nodiscard]] robot::CommandResult command_tool(const robot::ToolCommand& command) override;
+  [[nodiscard]] robot::ToolStatus tool_status() const override;
+  void step() override;
+
+  // Simulation only (ground truth for tests and experiments, fault injection).
+  void set_faults(const SimFaults& faults);
+  [[nodiscard]] const CellLayout& layout() const noexcept;
+  [[nodiscard]] int component_index(const std::string& name) const;  // throws InputError
+  [[nodiscard]] Pose component_pose(int component) const;            // X_WC, ground truth
+  [[nodiscard]] bool thread_engaged(int component) const;
+  [[nodiscard]] double thread_travel_m(int component) const;  // axial slide out of the seat
+  [[nodiscard]] double thread_turn_rad(int component) const;  // rotation about the thread axis
+  [[nodiscard]] bool retained(int component) const;
+  [[nodiscard]] const mjModel* model() const noexcept;
+  [[nodiscard]] const mjData* data() const noexcept;
+
+ protected:
+  [[nodiscard]] const robot::VectorX& joint_positions() const noexcept override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace maintbot::sim
