@@ -130,12 +130,13 @@ ControlStatus SwitchingController::update(const ControllerInput& in,
   ControlStatus status = safety_.check_sensors(stamps);
   if (is_stop(status)) return finish_stop(status);
 
-  const Wrench F_S = bias_.remove(in.F_S);
-  status = safety_.check_contact(transform_wrench(X_ST_, F_S));
-  if (is_stop(status)) return finish_stop(status);
-
   const Pose X_WK = task_frame_pose(in.X_WT);
   const Pose X_TK = in.X_WT.inverse() * X_WK;
+  // Bias-free wrench, at T for the contact limit and in K for eq. (15) and the caller.
+  const Wrench F_S = bias_.remove(in.F_S);
+  out.F_K = transform_wrench(X_ST_ * X_TK, F_S);
+  status = safety_.check_contact(transform_wrench(X_ST_, F_S));
+  if (is_stop(status)) return finish_stop(status);
   const Pose X_AK = tcp_with_world_axes(in.X_WT).inverse() * X_WK;
   const Twist V_K_previous = twist_adjoint(X_AK.inverse()) * last_V_WT_;
   const bool restart = restart_;
@@ -154,8 +155,6 @@ ControlStatus SwitchingController::update(const ControllerInput& in,
     e_K.tail<3>() = X_WK.linear().transpose() * e_W.tail<3>();
     V_position = position_.update(e_K, position_axes);
   }
-  // Bias-free wrench in K (always reported; the admittance runs only when an axis needs it).
-  out.F_K = transform_wrench(X_ST_ * X_TK, F_S);
   Twist V_force = Twist::Zero();
   if (any_force) V_force = admittance_.update(move_.F_des_K - out.F_K);  // eq. (15)
   Twist V_visual = Twist::Zero();
