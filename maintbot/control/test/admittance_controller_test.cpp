@@ -166,6 +166,36 @@ TEST(AdmittanceController, SpringContactSettlesToDesiredForceAndMatchesClosedFor
   }
 }
 
+// Peak |F − F_des| in [t0, t1) of the sampled loop against a spring, from rest in contact.
+double peak_force_error(double rate, double k_env, double t0, double t1) {
+  const double T = 1.0 / rate;
+  AdmittanceController controller = make_controller(T);
+  double x = 0.0;
+  double peak = 0.0;
+  for (int k = 0; k < static_cast<int>(t1 * rate); ++k) {
+    const double F = k_env * x;
+    if (k * T >= t0) peak = std::max(peak, std::abs(F - 10.0));
+    Wrench error = Wrench::Zero();
+    error(2) = 10.0 - F;
+    x += controller.update(error)(2) * T;
+  }
+  return peak;
+}
+
+TEST(AdmittanceController, SampledLoopStabilityBoundIsAsDocumented) {
+  // docs/control.md: the spectral radius of the 50 Hz loop crosses 1 at k_env = 16.7 kN/m
+  // (1 kHz: 24.4 kN/m, continuous: d·c/m = 25 kN/m). Just below, the oscillation decays; just
+  // above, it grows.
+  EXPECT_LT(peak_force_error(50.0, 15000.0, 50.0, 60.0),
+            0.5 * peak_force_error(50.0, 15000.0, 0.0, 10.0));
+  EXPECT_GT(peak_force_error(50.0, 18500.0, 50.0, 60.0),
+            2.0 * peak_force_error(50.0, 18500.0, 0.0, 10.0));
+  EXPECT_LT(peak_force_error(1000.0, 23000.0, 50.0, 60.0),
+            peak_force_error(1000.0, 23000.0, 0.0, 10.0));
+  EXPECT_GT(peak_force_error(1000.0, 26000.0, 50.0, 60.0),
+            peak_force_error(1000.0, 26000.0, 0.0, 10.0));
+}
+
 TEST(AdmittanceController, StaysBoundedForLongPeriods) {
   // The exact discretization keeps the open-loop filter stable at any period, even 0.5 s.
   AdmittanceController controller = make_controller(0.5);
