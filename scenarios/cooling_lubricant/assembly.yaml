@@ -10,13 +10,13 @@ uncertainty: {position_m: 0.003, rotation_deg: 2.0}
 tools:
   - name: gripper
     kind: gripper
-    rack_pose: {xyz: [0.10, 0.42, 0.05], rpy_deg: [180, 0, 0]}
+    rack_pose: {xyz: [0.10, 0.42, 0.05], rpy_deg: [180, 0, -103]}
     mass: 0.80
     max_opening: 0.10
     grip_force_N: 60
   - name: screwdriver
     kind: screwdriver
-    rack_pose: {xyz: [0.22, 0.42, 0.05], rpy_deg: [180, 0, 0]}
+    rack_pose: {xyz: [0.22, 0.42, 0.05], rpy_deg: [180, 0, -118]}
     mass: 0.60
     max_torque_Nm: 3.0
 
