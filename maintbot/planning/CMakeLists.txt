@@ -1,4 +1,6 @@
 maintbot_module(planning
-  SOURCES plan.cpp
-  DEPS maintbot::model)
+  SOURCES plan.cpp sphere.cpp disassembly_space.cpp sdof_graph.cpp sequencer.cpp task_planner.cpp
+          generator.cpp
+  DEPS maintbot::model
+  PRIVATE_DEPS fmt::fmt)
 maintbot_module_tests(planning)

@@ -28,4 +28,18 @@ std::string_view to_string(PlanSense sense) {
   return sense == PlanSense::kDisassembly ? "disassembly" : "assembly";
 }
 
+PlanStep inverted(const PlanStep& step) {
+  PlanStep out = step;
+  out.direction_W = -step.direction_W;
+  return out;
+}
+
+Plan inverse(const Plan& plan) {
+  Plan out;
+  out.sense = plan.sense == PlanSense::kDisassembly ? PlanSense::kAssembly : PlanSense::kDisassembly;
+  out.steps.reserve(plan.steps.size());
+  for (auto it = plan.steps.rbegin(); it != plan.steps.rend(); ++it) out.steps.push_back(inverted(*it));
+  return out;
+}
+
 }  // namespace maintbot::planning

@@ -41,11 +41,21 @@ struct PlanStep {
   double pitch = 0.0;
   // The sdof of the component just before this step (what made the planner choose this MP).
   Sdof sdof = Sdof::kFree;
+  // Distance (m) along direction_W until the component touches no axis contact any more
+  // (>= travel): a screw turned out of its thread may still run in a bore above it.
+  double clear_travel = 0.0;
 };
 
 struct Plan {
   PlanSense sense = PlanSense::kDisassembly;
   std::vector<PlanStep> steps;
 };
+
+// The inverse of one primitive: the same MP, component, tool, travel and pitch, moving the other
+// way (direction_W negated). twist unscrews ↔ screws in, pull extracts ↔ inserts, move lifts
+// away ↔ brings back, put stores ↔ takes from storage (rule (14), getObj).
+[[nodiscard]] PlanStep inverted(const PlanStep& step);
+// The plan reversed with every primitive inverted, and the opposite sense.
+[[nodiscard]] Plan inverse(const Plan& plan);
 
 }  // namespace maintbot::planning
