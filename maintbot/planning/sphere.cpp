@@ -1,6 +1,7 @@
 #include "maintbot/planning/sphere.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -8,8 +9,8 @@
 namespace maintbot::planning {
 namespace {
 
-// Two extras closer than this (cosine) are the same direction.
-constexpr double kSameDirectionCos = 1.0 - 1e-18;
+// find_extra: closer than this (cosine) is the same direction.
+constexpr double kSameDirectionCos = 1.0 - 1e-12;
 
 // Exponential then binary search for the first element >= value in [first, last).
 const std::uint32_t* gallop(const std::uint32_t* first, const std::uint32_t* last,
@@ -43,12 +44,23 @@ SphereSamples::SphereSamples(std::size_t lattice_size, std::span<const Vector3> 
     y_.push_back(r * std::sin(phi));
     z_.push_back(z);
   }
+  // Extras are deduplicated by sorting them on their coordinates rounded to 1e-9 (O(m log m);
+  // directions an assembly shares, like a stack of +z normals, become one sample).
+  std::vector<std::pair<std::array<long long, 3>, Vector3>> keyed;
+  keyed.reserve(extra.size());
   for (const Vector3& d : extra) {
     if (!d.allFinite() || d.norm() < 1e-12) {
       throw std::invalid_argument("an extra sphere direction must be finite and non-zero");
     }
     const Vector3 u = d.normalized();
-    if (find_extra(u) == size()) add(u);
+    keyed.push_back({{std::llround(u.x() * 1e9), std::llround(u.y() * 1e9),
+                      std::llround(u.z() * 1e9)},
+                     u});
+  }
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 0; i < keyed.size(); ++i) {
+    if (i == 0 || keyed[i].first != keyed[i - 1].first) add(keyed[i].second);
   }
 }
 

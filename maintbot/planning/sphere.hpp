@@ -21,7 +21,7 @@ inline constexpr std::size_t kDefaultSamples = 4096;
 class SphereSamples {
  public:
   // A Fibonacci lattice of `lattice_size` near-uniform unit directions, followed by the `extra`
-  // directions (normalized; an extra within 1e-9 rad of one already added is skipped). A lattice
+  // directions (normalized, sorted, equal ones to 1e-9 per coordinate kept once). A lattice
   // almost never holds an exact contact axis or plane normal, so callers add those as extras.
   // Throws std::invalid_argument for lattice_size == 0 or a zero/non-finite extra.
   explicit SphereSamples(std::size_t lattice_size = kDefaultSamples,
@@ -36,7 +36,7 @@ class SphereSamples {
   [[nodiscard]] const std::vector<double>& z() const { return z_; }
   // Mean angular spacing of the lattice, sqrt(4π / n) (rad).
   [[nodiscard]] double spacing() const;
-  // Index of the extra direction equal to `d` (within 1e-9 rad), or size() if there is none.
+  // Index of the extra direction equal to `d` (within about 1e-6 rad), or size() if none.
   [[nodiscard]] std::size_t find_extra(const Vector3& d) const;
 
  private:
