@@ -81,7 +81,7 @@ void BM_Sequence(benchmark::State& state) {
     const double x = static_cast<double>((i * 7919) % 1000) * 1e-3;
     const double y = static_cast<double>((i * 104729) % 997) * 1e-3;
     problem.nodes.push_back({Vector3(x, y, 0.0), i % 3 == 0 ? model::ToolKind::kGripper
-                                                              : model::ToolKind::kScrewdriver});
+                                                            : model::ToolKind::kScrewdriver});
   }
   const planning::Sequencer sequencer;
   for (auto _ : state) benchmark::DoNotOptimize(sequencer.order(problem));

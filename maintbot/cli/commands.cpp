@@ -1,9 +1,9 @@
 #include "maintbot/cli/commands.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -108,9 +108,9 @@ nlohmann::json plan_json(const model::Assembly& a, const planning::TaskPlan& pla
 }
 
 std::string plan_text(const model::Assembly& a, const planning::TaskPlan& plan) {
-  std::string text = fmt::format("plan '{}': {} components, {} sphere samples, {:.3f} ms\n",
-                                 a.name(), a.components().size(), plan.samples.size(),
-                                 plan.planning_time_ms);
+  std::string text =
+      fmt::format("plan '{}': {} components, {} sphere samples, {:.3f} ms\n", a.name(),
+                  a.components().size(), plan.samples.size(), plan.planning_time_ms);
   text += "sdof at the start:\n";
   for (std::size_t i = 0; i < a.components().size(); ++i) {
     const planning::ComponentState& s = plan.initial[i];
@@ -169,7 +169,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     out << app.help("", CLI::AppFormatMode::All);
     return kSuccess;
   } catch (const CLI::ParseError& e) {
-    err << "maintbot: " << e.what() << "\n" << "run 'maintbot --help' for the usage\n";
+    err << "maintbot: " << e.what() << "\n"
+        << "run 'maintbot --help' for the usage\n";
     return kBadInput;
   }
 

@@ -49,8 +49,8 @@ ContactConstraint constraint_of(const model::Assembly& assembly, std::span<const
       break;
     case model::ContactType::kPoint: {
       c.kind = ConstraintKind::kHalfSpace;
-      const bool partner_is_plane = assembly.component(partner).features[partner_feature].type ==
-                                    model::FeatureType::kPlane;
+      const bool partner_is_plane =
+          assembly.component(partner).features[partner_feature].type == model::FeatureType::kPlane;
       c.direction_W = partner_is_plane
                           ? feature_direction(assembly, X_WC, partner, partner_feature)
                           : Vector3(-feature_direction(assembly, X_WC, component, own_feature));
@@ -70,8 +70,8 @@ std::vector<Vector3> contact_directions(const model::Assembly& assembly,
   std::vector<Vector3> out;
   out.reserve(assembly.contacts().size() * 4);
   for (const model::Contact& k : assembly.contacts()) {
-    for (const auto& [c, f] : {std::pair{k.component_a, k.feature_a},
-                               std::pair{k.component_b, k.feature_b}}) {
+    for (const auto& [c, f] :
+         {std::pair{k.component_a, k.feature_a}, std::pair{k.component_b, k.feature_b}}) {
       const Vector3 d = feature_direction(assembly, X_WC, c, f);
       out.push_back(d);
       out.push_back(-d);
@@ -122,9 +122,8 @@ DisassemblySpace DisassemblySpaceQuery::compute(std::span<const ContactConstrain
     w.swap(scratch_);
   }
 
-  const bool has_axis = std::any_of(constraints.begin(), constraints.end(), [](const auto& c) {
-    return c.kind == ConstraintKind::kAxis;
-  });
+  const bool has_axis = std::any_of(constraints.begin(), constraints.end(),
+                                    [](const auto& c) { return c.kind == ConstraintKind::kAxis; });
   const bool has_thread = std::any_of(constraints.begin(), constraints.end(), [](const auto& c) {
     return c.type == model::ContactType::kScrewed;
   });
@@ -234,7 +233,8 @@ std::pair<double, double> extent_along(const model::Component& component, const 
   const Eigen::Matrix3d R = X_WC.linear();
   double half = 0.0;
   if (component.shape.type == model::ShapeType::kBox) {
-    for (int i = 0; i < 3; ++i) half += 0.5 * component.shape.box_size[i] * std::abs(d.dot(R.col(i)));
+    for (int i = 0; i < 3; ++i)
+      half += 0.5 * component.shape.box_size[i] * std::abs(d.dot(R.col(i)));
   } else {
     const double along = std::abs(d.dot(R.col(2)));
     half = 0.5 * component.shape.length * along +

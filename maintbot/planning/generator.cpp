@@ -25,8 +25,9 @@ class Builder {
   Builder() {
     data_.name = "generated";
     data_.description = "synthetic assembly";
-    for (const auto& [name, kind, x] : {std::tuple{"gripper", model::ToolKind::kGripper, 0.10},
-                                        std::tuple{"screwdriver", model::ToolKind::kScrewdriver, 0.22}}) {
+    for (const auto& [name, kind, x] :
+         {std::tuple{"gripper", model::ToolKind::kGripper, 0.10},
+          std::tuple{"screwdriver", model::ToolKind::kScrewdriver, 0.22}}) {
       model::Tool t;
       t.name = name;
       t.kind = kind;
@@ -44,7 +45,9 @@ class Builder {
   [[nodiscard]] std::size_t base() const { return base_; }
   [[nodiscard]] std::size_t base_top() const { return base_top_; }
   [[nodiscard]] std::size_t parts() const { return data_.components.size() - 1; }
-  [[nodiscard]] Vector3 position(std::size_t c) const { return data_.components[c].X_AC.translation(); }
+  [[nodiscard]] Vector3 position(std::size_t c) const {
+    return data_.components[c].X_AC.translation();
+  }
   model::AssemblyData take() { return std::move(data_); }
 
   std::size_t add_box(ComponentKind kind, const Vector3& p_AC, const Vector3& size) {
@@ -96,7 +99,8 @@ class Builder {
   std::size_t box_on(std::size_t below, std::size_t below_top, const Vector3& p_top, double width) {
     const std::size_t c = add_box(ComponentKind::kPart, p_top + Vector3(0, 0, kLevelHeight / 2),
                                   Vector3(width, width, kLevelHeight));
-    const std::size_t bottom = add_plane(c, "bottom", Vector3(0, 0, -kLevelHeight / 2), -Vector3::UnitZ());
+    const std::size_t bottom =
+        add_plane(c, "bottom", Vector3(0, 0, -kLevelHeight / 2), -Vector3::UnitZ());
     add_plane(c, "top", Vector3(0, 0, kLevelHeight / 2), Vector3::UnitZ());
     contact(ContactType::kPlanar, c, bottom, below, below_top);
     return c;
@@ -107,20 +111,19 @@ class Builder {
     const Vector3 p_top_upper = p_W;  // on upper's top surface
     const double upper_height = p_top_upper.z() - (position(upper).z() - height(upper) / 2);
     const Vector3 p_lower_top = p_top_upper - Vector3(0, 0, upper_height);
-    const std::size_t thread =
-        add_axis(lower, fmt::format("thread_{}", data_.components.size()), p_lower_top - position(lower), 0.002);
-    const std::size_t bore =
-        add_axis(upper, fmt::format("bore_{}", data_.components.size()), p_top_upper - position(upper), 0.0022);
+    const std::size_t thread = add_axis(lower, fmt::format("thread_{}", data_.components.size()),
+                                        p_lower_top - position(lower), 0.002);
+    const std::size_t bore = add_axis(upper, fmt::format("bore_{}", data_.components.size()),
+                                      p_top_upper - position(upper), 0.0022);
     // Head 3 mm proud of the upper top; the screw reaches kThreadLength into lower.
     const double bottom_z = p_lower_top.z() - kThreadLength;
     const double top_z = bottom_z + kScrewLength;
-    const std::size_t s = add_cylinder(ComponentKind::kScrew,
-                                       Vector3(p_W.x(), p_W.y(), (bottom_z + top_z) / 2), 0.0035,
-                                       kScrewLength);
+    const std::size_t s =
+        add_cylinder(ComponentKind::kScrew, Vector3(p_W.x(), p_W.y(), (bottom_z + top_z) / 2),
+                     0.0035, kScrewLength);
     const std::size_t shaft = add_axis(s, "shaft", Vector3::Zero(), 0.002);
-    const std::size_t head = add_plane(s, "head_bottom",
-                                       Vector3(0, 0, p_top_upper.z() - position(s).z()),
-                                       -Vector3::UnitZ());
+    const std::size_t head = add_plane(
+        s, "head_bottom", Vector3(0, 0, p_top_upper.z() - position(s).z()), -Vector3::UnitZ());
     contact(ContactType::kScrewed, s, shaft, lower, thread);
     contact(ContactType::kPlanar, s, head, upper, upper_top);
     contact(ContactType::kConcentric, s, shaft, upper, bore);
@@ -128,11 +131,13 @@ class Builder {
 
   // A plug (peg or hose) inserted `depth` into a port on c's top surface at xy, resting on a
   // shoulder (hose) or on the hole bottom (peg).
-  void plug(ComponentKind kind, std::size_t c, std::size_t c_top, const Vector3& p_top_W, double depth) {
+  void plug(ComponentKind kind, std::size_t c, std::size_t c_top, const Vector3& p_top_W,
+            double depth) {
     const double length = 0.04;
-    const std::size_t port = add_axis(c, fmt::format("port_{}", data_.components.size()),
-                                      p_top_W - position(c), 0.004);
-    const std::size_t p = add_cylinder(kind, p_top_W + Vector3(0, 0, length / 2 - depth), 0.004, length);
+    const std::size_t port =
+        add_axis(c, fmt::format("port_{}", data_.components.size()), p_top_W - position(c), 0.004);
+    const std::size_t p =
+        add_cylinder(kind, p_top_W + Vector3(0, 0, length / 2 - depth), 0.004, length);
     const std::size_t shaft = add_axis(p, "shaft", Vector3::Zero(), 0.004);
     contact(ContactType::kConcentric, p, shaft, c, port);
     if (kind == ComponentKind::kHose) {
@@ -140,10 +145,11 @@ class Builder {
           add_plane(p, "shoulder", Vector3(0, 0, depth - length / 2), -Vector3::UnitZ());
       contact(ContactType::kPlanar, p, shoulder, c, c_top);
     } else {
-      const std::size_t bottom = add_plane(p, "bottom", Vector3(0, 0, -length / 2), -Vector3::UnitZ());
+      const std::size_t bottom =
+          add_plane(p, "bottom", Vector3(0, 0, -length / 2), -Vector3::UnitZ());
       const std::size_t hole_bottom =
-          add_plane(c, fmt::format("hole_bottom_{}", p), p_top_W - position(c) - Vector3(0, 0, depth),
-                    Vector3::UnitZ());
+          add_plane(c, fmt::format("hole_bottom_{}", p),
+                    p_top_W - position(c) - Vector3(0, 0, depth), Vector3::UnitZ());
       contact(ContactType::kPlanar, p, bottom, c, hole_bottom);
     }
   }
@@ -259,7 +265,8 @@ void tree(Builder& b, Rng& rng, std::size_t budget, Layout& layout) {
       for (std::size_t k = 0; k < children && b.parts() < target; ++k) {
         const Vector3 at = top + Vector3(0.02 * (static_cast<double>(k) - 1.0), 0.0, 0.0);
         const std::size_t c = b.box_on(parent, 1, at, 0.02);
-        if (target - b.parts() >= 1 && chance(rng, 0.2)) b.screw(c, 1, parent, at + Vector3(0, 0, kLevelHeight));
+        if (target - b.parts() >= 1 && chance(rng, 0.2))
+          b.screw(c, 1, parent, at + Vector3(0, 0, kLevelHeight));
         if (frontier.size() < 40) frontier.emplace_back(c, at + Vector3(0, 0, kLevelHeight));
       }
     }
@@ -275,9 +282,15 @@ model::AssemblyData generate_assembly_data(const GeneratorOptions& options) {
   Layout layout(-0.4);
   const std::size_t n = options.parts;
   switch (options.kind) {
-    case GeneratedKind::kStacks: stacks(b, rng, n, layout); break;
-    case GeneratedKind::kScrewedGrid: screwed_grid(b, rng, n, layout); break;
-    case GeneratedKind::kTree: tree(b, rng, n, layout); break;
+    case GeneratedKind::kStacks:
+      stacks(b, rng, n, layout);
+      break;
+    case GeneratedKind::kScrewedGrid:
+      screwed_grid(b, rng, n, layout);
+      break;
+    case GeneratedKind::kTree:
+      tree(b, rng, n, layout);
+      break;
     case GeneratedKind::kMixed: {
       stacks(b, rng, n / 3, layout);
       screwed_grid(b, rng, n / 3, layout);

@@ -37,7 +37,8 @@ std::vector<std::size_t> SdofGraph::live_contacts(std::size_t i) const {
 
 std::vector<ContactConstraint> SdofGraph::constraints(std::size_t i) const {
   std::vector<ContactConstraint> out;
-  for (const std::size_t k : live_contacts(i)) out.push_back(constraint_of(*assembly_, X_WC_, k, i));
+  for (const std::size_t k : live_contacts(i))
+    out.push_back(constraint_of(*assembly_, X_WC_, k, i));
   return out;
 }
 
@@ -58,9 +59,9 @@ void SdofGraph::update(std::size_t i) {
     ++rule_updates_;
     return;
   }
-  const bool any_left = std::any_of(
-      assembly_->contacts_of(i).begin(), assembly_->contacts_of(i).end(),
-      [&](std::size_t k) { return present_[assembly_->contact(k).other(i)]; });
+  const bool any_left =
+      std::any_of(assembly_->contacts_of(i).begin(), assembly_->contacts_of(i).end(),
+                  [&](std::size_t k) { return present_[assembly_->contact(k).other(i)]; });
   // Rule: no contact left, nothing blocks: free, W_D = S.
   if (!any_left) {
     s = DisassemblySpace{all_directions(samples()), Sdof::kFree, std::nullopt, Vector3::UnitZ()};

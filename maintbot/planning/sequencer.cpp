@@ -86,7 +86,8 @@ class NearestGrid {
     const auto clamp_cell = [](double v, long n) {
       return std::clamp(static_cast<long>(std::floor(v)), 0L, n - 1);
     };
-    return {clamp_cell((p.x() - origin_.x()) / h_, gx_), clamp_cell((p.y() - origin_.y()) / h_, gy_)};
+    return {clamp_cell((p.x() - origin_.x()) / h_, gx_),
+            clamp_cell((p.y() - origin_.y()) / h_, gy_)};
   }
 
   std::span<const Vector3> points_;
@@ -98,32 +99,99 @@ class NearestGrid {
   std::size_t built_count_ = 0, alive_count_ = 0;
 };
 
-// 2-opt on an open path with an optional fixed start point, Euclidean, segments up to `window`.
+// The k nearest other points of every point in `ids` (xy grid of about two points a cell, rings
+// searched until the k-th distance is below the ring bound).
+std::vector<std::vector<std::size_t>> nearest_neighbours(std::span<const Vector3> p,
+                                                         const std::vector<std::size_t>& ids,
+                                                         std::size_t k) {
+  Eigen::Vector2d lo(kInf, kInf), hi(-kInf, -kInf);
+  for (const std::size_t id : ids) {
+    lo = lo.cwiseMin(p[id].head<2>());
+    hi = hi.cwiseMax(p[id].head<2>());
+  }
+  const double wx = std::max(hi.x() - lo.x(), 1e-9), wy = std::max(hi.y() - lo.y(), 1e-9);
+  const double cells = std::max(1.0, static_cast<double>(ids.size()) / 2.0);
+  const double h = std::max({std::sqrt(wx * wy / cells), std::max(wx, wy) / cells, 1e-9});
+  const long gx = std::max<long>(1, static_cast<long>(std::ceil(wx / h)));
+  const long gy = std::max<long>(1, static_cast<long>(std::ceil(wy / h)));
+  const auto cell_of = [&](const Vector3& q) {
+    return std::pair{std::clamp(static_cast<long>((q.x() - lo.x()) / h), 0L, gx - 1),
+                     std::clamp(static_cast<long>((q.y() - lo.y()) / h), 0L, gy - 1)};
+  };
+  std::vector<std::vector<std::size_t>> grid(static_cast<std::size_t>(gx * gy));
+  for (const std::size_t id : ids) {
+    const auto [cx, cy] = cell_of(p[id]);
+    grid[static_cast<std::size_t>(cx * gy + cy)].push_back(id);
+  }
+  std::vector<std::vector<std::size_t>> out(p.size());
+  std::vector<std::pair<double, std::size_t>> found;
+  const std::size_t want = std::min(k, ids.size() - 1);
+  for (const std::size_t id : ids) {
+    found.clear();
+    const auto [cx, cy] = cell_of(p[id]);
+    for (long r = 0; r <= std::max(gx, gy); ++r) {
+      for (long ix = cx - r; ix <= cx + r; ++ix) {
+        if (ix < 0 || ix >= gx) continue;
+        const bool edge_column = ix == cx - r || ix == cx + r;
+        for (long iy = cy - r; iy <= cy + r; iy += edge_column ? 1 : std::max<long>(1, 2 * r)) {
+          if (iy < 0 || iy >= gy) continue;
+          for (const std::size_t other : grid[static_cast<std::size_t>(ix * gy + iy)]) {
+            if (other != id) found.emplace_back((p[other] - p[id]).squaredNorm(), other);
+          }
+        }
+      }
+      if (found.size() >= want) {
+        std::nth_element(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(want - 1),
+                         found.end());
+        const double bound = static_cast<double>(r) * h;
+        if (want == 0 || found[want - 1].first <= bound * bound) break;
+      }
+    }
+    std::sort(found.begin(), found.end());
+    for (std::size_t m = 0; m < want && m < found.size(); ++m) out[id].push_back(found[m].second);
+  }
+  return out;
+}
+
+// 2-opt on an open path with an optional fixed start point, Euclidean, over neighbour lists:
+// for the edge (a, b) leaving path[i], try every near neighbour c = path[j] of a further on, and
+// reverse path[i+1..j] when (a, c) + (b, path[j+1]) is shorter than (a, b) + (c, path[j+1]).
+// The edge from the start point is tried against the same lists.
 void two_opt(std::span<const Vector3> p, const std::optional<Vector3>& start,
-             std::vector<std::size_t>& path, std::size_t window, std::size_t passes) {
+             std::vector<std::size_t>& path, std::size_t neighbours, std::size_t passes) {
   const std::size_t m = path.size();
-  if (m < 3) return;
+  if (m < 3 || passes == 0) return;
+  const std::vector<std::vector<std::size_t>> near = nearest_neighbours(p, path, neighbours);
+  std::vector<std::size_t> at(p.size(), 0);  // position of a node in the path
+  for (std::size_t k = 0; k < m; ++k) at[path[k]] = k;
   const auto dist = [&](std::size_t a, std::size_t b) { return (p[a] - p[b]).norm(); };
   for (std::size_t pass = 0; pass < passes; ++pass) {
     bool improved = false;
     for (std::size_t i = 0; i + 1 < m; ++i) {
-      const std::size_t j_end = std::min(m - 1, i + window);
-      for (std::size_t j = i + 1; j <= j_end; ++j) {
-        double before = 0.0, after = 0.0;
-        if (i > 0) {
-          before += dist(path[i - 1], path[i]);
-          after += dist(path[i - 1], path[j]);
-        } else if (start) {
-          before += (p[path[i]] - *start).norm();
-          after += (p[path[j]] - *start).norm();
-        }
-        if (j + 1 < m) {
-          before += dist(path[j], path[j + 1]);
-          after += dist(path[i], path[j + 1]);
-        }
+      const std::size_t a = path[i];
+      for (const std::size_t c : near[a]) {
+        const std::size_t j = at[c];
+        if (j <= i + 1) continue;
+        const std::size_t b = path[i + 1];
+        const double before = dist(a, b) + (j + 1 < m ? dist(c, path[j + 1]) : 0.0);
+        const double after = dist(a, c) + (j + 1 < m ? dist(b, path[j + 1]) : 0.0);
         if (after < before - 1e-12) {
-          std::reverse(path.begin() + static_cast<std::ptrdiff_t>(i),
+          std::reverse(path.begin() + static_cast<std::ptrdiff_t>(i) + 1,
                        path.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+          for (std::size_t k = i + 1; k <= j; ++k) at[path[k]] = k;
+          improved = true;
+        }
+      }
+    }
+    if (start) {  // a better first node: reverse path[0..j]
+      for (std::size_t j = 1; j < m; ++j) {
+        const double before =
+            (p[path[0]] - *start).norm() + (j + 1 < m ? dist(path[j], path[j + 1]) : 0.0);
+        const double after =
+            (p[path[j]] - *start).norm() + (j + 1 < m ? dist(path[0], path[j + 1]) : 0.0);
+        if (after < before - 1e-12 && j <= neighbours) {
+          std::reverse(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+          for (std::size_t k = 0; k <= j; ++k) at[path[k]] = k;
           improved = true;
         }
       }
@@ -270,7 +338,7 @@ std::vector<std::size_t> Sequencer::order_heuristic(const SequenceProblem& probl
       path.push_back(grid.pop_nearest(q));
       q = points[path.back()];
     }
-    two_opt(points, at, path, options_.two_opt_window, options_.two_opt_passes);
+    two_opt(points, at, path, options_.two_opt_neighbours, options_.two_opt_passes);
     order.insert(order.end(), path.begin(), path.end());
     at = points[order.back()];
   }

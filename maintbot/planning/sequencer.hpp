@@ -4,7 +4,7 @@
 // change weighs more than any travel in a cell. Up to `exact_limit` nodes the path is optimal
 // (Held-Karp dynamic programming, O(2^n n^2)); beyond, the nodes are grouped by tool (the fewest
 // tool changes, as the weight demands), and each group is ordered by nearest neighbour
-// (grid-accelerated) followed by 2-opt over a bounded window of the path.
+// (grid-accelerated) followed by 2-opt over near-neighbour lists.
 #pragma once
 
 #include <cstddef>
@@ -24,18 +24,18 @@ struct SequenceNode {
 
 struct SequenceProblem {
   std::vector<SequenceNode> nodes;
-  std::optional<Vector3> start_W;              // where the robot is; none: start anywhere
-  std::optional<model::ToolKind> start_tool;   // tool on the flange; none: no change counted
+  std::optional<Vector3> start_W;             // where the robot is; none: start anywhere
+  std::optional<model::ToolKind> start_tool;  // tool on the flange; none: no change counted
   // The nodes that follow this set (the next wave); the path should end near them, with their
   // tool. Empty: the path may end anywhere.
   std::vector<SequenceNode> next;
 };
 
 struct SequencerOptions {
-  double tool_change_cost = 1000.0;  // metres of travel one tool change is worth
-  std::size_t exact_limit = 10;      // Held-Karp up to this many nodes
-  std::size_t two_opt_window = 48;   // largest reversed segment tried by 2-opt
-  std::size_t two_opt_passes = 6;
+  double tool_change_cost = 1000.0;    // metres of travel one tool change is worth
+  std::size_t exact_limit = 10;        // Held-Karp up to this many nodes
+  std::size_t two_opt_neighbours = 8;  // near neighbours tried per edge by 2-opt
+  std::size_t two_opt_passes = 8;
 };
 
 class Sequencer {

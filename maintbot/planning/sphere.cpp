@@ -53,9 +53,8 @@ SphereSamples::SphereSamples(std::size_t lattice_size, std::span<const Vector3> 
       throw std::invalid_argument("an extra sphere direction must be finite and non-zero");
     }
     const Vector3 u = d.normalized();
-    keyed.push_back({{std::llround(u.x() * 1e9), std::llround(u.y() * 1e9),
-                      std::llround(u.z() * 1e9)},
-                     u});
+    keyed.push_back(
+        {{std::llround(u.x() * 1e9), std::llround(u.y() * 1e9), std::llround(u.z() * 1e9)}, u});
   }
   std::stable_sort(keyed.begin(), keyed.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });

@@ -50,7 +50,8 @@ class SphereSamples {
 [[nodiscard]] DirectionSet all_directions(const SphereSamples& samples);
 
 // {i : d_i · m > threshold}: `out` is overwritten and returned sorted (scan order = index order).
-void half_space(const SphereSamples& samples, const Vector3& m, double threshold, DirectionSet& out);
+void half_space(const SphereSamples& samples, const Vector3& m, double threshold,
+                DirectionSet& out);
 
 // {i : |d_i · a| >= threshold}: both ends of an axis.
 void double_cone(const SphereSamples& samples, const Vector3& a, double threshold,

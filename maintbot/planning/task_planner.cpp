@@ -48,7 +48,8 @@ std::vector<std::size_t> blocking_contacts(const SdofGraph& graph, std::size_t i
 }  // namespace
 
 bool TaskPlan::complete() const {
-  return std::all_of(left.begin(), left.end(), [](const Blockage& b) { return b.marked_unremovable; });
+  return std::all_of(left.begin(), left.end(),
+                     [](const Blockage& b) { return b.marked_unremovable; });
 }
 
 std::vector<Blockage> TaskPlan::blocked() const {
@@ -61,12 +62,16 @@ std::vector<Blockage> TaskPlan::blocked() const {
 
 Mp process_primitive(Sdof sdof) {
   switch (sdof) {
-    case Sdof::kRot: return Mp::kTwist;
-    case Sdof::kLin: return Mp::kPull;
+    case Sdof::kRot:
+      return Mp::kTwist;
+    case Sdof::kLin:
+      return Mp::kPull;
     case Sdof::kFits:
     case Sdof::kAgpp:
-    case Sdof::kFree: return Mp::kMove;
-    case Sdof::kFix: break;
+    case Sdof::kFree:
+      return Mp::kMove;
+    case Sdof::kFix:
+      break;
   }
   throw std::invalid_argument("a fixed component has no manipulation primitive");
 }
@@ -79,9 +84,9 @@ model::ToolKind infer_tool(model::ComponentKind kind, Mp mp) {
 std::string describe_blockage(const model::Assembly& assembly, const TaskPlan& plan) {
   const std::vector<Blockage> blocked = plan.blocked();
   if (blocked.empty()) return {};
-  std::string text = fmt::format(
-      "interlocked assembly: {} component{} cannot be removed:", blocked.size(),
-      blocked.size() == 1 ? "" : "s");
+  std::string text =
+      fmt::format("interlocked assembly: {} component{} cannot be removed:", blocked.size(),
+                  blocked.size() == 1 ? "" : "s");
   for (const Blockage& b : blocked) {
     text += fmt::format(" '{}' held by", assembly.component(b.component).name);
     for (std::size_t n = 0; n < b.contacts.size(); ++n) {
@@ -106,8 +111,8 @@ TaskPlan TaskPlanner::plan(const model::Assembly& a, const Observations& observa
   const SourceLocation where{a.source_file(), 0, 0};
   const auto check = [&](std::size_t i, std::string_view what) {
     if (i >= n) {
-      throw InputError(where, fmt::format("{}: component index {} out of range ({} components)",
-                                          what, i, n));
+      throw InputError(
+          where, fmt::format("{}: component index {} out of range ({} components)", what, i, n));
     }
   };
 
@@ -119,13 +124,15 @@ TaskPlan TaskPlanner::plan(const model::Assembly& a, const Observations& observa
   for (const Observations::Displaced& d : observations.displaced) {
     check(d.component, "displaced");
     if (!d.X_WC.matrix().allFinite()) {
-      throw InputError(where, fmt::format("displaced '{}': observed pose is not finite",
-                                          a.component(d.component).name),
-                       a.component(d.component).name);
+      throw InputError(
+          where,
+          fmt::format("displaced '{}': observed pose is not finite", a.component(d.component).name),
+          a.component(d.component).name);
     }
     X_WC[d.component] = d.X_WC;
   }
-  for (const std::size_t i : request.already_removed) check(i, "already_removed"), present[i] = false;
+  for (const std::size_t i : request.already_removed)
+    check(i, "already_removed"), present[i] = false;
   std::vector<char> unremovable(n, 0);
   for (const std::size_t i : request.unremovable) check(i, "unremovable"), unremovable[i] = 1;
 
@@ -182,7 +189,8 @@ TaskPlan TaskPlanner::plan(const model::Assembly& a, const Observations& observa
   const auto nodes_of = [&](const std::vector<std::size_t>& w) {
     std::vector<SequenceNode> nodes;
     nodes.reserve(w.size());
-    for (const std::size_t i : w) nodes.push_back({X_WC[i].translation(), tool_of(i, at_wave[i].sdof)});
+    for (const std::size_t i : w)
+      nodes.push_back({X_WC[i].translation(), tool_of(i, at_wave[i].sdof)});
     return nodes;
   };
   SequenceProblem problem;

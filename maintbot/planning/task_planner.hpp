@@ -31,14 +31,14 @@ struct Observations {
     std::size_t component = 0;
     Pose X_WC = Pose::Identity();  // observed world pose
   };
-  std::vector<std::size_t> absent;     // not there: planned without
-  std::vector<Displaced> displaced;    // there, elsewhere: its features move with it
+  std::vector<std::size_t> absent;   // not there: planned without
+  std::vector<Displaced> displaced;  // there, elsewhere: its features move with it
 };
 
 // Planning from a current state, e.g. to replan around a component that turned out stuck.
 struct PlanRequest {
-  std::vector<std::size_t> already_removed;  // in storage: not present, not planned
-  std::vector<std::size_t> unremovable;      // stays in place and keeps blocking its neighbours
+  std::vector<std::size_t> already_removed;     // in storage: not present, not planned
+  std::vector<std::size_t> unremovable;         // stays in place and keeps blocking its neighbours
   std::optional<model::ToolKind> current_tool;  // on the flange now; none: no tool yet
   std::optional<Vector3> start_W;               // where the tool centre is now
 };
@@ -71,10 +71,10 @@ struct TaskPlan {
   std::vector<ComponentState> initial;      // per component of the assembly
   // Components not removed (other than base): geometric blockages and marked ones.
   std::vector<Blockage> left;
-  SphereSamples samples{1};                 // the sphere the space indices refer to
-  std::size_t waves = 0;                    // δ rounds
-  std::size_t rule_updates = 0;             // δ resolved by a rule
-  std::size_t query_updates = 0;            // δ resolved by a new query
+  SphereSamples samples{1};       // the sphere the space indices refer to
+  std::size_t waves = 0;          // δ rounds
+  std::size_t rule_updates = 0;   // δ resolved by a rule
+  std::size_t query_updates = 0;  // δ resolved by a new query
   double planning_time_ms = 0.0;
 
   // Everything removable was removed: nothing left but base and marked components.
@@ -105,7 +105,8 @@ class TaskPlanner {
   // interlocked remainder is a value (TaskPlan::left, complete() == false), not an exception.
   // Throws InputError for component indices out of range, and ScenarioError when a step needs a
   // tool kind the assembly's rack does not have.
-  [[nodiscard]] TaskPlan plan(const model::Assembly& assembly, const Observations& observations = {},
+  [[nodiscard]] TaskPlan plan(const model::Assembly& assembly,
+                              const Observations& observations = {},
                               const PlanRequest& request = {}) const;
 
  private:

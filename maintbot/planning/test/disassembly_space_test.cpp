@@ -1,5 +1,7 @@
 // Disassembly spaces per contact type against their analytic sets, eq. (1)'s intersection
 // properties, rotational freedom and the sdof classes built from them.
+#include "maintbot/planning/disassembly_space.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <vector>
 
 #include "maintbot/model/assembly.hpp"
-#include "maintbot/planning/disassembly_space.hpp"
 #include "maintbot/planning/sphere.hpp"
 
 namespace maintbot::planning {
@@ -37,13 +38,14 @@ ContactConstraint axis(const Vector3& a, model::ContactType type,
 
 SphereSamples sphere_with(std::vector<Vector3> directions) {
   std::vector<Vector3> both;
-  for (const Vector3& d : directions) both.push_back(d.normalized()), both.push_back(-d.normalized());
+  for (const Vector3& d : directions)
+    both.push_back(d.normalized()), both.push_back(-d.normalized());
   return SphereSamples(kN, both);
 }
 
 std::size_t lattice_count(const SphereSamples& s, const DirectionSet& w) {
-  return static_cast<std::size_t>(std::count_if(w.begin(), w.end(),
-                                                [&](std::uint32_t i) { return i < s.lattice_size(); }));
+  return static_cast<std::size_t>(
+      std::count_if(w.begin(), w.end(), [&](std::uint32_t i) { return i < s.lattice_size(); }));
 }
 
 // Plane about z: z_i > sin ε ⇔ i < n(1 − sin ε)/2 − 1/2, i.e. 2012 lattice samples for ε = 1°
@@ -165,7 +167,8 @@ TEST(Sdof, ClassesFromConstraintSets) {
   const std::vector<ContactConstraint> corner{plane(Vector3::UnitZ()), plane(Vector3::UnitX())};
   const DisassemblySpace quarter = q.compute(corner);
   EXPECT_EQ(quarter.sdof, Sdof::kFits);
-  EXPECT_NEAR(static_cast<double>(lattice_count(s, quarter.directions)), kN / 4.0 * (1 - kSinEps) * (1 - kSinEps), 25.0);
+  EXPECT_NEAR(static_cast<double>(lattice_count(s, quarter.directions)),
+              kN / 4.0 * (1 - kSinEps) * (1 - kSinEps), 25.0);
   // The chosen direction is the corner's bisector, (1, 0, 1)/√2, to within a lattice spacing.
   EXPECT_GT(quarter.chosen_W.dot(Vector3(1, 0, 1).normalized()), std::cos(s.spacing()));
 
@@ -200,8 +203,7 @@ TEST(Sdof, ClassesFromConstraintSets) {
 TEST(Sdof, AxisOpenAtBothEndsLeavesUpwards) {
   const SphereSamples s = sphere_with({Vector3(0, 1, 1)});
   DisassemblySpaceQuery q(s);
-  const std::vector<ContactConstraint> c{
-      axis(Vector3(0, -1, -1), model::ContactType::kConcentric)};
+  const std::vector<ContactConstraint> c{axis(Vector3(0, -1, -1), model::ContactType::kConcentric)};
   const DisassemblySpace w = q.compute(c);
   EXPECT_EQ(w.sdof, Sdof::kLin);
   EXPECT_EQ(w.directions.size(), 2u);

@@ -113,7 +113,7 @@ TEST(ScenarioPlan, ValveStepByStep) {
     EXPECT_EQ(a.component(s[k].component).kind, model::ComponentKind::kScrew);
     EXPECT_EQ(s[k].tool, ToolKind::kScrewdriver);
     expect_direction(s[k], Vector3::UnitZ());
-    EXPECT_DOUBLE_EQ(s[k].travel, 0.008);   // thread_length
+    EXPECT_DOUBLE_EQ(s[k].travel, 0.008);  // thread_length
     EXPECT_DOUBLE_EQ(s[k].pitch, 0.0007);
     EXPECT_NEAR(s[k].clear_travel, 0.058, 1e-12);  // 50 mm block + 8 mm thread
     EXPECT_EQ(s[k + 1].mp, Mp::kPut);
@@ -181,7 +181,7 @@ TEST(ScenarioPlan, PegIsPulledOutOfItsBore) {
   expect_direction(s[0], Vector3::UnitZ());
   const auto& as = p.assembly.steps;
   ASSERT_EQ(as.size(), 2u);
-  EXPECT_EQ(as[0].mp, Mp::kPut);  // taken from storage
+  EXPECT_EQ(as[0].mp, Mp::kPut);   // taken from storage
   EXPECT_EQ(as[1].mp, Mp::kPull);  // inserted
   expect_direction(as[1], -Vector3::UnitZ());
 }
@@ -243,7 +243,8 @@ TEST(Observations, DisplacedBaseTiltsThePullDirection) {
   const TaskPlan p = TaskPlanner().plan(a, o);
   ASSERT_EQ(p.disassembly.steps.size(), 2u);
   EXPECT_EQ(p.disassembly.steps[0].mp, Mp::kPull);
-  EXPECT_LT((p.disassembly.steps[0].direction_W - Vector3(0, -0.5, std::sqrt(3) / 2)).norm(), 1e-12);
+  EXPECT_LT((p.disassembly.steps[0].direction_W - Vector3(0, -0.5, std::sqrt(3) / 2)).norm(),
+            1e-12);
 }
 
 // The interpreter's "replan around": screw_1 will not turn. Everything else that can come out
@@ -283,8 +284,8 @@ TEST(Replan, FromAStateWithScrewsRemoved) {
 }
 
 TEST(PlanningErrors, InterlockedAssemblyNamesComponentsAndContacts) {
-  const model::Assembly a = model::load_assembly(std::filesystem::path(MAINTBOT_TEST_DATA_DIR) /
-                                                 "interlocked.yaml");
+  const model::Assembly a =
+      model::load_assembly(std::filesystem::path(MAINTBOT_TEST_DATA_DIR) / "interlocked.yaml");
   const TaskPlan p = TaskPlanner().plan(a);
   EXPECT_FALSE(p.complete());
   EXPECT_TRUE(p.disassembly.steps.empty());

@@ -1,12 +1,12 @@
 // The sampled sphere S: lattice size, unit norms, uniformity against analytic cap areas, and the
 // exact contact directions added once.
+#include "maintbot/planning/sphere.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 #include <vector>
-
-#include "maintbot/planning/sphere.hpp"
 
 namespace maintbot::planning {
 namespace {

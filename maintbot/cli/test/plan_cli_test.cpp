@@ -1,0 +1,91 @@
+// `maintbot plan`: both plans with tools and directions, sdof and timing as one JSON document;
+// a readable text plan; interlocked assemblies exit 2 naming components and contacts.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "maintbot/cli/commands.hpp"
+
+namespace maintbot::cli {
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result run(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = run_cli(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+// Fig. 11's valve task: screws with the screwdriver, then the hose and the block with the
+// gripper; the assembly plan the reverse, directions negated.
+TEST(PlanCli, ValveJsonHasBothPlansWithToolsAndDirections) {
+  const Result r = run({"plan", "valve", "--json"});
+  ASSERT_EQ(r.code, kSuccess) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& d = j["disassembly"];
+  ASSERT_EQ(d.size(), 8u);
+  for (int k : {0, 2}) {
+    EXPECT_EQ(d[k]["mp"], "twist");
+    EXPECT_EQ(d[k]["tool"], "screwdriver");
+    EXPECT_THAT(d[k]["component"].get<std::string>(), ::testing::StartsWith("screw_"));
+    EXPECT_EQ(d[k]["direction"], nlohmann::json({0.0, 0.0, 1.0}));
+    EXPECT_EQ(d[k + 1]["mp"], "put");
+  }
+  EXPECT_EQ(d[4]["mp"], "pull");
+  EXPECT_EQ(d[4]["component"], "hose");
+  EXPECT_EQ(d[4]["tool"], "gripper");
+  EXPECT_EQ(d[6]["mp"], "move");
+  EXPECT_EQ(d[6]["component"], "valve");
+  const nlohmann::json& a = j["assembly"];
+  ASSERT_EQ(a.size(), 8u);
+  EXPECT_EQ(a[0]["component"], "valve");
+  EXPECT_EQ(a[7]["mp"], "twist");
+  EXPECT_EQ(a[7]["direction"][2].get<double>(), -1.0);
+  EXPECT_EQ(j["sdof"]["valve"], "fix");
+  EXPECT_EQ(j["sdof"]["screw_1"], "rot");
+  EXPECT_EQ(j["sdof"]["hose"], "lin");
+  EXPECT_EQ(j["sdof"]["manifold"], "fix");
+  EXPECT_GE(j["planning_time_ms"].get<double>(), 0.0);
+  EXPECT_EQ(j["mp_count"], 16);
+}
+
+TEST(PlanCli, TextPlanIsReadable) {
+  const Result r = run({"plan", "panel"});
+  ASSERT_EQ(r.code, kSuccess) << r.err;
+  EXPECT_THAT(r.out, ::testing::HasSubstr("plan 'panel'"));
+  EXPECT_THAT(r.out, ::testing::HasSubstr("disassembly (6 MP)"));
+  EXPECT_THAT(r.out, ::testing::HasSubstr("assembly (6 MP)"));
+  EXPECT_THAT(r.out, ::testing::HasSubstr("plate            fix"));
+  EXPECT_THAT(r.out, ::testing::HasSubstr("twist screw_"));
+}
+
+TEST(PlanCli, InterlockedAssemblyExitsTwoNamingComponentsAndContacts) {
+  const Result r = run(
+      {"plan", std::string(MAINTBOT_SOURCE_DIR) + "/maintbot/planning/test/data/interlocked.yaml",
+       "--json"});
+  EXPECT_EQ(r.code, kBadInput);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_THAT(r.err, ::testing::HasSubstr("interlocked assembly"));
+  for (const char* s : {"plate_a", "plate_b", "a_tab_over_b", "b_tab_over_a"}) {
+    EXPECT_THAT(r.err, ::testing::HasSubstr(s));
+  }
+}
+
+TEST(PlanCli, BadInputExitsTwo) {
+  EXPECT_EQ(run({"plan"}).code, kBadInput);
+  EXPECT_EQ(run({"plan", "no_such_scenario"}).code, kBadInput);
+  const Result r = run({"plan", std::string(MAINTBOT_TEST_DATA_DIR) + "/unknown_key.yaml"});
+  EXPECT_EQ(r.code, kBadInput);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("unknown key"));
+}
+
+}  // namespace
+}  // namespace maintbot::cli
