@@ -1,9 +1,9 @@
 #include "maintbot/cli/commands.hpp"
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -169,8 +169,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     out << app.help("", CLI::AppFormatMode::All);
     return kSuccess;
   } catch (const CLI::ParseError& e) {
-    err << "maintbot: " << e.what() << "\n"
-        << "run 'maintbot --help' for the usage\n";
+    err << "maintbot: " << e.what() << "\n" << "run 'maintbot --help' for the usage\n";
     return kBadInput;
   }
 
