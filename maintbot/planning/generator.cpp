@@ -106,9 +106,11 @@ class Builder {
     return c;
   }
 
-  // A screw through `upper` (whose top feature is upper_top) into `lower`, at world xy offset.
-  void screw(std::size_t upper, std::size_t upper_top, std::size_t lower, const Vector3& p_W) {
-    const Vector3 p_top_upper = p_W;  // on upper's top surface
+  // A screw through `upper` (whose top feature is upper_top) into `lower`; p_top_upper is where
+  // its axis meets upper's top surface.
+  void screw(std::size_t upper, std::size_t upper_top, std::size_t lower,
+             const Vector3& p_top_upper) {
+    const Vector3& p_W = p_top_upper;
     const double upper_height = p_top_upper.z() - (position(upper).z() - height(upper) / 2);
     const Vector3 p_lower_top = p_top_upper - Vector3(0, 0, upper_height);
     const std::size_t thread = add_axis(lower, fmt::format("thread_{}", data_.components.size()),
@@ -191,10 +193,9 @@ class Layout {
  public:
   explicit Layout(double origin_x) : origin_x_(origin_x) {}
   Vector3 next() {
-    const Vector3 p(origin_x_ + 0.1 * static_cast<double>(i_ / kRows),
-                    0.1 * static_cast<double>(i_ % kRows), 0.0);
+    const std::size_t column = i_ / kRows, row = i_ % kRows;  // whole cells, no fraction
     ++i_;
-    return p;
+    return {origin_x_ + 0.1 * static_cast<double>(column), 0.1 * static_cast<double>(row), 0.0};
   }
 
  private:

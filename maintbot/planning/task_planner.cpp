@@ -100,7 +100,7 @@ std::string describe_blockage(const model::Assembly& assembly, const TaskPlan& p
   return text;
 }
 
-TaskPlanner::TaskPlanner(PlannerOptions options) : options_(std::move(options)) {
+TaskPlanner::TaskPlanner(PlannerOptions options) : options_(options) {
   if (options_.samples == 0) throw std::invalid_argument("PlannerOptions::samples must be > 0");
 }
 
