@@ -1,5 +1,5 @@
 maintbot_module(experiments
-  SOURCES metrics.cpp
-  DEPS maintbot::skills
+  SOURCES metrics.cpp profile.cpp sim_executor.cpp
+  DEPS maintbot::skills maintbot::control maintbot::robot
   PRIVATE_DEPS fmt::fmt)
-maintbot_module_tests(experiments)
+maintbot_module_tests(experiments DEPS maintbot::sim)

@@ -323,9 +323,12 @@ void add_tool(std::string& world, std::string& equality, std::string& actuators,
   for (const double s : {1.0, -1.0}) {
     const Vector3 p_W =
         X_WK * Vector3(0.0, s * rail_y, base_z) - Vector3(0.0, 0.0, 0.5 * housing_bottom_W);
+    // The rails turn with the parked tool (its rack yaw), so they stay under the housing.
+    const Eigen::Quaterniond q_WK(X_WK.linear());
     world += fmt::format(
-        R"(<geom name="rack_{}_{}" type="box" size="{:.9g} {:.9g} {:.9g}" pos="{}" class="cell" rgba="0.4 0.4 0.4 1"/>)",
-        tool.name, s > 0 ? "a" : "b", housing[0], kRailHalfWidth, 0.5 * housing_bottom_W, vec(p_W));
+        R"(<geom name="rack_{}_{}" type="box" size="{:.9g} {:.9g} {:.9g}" pos="{}" quat="{:.9g} {:.9g} {:.9g} {:.9g}" class="cell" rgba="0.4 0.4 0.4 1"/>)",
+        tool.name, s > 0 ? "a" : "b", housing[0], kRailHalfWidth, 0.5 * housing_bottom_W, vec(p_W),
+        q_WK.w(), q_WK.x(), q_WK.y(), q_WK.z());
   }
   // Mount weld: the coupling face K on the flange face (site flange_site, 0.02 m above the
   // flange body origin in lwa4p.xml).

@@ -214,7 +214,7 @@ class Session {
     ap.hm.frame = TaskFrame::kWorld;
     ap.hm.control = all_axes(ControlMode::kPos);
     ap.hm.X_WG = a_.tools()[tool].X_WR;
-    ap.tau = {tool, get ? ToolCmd::kAttach : ToolCmd::kDetach, 0.0, true};
+    ap.tau = {tool, get ? ToolCmd::kAttach : ToolCmd::kDetach, 0.0, true, 0.0};
     ap.lambda.success = {tool_done()};
     ap.lambda.failure = {tool_fault()};
     ap.lambda.timeout = p_.timeout_rough + p_.timeout_tool;
@@ -254,7 +254,7 @@ class Session {
     SkillPrimitive ap = base(ApKind::kProcess, std::move(name), std::move(rule), c);
     ap.hm.frame = TaskFrame::kTcp;
     ap.hm.X_WG = world_.robot.X_WT;
-    ap.tau = {tool, cmd, value, false};
+    ap.tau = {tool, cmd, value, false, 0.0};
     ap.lambda.success = {tool_done()};
     ap.lambda.failure = {tool_fault()};
     ap.lambda.timeout = p_.timeout_tool;
@@ -463,7 +463,7 @@ class Session {
     }
     SkillPrimitive ap = contact(ApKind::kGetObj, "getObj", X_WG, p_.place_force,
                                 p_.approach_distance + 0.01, c, "(14) MP in assemblySequence");
-    ap.tau = {tool, ToolCmd::kClose, 0.0, true};
+    ap.tau = {tool, ToolCmd::kClose, 0.0, true, 0.0};
     return exec(ap, Phase::kGetObj, failure);
   }
 
@@ -530,7 +530,9 @@ class Session {
         }
         SkillPrimitive turn = contact(ApKind::kProcess, "turn", translated(X_start, out * step.travel),
                                       p_.follow_force, 0.0, c, rule);
-        turn.tau = {tool, ToolCmd::kUnscrew, torque, false};
+        // Half a turn beyond the thread's length makes sure it has run out.
+        turn.tau = {tool, ToolCmd::kUnscrew, torque, false,
+                    2.0 * std::numbers::pi * (turns + 0.5)};
         turn.lambda.success = {tool_done()};
         turn.lambda.failure = {tool_fault()};
         turn.lambda.timeout = 2.0 * turns * 2.0 * std::numbers::pi / p_.turn_rate + 5.0;
@@ -558,7 +560,7 @@ class Session {
         return false;
       }
       SkillPrimitive turn = contact(ApKind::kProcess, "turn", X_target, p_.follow_force, 0.0, c, rule);
-      turn.tau = {tool, ToolCmd::kScrew, torque, false};
+      turn.tau = {tool, ToolCmd::kScrew, torque, false, 0.0};
       turn.lambda.success = {tool_done()};
       turn.lambda.failure = {tool_fault()};
       turn.lambda.timeout = 2.0 * turns * 2.0 * std::numbers::pi / p_.turn_rate + 5.0;
@@ -604,7 +606,7 @@ class Session {
       turn.hm.control = force_along_z();
       turn.hm.F_des[kZ] = p_.follow_force;
       turn.hm.X_WG = rotated_about_tool_z(translated(world_.robot.X_WT, out * rise), sign * angle);
-      turn.tau = {tool, cmd, sign * p_.turn_stroke, false};
+      turn.tau = {tool, cmd, sign * p_.turn_stroke, false, 0.0};
       turn.lambda.success = {tool_done()};
       turn.lambda.failure = {tool_fault()};
       turn.lambda.timeout = p_.timeout_contact;
@@ -641,7 +643,7 @@ class Session {
     }
     SkillPrimitive ap = contact(ApKind::kPutObj, "putObj", X_WG, p_.place_force,
                                 p_.approach_distance + 0.01, c, "(13) C_{i+1} != C_i");
-    ap.tau = {tool, ToolCmd::kOpen, 0.0, true};
+    ap.tau = {tool, ToolCmd::kOpen, 0.0, true, 0.0};
     if (!exec(ap, Phase::kPut, failure)) return false;
     SkillPrimitive release = rough_pos(X_pre, c, "(11) p_g != p_robot");
     release.kind = ApKind::kRelease;

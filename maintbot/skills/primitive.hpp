@@ -60,6 +60,7 @@ struct ToolCommand {
   // false: the command runs while the hybrid move runs (turning a screw); true: it is issued
   // once the move's stop condition holds (attach at the rack, open after placing).
   bool at_end = false;
+  double angle = 0.0;  // rad the screwdriver turns (unscrewing: the thread's turns); 0 = until seated
 };
 
 // One sensor predicate of a stop condition.

@@ -1,0 +1,50 @@
+#include "maintbot/experiments/profile.hpp"
+
+#include "maintbot/core/error.hpp"
+
+namespace maintbot::experiments {
+
+ExecutionProfile make_profile(std::string_view name) {
+  ExecutionProfile p;
+  p.name = std::string(name);
+  control::SwitchingControllerParams& c = p.controller;
+  if (name == "paper") {
+    // Section VI: 50 Hz main controller, admittance m = 5, d = 250, c = 500, IBVS k = 0.125.
+    p.control_period = 0.02;
+    c.ibvs.gain = 0.125;
+    c.position.gain_linear = 1.0;
+    c.position.gain_angular = 1.0;
+    c.position.max_linear_velocity = 0.10;
+    c.position.max_angular_velocity = 0.5;
+    c.position.max_linear_acceleration = 0.5;
+    c.position.max_angular_acceleration = 2.0;
+    p.screwdriver_speed = 3.0;
+  } else if (name == "fast") {
+    // The same laws at 1 kHz; a stiffer admittance (faster approach at the same forces) and a
+    // higher visual-servoing gain, which the 20 Hz camera and the 1 kHz loop keep stable.
+    p.control_period = 0.001;
+    c.admittance.mass = Vector6::Constant(1.0);
+    c.admittance.damping = Vector6::Constant(60.0);
+    c.admittance.stiffness = Vector6::Constant(200.0);
+    c.ibvs.gain = 1.5;
+    c.position.gain_linear = 4.0;
+    c.position.gain_angular = 4.0;
+    c.position.max_linear_velocity = 0.40;
+    c.position.max_angular_velocity = 1.5;
+    c.position.max_linear_acceleration = 2.0;
+    c.position.max_angular_acceleration = 8.0;
+    c.safety.max_linear_velocity = 0.45;
+    c.safety.max_angular_velocity = 1.8;
+    c.safety.max_joint_state_age = 0.01;
+    c.safety.max_wrench_age = 0.01;
+    p.screwdriver_speed = 12.0;
+    p.skills.turn_rate = 12.0;
+  } else {
+    throw InputError({}, "unknown profile '" + std::string(name) + "' (expected paper or fast)",
+                     std::string(name));
+  }
+  c.period = p.control_period;
+  return p;
+}
+
+}  // namespace maintbot::experiments

@@ -1,0 +1,569 @@
+#include "maintbot/experiments/sim_executor.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "maintbot/control/admittance_controller.hpp"
+
+namespace maintbot::experiments {
+namespace {
+
+using skills::ApKind;
+using skills::ApResult;
+using skills::ControlMode;
+using skills::Predicate;
+using skills::PredicateKind;
+using skills::SkillPrimitive;
+using skills::ToolCmd;
+using Signal = skills::ApResult::Signal;
+
+control::TaskFrame to_control(skills::TaskFrame frame) {
+  switch (frame) {
+    case skills::TaskFrame::kWorld: return control::TaskFrame::kWorld;
+    case skills::TaskFrame::kTcp: return control::TaskFrame::kTcp;
+    case skills::TaskFrame::kTool: return control::TaskFrame::kTool;
+    case skills::TaskFrame::kRgbd: return control::TaskFrame::kRgbd;
+  }
+  return control::TaskFrame::kWorld;
+}
+
+control::AxisControl to_control(ControlMode mode) {
+  switch (mode) {
+    case ControlMode::kFtc: return control::AxisControl::kForce;
+    case ControlMode::kVsc: return control::AxisControl::kVisual;
+    case ControlMode::kNone:
+    case ControlMode::kPos: break;
+  }
+  return control::AxisControl::kPosition;
+}
+
+bool is_tool_predicate(const Predicate& p) {
+  return p.kind == PredicateKind::kToolDone || p.kind == PredicateKind::kToolFault;
+}
+
+Pose about_z(const Pose& X, double angle) {
+  Pose Y = X;
+  Y.linear() = X.linear() * Eigen::AngleAxisd(angle, Vector3::UnitZ()).toRotationMatrix();
+  return Y;
+}
+
+Pose translated(const Pose& X, const Vector3& d) {
+  Pose Y = X;
+  Y.translation() += d;
+  return Y;
+}
+
+// The highest point of the work piece, tools and storage, so transfers pass above all of it.
+double top_of_cell(const model::Assembly& a) {
+  double top = 0.0;
+  for (std::size_t i = 0; i < a.components().size(); ++i) {
+    const model::Shape& s = a.component(i).shape;
+    const double half = s.type == model::ShapeType::kBox ? 0.5 * s.box_size.norm()
+                                                          : std::hypot(s.radius, 0.5 * s.length);
+    top = std::max(top, a.X_WC(i).translation().z() + half);
+  }
+  return top;
+}
+
+}  // namespace
+
+SimExecutor::SimExecutor(const model::Assembly& assembly, robot::RobotInterface& robot,
+                         ExecutionProfile profile, std::vector<Pose> tool_coupling_offsets)
+    : assembly_(assembly),
+      robot_(robot),
+      profile_(std::move(profile)),
+      X_KT_(std::move(tool_coupling_offsets)) {
+  if (X_KT_.size() != assembly_.tools().size()) {
+    throw ScenarioError("one coupling offset per tool is needed");
+  }
+  for (const std::string& name : robot_.component_names()) {
+    const auto index = assembly_.find_component(name);
+    component_of_robot_.push_back(index ? static_cast<int>(*index) : -1);
+  }
+  J_.resize(6, robot_.kinematics().dof());
+  profile_.safe_height = std::max(profile_.safe_height, top_of_cell(assembly_) + 0.12);
+  read_state();
+}
+
+void SimExecutor::read_state() {
+  robot_.read_joint_state(joints_);
+}
+
+Pose SimExecutor::tcp_pose() const { return robot_.tcp_pose(); }
+
+void SimExecutor::step_period(const Eigen::Matrix<double, 6, 1>& qd) {
+  (void)robot_.command_joint_velocity(qd);
+  const int steps =
+      std::max(1, static_cast<int>(std::lround(profile_.control_period / robot_.control_period_s())));
+  for (int i = 0; i < steps; ++i) robot_.step();
+}
+
+std::optional<std::size_t> SimExecutor::mounted_tool_index() const {
+  const std::string name = robot_.tool_status().mounted_tool;
+  if (name.empty()) return std::nullopt;
+  return assembly_.find_tool(name);
+}
+
+std::optional<std::size_t> SimExecutor::held_index() const {
+  const int held = robot_.tool_status().held_component;
+  if (held < 0 || held >= static_cast<int>(component_of_robot_.size())) return std::nullopt;
+  const int c = component_of_robot_[static_cast<std::size_t>(held)];
+  if (c < 0) return std::nullopt;
+  return static_cast<std::size_t>(c);
+}
+
+std::vector<Pose> SimExecutor::via_points(const Pose& X_WT, const Pose& X_WG) const {
+  std::vector<Pose> via;
+  const Vector3 a = X_WT.translation(), b = X_WG.translation();
+  const double horizontal = (b - a).head<2>().norm();
+  if (horizontal > 0.03) {
+    const double z = std::max({profile_.safe_height, a.z(), b.z()});
+    if (z - a.z() > 0.01) via.push_back(translated(X_WT, Vector3(0, 0, z - a.z())));
+    Pose above = X_WG;
+    above.translation().z() = z;
+    via.push_back(above);
+  }
+  via.push_back(X_WG);
+  return via;
+}
+
+bool SimExecutor::issue_tool(const SkillPrimitive& ap, std::string& detail) {
+  robot::ToolCommand cmd;
+  const bool screwdriver =
+      ap.tau.tool && assembly_.tools()[*ap.tau.tool].kind == model::ToolKind::kScrewdriver;
+  switch (ap.tau.cmd) {
+    case ToolCmd::kAttach:
+      cmd.action = robot::ToolAction::kAttach;
+      cmd.tool = assembly_.tools()[*ap.tau.tool].name;
+      break;
+    case ToolCmd::kDetach: cmd.action = robot::ToolAction::kRelease; break;
+    case ToolCmd::kOpen:
+      cmd.action = screwdriver ? robot::ToolAction::kDisengage : robot::ToolAction::kOpenGripper;
+      break;
+    case ToolCmd::kClose:
+      if (screwdriver) {
+        // Picking a screw with the bit: a short low-torque turn engages the head.
+        cmd.action = robot::ToolAction::kTurn;
+        cmd.direction = robot::TurnDirection::kTighten;
+        cmd.speed_rad_s = 2.0;
+        cmd.torque_limit_nm = 0.05;
+        cmd.angle_rad = 0.3;
+      } else {
+        cmd.action = robot::ToolAction::kCloseGripper;
+      }
+      break;
+    case ToolCmd::kUnscrew:
+    case ToolCmd::kScrew:
+      cmd.action = robot::ToolAction::kTurn;
+      cmd.direction = ap.tau.cmd == ToolCmd::kUnscrew ? robot::TurnDirection::kLoosen
+                                                      : robot::TurnDirection::kTighten;
+      cmd.speed_rad_s = profile_.screwdriver_speed;
+      cmd.torque_limit_nm = ap.tau.value;
+      cmd.angle_rad = ap.tau.angle;
+      break;
+    case ToolCmd::kTurnOut:
+    case ToolCmd::kTurnIn:
+    case ToolCmd::kCalibrate:
+    case ToolCmd::kNone: return true;  // wrist motion or nothing for the tool
+  }
+  if (robot_.command_tool(cmd) == robot::CommandResult::kRejected) {
+    detail = robot_.tool_status().message;
+    return false;
+  }
+  return true;
+}
+
+std::optional<robot::VectorX> SimExecutor::solve_ik(const Pose& X_WG) const {
+  const robot::Kinematics& kin = robot_.kinematics();
+  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+  const robot::JointLimits& limits = kin.limits();
+  robot::VectorX q = joints_.q;
+  robot::Matrix6X J(6, kin.dof());
+  for (int iteration = 0; iteration < 80; ++iteration) {
+    const Vector6 e = pose_error(kin.forward(q, X_LT), X_WG);
+    if (e.head<3>().norm() < 1e-4 && e.tail<3>().norm() < 1e-3) return q;
+    kin.jacobian(q, X_LT, J);
+    const Matrix6 JJt = J * J.transpose() + 1e-4 * Matrix6::Identity();
+    robot::VectorX dq = J.transpose() * JJt.ldlt().solve(e);
+    const double step = dq.cwiseAbs().maxCoeff();
+    if (step > 0.3) dq *= 0.3 / step;
+    q = (q + dq).cwiseMax(limits.lower).cwiseMin(limits.upper);
+  }
+  return std::nullopt;
+}
+
+double SimExecutor::choose_tool_symmetry(const Pose& X_WG) const {
+  const std::optional<std::size_t> tool = mounted_tool_index();
+  if (!tool) return 0.0;
+  const int order = assembly_.tools()[*tool].kind == model::ToolKind::kScrewdriver ? 12 : 2;
+  const robot::JointLimits& limits = robot_.kinematics().limits();
+  double best_phi = phi_, best_margin = -1e9;
+  for (int k = 0; k < order; ++k) {
+    const double phi = 2.0 * std::numbers::pi * k / order;
+    const std::optional<robot::VectorX> q = solve_ik(about_z(X_WG, phi));
+    if (!q) continue;
+    const double margin = std::min((*q - limits.lower).minCoeff(), (limits.upper - *q).minCoeff());
+    if (margin > best_margin + 1e-6) {
+      best_margin = margin;
+      best_phi = phi;
+    }
+  }
+  return best_phi;
+}
+
+ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState& world) {
+  ApResult result;
+  read_state();
+  const robot::Kinematics& kin = robot_.kinematics();
+  const Pose X_FT = robot_.tool_status().X_FT;
+  const Pose X_WF = kin.forward(joints_.q, robot::ArmFrame::kFlange);
+  const Pose X_WT0 = X_WF * X_FT;
+  Pose X_TC = X_WT0.inverse() * robot_.camera_pose();
+  X_TC.linear() = Eigen::Quaterniond(X_TC.linear()).normalized().toRotationMatrix();
+
+  control::SwitchingControllerParams params = profile_.controller;
+  params.X_TC = X_TC;
+  params.X_TS = Pose::Identity();  // the wrench is handed over in T (see run_move)
+  params.X_TL = Pose::Identity();
+  // Force/torque tare before a contact move, unless the previous AP ended in contact: then its
+  // bias stays (configure() clears it).
+  const control::ForceTorqueBias bias = controller_.wrench_bias();
+  controller_.configure(params);
+  if (in_contact_) controller_.wrench_bias() = bias;
+  const bool force_axes = skills::uses_mode(ap.hm.control, ControlMode::kFtc);
+  const bool tool_only = !skills::moves(ap.hm.control);
+
+  // Keep the tool's symmetry turn while holding a part with the gripper (the part turns with
+  // it) and through strokes relative to the current pose; choose it afresh otherwise.
+  const bool relative = ap.tau.cmd == ToolCmd::kTurnOut || ap.tau.cmd == ToolCmd::kTurnIn ||
+                        ap.name == "rotate_back" || !skills::moves(ap.hm.control);
+  const std::optional<std::size_t> mounted = mounted_tool_index();
+  const bool gripper_holding = mounted &&
+                               assembly_.tools()[*mounted].kind == model::ToolKind::kGripper &&
+                               robot_.tool_status().held_component >= 0;
+  if (ap.kind == ApKind::kGetTool || ap.kind == ApKind::kPutTool || !mounted) {
+    phi_ = 0.0;
+  } else if (!relative && !gripper_holding) {
+    phi_ = choose_tool_symmetry(ap.hm.X_WG);
+  }
+
+  control::HybridMove hm;
+  hm.frame = to_control(ap.hm.frame);
+  for (std::size_t i = 0; i < 6; ++i) hm.axes[i] = to_control(ap.hm.control[i]);
+  hm.X_WG = about_z(ap.hm.X_WG, phi_);
+  hm.F_des_K = ap.hm.F_des;
+
+  std::vector<Predicate> success, tool_success;
+  for (const Predicate& p : ap.lambda.success) {
+    (is_tool_predicate(p) ? tool_success : success).push_back(p);
+  }
+  const double deadline = now() + ap.lambda.timeout;
+  std::string detail;
+  Signal signal = Signal::kNone;
+  in_contact_ = false;
+
+  const bool transfer = ap.kind == ApKind::kRoughPos || ap.kind == ApKind::kRelease ||
+                        ap.kind == ApKind::kGetTool || ap.kind == ApKind::kPutTool;
+  if (ap.kind == ApKind::kGetTool || ap.kind == ApKind::kPutTool) {
+    // The flange meets the tool's coupling from above.
+    const std::size_t tool = *ap.tau.tool;
+    Pose X_WG = assembly_.tools()[tool].X_WR;
+    if (ap.kind == ApKind::kGetTool) X_WG = X_WG * X_KT_[tool].inverse() * X_FT;
+    std::vector<Pose> path = via_points(X_WT0, translated(X_WG, Vector3(0, 0, 0.08)));
+    path.push_back(X_WG);
+    for (std::size_t k = 0; k < path.size() && signal == Signal::kNone; ++k) {
+      hm.X_WG = path[k];
+      Predicate reached{PredicateKind::kPoseReached, 2, 0.0,
+                        k + 1 == path.size() ? profile_.skills.position_tolerance : profile_.via_tolerance,
+                        k + 1 == path.size() ? 0.01 : 0.05};
+      signal = run_move(ap, hm, {reached}, false, {}, deadline, false, result.times, detail);
+    }
+    if (signal == Signal::kNone) {
+      if (!issue_tool(ap, detail)) {
+        signal = Signal::kToolChangerFault;
+      } else {
+        hm.X_WG = tcp_pose();
+        signal = run_move(ap, hm, {}, false, {}, deadline, true, result.times, detail);
+        if (signal != Signal::kNone) signal = Signal::kToolChangerFault;
+      }
+    }
+    if (signal == Signal::kNone && ap.kind == ApKind::kPutTool) {
+      // Leave the parked tool upwards.
+      hm.X_WG = translated(robot_.tcp_pose(), Vector3(0, 0, 0.08));
+      const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, profile_.via_tolerance, 0.05};
+      signal = run_move(ap, hm, {reached}, false, {}, deadline, false, result.times, detail);
+    }
+  } else if (transfer) {
+    const std::vector<Pose> path = via_points(X_WT0, hm.X_WG);
+    for (std::size_t k = 0; k < path.size() && signal == Signal::kNone; ++k) {
+      hm.X_WG = path[k];
+      std::vector<Predicate> s = success;
+      if (k + 1 < path.size()) {
+        s = {{PredicateKind::kPoseReached, 2, 0.0, profile_.via_tolerance, 0.05}};
+      }
+      signal = run_move(ap, hm, s, false, ap.lambda.failure, deadline, false, result.times, detail);
+    }
+  } else {
+    if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component) {
+      // Desired features: the markers seen from the pre-pose with the real camera mount.
+      const model::CameraIntrinsics& K = assembly_.camera();
+      const Pose X_CamC = (hm.X_WG * X_TC).inverse() * world.objects[*ap.hm.vsc_component].X_WC;
+      for (const Vector3& m : assembly_.component(*ap.hm.vsc_component).markers_C) {
+        const Vector3 p = X_CamC * m;
+        control::PointFeature f;
+        f.s = Eigen::Vector2d(p.x() / p.z(), p.y() / p.z());
+        f.depth = p.z();
+        hm.desired_features.push_back(f);
+        (void)K;
+      }
+    }
+    if (!ap.tau.at_end && ap.tau.cmd != ToolCmd::kNone && !issue_tool(ap, detail)) {
+      signal = Signal::kToolChangerFault;
+    }
+    const bool turning = ap.tau.cmd == ToolCmd::kUnscrew || ap.tau.cmd == ToolCmd::kScrew;
+    const bool wrist_stroke = ap.tau.cmd == ToolCmd::kTurnOut || ap.tau.cmd == ToolCmd::kTurnIn;
+    if (signal == Signal::kNone) {
+      if (wrist_stroke) {
+        // Gripper turning stroke: the wrist turns to the AP's goal; the thread follows.
+        const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, 0.002, 0.01};
+        signal = run_move(ap, hm, {reached}, false, {}, deadline, false, result.times, detail);
+        turned_ += std::abs(ap.tau.value) > 0 ? rotation_angle(X_WT0, robot_.tcp_pose()) : 0.0;
+      } else {
+        const bool wait_tool = tool_only || turning || !tool_success.empty();
+        signal = run_move(ap, hm, success, ap.lambda.all_of, ap.lambda.failure, deadline,
+                          wait_tool && success.empty(), result.times, detail);
+      }
+    }
+    if (signal == Signal::kNone && ap.tau.at_end) {
+      if (!issue_tool(ap, detail)) {
+        signal = ap.tau.cmd == ToolCmd::kAttach ? Signal::kToolChangerFault : Signal::kGraspLost;
+      } else {
+        hm.axes.fill(control::AxisControl::kPosition);
+        hm.X_WG = robot_.tcp_pose();
+        signal = run_move(ap, hm, {}, false, {}, deadline, true, result.times, detail);
+      }
+    }
+    if (signal == Signal::kNone && turning) result.process_done = true;
+    if (wrist_stroke) {
+      double thread_angle = 0.0;
+      for (std::size_t k : assembly_.contacts_of(*ap.component)) {
+        const model::Contact& c = assembly_.contact(k);
+        if (c.type == model::ContactType::kScrewed) {
+          thread_angle = 2.0 * std::numbers::pi * c.thread_length / c.pitch;
+        }
+      }
+      result.process_done = turned_ >= thread_angle - 0.05;
+      if (result.process_done) turned_ = 0.0;
+    }
+    in_contact_ = signal == Signal::kNone && force_axes && ap.kind != ApKind::kPutObj &&
+                  ap.kind != ApKind::kGetObj && ap.tau.cmd != ToolCmd::kOpen;
+  }
+  // Stop the arm.
+  step_period(Eigen::Matrix<double, 6, 1>::Zero());
+
+  result.outcome = signal == Signal::kNone ? skills::ApOutcome::kSuccess
+                                           : skills::ApOutcome::kFailed;
+  result.signal = signal;
+  result.detail = detail;
+  result.X_WT = about_z(robot_.tcp_pose(), -phi_);
+  result.mounted_tool = mounted_tool_index();
+  result.held_object = held_index();
+  if (ap.tau.cmd == ToolCmd::kClose && !result.held_object && signal == Signal::kNone) {
+    result.outcome = skills::ApOutcome::kFailed;
+    result.signal = Signal::kGraspLost;
+    result.detail = "the tool closed on nothing";
+  }
+  return result;
+}
+
+Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove& hm,
+                             const std::vector<Predicate>& success, bool all_of,
+                             const std::vector<Predicate>& failure, double deadline,
+                             bool wait_for_tool, skills::ModeTimes& times, std::string& detail) {
+  controller_.set_move(hm);
+  const robot::Kinematics& kin = robot_.kinematics();
+  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+  const Pose X_LS = kin.frame_on_last_link(robot::ArmFrame::kForceTorque);
+  const robot::CameraIntrinsics& K = robot_.camera_intrinsics();
+  const bool vsc = std::any_of(hm.axes.begin(), hm.axes.end(),
+                               [](auto a) { return a == control::AxisControl::kVisual; });
+  const bool ftc = std::any_of(hm.axes.begin(), hm.axes.end(),
+                               [](auto a) { return a == control::AxisControl::kForce; });
+  const bool moving = !(success.empty() && wait_for_tool);
+  const std::optional<std::size_t> vsc_component = ap.hm.vsc_component;
+  read_state();
+  const Vector3 p_start = (kin.forward(joints_.q, X_LT)).translation();
+  const int held_at_start = robot_.tool_status().held_component;
+  double peak_force = 0.0;
+  int settled_frames = 0;
+  std::uint64_t last_sequence = 0;
+  double features_missing_since = -1.0;
+  control::ControllerInput in;
+  control::ControllerOutput out;
+  CycleSample sample;
+  // A few unloaded samples for the tare, taken standing still.
+  if (controller_.wrench_bias().sample_count() == 0) {
+    for (int i = 0; i < 10; ++i) {
+      read_state();
+      const Pose X_WT = kin.forward(joints_.q, X_LT);
+      const Pose X_WS = kin.forward(joints_.q, X_LS);
+      const Wrench F_T = -control::transform_wrench(X_WS.inverse() * X_WT, robot_.wrist_wrench());
+      controller_.wrench_bias().add_sample(F_T);
+      robot_.step();
+      times.idle += robot_.control_period_s();
+    }
+  }
+  while (true) {
+    read_state();
+    const double t = now();
+    const Pose X_WT = kin.forward(joints_.q, X_LT);
+    kin.jacobian(joints_.q, X_LT, J_);
+    const Pose X_WS = kin.forward(joints_.q, X_LS);
+    in.time = t;
+    in.q = joints_.q;
+    in.joint_state_stamp = t;
+    in.X_WT = X_WT;
+    in.J = J_;
+    // The robot reports what the tool side exerts on the sensor; the controller wants what the
+    // tool exerts on its environment (pressing along +z reads +f_z): the opposite, in T.
+    in.F_S = -control::transform_wrench(X_WS.inverse() * X_WT, robot_.wrist_wrench());
+    in.wrench_stamp = t;
+    double feature_error = 0.0;
+    if (vsc && vsc_component && robot_.read_camera(frame_)) {
+      in.features = {};
+      control::FeatureSet desired;
+      int matched = 0;
+      for (std::size_t k = 0; k < hm.desired_features.count; ++k) {
+        for (const robot::ImagePoint& p : frame_.points) {
+          const int c = p.component >= 0 ? component_of_robot_[static_cast<std::size_t>(p.component)]
+                                         : -1;
+          if (c != static_cast<int>(*vsc_component) || p.marker != static_cast<int>(k)) continue;
+          control::PointFeature f;
+          f.s = Eigen::Vector2d((p.uv.x() - K.cx) / K.fx, (p.uv.y() - K.cy) / K.fy);
+          f.depth = p.depth_m;
+          in.features.push_back(f);
+          control::PointFeature d = hm.desired_features.points[k];
+          desired.push_back(d);
+          feature_error += std::hypot(K.fx * (f.s.x() - d.s.x()), K.fy * (f.s.y() - d.s.y()));
+          ++matched;
+        }
+      }
+      feature_error = matched > 0 ? feature_error / matched : 1e9;
+      if (matched >= 3) {
+        control::HybridMove current = controller_.move();
+        if (current.desired_features.count != desired.count) {
+          current.desired_features = desired;
+          controller_.set_move(current);
+        }
+        features_missing_since = -1.0;
+      } else if (features_missing_since < 0.0) {
+        features_missing_since = t;
+      }
+      in.features_stamp = frame_.time_s;
+      if (frame_.sequence != last_sequence) {
+        last_sequence = frame_.sequence;
+        settled_frames = matched >= 3 && feature_error < ap.lambda.success.front().tolerance
+                             ? settled_frames + 1
+                             : 0;
+      }
+    } else if (vsc) {
+      in.features_stamp = t;
+    }
+    const control::ControlStatus status = controller_.update(in, out);
+    if (status == control::ControlStatus::kStoppedForceLimit) {
+      detail = fmt::format("contact force {:.1f} N above the limit", out.F_K.head<3>().norm());
+      return Signal::kForceLimit;
+    }
+    // Time by mode for this cycle (DESIGN.md).
+    if (!moving) {
+      times.idle += profile_.control_period;
+    } else if (vsc) {
+      times.vsc += profile_.control_period;
+    } else if (ftc) {
+      times.ftc += profile_.control_period;
+    } else {
+      times.path += profile_.control_period;
+    }
+    if (observer_) {
+      sample.t = t;
+      sample.X_WT = X_WT;
+      sample.F_K = out.F_K;
+      sample.V_K = out.V_K;
+      sample.feature_error_px = feature_error;
+      sample.status = status;
+      observer_(sample);
+    }
+
+    // λ: the stop condition.
+    const robot::ToolStatus tool = robot_.tool_status();
+    const double force = [&](int axis) { return std::abs(out.F_K[axis]); }(2);
+    peak_force = std::max(peak_force, force);
+    const auto holds = [&](const Predicate& p) {
+      switch (p.kind) {
+        case PredicateKind::kPoseReached:
+          return translation_distance(X_WT, hm.X_WG) < std::max(p.tolerance, 1e-4) &&
+                 rotation_angle(X_WT, hm.X_WG) < std::max(p.angle_tolerance, 1e-3);
+        case PredicateKind::kFeatureError:
+          return settled_frames >= static_cast<int>(profile_.feature_settle_frames);
+        case PredicateKind::kForceAbove: return std::abs(out.F_K[p.axis]) > p.threshold;
+        case PredicateKind::kForceBelow: return std::abs(out.F_K[p.axis]) < p.threshold;
+        case PredicateKind::kForceDrop: return peak_force - std::abs(out.F_K[p.axis]) > p.threshold;
+        case PredicateKind::kTravelled: return (X_WT.translation() - p_start).norm() > p.tolerance;
+        case PredicateKind::kToolDone: return tool.activity == robot::ToolActivity::kDone;
+        case PredicateKind::kToolFault: return tool.activity == robot::ToolActivity::kFailed;
+      }
+      return false;
+    };
+    for (const Predicate& p : failure) {
+      if (!holds(p)) continue;
+      if (p.kind == PredicateKind::kTravelled) {
+        detail = "no contact within the expected travel";
+        return Signal::kContactNotFound;
+      }
+      if (p.kind == PredicateKind::kToolFault || p.kind == PredicateKind::kForceAbove) {
+        detail = tool.message.empty() ? "force guard" : tool.message;
+        if (tool.bit_stalled) return Signal::kTorqueLimit;
+        return p.kind == PredicateKind::kForceAbove ? Signal::kForceLimit : Signal::kCamOut;
+      }
+      detail = "failure condition";
+      return Signal::kGoalNotReached;
+    }
+    if (wait_for_tool) {
+      if (tool.activity == robot::ToolActivity::kDone) return Signal::kNone;
+      if (tool.activity == robot::ToolActivity::kFailed) {
+        detail = tool.message;
+        return tool.bit_stalled ? Signal::kTorqueLimit : Signal::kToolChangerFault;
+      }
+    }
+    if (held_at_start >= 0 && tool.held_component < 0 && ap.tau.cmd != ToolCmd::kOpen) {
+      detail = "the held component slipped out";
+      return Signal::kGraspLost;
+    }
+    if (!success.empty()) {
+      bool done = all_of;
+      for (const Predicate& p : success) done = all_of ? (done && holds(p)) : (done || holds(p));
+      if (done) return Signal::kNone;
+    }
+    if (vsc && features_missing_since >= 0.0 && t - features_missing_since > 1.0) {
+      detail = "fewer than three markers visible";
+      return Signal::kFeaturesLost;
+    }
+    if (t >= deadline) {
+      detail = fmt::format("time-out after {:.1f} s", ap.lambda.timeout);
+      if (vsc) return Signal::kFeaturesLost;
+      for (const Predicate& p : success) {
+        if (p.kind == PredicateKind::kForceAbove) return Signal::kContactNotFound;
+      }
+      if (wait_for_tool) {
+        return ap.tau.cmd == ToolCmd::kUnscrew ? Signal::kCamOut : Signal::kToolChangerFault;
+      }
+      return Signal::kGoalNotReached;
+    }
+    step_period(out.qd);
+  }
+}
+
+}  // namespace maintbot::experiments

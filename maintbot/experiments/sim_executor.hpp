@@ -1,0 +1,92 @@
+// The Executor that runs skill primitives on a robot through the switching controller: every
+// control period it reads the joint state, the wrist wrench and the camera's point features,
+// evaluates the hybrid move's laws per task-frame axis (control::SwitchingController), checks the
+// stop condition λ, and sends the joint velocities. Tool commands go to the robot's tool
+// interface. Time is accounted per control cycle by mode (DESIGN.md, "Time per mode").
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "maintbot/control/switching_controller.hpp"
+#include "maintbot/experiments/profile.hpp"
+#include "maintbot/model/assembly.hpp"
+#include "maintbot/robot/robot_interface.hpp"
+#include "maintbot/skills/executor.hpp"
+
+namespace maintbot::experiments {
+
+// Per-cycle record for plots and safety monitors.
+struct CycleSample {
+  double t = 0.0;
+  Pose X_WT = Pose::Identity();
+  Wrench F_K = Wrench::Zero();   // bias-free wrench in the task frame
+  Twist V_K = Twist::Zero();     // switching-law output in the task frame
+  double feature_error_px = 0.0;
+  std::vector<Eigen::Vector2d> features_px;
+  control::ControlStatus status = control::ControlStatus::kOk;
+};
+
+class SimExecutor final : public skills::Executor {
+ public:
+  // `tool_coupling_offsets` gives, per tool of the assembly, the TCP in the coupling frame
+  // (X_KT): where the flange must be to take the tool from its rack. `robot` outlives this.
+  SimExecutor(const model::Assembly& assembly, robot::RobotInterface& robot,
+              ExecutionProfile profile, std::vector<Pose> tool_coupling_offsets);
+
+  [[nodiscard]] skills::ApResult execute(const skills::SkillPrimitive& ap,
+                                         const skills::WorldState& world) override;
+
+  // Called every control cycle (monitors, figure recording). Keep it cheap.
+  using Observer = std::function<void(const CycleSample&)>;
+  void set_observer(Observer observer) { observer_ = std::move(observer); }
+
+  [[nodiscard]] const ExecutionProfile& profile() const { return profile_; }
+
+ private:
+  struct Goal;
+  enum class Phase { kMove, kTool };
+
+  // Runs one hybrid move to its end; returns the signal that ended it (kNone = success).
+  skills::ApResult::Signal run_move(const skills::SkillPrimitive& ap, const control::HybridMove& hm,
+                                    const std::vector<skills::Predicate>& success, bool all_of,
+                                    const std::vector<skills::Predicate>& failure, double deadline,
+                                    bool wait_for_tool, skills::ModeTimes& times,
+                                    std::string& detail);
+  // Straight-line moves through via points above the table for transfers.
+  std::vector<Pose> via_points(const Pose& X_WT, const Pose& X_WG) const;
+
+  void read_state();
+  [[nodiscard]] Pose tcp_pose() const;
+  [[nodiscard]] double now() const { return robot_.time_s(); }
+  void step_period(const Eigen::Matrix<double, 6, 1>& qd);
+  [[nodiscard]] std::optional<std::size_t> mounted_tool_index() const;
+  [[nodiscard]] std::optional<std::size_t> held_index() const;
+  [[nodiscard]] bool issue_tool(const skills::SkillPrimitive& ap, std::string& detail);
+  // Rotation about the TCP axis, among the mounted tool's symmetries (a parallel gripper turned
+  // by π grips the same; a screwdriver bit by any angle), that puts the goal deepest inside the
+  // joint limits (the last wrist joint turns only ±120°).
+  [[nodiscard]] double choose_tool_symmetry(const Pose& X_WG) const;
+  // Joint configuration at X_WG by damped least squares from the current one; nullopt when the
+  // pose is out of reach within the limits.
+  [[nodiscard]] std::optional<robot::VectorX> solve_ik(const Pose& X_WG) const;
+
+  const model::Assembly& assembly_;
+  robot::RobotInterface& robot_;
+  ExecutionProfile profile_;
+  std::vector<Pose> X_KT_;  // per assembly tool
+  std::vector<int> component_of_robot_;  // robot's component index → assembly index
+  control::SwitchingController controller_;
+  robot::JointState joints_;
+  robot::CameraFrame frame_;
+  robot::Matrix6X J_;
+  Observer observer_;
+  bool in_contact_ = false;  // the previous AP ended in contact: keep its F/T bias
+  double turned_ = 0.0;      // accumulated gripper turning strokes on the current component
+  // The real TCP is the interpreter's TCP turned by phi_ about its z-axis (tool symmetry). The
+  // interpreter only ever sees its own TCP.
+  double phi_ = 0.0;
+};
+
+}  // namespace maintbot::experiments
