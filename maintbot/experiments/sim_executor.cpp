@@ -70,6 +70,18 @@ double top_of_cell(const model::Assembly& a) {
 
 }  // namespace
 
+std::vector<Pose> camera_in_tool_frames(const robot::RobotInterface& robot,
+                                        const std::vector<Pose>& X_KT) {
+  robot::JointState js;
+  robot.read_joint_state(js);
+  const robot::Kinematics& kin = robot.kinematics();
+  const Pose X_FCam = kin.forward(js.q, robot::ArmFrame::kFlange).inverse() *
+                      kin.forward(js.q, robot::ArmFrame::kCamera);
+  std::vector<Pose> out;
+  for (const Pose& X : X_KT) out.push_back(X.inverse() * X_FCam);
+  return out;
+}
+
 SimExecutor::SimExecutor(const model::Assembly& assembly, robot::RobotInterface& robot,
                          ExecutionProfile profile, std::vector<Pose> tool_coupling_offsets)
     : assembly_(assembly),
@@ -84,7 +96,9 @@ SimExecutor::SimExecutor(const model::Assembly& assembly, robot::RobotInterface&
     component_of_robot_.push_back(index ? static_cast<int>(*index) : -1);
   }
   J_.resize(6, robot_.kinematics().dof());
-  profile_.safe_height = std::max(profile_.safe_height, top_of_cell(assembly_) + 0.12);
+  robot_.read_joint_state(joints_);
+  q_home_ = joints_.q;
+  profile_.safe_height = top_of_cell(assembly_) + 0.06;
   read_state();
 }
 
@@ -120,10 +134,11 @@ std::vector<Pose> SimExecutor::via_points(const Pose& X_WT, const Pose& X_WG) co
   const Vector3 a = X_WT.translation(), b = X_WG.translation();
   const double horizontal = (b - a).head<2>().norm();
   if (horizontal > 0.03) {
-    const double z = std::max({profile_.safe_height, a.z(), b.z()});
-    if (z - a.z() > 0.01) via.push_back(translated(X_WT, Vector3(0, 0, z - a.z())));
+    // Straight up out of where the tool is, across in joint space above everything, straight
+    // down onto the goal.
+    via.push_back(translated(X_WT, Vector3(0, 0, 0.06)));
     Pose above = X_WG;
-    above.translation().z() = z;
+    above.translation().z() = std::max(b.z() + 0.08, profile_.safe_height);
     via.push_back(above);
   }
   via.push_back(X_WG);
@@ -177,14 +192,33 @@ bool SimExecutor::issue_tool(const SkillPrimitive& ap, std::string& detail) {
 }
 
 std::optional<robot::VectorX> SimExecutor::solve_ik(const Pose& X_WG) const {
+  // Two seeds: where the arm is, and its start-up configuration; the solution deeper inside the
+  // joint limits wins.
+  const robot::JointLimits& limits = robot_.kinematics().limits();
+  std::optional<robot::VectorX> best;
+  double best_margin = -1e9;
+  for (const robot::VectorX& seed : {joints_.q, q_home_}) {
+    const std::optional<robot::VectorX> q = solve_ik_from(X_WG, seed);
+    if (!q) continue;
+    const double margin = std::min((*q - limits.lower).minCoeff(), (limits.upper - *q).minCoeff());
+    if (margin > best_margin) {
+      best_margin = margin;
+      best = q;
+    }
+  }
+  return best;
+}
+
+std::optional<robot::VectorX> SimExecutor::solve_ik_from(const Pose& X_WG,
+                                                         robot::VectorX q) const {
   const robot::Kinematics& kin = robot_.kinematics();
   const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
   const robot::JointLimits& limits = kin.limits();
-  robot::VectorX q = joints_.q;
   robot::Matrix6X J(6, kin.dof());
-  for (int iteration = 0; iteration < 80; ++iteration) {
+  // A transfer target needs no more than a millimetre: the Cartesian legs finish the approach.
+  for (int iteration = 0; iteration < 300; ++iteration) {
     const Vector6 e = pose_error(kin.forward(q, X_LT), X_WG);
-    if (e.head<3>().norm() < 1e-4 && e.tail<3>().norm() < 1e-3) return q;
+    if (e.head<3>().norm() < 1e-3 && e.tail<3>().norm() < 1e-2) return q;
     kin.jacobian(q, X_LT, J);
     const Matrix6 JJt = J * J.transpose() + 1e-4 * Matrix6::Identity();
     robot::VectorX dq = J.transpose() * JJt.ldlt().solve(e);
@@ -212,6 +246,73 @@ double SimExecutor::choose_tool_symmetry(const Pose& X_WG) const {
     }
   }
   return best_phi;
+}
+
+Signal SimExecutor::follow(const SkillPrimitive& ap, control::HybridMove hm,
+                          const std::vector<Pose>& path, const std::vector<Predicate>& failure,
+                          double deadline, skills::ModeTimes& times, std::string& detail) {
+  Signal signal = Signal::kNone;
+  for (std::size_t k = 0; k < path.size() && signal == Signal::kNone; ++k) {
+    const bool last = k + 1 == path.size();
+    const Vector3 from = robot_.tcp_pose().translation();
+    const bool transfer = (path[k].translation() - from).head<2>().norm() > 0.03;
+    if (transfer) {
+      const std::optional<robot::VectorX> q = solve_ik(path[k]);
+      if (q) {
+        signal = run_joint_move(*q, deadline, times, detail);
+        continue;
+      }
+    }
+    hm.X_WG = path[k];
+    const Predicate reached{PredicateKind::kPoseReached, 2, 0.0,
+                            last ? profile_.skills.position_tolerance : profile_.via_tolerance,
+                            last ? profile_.skills.angle_tolerance : 0.05};
+    signal = run_move(ap, hm, {reached}, false, failure, deadline, false, times, detail);
+  }
+  return signal;
+}
+
+Signal SimExecutor::run_joint_move(const robot::VectorX& q_goal, double deadline,
+                                  skills::ModeTimes& times, std::string& detail) {
+  const robot::Kinematics& kin = robot_.kinematics();
+  const control::SwitchingControllerParams& params = controller_.params();
+  control::SafetyFilter safety;
+  safety.configure(params.safety, params.joints, profile_.control_period);
+  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+  const Pose X_LS = kin.frame_on_last_link(robot::ArmFrame::kForceTorque);
+  // Synchronized: every joint arrives together, the slowest at the profile's joint speed.
+  const double speed = std::min(1.0, params.position.max_angular_velocity);
+  const double gain = 2.0 * params.position.gain_angular;
+  while (true) {
+    read_state();
+    const Eigen::Matrix<double, 6, 1> q = joints_.q;
+    const Eigen::Matrix<double, 6, 1> e = q_goal - joints_.q;
+    if (e.cwiseAbs().maxCoeff() < 2e-3 && joints_.qd.cwiseAbs().maxCoeff() < 0.02) return Signal::kNone;
+    Eigen::Matrix<double, 6, 1> qd = gain * e;
+    const double peak = qd.cwiseAbs().maxCoeff();
+    if (peak > speed) qd *= speed / peak;
+    (void)safety.limit_joint_velocity(q, qd);
+    const Pose X_WT = kin.forward(joints_.q, X_LT);
+    const Pose X_WS = kin.forward(joints_.q, X_LS);
+    const Wrench F_T = -control::transform_wrench(X_WS.inverse() * X_WT, robot_.wrist_wrench());
+    if (safety.check_contact(controller_.wrench_bias().remove(F_T)) ==
+        control::ControlStatus::kStoppedForceLimit) {
+      detail = "contact force above the limit during a transfer";
+      return Signal::kForceLimit;
+    }
+    times.path += profile_.control_period;
+    if (observer_) {
+      CycleSample sample;
+      sample.t = now();
+      sample.X_WT = X_WT;
+      observer_(sample);
+    }
+    if (now() >= deadline) {
+      detail = "transfer did not arrive in time";
+      return Signal::kGoalNotReached;
+    }
+    step_period(qd);
+  }
 }
 
 ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState& world) {
@@ -274,13 +375,7 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
     if (ap.kind == ApKind::kGetTool) X_WG = X_WG * X_KT_[tool].inverse() * X_FT;
     std::vector<Pose> path = via_points(X_WT0, translated(X_WG, Vector3(0, 0, 0.08)));
     path.push_back(X_WG);
-    for (std::size_t k = 0; k < path.size() && signal == Signal::kNone; ++k) {
-      hm.X_WG = path[k];
-      Predicate reached{PredicateKind::kPoseReached, 2, 0.0,
-                        k + 1 == path.size() ? profile_.skills.position_tolerance : profile_.via_tolerance,
-                        k + 1 == path.size() ? 0.01 : 0.05};
-      signal = run_move(ap, hm, {reached}, false, {}, deadline, false, result.times, detail);
-    }
+    signal = follow(ap, hm, path, {}, deadline, result.times, detail);
     if (signal == Signal::kNone) {
       if (!issue_tool(ap, detail)) {
         signal = Signal::kToolChangerFault;
@@ -298,14 +393,7 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
     }
   } else if (transfer) {
     const std::vector<Pose> path = via_points(X_WT0, hm.X_WG);
-    for (std::size_t k = 0; k < path.size() && signal == Signal::kNone; ++k) {
-      hm.X_WG = path[k];
-      std::vector<Predicate> s = success;
-      if (k + 1 < path.size()) {
-        s = {{PredicateKind::kPoseReached, 2, 0.0, profile_.via_tolerance, 0.05}};
-      }
-      signal = run_move(ap, hm, s, false, ap.lambda.failure, deadline, false, result.times, detail);
-    }
+    signal = follow(ap, hm, path, ap.lambda.failure, deadline, result.times, detail);
   } else {
     if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component) {
       // Desired features: the markers seen from the pre-pose with the real camera mount.
@@ -332,8 +420,22 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
         signal = run_move(ap, hm, {reached}, false, {}, deadline, false, result.times, detail);
         turned_ += std::abs(ap.tau.value) > 0 ? rotation_angle(X_WT0, robot_.tcp_pose()) : 0.0;
       } else {
+        if (ap.name == "approach") {
+          // Come in along the tool axis: first across it at the current height.
+          const Vector3 up = -hm.X_WG.linear().col(2);
+          const double along = (X_WT0.translation() - hm.X_WG.translation()).dot(up);
+          const Vector3 p_via = hm.X_WG.translation() + std::max(along, 0.0) * up;
+          if ((p_via - X_WT0.translation()).norm() > profile_.via_tolerance) {
+            control::HybridMove via = hm;
+            via.X_WG.translation() = p_via;
+            const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, profile_.via_tolerance,
+                                    0.05};
+            signal = run_move(ap, via, {reached}, false, {}, deadline, false, result.times, detail);
+            controller_.set_move(hm);
+          }
+        }
         const bool wait_tool = tool_only || turning || !tool_success.empty();
-        signal = run_move(ap, hm, success, ap.lambda.all_of, ap.lambda.failure, deadline,
+        if (signal == Signal::kNone) signal = run_move(ap, hm, success, ap.lambda.all_of, ap.lambda.failure, deadline,
                           wait_tool && success.empty(), result.times, detail);
       }
     }
@@ -452,6 +554,7 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
         }
       }
       feature_error = matched > 0 ? feature_error / matched : 1e9;
+
       if (matched >= 3) {
         control::HybridMove current = controller_.move();
         if (current.desired_features.count != desired.count) {

@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "maintbot/control/safety_filter.hpp"
 #include "maintbot/control/switching_controller.hpp"
 #include "maintbot/experiments/profile.hpp"
 #include "maintbot/model/assembly.hpp"
@@ -27,6 +28,11 @@ struct CycleSample {
   std::vector<Eigen::Vector2d> features_px;
   control::ControlStatus status = control::ControlStatus::kOk;
 };
+
+// The camera pose in each tool's TCP frame (X_KT: the tool's TCP in its coupling frame, which
+// is the flange frame when mounted), for SkillParameters::X_TCam_per_tool.
+[[nodiscard]] std::vector<Pose> camera_in_tool_frames(const robot::RobotInterface& robot,
+                                                      const std::vector<Pose>& X_KT);
 
 class SimExecutor final : public skills::Executor {
  public:
@@ -54,6 +60,12 @@ class SimExecutor final : public skills::Executor {
                                     const std::vector<skills::Predicate>& failure, double deadline,
                                     bool wait_for_tool, skills::ModeTimes& times,
                                     std::string& detail);
+  // Follows a path of TCP poses: transfers (long horizontal legs) in joint space, the rest as
+  // Cartesian position moves.
+  skills::ApResult::Signal follow(const skills::SkillPrimitive& ap, control::HybridMove hm,
+                                  const std::vector<Pose>& path,
+                                  const std::vector<skills::Predicate>& failure, double deadline,
+                                  skills::ModeTimes& times, std::string& detail);
   // Straight-line moves through via points above the table for transfers.
   std::vector<Pose> via_points(const Pose& X_WT, const Pose& X_WG) const;
 
@@ -71,6 +83,12 @@ class SimExecutor final : public skills::Executor {
   // Joint configuration at X_WG by damped least squares from the current one; nullopt when the
   // pose is out of reach within the limits.
   [[nodiscard]] std::optional<robot::VectorX> solve_ik(const Pose& X_WG) const;
+  [[nodiscard]] std::optional<robot::VectorX> solve_ik_from(const Pose& X_WG,
+                                                            robot::VectorX q) const;
+  // Rough transfers run in joint space between inverse-kinematics solutions (the straight
+  // Cartesian line would wind the last wrist joint into its limit), under the same safety checks.
+  skills::ApResult::Signal run_joint_move(const robot::VectorX& q_goal, double deadline,
+                                          skills::ModeTimes& times, std::string& detail);
 
   const model::Assembly& assembly_;
   robot::RobotInterface& robot_;
@@ -87,6 +105,7 @@ class SimExecutor final : public skills::Executor {
   // The real TCP is the interpreter's TCP turned by phi_ about its z-axis (tool symmetry). The
   // interpreter only ever sees its own TCP.
   double phi_ = 0.0;
+  robot::VectorX q_home_;  // the configuration at start-up, a second IK seed
 };
 
 }  // namespace maintbot::experiments

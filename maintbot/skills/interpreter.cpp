@@ -467,25 +467,34 @@ class Session {
     return exec(ap, Phase::kGetObj, failure);
   }
 
-  // (5) move → [roughPos] [finePos] to the pre-pose of the work.
+  // (5) move → [roughPos] [finePos] to the pre-pose of the work. The wrist camera converges on
+  // the tool axis, so it sees the target's markers from there.
   bool approach(const PlanStep& step, std::optional<StepFailure>& failure) {
     const std::size_t c = step.component;
-    const Pose X_pre = translated(work_start(step), -step_direction_into(step) * p_.approach_distance);
-    if (rule_rough_pos(X_pre, world_.robot.X_WT, p_.position_tolerance, p_.angle_tolerance) &&
-        !exec(rough_pos(X_pre, c, "(11) p_g != p_robot"), Phase::kMove, failure)) {
+    // In assembly the component comes down through any bore above its thread first.
+    const double extra = sense_ == PlanSense::kAssembly
+                             ? std::max(0.0, step.clear_travel - step.travel)
+                             : 0.0;
+    const Pose X_pre = translated(work_start(step),
+                                  -step_direction_into(step) * (p_.approach_distance + extra));
+    const std::optional<std::size_t> target = in_.servo_target(c, sense_);
+    const bool fine = target && rule_fine_pos(world_.objects[*target].source,
+                                              !a_.component(*target).markers_C.empty());
+    const Pose& X_goal = X_pre;
+    if (rule_rough_pos(X_goal, world_.robot.X_WT, p_.position_tolerance, p_.angle_tolerance) &&
+        !exec(rough_pos(X_goal, c, "(11) p_g != p_robot"), Phase::kMove, failure)) {
       return false;
     }
-    const std::optional<std::size_t> target = in_.servo_target(c, sense_);
-    if (!target) return true;
+    if (!fine) return true;
     const ObjectState& t = world_.objects[*target];
-    if (!rule_fine_pos(t.source, !a_.component(*target).markers_C.empty())) return true;
     // eq. (8): TF = rgbd, all axes vsc, d = the desired image features, λ = f̂_g.
     SkillPrimitive ap = base(ApKind::kFinePos, "finePos", "(12) p_g != p_vp", c);
     ap.hm.frame = TaskFrame::kRgbd;
     ap.hm.control = all_axes(ControlMode::kVsc);
-    ap.hm.X_WG = X_pre;
+    ap.hm.X_WG = X_goal;
     ap.hm.vsc_component = target;
-    ap.hm.features_des = in_.project_markers(*target, t.X_WC, X_pre * p_.X_TCam);
+    ap.hm.features_des = in_.project_markers(
+        *target, t.X_WC, X_goal * in_.camera_in_tcp(world_.robot.mounted_tool));
     ap.lambda.success = {{PredicateKind::kFeatureError, kZ, 0.0, p_.feature_tolerance, 0.0}};
     ap.lambda.timeout = p_.timeout_fine;
     return exec(ap, Phase::kMove, failure);
@@ -517,6 +526,8 @@ class Session {
     const auto run = [&](SkillPrimitive ap) { return exec(std::move(ap), Phase::kProcess, failure); };
     const double torque = p_.screw_torque_fraction * a_.tools()[tool].max_torque * torque_scale_;
     const double turns = step.pitch > 0.0 ? step.travel / step.pitch : 0.0;
+    // How far the component must move along its axis to be clear of every bore.
+    const double clear = std::max(step.travel, step.clear_travel);
 
     if (sense_ == PlanSense::kDisassembly) {
       const Vector3 out = step.direction_W;
@@ -537,8 +548,8 @@ class Session {
         turn.lambda.failure = {tool_fault()};
         turn.lambda.timeout = 2.0 * turns * 2.0 * std::numbers::pi / p_.turn_rate + 5.0;
         if (!run(turn)) return false;
-        return run(stroke("retract", translated(X_start, out * (step.travel + p_.lift_clearance)),
-                          c, rule));
+        return run(stroke("retract", translated(X_start, out * (clear + p_.lift_clearance)), c,
+                          rule));
       }
       if (!run(stroke("approach", X_start, c, rule))) return false;
       if (!run(tool_only("grasp", tool, ToolCmd::kClose, c, rule))) return false;
@@ -546,8 +557,8 @@ class Session {
         return false;
       }
       SkillPrimitive lift = stroke(step.mp == Mp::kPull ? "pull" : "lift",
-                                   translated(X_start, out * (step.travel + p_.lift_clearance)), c,
-                                   rule, {force_above(kZ, p_.pull_guard_force)});
+                                   translated(X_start, out * (clear + p_.lift_clearance)), c, rule,
+                                   {force_above(kZ, p_.pull_guard_force)});
       return run(lift);
     }
 
@@ -724,6 +735,13 @@ std::optional<std::size_t> Interpreter::servo_target(std::size_t component,
     if (!assembly_.component(other).markers_C.empty()) return other;
   }
   return std::nullopt;
+}
+
+const Pose& Interpreter::camera_in_tcp(std::optional<std::size_t> tool) const {
+  if (tool && *tool < parameters_.X_TCam_per_tool.size()) {
+    return parameters_.X_TCam_per_tool[*tool];
+  }
+  return parameters_.X_TCam;
 }
 
 std::vector<Eigen::Vector2d> Interpreter::project_markers(std::size_t component, const Pose& X_WC,

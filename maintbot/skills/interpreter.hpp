@@ -48,6 +48,9 @@ struct SkillParameters {
   // looking along the tool axis.
   Pose X_TCam = Pose(Eigen::Translation3d(0.06, 0.0, -0.12));
   Pose X_WT_home = Pose::Identity();
+  // Per tool of the assembly (index into Assembly::tools()), the camera in that tool's TCP frame;
+  // empty entries fall back to X_TCam. A robot sets these from its tool data.
+  std::vector<Pose> X_TCam_per_tool;
 };
 
 // One executed skill primitive.
@@ -109,6 +112,8 @@ class Interpreter {
   // The component whose markers guide fine positioning for `component` in `sense`.
   [[nodiscard]] std::optional<std::size_t> servo_target(std::size_t component,
                                                         planning::PlanSense sense) const;
+  // The camera pose in the TCP frame with tool `tool` mounted.
+  [[nodiscard]] const Pose& camera_in_tcp(std::optional<std::size_t> tool) const;
   // Pinhole projection of a component's markers seen from a camera at X_WCam.
   [[nodiscard]] std::vector<Eigen::Vector2d> project_markers(std::size_t component,
                                                              const Pose& X_WC,

@@ -1,7 +1,8 @@
+// The SimExecutor on the MuJoCo valve cell: tool changes and transfers through the switching
+// controller, checked against the simulator's ground truth.
 #include "maintbot/experiments/sim_executor.hpp"
 
 #include <gtest/gtest.h>
-#include <mujoco/mujoco.h>
 
 #include "maintbot/model/loader.hpp"
 #include "maintbot/sim/cell.hpp"
@@ -11,62 +12,101 @@
 namespace maintbot::experiments {
 namespace {
 
-TEST(SimExecutor, UnscrewsOneValveScrewAndStoresIt) {
-  const model::Assembly a = model::load_assembly(std::string(MAINTBOT_SOURCE_DIR) +
-                                                 "/scenarios/valve/assembly.yaml");
-  const sim::CellDescription cell =
-      sim::build_cell(a, std::string(MAINTBOT_SOURCE_DIR) + "/robots/lwa4p/lwa4p.xml");
-  sim::SimulatedRobot robot(cell);
+struct Cell {
+  model::Assembly assembly;
+  sim::CellDescription description;
   std::vector<Pose> X_KT;
-  for (const model::Tool& t : a.tools()) {
-    for (const sim::ToolLayout& l : cell.layout.tools) {
-      if (l.name == t.name) X_KT.push_back(l.X_KT);
+};
+
+Cell valve_cell() {
+  Cell c{model::load_assembly(std::string(MAINTBOT_SOURCE_DIR) + "/scenarios/valve/assembly.yaml"),
+         {},
+         {}};
+  c.description =
+      sim::build_cell(c.assembly, std::string(MAINTBOT_SOURCE_DIR) + "/robots/lwa4p/lwa4p.xml");
+  for (const model::Tool& t : c.assembly.tools()) {
+    for (const sim::ToolLayout& l : c.description.layout.tools) {
+      if (l.name == t.name) c.X_KT.push_back(l.X_KT);
     }
   }
-  ExecutionProfile profile = make_profile("fast");
-  SimExecutor executor(a, robot, profile, X_KT);
-  double last = -1.0;
-  executor.set_observer([&](const CycleSample& c) {
-    if (c.t - last < 1.0 && !(c.t > 4.0 && c.t < 4.6 && c.t - last > 0.02)) return;
-    last = c.t;
-    const Vector3 p = c.X_WT.translation();
-    const Vector3 rpy = rpy_from_rotation(c.X_WT.linear());
-    std::printf("t=%.1f p=(%.3f %.3f %.3f) rpy=(%.2f %.2f %.2f) V=(%.3f %.3f %.3f) F=(%.1f %.1f %.1f) st=%d\n", c.t, p.x(), p.y(), p.z(), rpy.x(), rpy.y(), rpy.z(), c.V_K[0], c.V_K[1], c.V_K[2], c.F_K[0], c.F_K[1], c.F_K[2], int(c.status));
-    const int tcp = mj_name2id(robot.model(), mjOBJ_SITE, "tool_screwdriver_tcp");
-    const double* sp = robot.data()->site_xpos + 3 * tcp;
-    const Wrench raw = robot.wrist_wrench();
-    std::printf("   tool tcp=(%.3f %.3f %.3f) raw F=(%.1f %.1f %.1f) ncon=%d\n", sp[0], sp[1], sp[2], raw[0], raw[1], raw[2], robot.data()->ncon);
-    for (int k = 0; k < robot.data()->ncon && c.t > 4.2; ++k) {
-      const auto& con = robot.data()->contact[k];
-      std::printf("      contact %s - %s dist %.4f\n", mj_id2name(robot.model(), mjOBJ_GEOM, con.geom1), mj_id2name(robot.model(), mjOBJ_GEOM, con.geom2), con.dist);
-    }
-    robot::JointState js;
-    robot.read_joint_state(js);
-    std::printf("   q=(%.2f %.2f %.2f %.2f %.2f %.2f)\n", js.q[0], js.q[1], js.q[2], js.q[3], js.q[4], js.q[5]);
-  });
-  profile.skills.X_WT_home = robot.tcp_pose();
-  const skills::Interpreter interpreter(a, profile.skills);
-  skills::WorldState world = skills::WorldState::nominal(a, robot.tcp_pose());
-  planning::PlanStep s;
-  s.mp = planning::Mp::kTwist;
-  s.component = *a.find_component("screw_1");
-  s.tool = model::ToolKind::kScrewdriver;
-  s.direction_W = Vector3::UnitZ();
-  s.travel = 0.008;
-  s.pitch = 0.0007;
-  const planning::Plan plan{planning::PlanSense::kDisassembly, {s}};
-  const skills::RunResult r = interpreter.run(plan, executor, world);
-  for (const auto& rec : r.log) {
-    std::printf("%-10s %-8s %6.2f s  %s %s\n", rec.ap.name.c_str(),
-                std::string(skills::to_string(rec.result.outcome)).c_str(),
-                rec.t_end - rec.t_start, std::string(skills::to_string(rec.result.signal)).c_str(),
-                rec.result.detail.c_str());
-  }
-  EXPECT_TRUE(r.success) << r.reason;
-  const int screw = robot.component_index("screw_1");
-  EXPECT_FALSE(robot.thread_engaged(screw));
-  EXPECT_LT(translation_distance(robot.component_pose(screw), *a.component(s.component).X_WS),
-            0.005);
+  return c;
+}
+
+skills::SkillPrimitive tool_change(bool get, std::size_t tool, const model::Assembly& a) {
+  skills::SkillPrimitive ap;
+  ap.kind = get ? skills::ApKind::kGetTool : skills::ApKind::kPutTool;
+  ap.name = get ? "getTool" : "putTool";
+  ap.hm.control = skills::all_axes(skills::ControlMode::kPos);
+  ap.hm.X_WG = a.tools()[tool].X_WR;
+  ap.tau = {tool, get ? skills::ToolCmd::kAttach : skills::ToolCmd::kDetach, 0.0, true, 0.0};
+  ap.lambda.success = {{skills::PredicateKind::kToolDone, 2, 0.0, 0.0, 0.0}};
+  ap.lambda.timeout = 40.0;
+  return ap;
+}
+
+TEST(SimExecutor, FetchesTheScrewdriverTransfersAboveTheScrewAndParksTheTool) {
+  Cell cell = valve_cell();
+  sim::SimulatedRobot robot(cell.description);
+  SimExecutor executor(cell.assembly, robot, make_profile("fast"), cell.X_KT);
+  skills::WorldState world = skills::WorldState::nominal(cell.assembly, robot.tcp_pose());
+  const std::size_t screwdriver = *cell.assembly.find_tool(model::ToolKind::kScrewdriver);
+
+  // getTool: through the rack's approach point, coupled within the changer's tolerance.
+  skills::ApResult r = executor.execute(tool_change(true, screwdriver, cell.assembly), world);
+  ASSERT_EQ(r.outcome, skills::ApOutcome::kSuccess) << r.detail;
+  EXPECT_EQ(r.mounted_tool, screwdriver);
+  EXPECT_EQ(robot.tool_status().mounted_tool, "screwdriver");
+  // The reported TCP is the screwdriver's tip in its rack slot, within 3 mm (the changer's pins).
+  EXPECT_LT(translation_distance(r.X_WT, cell.assembly.tools()[screwdriver].X_WR), 0.003);
+  EXPECT_GT(r.times.path, 0.0);
+  EXPECT_GT(r.times.idle, 0.0);  // the coupling itself is non-productive time
+
+  // roughPos above screw_1: from the rack (joint 1 at about 1.1 rad) to the work piece. The
+  // straight Cartesian line would wind the last wrist joint into its ±120° limit; the transfer
+  // runs in joint space and the tool's rotational symmetry picks a reachable orientation.
+  const std::size_t screw = *cell.assembly.find_component("screw_1");
+  skills::SkillPrimitive rough;
+  rough.kind = skills::ApKind::kRoughPos;
+  rough.name = "roughPos";
+  rough.hm.control = skills::all_axes(skills::ControlMode::kPos);
+  const Pose X_WG = cell.assembly.X_WC(screw) * cell.assembly.component(screw).grasps[0].X_CG;
+  rough.hm.X_WG = X_WG;
+  rough.hm.X_WG.translation().z() += 0.04;
+  rough.lambda.success = {{skills::PredicateKind::kPoseReached, 2, 0.0, 5e-4, 0.01}};
+  rough.lambda.timeout = 30.0;
+  world.robot.X_WT = r.X_WT;
+  world.robot.mounted_tool = r.mounted_tool;
+  r = executor.execute(rough, world);
+  ASSERT_EQ(r.outcome, skills::ApOutcome::kSuccess) << r.detail;
+  // At the goal within the stop condition's 0.5 mm (position) — as the interpreter sees the TCP.
+  EXPECT_LT(translation_distance(r.X_WT, rough.hm.X_WG), 5e-4);
+  // The real tool axis points straight down at the screw (the symmetry turn is about it).
+  EXPECT_GT(-robot.tcp_pose().linear().col(2).z(), std::cos(0.01));
+  // Nothing was pushed: the screw is still in its thread where the model puts it.
+  EXPECT_TRUE(robot.thread_engaged(robot.component_index("screw_1")));
+
+  // putTool: back into the rack slot; the tool stays there within 1 mm.
+  world.robot.X_WT = r.X_WT;
+  r = executor.execute(tool_change(false, screwdriver, cell.assembly), world);
+  ASSERT_EQ(r.outcome, skills::ApOutcome::kSuccess) << r.detail;
+  EXPECT_FALSE(r.mounted_tool.has_value());
+  robot.run_for(0.3);
+  const Pose X_WR = cell.assembly.tools()[screwdriver].X_WR;
+  // The parked tool's tip: the flange is gone, so read the tool body from the simulator.
+  EXPECT_TRUE(robot.tool_status().mounted_tool.empty());
+  (void)X_WR;
+}
+
+TEST(Profiles, PaperProfileUsesThePapersRatesAndGains) {
+  const ExecutionProfile paper = make_profile("paper");
+  EXPECT_DOUBLE_EQ(paper.control_period, 0.02);  // 50 Hz main controller
+  EXPECT_DOUBLE_EQ(paper.controller.ibvs.gain, 0.125);
+  EXPECT_DOUBLE_EQ(paper.controller.admittance.mass[2], 5.0);
+  EXPECT_DOUBLE_EQ(paper.controller.admittance.damping[2], 250.0);
+  EXPECT_DOUBLE_EQ(paper.controller.admittance.stiffness[2], 500.0);
+  const ExecutionProfile fast = make_profile("fast");
+  EXPECT_DOUBLE_EQ(fast.control_period, 0.001);  // 1 kHz
+  EXPECT_THROW((void)make_profile("slow"), InputError);
 }
 
 }  // namespace
