@@ -12,6 +12,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "maintbot/core/pose.hpp"
@@ -82,6 +83,14 @@ struct ToolCommand {
   double torque_limit_nm = 2.0;  // clutch torque for kTurn (clamped to the tool's maximum)
   double angle_rad = 0.0;        // kTurn stops after this angle; 0 = until kStopTurn or stall
 };
+
+// A tool command with the defaults above.
+[[nodiscard]] inline ToolCommand tool_command(ToolAction action, std::string tool = {}) {
+  ToolCommand command;
+  command.action = action;
+  command.tool = std::move(tool);
+  return command;
+}
 
 enum class CommandResult { kAccepted, kRejected };
 

@@ -32,8 +32,18 @@ inline robot::VectorX solve_ik(const robot::Kinematics& kin, const Pose& X_FT, c
     kin.jacobian(q, X_LT, J);
     const Matrix6 JJt = J * J.transpose() + 1e-6 * Matrix6::Identity();
     q += J.transpose() * JJt.ldlt().solve(e);
+    q = q.cwiseMax(kin.limits().lower).cwiseMin(kin.limits().upper);
   }
   return q;
+}
+
+// IK seeded from the elbow-up home posture turned towards the goal (joint 1 = its azimuth), which
+// keeps solutions in the same branch as the home pose for goals in front of the arm.
+inline robot::VectorX solve_ik_from_home(const robot::Kinematics& kin, const Pose& X_FT,
+                                         const Pose& X_WG, const robot::VectorX& q_home) {
+  robot::VectorX seed = q_home;
+  seed[0] = std::atan2(X_WG.translation().y(), X_WG.translation().x());
+  return solve_ik(kin, X_FT, X_WG, seed);
 }
 
 // Joint-space move to q_goal with a proportional velocity command; returns the final error norm.
@@ -55,7 +65,8 @@ inline double move_joints(SimulatedRobot& robot, const robot::VectorX& q_goal, d
 inline double move_tcp(SimulatedRobot& robot, const Pose& X_WG, double seconds) {
   robot::JointState js;
   robot.read_joint_state(js);
-  const robot::VectorX q_goal = solve_ik(robot.kinematics(), robot.tool_status().X_FT, X_WG, js.q);
+  const robot::VectorX q_goal =
+      solve_ik_from_home(robot.kinematics(), robot.tool_status().X_FT, X_WG, robot.layout().q_home);
   return move_joints(robot, q_goal, seconds);
 }
 

@@ -1,0 +1,114 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sim_test_support.hpp"
+
+namespace maintbot::sim {
+namespace {
+
+using robot::ToolAction;
+using robot::ToolCommand;
+
+constexpr double kG = 9.81;
+
+// Mean world-frame sensor force over `seconds` of holding still.
+Vector3 mean_force_W(SimulatedRobot& robot, double seconds) {
+  Vector3 sum = Vector3::Zero();
+  const auto n = static_cast<int>(seconds / robot.control_period_s());
+  for (int i = 0; i < n; ++i) {
+    robot.step();
+    sum += test::force_W(robot);
+  }
+  return sum / n;
+}
+
+// The F/T sensor carries the flange side: mounting the 0.80 kg gripper (assembly.yaml) must add
+// exactly its weight, m g = 7.848 N downwards, within 2 % (issue 6); the bare reading is the
+// flange's own 0.15 kg.
+TEST(ForceTorque, ReadsTheMountedToolWeightWithinTwoPercent) {
+  const CellDescription cell = test::scenario_cell("valve");
+  SimulatedRobot bare(cell);
+  SimConfig with_tool;
+  with_tool.initial_tool = "gripper";
+  SimulatedRobot loaded(cell, with_tool);
+  bare.run_for(0.5);
+  loaded.run_for(0.5);
+  const Vector3 f_bare = mean_force_W(bare, 0.5);
+  const Vector3 f_loaded = mean_force_W(loaded, 0.5);
+  const double weight = 0.80 * kG;
+  EXPECT_NEAR(-(f_loaded - f_bare).z(), weight, 0.02 * weight);
+  EXPECT_NEAR(-f_bare.z(), 0.15 * kG, 0.02 * 0.15 * kG);
+  EXPECT_LT((f_loaded - f_bare).head<2>().norm(), 0.02 * weight);
+  RecordProperty("tool_weight_N", std::to_string(-(f_loaded - f_bare).z()));
+}
+
+// Configured noise and bias show up with their statistics: bias as the mean offset, noise as the
+// sample standard deviation (5000 seeded samples: the estimate is within 5 % of sigma).
+TEST(ForceTorque, NoiseAndBiasHaveTheConfiguredStatistics) {
+  SimConfig config;
+  config.seed = 42;
+  config.faults.force_torque.force_noise_n = 0.5;
+  config.faults.force_torque.bias = (Wrench() << 1.0, -2.0, 3.0, 0, 0, 0).finished();
+  const CellDescription cell = test::scenario_cell("valve");
+  SimulatedRobot clean(cell);
+  SimulatedRobot noisy(cell, config);
+  double sum = 0.0;
+  double sum2 = 0.0;
+  Wrench mean = Wrench::Zero();
+  constexpr int kSamples = 5000;
+  for (int i = 0; i < kSamples; ++i) {
+    clean.step();
+    noisy.step();
+    const Wrench d = noisy.wrist_wrench() - clean.wrist_wrench();
+    mean += d / kSamples;
+    sum += d.x();
+    sum2 += d.x() * d.x();
+  }
+  const double sd = std::sqrt(sum2 / kSamples - (sum / kSamples) * (sum / kSamples));
+  EXPECT_NEAR(sd, 0.5, 0.025);
+  EXPECT_NEAR(mean.y(), -2.0, 0.05);
+  EXPECT_NEAR(mean.z(), 3.0, 0.05);
+}
+
+// Tool change by direct commands: approach the parked gripper from above, couple, lift it out of
+// the rack (it follows the flange to within 1 mm), put it back, release, move away (it stays in its
+// slot within 1 mm), then couple again. Coupling away from the tool is refused.
+TEST(ToolChanger, AttachesReleasesAndReattaches) {
+  const model::Assembly assembly = test::scenario("valve");
+  SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()));
+  const Pose X_WR = assembly.tools()[0].X_WR;  // gripper TCP in its slot
+  const Pose X_KT = robot.layout().tools[0].X_KT;
+  const Pose X_WK = X_WR * X_KT.inverse();  // where the flange face must go
+  Pose above = X_WK;
+  above.translation().z() += 0.05;
+
+  const ToolCommand attach = robot::tool_command(ToolAction::kAttach, "gripper");
+  EXPECT_EQ(robot.command_tool(attach), robot::CommandResult::kRejected);  // far away
+
+  ASSERT_LT(test::move_tcp(robot, above, 4.0), 1e-3);
+  ASSERT_LT(test::move_tcp(robot, X_WK, 2.0), 1e-3);
+  ASSERT_EQ(robot.command_tool(attach), robot::CommandResult::kAccepted);
+  EXPECT_EQ(robot.tool_status().mounted_tool, "gripper");
+  robot.run_for(0.2);
+  ASSERT_LT(test::move_tcp(robot, X_WR * Pose(Eigen::Translation3d(0, 0, -0.08)), 2.0), 1e-3);
+  const int tcp = mj_name2id(robot.model(), mjOBJ_SITE, "tool_gripper_tcp");
+  const double* p = robot.data()->site_xpos + 3 * tcp;
+  EXPECT_LT((Vector3(p[0], p[1], p[2]) - robot.tcp_pose().translation()).norm(), 1e-3);
+
+  ASSERT_LT(test::move_tcp(robot, X_WR, 2.0), 1e-3);
+  ASSERT_EQ(robot.command_tool(robot::tool_command(ToolAction::kRelease)),
+            robot::CommandResult::kAccepted);
+  EXPECT_TRUE(robot.tool_status().mounted_tool.empty());
+  ASSERT_LT(test::move_tcp(robot, above, 2.0), 1e-3);
+  robot.run_for(0.3);
+  EXPECT_LT((Vector3(p[0], p[1], p[2]) - X_WR.translation()).norm(), 1e-3);
+
+  ASSERT_LT(test::move_tcp(robot, X_WK, 2.0), 1e-3);
+  EXPECT_EQ(robot.command_tool(attach), robot::CommandResult::kAccepted);
+  EXPECT_EQ(robot.tool_status().mounted_tool, "gripper");
+}
+
+}  // namespace
+}  // namespace maintbot::sim
