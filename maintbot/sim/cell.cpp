@@ -29,6 +29,13 @@ constexpr double kDriverBitRadius = 0.002;
 constexpr double kDriverBitMass = 0.02;
 constexpr double kDriverTcpZ = 0.10 + kDriverBitLength;  // bit tip
 constexpr double kRailHalfWidth = 0.006;
+// Threaded joints: MuJoCo's soft constraints let a joint creep in proportion to its inverse
+// inertia, so the thread equality and the thread friction only hold with armature (DESIGN.md saw
+// the equality inert at zero armature). These values keep the thread within 1 % of its pitch and
+// a seized thread from creeping under the clutch torque; they add inertia a real screw lacks,
+// which only matters for accelerations far above those of a screwdriver.
+constexpr double kThreadSlideArmature = 0.05;   // kg
+constexpr double kThreadHingeArmature = 0.002;  // kg m^2
 
 // Collision classes: the arm is contype 2 / conaffinity 1 (lwa4p.xml); the cell is 1 / 3, so
 // cell-cell and arm-cell pairs collide and arm-arm pairs do not.
@@ -293,7 +300,7 @@ void add_tool(std::string& world, std::string& equality, std::string& actuators,
     for (const char* side : {"l", "r"}) {
       const double s = side[0] == 'l' ? 1.0 : -1.0;
       world += fmt::format(
-          R"(<body name="{0}_finger_{1}_body" pos="0 0 {2:.9g}"><joint name="{0}_finger_{1}" type="slide" axis="{3:.1f} 0 0" range="0 {4:.9g}" damping="2" armature="0.01"/>)"
+          R"(<body name="{0}_finger_{1}_body" pos="0 0 {2:.9g}"><joint name="{0}_finger_{1}" type="slide" axis="{3:.1f} 0 0" range="0 {4:.9g}" damping="10" armature="0.05"/>)"
           R"(<geom name="{0}_pad_{1}" type="box" size="{5:.9g} {6:.9g} {7:.9g}" pos="{8:.9g} 0 {7:.9g}" mass="{9:.9g}" class="cell" friction="1.2 0.01 0.001" rgba="0.2 0.2 0.2 1"/></body>)",
           body, side, base_z, s, travel, kGripperFingerHalf[0], kGripperFingerHalf[1],
           kGripperFingerHalf[2], s * kGripperFingerHalf[0], kGripperFingerMass);
@@ -409,19 +416,20 @@ CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) 
         // The axial slide gets the seat as its lower limit (switched on while threaded).
         const std::string range =
             k == 2 ? fmt::format(R"( range="0 {:.9g}")", thread->length + 0.05) : "";
-        world += fmt::format(R"(<joint name="{}_t{}" type="slide" axis="{}" armature="0.0001"{}/>)",
-                             body, names[k], axes[k], range);
+        world += fmt::format(R"(<joint name="{}_t{}" type="slide" axis="{}" armature="{}"{}/>)",
+                             body, names[k], axes[k], kThreadSlideArmature, range);
       }
       for (int k = 0; k < 3; ++k) {
-        world += fmt::format(R"(<joint name="{}_r{}" type="hinge" axis="{}" armature="0.0001"/>)",
-                             body, names[k], axes[k]);
+        world += fmt::format(R"(<joint name="{}_r{}" type="hinge" axis="{}" armature="{}" {}/>)",
+                             body, names[k], axes[k], kThreadHingeArmature,
+                             R"(solreffriction="0.002 1" solimpfriction="0.99 0.999 0.001")");
       }
       world += inertial(c, 0.0) + component_geoms(a, i, body);
       world +=
           fmt::format(R"(<site name="{}_head" pos="0 0 {:.9g}"/>)", body, half_height(c.shape));
       world += "</body>\n";
       // DESIGN.md: a joint-equality thread is inert without hinge armature and a stiff solref.
-      constexpr const char* kStiff = R"(solref="0.005 1" solimp="0.99 0.999 0.001")";
+      constexpr const char* kStiff = R"(solref="0.002 1" solimp="0.99 0.999 0.001")";
       equality += fmt::format(
           R"(<joint name="{0}_thread" joint1="{0}_tz" joint2="{0}_rz" polycoef="0 {1:.12g} 0 0 0" {2}/>)",
           body, thread->pitch / two_pi, kStiff);

@@ -28,10 +28,10 @@ constexpr double kBitKp = 0.05;                 // N m s/rad
 constexpr double kBitKi = 2.0;                  // N m/rad
 constexpr double kStallTime = 0.15;             // s at the clutch limit without turning
 // Gripper finger position loop.
-constexpr double kFingerKp = 3000.0;         // N/m
-constexpr double kFingerKd = 30.0;           // N s/m
-constexpr double kFingerStallSpeed = 0.002;  // m/s
-constexpr double kFingerSettleTime = 0.05;   // s
+constexpr double kFingerKp = 3000.0;          // N/m
+constexpr double kFingerKd = 30.0;            // N s/m
+constexpr double kFingerSettleBand = 0.0003;  // m
+constexpr double kFingerSettleTime = 0.05;    // s
 // Threads: re-engage a free threaded part when it sits on its hole axis within these.
 constexpr double kThreadLateralTolerance = 0.0005;  // m
 constexpr double kThreadAngleTolerance = 0.035;     // rad, 2 degrees
@@ -147,6 +147,7 @@ struct SimulatedRobot::Impl {
   std::string message;
   bool gripper_closed = false;
   double finger_still_time = 0.0;
+  double settle_opening = 0.0;
   int held = -1;  // component held by the gripper or on the bit
   double held_since = 0.0;
   bool slipped = false;
@@ -355,9 +356,15 @@ struct SimulatedRobot::Impl {
 
   void update_gripper(Tool& tool) noexcept {
     if (!gripper_closed) return;
-    const double speed =
-        std::abs(data->qvel[tool.finger_dof[0]]) + std::abs(data->qvel[tool.finger_dof[1]]);
-    finger_still_time = speed < kFingerStallSpeed ? finger_still_time + dt : 0.0;
+    // Settled when the opening has stayed within kFingerSettleBand for kFingerSettleTime (the
+    // pads chatter by micrometres on a part that is itself in contact elsewhere).
+    const double opening = data->qpos[tool.finger_qpos[0]] + data->qpos[tool.finger_qpos[1]];
+    if (std::abs(opening - settle_opening) > kFingerSettleBand) {
+      settle_opening = opening;
+      finger_still_time = 0.0;
+    } else {
+      finger_still_time += dt;
+    }
     if (held < 0 && !slipped && finger_still_time >= kFingerSettleTime) {
       // Weld on grasp: both pads must touch the same graspable component.
       std::array<int, 2> touched{-1, -1};

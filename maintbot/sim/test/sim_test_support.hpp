@@ -62,12 +62,20 @@ inline double move_joints(SimulatedRobot& robot, const robot::VectorX& q_goal, d
   return (q_goal - js.q).norm();
 }
 
+// Moves the TCP to X_WG or, if it reaches better within the wrist's +-2.094 rad, to X_WG turned
+// by pi about the tool axis (both tools are symmetric under that turn).
 inline double move_tcp(SimulatedRobot& robot, const Pose& X_WG, double seconds) {
-  robot::JointState js;
-  robot.read_joint_state(js);
-  const robot::VectorX q_goal =
-      solve_ik_from_home(robot.kinematics(), robot.tool_status().X_FT, X_WG, robot.layout().q_home);
-  return move_joints(robot, q_goal, seconds);
+  const robot::Kinematics& kin = robot.kinematics();
+  const Pose X_FT = robot.tool_status().X_FT;
+  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * X_FT;
+  Pose X_WG_turned = X_WG;
+  X_WG_turned.linear() =
+      X_WG.linear() * Eigen::AngleAxisd(M_PI, Vector3::UnitZ()).toRotationMatrix();
+  const robot::VectorX q_a = solve_ik_from_home(kin, X_FT, X_WG, robot.layout().q_home);
+  const robot::VectorX q_b = solve_ik_from_home(kin, X_FT, X_WG_turned, robot.layout().q_home);
+  const double e_a = pose_error(kin.forward(q_a, X_LT), X_WG).norm();
+  const double e_b = pose_error(kin.forward(q_b, X_LT), X_WG_turned).norm();
+  return move_joints(robot, e_a <= e_b ? q_a : q_b, seconds);
 }
 
 // Commands the TCP twist V_WT (world frame, about the TCP) for one cycle.

@@ -1,0 +1,226 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "maintbot/core/units.hpp"
+#include "sim_test_support.hpp"
+
+namespace maintbot::sim {
+namespace {
+
+using robot::ToolAction;
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Puts the screwdriver's bit tip on the head of `screw` (pressed `press` into it), aligned with
+// its axis, with a lateral offset.
+void put_bit_on_head(SimulatedRobot& robot, int screw, double press, const Vector3& offset_W) {
+  const Pose X_WS = robot.component_pose(screw);
+  const double head_top = (X_WS * Vector3(0, 0, 0.5 * 0.062)).z();
+  (void)head_top;
+  const int site =
+      mj_name2id(robot.model(), mjOBJ_SITE,
+                 ("c_" + std::string(robot.component_names()[screw]) + "_head").c_str());
+  const double* p = robot.data()->site_xpos + 3 * site;
+  const Vector3 p_head(p[0], p[1], p[2]);
+  ASSERT_LT(test::move_tcp(robot, test::downward_at(p_head + offset_W + Vector3(0, 0, 0.03)), 3.0),
+            1e-3);
+  ASSERT_LT(test::move_tcp(robot, test::downward_at(p_head + offset_W - Vector3(0, 0, press)), 2.0),
+            2e-3);
+}
+
+SimulatedRobot valve_with_screwdriver(SimFaults faults = {}) {
+  SimConfig config;
+  config.initial_tool = "screwdriver";
+  config.faults = std::move(faults);
+  return SimulatedRobot(test::scenario_cell("valve"), config);
+}
+
+// The thread couples rotation and advance: turning the screw out must lift it by one pitch a turn
+// (0.7 mm, assembly.yaml), within 3 % (a joint equality is a soft constraint; DESIGN.md measured
+// 0.792 mm for 0.8 mm unloaded).
+TEST(Screw, AdvancesOnePitchPerTurn) {
+  SimulatedRobot robot = valve_with_screwdriver();
+  const int screw = robot.component_index("screw_1");
+  put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
+  robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
+  turn.direction = robot::TurnDirection::kLoosen;
+  turn.speed_rad_s = 6.0;
+  turn.torque_limit_nm = 3.0;
+  turn.angle_rad = 2.0 * kTwoPi;
+  ASSERT_EQ(robot.command_tool(turn), robot::CommandResult::kAccepted);
+  // The slope between half a turn and the end: the bit's constant axial push compresses the
+  // soft thread equality by a fixed amount once, which is not part of the pitch.
+  double rz_half = 0.0;
+  double tz_half = 0.0;
+  for (int i = 0; i < 4000 && robot.tool_status().activity == robot::ToolActivity::kBusy; ++i) {
+    robot.step();
+    if (rz_half == 0.0 && robot.thread_turn_rad(screw) >= 0.5 * kTwoPi) {
+      rz_half = robot.thread_turn_rad(screw);
+      tz_half = robot.thread_travel_m(screw);
+    }
+  }
+  ASSERT_TRUE(robot.tool_status().bit_engaged);
+  ASSERT_EQ(robot.tool_status().activity, robot::ToolActivity::kDone)
+      << robot.tool_status().message;
+  const double turns = robot.thread_turn_rad(screw) / kTwoPi;
+  const double per_turn =
+      (robot.thread_travel_m(screw) - tz_half) / (robot.thread_turn_rad(screw) - rz_half) * kTwoPi;
+  EXPECT_NEAR(turns, 2.0, 0.05);
+  EXPECT_NEAR(per_turn, 0.0007, 0.03 * 0.0007);
+  EXPECT_TRUE(robot.thread_engaged(screw));
+  const double travel = per_turn * turns;
+  RecordProperty("advance_per_turn_mm", std::to_string(1e3 * travel / turns));
+}
+
+// Fault hook: a seized screw (thread friction 5 N m) cannot be loosened with the 3 N m clutch:
+// the bit stalls at its limit, the command fails and the screw has not moved.
+TEST(Screw, SeizedScrewStallsTheClutchAndFails) {
+  SimFaults faults;
+  faults.thread_friction_nm = {{"screw_1", 5.0}};
+  SimulatedRobot robot = valve_with_screwdriver(faults);
+  const int screw = robot.component_index("screw_1");
+  put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
+  robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
+  turn.torque_limit_nm = 3.0;
+  ASSERT_EQ(robot.command_tool(turn), robot::CommandResult::kAccepted);
+  for (int i = 0; i < 2000 && robot.tool_status().activity == robot::ToolActivity::kBusy; ++i) {
+    robot.step();
+  }
+  EXPECT_EQ(robot.tool_status().activity, robot::ToolActivity::kFailed);
+  EXPECT_TRUE(robot.tool_status().bit_stalled);
+  EXPECT_LT(std::abs(robot.thread_turn_rad(screw)), 0.05);
+}
+
+// The bit only engages when aligned: 2 mm off the head's axis (tolerance 1 mm) it spins freely.
+TEST(Screw, MisalignedBitDoesNotEngage) {
+  SimulatedRobot robot = valve_with_screwdriver();
+  const int screw = robot.component_index("screw_1");
+  put_bit_on_head(robot, screw, 0.0, Vector3(0.002, 0, 0));
+  robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
+  turn.angle_rad = kTwoPi;
+  ASSERT_EQ(robot.command_tool(turn), robot::CommandResult::kAccepted);
+  robot.run_for(1.0);
+  EXPECT_FALSE(robot.tool_status().bit_engaged);
+  EXPECT_LT(std::abs(robot.thread_turn_rad(screw)), 0.05);
+}
+
+// Unscrewing all the way: with the arm following the screw out at pitch * omega / 2pi, the thread
+// runs out after thread_length / pitch turns, the screw is free and comes away on the bit.
+TEST(Screw, RunsOutOfTheThreadAndComesAwayOnTheBit) {
+  SimulatedRobot robot = valve_with_screwdriver();
+  const int screw = robot.component_index("screw_1");
+  put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
+  robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
+  turn.speed_rad_s = 20.0;
+  turn.torque_limit_nm = 3.0;
+  ASSERT_EQ(robot.command_tool(turn), robot::CommandResult::kAccepted);
+  const double follow = 0.0007 * turn.speed_rad_s / kTwoPi;
+  for (int i = 0; i < 8000 && robot.thread_engaged(screw); ++i) {
+    test::command_tcp_twist(robot, (Twist() << 0, 0, follow, 0, 0, 0).finished());
+    robot.step();
+  }
+  EXPECT_FALSE(robot.thread_engaged(screw));
+  ASSERT_EQ(robot.command_tool(robot::tool_command(ToolAction::kStopTurn)),
+            robot::CommandResult::kAccepted);
+  const double z0 = robot.component_pose(screw).translation().z();
+  for (int i = 0; i < 1000; ++i) {
+    test::command_tcp_twist(robot, (Twist() << 0, 0, 0.05, 0, 0, 0).finished());
+    robot.step();
+  }
+  (void)robot.command_joint_velocity(robot::VectorX::Zero(6));
+  EXPECT_GT(robot.component_pose(screw).translation().z() - z0, 0.04);
+  EXPECT_EQ(robot.tool_status().held_component, screw);
+}
+
+// Peg in hole (0.4 mm diametral clearance, 40 mm deep): grasp the peg, pull it out, then a
+// force-guarded descent (stop at 15 N of contact force) inserts it to the hole bottom within
+// 1 mm; tilted by 4 degrees the same descent jams near the entry: with clearance c and tilt theta
+// a rigid peg wedges after about c / sin(theta) = 5.7 mm.
+class PegInHole : public ::testing::Test {
+ protected:
+  // Returns how deep the peg's bottom went below the block's top.
+  static double insert(double tilt_deg) {
+    const model::Assembly assembly = test::scenario("peg_in_hole");
+    SimConfig config;
+    config.initial_tool = "gripper";
+    SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()), config);
+    const int peg = robot.component_index("peg");
+    const Pose X_WP0 = robot.component_pose(peg);
+    const Pose X_WG = X_WP0 * assembly.component(1).grasps.front().X_CG;
+    EXPECT_LT(test::move_tcp(robot, X_WG * Pose(Eigen::Translation3d(0, 0, -0.05)), 3.0), 1e-3);
+    EXPECT_LT(test::move_tcp(robot, X_WG, 2.0), 1e-3);
+    EXPECT_EQ(robot.command_tool(robot::tool_command(ToolAction::kCloseGripper)),
+              robot::CommandResult::kAccepted);
+    robot.run_for(0.5);
+    EXPECT_EQ(robot.tool_status().held_component, peg);
+    // Out of the hole, then above it tilted about the world x axis through the peg's bottom.
+    const Vector3 up(0, 0, 0.06);
+    EXPECT_LT(test::move_tcp(robot, Pose(Eigen::Translation3d(up)) * X_WG, 3.0), 2e-3);
+    const Vector3 p_bottom = X_WP0 * Vector3(0, 0, -0.04) + up;
+    Pose tilt = Pose::Identity();
+    tilt.linear() = Eigen::AngleAxisd(deg_to_rad(tilt_deg), Vector3::UnitX()).toRotationMatrix();
+    const Pose X_WGt = Pose(Eigen::Translation3d(p_bottom)) * tilt *
+                       Pose(Eigen::Translation3d(-p_bottom)) * Pose(Eigen::Translation3d(up)) *
+                       X_WG;
+    EXPECT_LT(test::move_tcp(robot, X_WGt, 3.0), 2e-3);
+    robot.run_for(0.3);
+    const Vector3 f0 = test::force_W(robot);
+    for (int i = 0; i < 6000; ++i) {
+      if ((test::force_W(robot) - f0).norm() > 15.0) break;
+      test::command_tcp_twist(robot, (Twist() << 0, 0, -0.02, 0, 0, 0).finished());
+      robot.step();
+    }
+    (void)robot.command_joint_velocity(robot::VectorX::Zero(6));
+    const Pose X_WP = robot.component_pose(peg);
+    const double block_top = 0.06;
+    return block_top - (X_WP * Vector3(0, 0, -0.04)).z();
+  }
+};
+
+TEST_F(PegInHole, GuardedDescentInsertsWithTheDesignedClearance) {
+  const double depth = insert(0.0);
+  EXPECT_NEAR(depth, 0.04, 0.001);
+  RecordProperty("depth_mm", std::to_string(depth * 1e3));
+}
+
+TEST_F(PegInHole, JamsWhenTiltedByFourDegrees) {
+  const double depth = insert(4.0);
+  EXPECT_LT(depth, 0.015);
+  EXPECT_GT(depth, 0.0);
+  RecordProperty("depth_mm", std::to_string(depth * 1e3));
+}
+
+// Hose retention: pulling the plug straight out, the F/T must see the pull rise past the 15 N
+// retention before the plug lets go; after that it comes out.
+TEST(Hose, NeedsAPullAboveItsRetention) {
+  const model::Assembly assembly = test::scenario("valve");
+  SimConfig config;
+  config.initial_tool = "gripper";
+  SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()), config);
+  const int hose = robot.component_index("hose");
+  const Pose X_WG = robot.component_pose(hose) *
+                    assembly.component(static_cast<std::size_t>(hose)).grasps.front().X_CG;
+  ASSERT_LT(test::move_tcp(robot, X_WG * Pose(Eigen::Translation3d(0, 0, -0.05)), 3.0), 1e-3);
+  ASSERT_LT(test::move_tcp(robot, X_WG, 2.0), 1e-3);
+  ASSERT_EQ(robot.command_tool(robot::tool_command(ToolAction::kCloseGripper)),
+            robot::CommandResult::kAccepted);
+  robot.run_for(0.5);
+  ASSERT_EQ(robot.tool_status().held_component, hose);
+  ASSERT_TRUE(robot.retained(hose));
+  const Vector3 f0 = test::force_W(robot);
+  double peak_pull = 0.0;
+  for (int i = 0; i < 2500; ++i) {
+    test::command_tcp_twist(robot, (Twist() << 0, 0, 0.01, 0, 0, 0).finished());
+    robot.step();
+    if (robot.retained(hose)) peak_pull = std::max(peak_pull, -(test::force_W(robot) - f0).z());
+  }
+  EXPECT_FALSE(robot.retained(hose));
+  EXPECT_GT(peak_pull, 15.0 * 0.9);
+  EXPECT_GT(robot.component_pose(hose).translation().z() - X_WG.translation().z(), 0.01);
+  RecordProperty("peak_pull_N", std::to_string(peak_pull));
+}
+
+}  // namespace
+}  // namespace maintbot::sim
