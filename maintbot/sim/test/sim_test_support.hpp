@@ -75,7 +75,7 @@ inline double move_tcp(SimulatedRobot& robot, const Pose& X_WG, double seconds) 
   const robot::VectorX q_b = solve_ik_from_home(kin, X_FT, X_WG_turned, robot.layout().q_home);
   const double e_a = pose_error(kin.forward(q_a, X_LT), X_WG).norm();
   const double e_b = pose_error(kin.forward(q_b, X_LT), X_WG_turned).norm();
-  return move_joints(robot, e_a <= e_b ? q_a : q_b, seconds);
+  return move_joints(robot, (e_a < 1e-6 || e_a <= e_b) ? q_a : q_b, seconds);
 }
 
 // Commands the TCP twist V_WT (world frame, about the TCP) for one cycle.
