@@ -30,6 +30,8 @@ Pose body_pose_W(const mjData* d, int body) {
 robot::SerialChain arm_chain_from_model(const mjModel* m, double velocity_limit) {
   DataPtr d(mj_makeData(m));
   mj_kinematics(m, d.get());
+  mj_comPos(m, d.get());
+  mj_camlight(m, d.get());  // camera poses are not part of mj_kinematics
 
   const auto n = static_cast<Eigen::Index>(kArmJoints.size());
   std::vector<robot::ChainJoint> joints;
