@@ -45,13 +45,6 @@ Plan valve_disassembly(const model::Assembly& a) {
            step(a, Mp::kMove, "valve", ToolKind::kGripper)}};
 }
 
-Plan inverse(Plan p) {
-  std::reverse(p.steps.begin(), p.steps.end());
-  for (PlanStep& s : p.steps) s.direction_W = -s.direction_W;
-  p.sense = PlanSense::kAssembly;
-  return p;
-}
-
 std::vector<std::string> names(const RunResult& r) {
   std::vector<std::string> out;
   for (const ApRecord& rec : r.log) out.push_back(rec.ap.name);
@@ -139,7 +132,7 @@ TEST(Interpreter, ValveProgramFetchesTheScrewdriverOnceAndChangesToolOnce) {
   }
 
   // The assembly half mirrors it: gripper first (valve, hose), then the screwdriver.
-  const RunResult as = interpreter.run(inverse(valve_disassembly(a)), executor, world);
+  const RunResult as = interpreter.run(planning::inverse(valve_disassembly(a)), executor, world);
   ASSERT_TRUE(as.success) << as.reason;
   changes.clear();
   for (const ApRecord& rec : as.log) {
