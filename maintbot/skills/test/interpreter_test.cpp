@@ -53,12 +53,18 @@ std::vector<std::string> names(const RunResult& r) {
 
 Pose home() { return pose_from_xyz_rpy(Vector3(0.3, 0.0, 0.4), Vector3(3.14159265, 0, 0)); }
 
+SkillParameters home_parameters() {
+  SkillParameters p;
+  p.X_WT_home = home();
+  return p;
+}
+
 TEST(Interpreter, PaperFig5SingleTwistDecomposesIntoTheWalkedThroughSequence) {
   // Section V-D: twist(screwdriver, S) from an empty flange. (9) true → getTool; (14) false;
   // (11) and (12) true → rough and fine positioning; the screwing process; (11) to the storage;
   // (13) putObj; the release move (11); (10) putTool.
   const model::Assembly a = load("valve");
-  const Interpreter interpreter(a, {.X_WT_home = home()});
+  const Interpreter interpreter(a, home_parameters());
   NominalExecutor executor(a);
   WorldState world = WorldState::nominal(a, home());
   const Plan plan{PlanSense::kDisassembly,
@@ -89,7 +95,7 @@ TEST(Interpreter, PaperFig5SingleTwistDecomposesIntoTheWalkedThroughSequence) {
 
 TEST(Interpreter, EveryApCarriesATimeoutAndItsStopCondition) {
   const model::Assembly a = load("valve");
-  const Interpreter interpreter(a, {.X_WT_home = home()});
+  const Interpreter interpreter(a, home_parameters());
   NominalExecutor executor(a);
   WorldState world = WorldState::nominal(a, home());
   const RunResult r = interpreter.run(valve_disassembly(a), executor, world);
@@ -108,7 +114,7 @@ int count(const RunResult& r, const std::string& name) {
 
 TEST(Interpreter, ValveProgramFetchesTheScrewdriverOnceAndChangesToolOnce) {
   const model::Assembly a = load("valve");
-  const Interpreter interpreter(a, {.X_WT_home = home()});
+  const Interpreter interpreter(a, home_parameters());
   NominalExecutor executor(a);
   WorldState world = WorldState::nominal(a, home());
   const RunResult dis = interpreter.run(valve_disassembly(a), executor, world);
@@ -151,7 +157,7 @@ TEST(Interpreter, ValveProgramFetchesTheScrewdriverOnceAndChangesToolOnce) {
 
 TEST(Interpreter, ModeTimesAddUpToTheLoggedDuration) {
   const model::Assembly a = load("valve");
-  const Interpreter interpreter(a, {.X_WT_home = home()});
+  const Interpreter interpreter(a, home_parameters());
   NominalExecutor executor(a);
   WorldState world = WorldState::nominal(a, home());
   const RunResult r = interpreter.run(valve_disassembly(a), executor, world);
@@ -165,7 +171,7 @@ TEST(Interpreter, CapIsUnscrewedInRepeatedGripperStrokes) {
   // Two turns of thread (6 mm at 3 mm pitch) = 4π rad = 12.57 rad; strokes of 3.0 rad (below π,
   // inside the wrist's ±120°) → 5 strokes (4 × 3.0 + 0.57), with four regrips between them.
   const model::Assembly a = load("cooling_lubricant");
-  const Interpreter interpreter(a, {.X_WT_home = home()});
+  const Interpreter interpreter(a, home_parameters());
   NominalExecutor executor(a);
   WorldState world = WorldState::nominal(a, home());
   const Plan plan{PlanSense::kDisassembly,
@@ -179,7 +185,7 @@ TEST(Interpreter, CapIsUnscrewedInRepeatedGripperStrokes) {
 
 TEST(Interpreter, FailedFinePositioningIsRetriedAfterReLocalization) {
   const model::Assembly a = load("valve");
-  const Interpreter interpreter(a, {.X_WT_home = home()});
+  const Interpreter interpreter(a, home_parameters());
   NominalExecutor executor(a);
   int fine_seen = 0;
   executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
@@ -208,7 +214,7 @@ TEST(Interpreter, StuckScrewIsRetriedWithMoreTorqueThenReplannedAround) {
   // (2.4 → 3.0 N·m, the tool's limit); more cannot help, so it is given up and the planner is
   // asked for the rest.
   const model::Assembly a = load("valve");
-  const Interpreter interpreter(a, {.X_WT_home = home()});
+  const Interpreter interpreter(a, home_parameters());
   NominalExecutor executor(a);
   const std::size_t stuck = *a.find_component("screw_2");
   std::vector<double> torques;
