@@ -1,0 +1,307 @@
+#include "maintbot/perception/localization.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nanoflann.hpp>
+#include <numeric>
+
+#include "maintbot/core/error.hpp"
+
+namespace maintbot::perception {
+namespace {
+
+// nanoflann's dataset interface over a vector of points.
+struct PointsAdaptor {
+  const std::vector<Vector3>* points = nullptr;
+
+  [[nodiscard]] std::size_t kdtree_get_point_count() const { return points->size(); }
+  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return (*points)[i][static_cast<Eigen::Index>(dim)];
+  }
+  template <class Box>
+  bool kdtree_get_bbox(Box& /*unused*/) const {
+    return false;
+  }
+};
+
+using KdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
+                                        PointsAdaptor, 3, std::size_t>;
+
+class PointIndex {
+ public:
+  explicit PointIndex(std::vector<Vector3> points)
+      : points_(std::move(points)),
+        adaptor_{&points_},
+        tree_(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(12)) {
+    tree_.buildIndex();
+  }
+  PointIndex(const PointIndex&) = delete;
+  PointIndex& operator=(const PointIndex&) = delete;
+
+  // Index of the nearest point and its squared distance; false for an empty index.
+  bool nearest(const Vector3& q, std::size_t& index, double& distance_sq) const {
+    if (points_.empty()) return false;
+    return tree_.knnSearch(q.data(), 1, &index, &distance_sq) == 1;
+  }
+  [[nodiscard]] const Vector3& point(std::size_t i) const { return points_[i]; }
+
+ private:
+  std::vector<Vector3> points_;
+  PointsAdaptor adaptor_;
+  KdTree tree_;
+};
+
+struct Pair {
+  Vector3 p;  // model sample, in W at the current pose
+  Vector3 n;  // its normal, in W
+  Vector3 q;  // observed point
+};
+
+bool faces_a_camera(const Vector3& p_W, const Vector3& n_W, std::span<const Vector3> origins_W) {
+  return std::any_of(origins_W.begin(), origins_W.end(),
+                     [&](const Vector3& o) { return n_W.dot(o - p_W) > 0.0; });
+}
+
+// Gauss-Newton step of the point-to-plane objective sum (n·(p - q))^2 about the centre c, with
+// p' = c + R(w)(p - c) + t; returns [t; w].
+Vector6 point_to_plane_step(const std::vector<Pair>& pairs, const Vector3& c) {
+  Matrix6 A = Matrix6::Zero();
+  Vector6 b = Vector6::Zero();
+  for (const Pair& pr : pairs) {
+    Vector6 J;
+    J.head<3>() = pr.n;
+    J.tail<3>() = (pr.p - c).cross(pr.n);
+    const double r = pr.n.dot(pr.p - pr.q);
+    A.noalias() += J * J.transpose();
+    b.noalias() -= J * r;
+  }
+  // Damping keeps unobservable directions (a cylinder's spin) where they are.
+  A.diagonal().array() += 1e-9 * std::max(A.trace(), 1e-12) + 1e-12;
+  return A.ldlt().solve(b);
+}
+
+Pose apply_step(const Pose& X, const Vector6& step, const Vector3& c) {
+  Pose T = Pose::Identity();
+  const double angle = step.tail<3>().norm();
+  if (angle > 0.0) {
+    T.linear() = Eigen::AngleAxisd(angle, step.tail<3>() / angle).toRotationMatrix();
+  }
+  T.translation() = c + step.head<3>() - T.linear() * c;
+  Pose out = T * X;
+  // Re-orthonormalise against drift over many small steps.
+  out.linear() = Eigen::Quaterniond(out.linear()).normalized().toRotationMatrix();
+  return out;
+}
+
+}  // namespace
+
+std::string_view to_string(ComponentStatus status) {
+  switch (status) {
+    case ComponentStatus::kPresent:
+      return "present";
+    case ComponentStatus::kDisplaced:
+      return "displaced";
+    case ComponentStatus::kAbsent:
+      return "absent";
+    case ComponentStatus::kUnobserved:
+      return "unobserved";
+  }
+  return "?";
+}
+
+Scene make_scene(std::vector<robot::RgbdImage> images, const DepthToCloudOptions& options) {
+  Scene scene;
+  for (const robot::RgbdImage& image : images) {
+    const PointCloud cloud = depth_to_cloud(image, options);
+    scene.points_W.insert(scene.points_W.end(), cloud.points_W.begin(), cloud.points_W.end());
+    scene.normals_W.insert(scene.normals_W.end(), cloud.normals_W.begin(), cloud.normals_W.end());
+    scene.origins_W.push_back(cloud.p_WO);
+  }
+  scene.images = std::move(images);
+  return scene;
+}
+
+Localizer::Localizer(LocalizerOptions options) : options_(std::move(options)) {
+  if (options_.gate_schedule.empty() || !(options_.sample_spacing > 0.0) ||
+      options_.max_samples == 0) {
+    throw InputError({}, "localizer needs a gate schedule, a positive spacing and samples");
+  }
+}
+
+SurfaceSamples Localizer::samples_for(const model::Shape& shape) const {
+  const double coarse = std::sqrt(surface_area(shape) / static_cast<double>(options_.max_samples));
+  return sample_surface(shape, std::max(options_.sample_spacing, coarse));
+}
+
+ShapeFit Localizer::register_shape(const SurfaceSamples& samples, const Pose& X_WC_initial,
+                                   std::span<const Vector3> target_W,
+                                   std::span<const Vector3> target_normals_W,
+                                   std::span<const Vector3> origins_W) const {
+  ShapeFit fit;
+  fit.X_WC = X_WC_initial;
+  if (target_W.empty() || samples.points_C.empty()) return fit;
+  const PointIndex target(std::vector<Vector3>(target_W.begin(), target_W.end()));
+  const PointIndex model(samples.points_C);
+  std::vector<Pair> pairs;
+  pairs.reserve(samples.points_C.size() + target_W.size());
+  const double cos_min = options_.normal_agreement;
+  for (const double gate : options_.gate_schedule) {
+    const double gate_sq = gate * gate;
+    for (int it = 0; it < options_.iterations_per_stage; ++it) {
+      pairs.clear();
+      const Pose& X = fit.X_WC;
+      const Rotation& R = X.linear();
+      // Model to data: the samples a camera could see.
+      for (std::size_t i = 0; i < samples.points_C.size(); ++i) {
+        const Vector3 p = X * samples.points_C[i];
+        const Vector3 n = R * samples.normals_C[i];
+        if (!faces_a_camera(p, n, origins_W)) continue;
+        std::size_t j = 0;
+        double d_sq = 0.0;
+        if (!target.nearest(p, j, d_sq) || d_sq > gate_sq) continue;
+        const Vector3& n_obs = target_normals_W[j];
+        if (!n_obs.isZero() && n_obs.dot(n) < cos_min) continue;
+        pairs.push_back({p, n, target_W[j]});
+      }
+      // Data to model: observed points near the surface.
+      const Pose X_CW = X.inverse();
+      for (std::size_t j = 0; j < target_W.size(); ++j) {
+        const Vector3 q_C = X_CW * target_W[j];
+        std::size_t i = 0;
+        double d_sq = 0.0;
+        if (!model.nearest(q_C, i, d_sq) || d_sq > gate_sq) continue;
+        const Vector3 n = R * samples.normals_C[i];
+        const Vector3& n_obs = target_normals_W[j];
+        if (!n_obs.isZero() && n_obs.dot(n) < cos_min) continue;
+        pairs.push_back({X * samples.points_C[i], n, target_W[j]});
+      }
+      ++fit.iterations;
+      if (pairs.size() < 6) break;
+      const Vector6 step = point_to_plane_step(pairs, X.translation());
+      fit.X_WC = apply_step(X, step, X.translation());
+      if (step.head<3>().norm() < 1e-6 && step.tail<3>().norm() < 1e-5) break;
+    }
+  }
+  // Quality over the final gate's correspondences at the final pose.
+  double sum_sq = 0.0;
+  for (const Pair& pr : pairs) {
+    const double r = pr.n.dot(pr.p - pr.q);
+    sum_sq += r * r;
+  }
+  fit.correspondences = pairs.size();
+  fit.rms_m = pairs.empty() ? 0.0 : std::sqrt(sum_sq / static_cast<double>(pairs.size()));
+  return fit;
+}
+
+double Localizer::inlier_fraction(const SurfaceSamples& samples, const Pose& X_WC,
+                                  std::span<const robot::RgbdImage> images,
+                                  std::span<const PlacedShape> explained,
+                                  std::size_t& expected) const {
+  expected = 0;
+  std::size_t inliers = 0;
+  const double tol = options_.depth_tolerance;
+  std::vector<bool> distinct(samples.points_C.size(), true);
+  for (const PlacedShape& other : explained) {
+    const Pose X_OC = other.X_WC.inverse() * X_WC;
+    for (std::size_t i = 0; i < samples.points_C.size(); ++i) {
+      if (distinct[i] && distance_to_surface(other.shape, X_OC * samples.points_C[i]) <
+                             options_.explained_distance) {
+        distinct[i] = false;
+      }
+    }
+  }
+  for (const robot::RgbdImage& image : images) {
+    const Pose X_CW = image.X_WC.inverse() * X_WC;     // component to camera
+    const Vector3 o_C = X_CW.inverse().translation();  // camera origin in the component frame
+    const robot::CameraIntrinsics& K = image.intrinsics;
+    for (std::size_t i = 0; i < samples.points_C.size(); ++i) {
+      if (!distinct[i] || samples.normals_C[i].dot(o_C - samples.points_C[i]) <= 0.0) continue;
+      const Vector3 p_C = X_CW * samples.points_C[i];
+      int u = 0;
+      int v = 0;
+      if (!project(K, p_C, u, v)) continue;
+      const double measured =
+          image.depth_m[static_cast<std::size_t>(v) * static_cast<std::size_t>(K.width) +
+                        static_cast<std::size_t>(u)];
+      if (measured > 0.0 && measured < p_C.z() - tol) continue;  // occluded by something nearer
+      ++expected;
+      if (measured > 0.0 && std::abs(measured - p_C.z()) <= tol) ++inliers;
+    }
+  }
+  return expected == 0 ? 0.0 : static_cast<double>(inliers) / static_cast<double>(expected);
+}
+
+std::vector<Observation> Localizer::localize(const model::Assembly& prior,
+                                             const Scene& scene) const {
+  const std::size_t n = prior.components().size();
+  std::vector<Observation> observations(n);
+  // Largest first: their surfaces explain the points smaller neighbours must not use.
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return volume(prior.component(a).shape) > volume(prior.component(b).shape);
+  });
+  std::vector<bool> explained(scene.points_W.size(), false);
+  std::vector<PlacedShape> registered;
+  std::vector<Vector3> target;
+  std::vector<Vector3> target_normals;
+  for (const std::size_t c : order) {
+    const model::Component& component = prior.component(c);
+    Observation& obs = observations[c];
+    obs.component = c;
+    obs.name = component.name;
+    obs.X_WC_prior = prior.X_WC(c);
+    obs.X_WC = obs.X_WC_prior;
+    const SurfaceSamples samples = samples_for(component.shape);
+    const double crop = bounding_radius(component.shape) + options_.crop_margin;
+    const Vector3 centre = obs.X_WC_prior.translation();
+    target.clear();
+    target_normals.clear();
+    for (std::size_t j = 0; j < scene.points_W.size(); ++j) {
+      if (explained[j] || (scene.points_W[j] - centre).norm() > crop) continue;
+      target.push_back(scene.points_W[j]);
+      target_normals.push_back(scene.normals_W[j]);
+    }
+    const ShapeFit fit =
+        register_shape(samples, obs.X_WC_prior, target, target_normals, scene.origins_W);
+    std::size_t expected_prior = 0;
+    std::size_t expected_fit = 0;
+    const double at_prior =
+        inlier_fraction(samples, obs.X_WC_prior, scene.images, registered, expected_prior);
+    const bool fit_in_range =
+        translation_distance(fit.X_WC, obs.X_WC_prior) <= options_.crop_margin;
+    const double at_fit =
+        fit_in_range ? inlier_fraction(samples, fit.X_WC, scene.images, registered, expected_fit)
+                     : 0.0;
+    obs.rms_m = fit.rms_m;
+    obs.correspondences = fit.correspondences;
+    obs.iterations = fit.iterations;
+    if (std::max(expected_prior, expected_fit) < options_.min_expected) {
+      obs.status = ComponentStatus::kUnobserved;
+      continue;
+    }
+    obs.inlier_fraction = std::max(at_fit, at_prior);
+    obs.expected_samples = at_fit >= at_prior ? expected_fit : expected_prior;
+    if (obs.inlier_fraction < options_.absent_below) {
+      obs.status = ComponentStatus::kAbsent;
+      continue;
+    }
+    obs.X_WC = at_fit >= at_prior ? fit.X_WC : obs.X_WC_prior;
+    const bool moved =
+        translation_distance(obs.X_WC, obs.X_WC_prior) > options_.displaced_distance ||
+        rotation_angle(obs.X_WC, obs.X_WC_prior) > options_.displaced_angle;
+    obs.status = moved ? ComponentStatus::kDisplaced : ComponentStatus::kPresent;
+    registered.push_back({component.shape, obs.X_WC});
+    const Pose X_CW = obs.X_WC.inverse();
+    for (std::size_t j = 0; j < scene.points_W.size(); ++j) {
+      if (!explained[j] && distance_to_surface(component.shape, X_CW * scene.points_W[j]) <
+                               options_.explained_distance) {
+        explained[j] = true;
+      }
+    }
+  }
+  return observations;
+}
+
+}  // namespace maintbot::perception

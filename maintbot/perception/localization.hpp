@@ -1,0 +1,130 @@
+// Localization of components against their CAD prior (paper sections I and IV-B: deviations
+// between prior plan information and reality). Each component's shape surface is sampled, and the
+// samples are registered to the observed cloud by point-to-plane ICP with nanoflann k-d trees,
+// starting from the prior pose:
+//  - model to data: samples facing a camera find their nearest observed point,
+//  - data to model: observed points near the component find their nearest sample (this is what
+//    pins a thin plate laterally: points beyond its edge pull on the edge),
+// both with the residual n·(X p - q) on the model normal n, correspondences gated by distance (a
+// coarse-to-fine schedule) and by the observed normal. Components are registered largest first,
+// and observed points a registered surface explains are withheld from the smaller ones, so a
+// screw head is not fitted to the block top it sits on.
+//
+// Fit quality is the depth-image test of the expected surface: a visible model sample is an
+// inlier when the measured depth at its pixel agrees within a tolerance; a sample behind a nearer
+// measured surface is occluded and does not count; one whose pixel sees farther (or nothing) is
+// evidence that the surface is not there. Too few inliers: absent.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "maintbot/core/pose.hpp"
+#include "maintbot/model/assembly.hpp"
+#include "maintbot/perception/point_cloud.hpp"
+#include "maintbot/perception/shape_surface.hpp"
+#include "maintbot/robot/robot_interface.hpp"
+
+namespace maintbot::perception {
+
+enum class ComponentStatus {
+  kPresent,     // where the prior says, within the displacement thresholds
+  kDisplaced,   // found, away from the prior
+  kAbsent,      // its expected surface is not observed
+  kUnobserved,  // no camera saw where it should be: the prior stands
+};
+
+[[nodiscard]] std::string_view to_string(ComponentStatus status);
+
+struct Observation {
+  std::size_t component = 0;  // index into the prior Assembly
+  std::string name;
+  ComponentStatus status = ComponentStatus::kUnobserved;
+  Pose X_WC = Pose::Identity();        // registered pose (the prior for absent / unobserved)
+  Pose X_WC_prior = Pose::Identity();  // what the model said
+  double rms_m = 0.0;                  // point-to-plane residual over the final correspondences
+  double inlier_fraction = 0.0;        // of the expected (visible, unoccluded) surface samples
+  std::size_t expected_samples = 0;
+  std::size_t correspondences = 0;
+  int iterations = 0;
+};
+
+struct LocalizerOptions {
+  double sample_spacing = 0.002;                                  // m between surface samples ...
+  std::size_t max_samples = 6000;                                 // ... coarsened for large shapes
+  std::vector<double> gate_schedule{0.012, 0.006, 0.004, 0.003};  // m, correspondence gates
+  int iterations_per_stage = 15;
+  double normal_agreement = 0.7;       // cos of the largest model/observed normal angle
+  double depth_tolerance = 0.003;      // m: 3 sigma of a 1 mm depth noise
+  double explained_distance = 0.0025;  // m: observed points this close to a fit are its own
+  // m beyond the shape's bounding sphere at the prior: the search range for a displaced
+  // component, and the largest move a fit may make before it counts as having slid onto
+  // something else.
+  double crop_margin = 0.02;
+  double absent_below = 0.4;          // inlier fraction under which a component is absent
+  std::size_t min_expected = 8;       // fewer expected samples: unobserved
+  double displaced_distance = 0.008;  // m; the model's uncertainty is 3 mm per axis
+  double displaced_angle = 0.07;      // rad (4 degrees); the model's is 2 degrees
+  DepthToCloudOptions cloud;
+};
+
+// One ICP result (exposed for tests and benchmarks).
+struct ShapeFit {
+  Pose X_WC = Pose::Identity();
+  double rms_m = 0.0;
+  std::size_t correspondences = 0;
+  int iterations = 0;
+};
+
+// A registered shape, whose surface explains the observed points on it.
+struct PlacedShape {
+  model::Shape shape;
+  Pose X_WC = Pose::Identity();
+};
+
+// The observed points (all frames merged) with their camera origins.
+struct Scene {
+  std::vector<robot::RgbdImage> images;
+  std::vector<Vector3> points_W;
+  std::vector<Vector3> normals_W;
+  std::vector<Vector3> origins_W;  // one per image
+};
+
+[[nodiscard]] Scene make_scene(std::vector<robot::RgbdImage> images,
+                               const DepthToCloudOptions& options = {});
+
+class Localizer {
+ public:
+  explicit Localizer(LocalizerOptions options = {});
+
+  [[nodiscard]] const LocalizerOptions& options() const { return options_; }
+
+  // Every component of `prior`, in the prior's order.
+  [[nodiscard]] std::vector<Observation> localize(const model::Assembly& prior,
+                                                  const Scene& scene) const;
+
+  // ICP of one shape from X_WC_initial against `target_W` (points and normals, zero normal =
+  // unknown), the samples' visibility judged from `origins_W`.
+  [[nodiscard]] ShapeFit register_shape(const SurfaceSamples& samples, const Pose& X_WC_initial,
+                                        std::span<const Vector3> target_W,
+                                        std::span<const Vector3> target_normals_W,
+                                        std::span<const Vector3> origins_W) const;
+
+  // Depth-image test of the expected surface at X_WC: inliers / expected samples. Samples within
+  // explained_distance of an `explained` surface (a face in contact with a registered neighbour)
+  // cannot tell the component from that neighbour and are not expected.
+  [[nodiscard]] double inlier_fraction(const SurfaceSamples& samples, const Pose& X_WC,
+                                       std::span<const robot::RgbdImage> images,
+                                       std::span<const PlacedShape> explained,
+                                       std::size_t& expected) const;
+
+  [[nodiscard]] SurfaceSamples samples_for(const model::Shape& shape) const;
+
+ private:
+  LocalizerOptions options_;
+};
+
+}  // namespace maintbot::perception

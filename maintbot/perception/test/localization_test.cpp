@@ -1,0 +1,152 @@
+// Localization in rendered scenes: the valve block and the panel plate registered from a prior
+// off by a few millimetres and degrees, a removed screw reported absent, a moved part displaced.
+#include "maintbot/perception/localization.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "maintbot/perception/fusion.hpp"
+#include "maintbot/perception/test/perception_test_support.hpp"
+
+namespace maintbot::perception {
+namespace {
+
+constexpr double kDepthNoise = 0.001;  // m, sigma of the simulated depth sensor
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Two oblique views from 0.3 m above the work piece, offset diagonally towards the robot so
+// that the top and two side faces of a box are seen by each, three sides by the pair.
+Scene render_scene(const model::Assembly& scene, const Vector3& p_WT, std::uint64_t seed) {
+  test::SceneCamera camera(scene);
+  std::vector<robot::RgbdImage> images;
+  for (const Vector3& offset : {Vector3(-0.10, -0.12, 0.30), Vector3(-0.10, 0.12, 0.30)}) {
+    EXPECT_TRUE(camera.move_camera(test::look_at(p_WT + offset, p_WT)));
+    auto image = camera.capture(kDepthNoise, seed++);
+    EXPECT_TRUE(image.has_value());
+    if (image) images.push_back(std::move(*image));
+  }
+  return make_scene(std::move(images));
+}
+
+// The prior of `truth` with component `name` off by dp and a rotation of angle about axis.
+model::Assembly perturbed(const model::Assembly& truth, const std::string& name, const Vector3& dp,
+                          double angle, const Vector3& axis) {
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  X.translation() = dp;
+  return test::moved(truth, name, X);
+}
+
+struct Error {
+  double position_m;
+  double angle_rad;
+};
+
+Error error_of(const Observation& obs, const model::Assembly& truth) {
+  const Pose X_true = truth.X_WC(obs.component);
+  return {translation_distance(obs.X_WC, X_true), rotation_angle(obs.X_WC, X_true)};
+}
+
+// The acceptance figures of issue 8: 2 mm and 1 degree.
+constexpr double kMaxPositionError = 0.002;
+constexpr double kMaxAngleError = 1.0 * kDeg;
+
+TEST(Localization, ValveBlockWithinTwoMillimetresAndOneDegree) {
+  const model::Assembly truth = test::scenario("valve");
+  const std::size_t valve = *truth.find_component("valve");
+  const Vector3 p_WT = truth.X_WC(valve).translation();
+  const Scene scene = render_scene(truth, p_WT, 11);
+  // The prior off by 3 mm and 2 degrees: the scenario's stated uncertainty.
+  const model::Assembly prior =
+      perturbed(truth, "valve", Vector3(0.003, -0.003, 0.002), 2.0 * kDeg, Vector3(0.2, 0.3, 1.0));
+  const Localizer localizer;
+  const std::vector<Observation> obs = localizer.localize(prior, scene);
+  const Error prior_error{translation_distance(prior.X_WC(valve), truth.X_WC(valve)),
+                          rotation_angle(prior.X_WC(valve), truth.X_WC(valve))};
+  const Error e = error_of(obs[valve], truth);
+  std::printf(
+      "valve: prior error %.2f mm %.2f deg -> %.3f mm %.3f deg, rms %.2f mm, inliers %.2f\n",
+      1e3 * prior_error.position_m, prior_error.angle_rad / kDeg, 1e3 * e.position_m,
+      e.angle_rad / kDeg, 1e3 * obs[valve].rms_m, obs[valve].inlier_fraction);
+  EXPECT_LT(e.position_m, kMaxPositionError);
+  EXPECT_LT(e.angle_rad, kMaxAngleError);
+  EXPECT_EQ(obs[valve].status, ComponentStatus::kPresent);
+  // Point-to-plane residuals of a 1 mm depth noise seen obliquely: about 1 mm, not more than 2.
+  EXPECT_LT(obs[valve].rms_m, 0.002);
+  EXPECT_GT(obs[valve].inlier_fraction, 0.8);
+  for (const Observation& o : obs) {
+    std::printf("  %-10s %-10s rms %.2f mm inliers %.2f of %zu, err %.2f mm\n", o.name.c_str(),
+                std::string(to_string(o.status)).c_str(), 1e3 * o.rms_m, o.inlier_fraction,
+                o.expected_samples, 1e3 * error_of(o, truth).position_m);
+  }
+}
+
+TEST(Localization, PanelPlateWithinTwoMillimetresAndOneDegree) {
+  const model::Assembly truth = test::scenario("panel");
+  const std::size_t plate = *truth.find_component("plate");
+  const Vector3 p_WT = truth.X_WC(plate).translation();
+  const Scene scene = render_scene(truth, p_WT, 21);
+  const model::Assembly prior = perturbed(truth, "plate", Vector3(-0.003, 0.0025, -0.002),
+                                          2.0 * kDeg, Vector3(-0.1, 0.2, 1.0));
+  const Localizer localizer;
+  const std::vector<Observation> obs = localizer.localize(prior, scene);
+  const Error e = error_of(obs[plate], truth);
+  std::printf("plate: %.3f mm %.3f deg, rms %.2f mm, inliers %.2f\n", 1e3 * e.position_m,
+              e.angle_rad / kDeg, 1e3 * obs[plate].rms_m, obs[plate].inlier_fraction);
+  EXPECT_LT(e.position_m, kMaxPositionError);
+  EXPECT_LT(e.angle_rad, kMaxAngleError);
+  EXPECT_EQ(obs[plate].status, ComponentStatus::kPresent);
+}
+
+TEST(Localization, RemovedScrewIsAbsentAndDroppedByFusion) {
+  const model::Assembly prior = test::scenario("valve");
+  const model::Assembly scene_model = test::without(prior, "screw_1");
+  const std::size_t valve = *prior.find_component("valve");
+  const Scene scene = render_scene(scene_model, prior.X_WC(valve).translation(), 31);
+  const std::vector<Observation> obs = Localizer().localize(prior, scene);
+  const std::size_t screw_1 = *prior.find_component("screw_1");
+  const std::size_t screw_2 = *prior.find_component("screw_2");
+  std::printf("screw_1 %s moved %.1f mm\n", std::string(to_string(obs[screw_1].status)).c_str(),
+              1e3 * translation_distance(obs[screw_1].X_WC, obs[screw_1].X_WC_prior));
+  std::printf("screw_1 inliers %.2f of %zu, screw_2 inliers %.2f of %zu\n",
+              obs[screw_1].inlier_fraction, obs[screw_1].expected_samples,
+              obs[screw_2].inlier_fraction, obs[screw_2].expected_samples);
+  EXPECT_EQ(obs[screw_1].status, ComponentStatus::kAbsent);
+  EXPECT_EQ(obs[screw_2].status, ComponentStatus::kPresent);
+  EXPECT_EQ(obs[valve].status, ComponentStatus::kPresent);
+  // Fusion drops the screw and its three contacts (thread, head, bore) and nothing else.
+  const FusedAssembly fused = fuse(prior, obs);
+  EXPECT_EQ(fused.data.components.size(), prior.components().size() - 1);
+  EXPECT_EQ(fused.data.contacts.size(), prior.contacts().size() - 3);
+  EXPECT_FALSE(fused.index_of[screw_1].has_value());
+  const model::Assembly fused_model(fused.data);  // still a valid model
+  EXPECT_FALSE(fused_model.find_component("screw_1").has_value());
+  EXPECT_EQ(absent_components(obs), std::vector<std::size_t>{screw_1});
+}
+
+TEST(Localization, MovedPartIsDisplacedAndFusedAtItsObservedPose) {
+  const model::Assembly prior = test::scenario("panel");
+  const std::size_t plate = *prior.find_component("plate");
+  // The plate pushed 12 mm along its length and turned 3 degrees: beyond the 8 mm / 4 degree
+  // thresholds in translation, so it must come out displaced.
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::AngleAxisd(3.0 * kDeg, Vector3::UnitZ()).toRotationMatrix();
+  X.translation() = Vector3(0.012, 0.0, 0.0);
+  const model::Assembly truth = test::moved(prior, "plate", X);
+  const Scene scene = render_scene(truth, prior.X_WC(plate).translation(), 41);
+  const std::vector<Observation> obs = Localizer().localize(prior, scene);
+  const Error e = error_of(obs[plate], truth);
+  std::printf("displaced plate: %.3f mm %.3f deg\n", 1e3 * e.position_m, e.angle_rad / kDeg);
+  EXPECT_EQ(obs[plate].status, ComponentStatus::kDisplaced);
+  EXPECT_LT(e.position_m, kMaxPositionError);
+  EXPECT_LT(e.angle_rad, kMaxAngleError);
+  const FusedAssembly fused = fuse(prior, obs);
+  const model::Assembly fused_model(fused.data);
+  EXPECT_LT(translation_distance(fused_model.X_WC(*fused.index_of[plate]), truth.X_WC(plate)),
+            kMaxPositionError);
+}
+
+}  // namespace
+}  // namespace maintbot::perception
