@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -110,7 +111,12 @@ class SceneCamera {
   bool move_camera(const Pose& X_WC) {
     robot::JointState js;
     robot_->read_joint_state(js);
-    const auto q = camera_ik(robot_->kinematics(), X_LC_, X_WC, js.q);
+    auto q = camera_ik(robot_->kinematics(), X_LC_, X_WC, js.q);
+    if (!q) {  // again from the home posture turned towards the view
+      robot::VectorX seed = robot_->layout().q_home;
+      seed[0] = std::atan2(X_WC.translation().y(), X_WC.translation().x());
+      q = camera_ik(robot_->kinematics(), X_LC_, X_WC, seed);
+    }
     if (!q) return false;
     for (int i = 0; i < 4000; ++i) {
       robot_->read_joint_state(js);

@@ -1,0 +1,42 @@
+// A joint-space path through waypoints, timed within the joint velocity and acceleration limits:
+// each segment is a synchronized trapezoid (all joints start and stop together, at rest at every
+// waypoint), the common profile scaled so that no joint exceeds its own limits.
+#pragma once
+
+#include <vector>
+
+#include "maintbot/robot/kinematics.hpp"
+
+namespace maintbot::motion {
+
+class TimedPath {
+ public:
+  TimedPath() = default;
+  // Throws InputError for mismatched sizes or non-positive limits.
+  TimedPath(std::vector<robot::VectorX> waypoints, const robot::VectorX& max_velocity,
+            const robot::VectorX& max_acceleration);
+
+  [[nodiscard]] const std::vector<robot::VectorX>& waypoints() const { return waypoints_; }
+  [[nodiscard]] const std::vector<double>& arrival_times() const { return times_; }
+  [[nodiscard]] double duration() const { return times_.empty() ? 0.0 : times_.back(); }
+  [[nodiscard]] bool empty() const { return waypoints_.empty(); }
+
+  [[nodiscard]] robot::VectorX position(double t) const;
+  [[nodiscard]] robot::VectorX velocity(double t) const;
+
+ private:
+  struct Segment {
+    double duration = 0.0;
+    double accel_time = 0.0;  // of the normalized profile s: 0 -> 1
+    double peak_rate = 0.0;   // ds/dt at cruise
+  };
+  // s(t) and ds/dt of segment k at local time t.
+  void profile(const Segment& seg, double t, double& s, double& ds) const;
+  [[nodiscard]] std::size_t segment_at(double t, double& local) const;
+
+  std::vector<robot::VectorX> waypoints_;
+  std::vector<Segment> segments_;
+  std::vector<double> times_;  // arrival at each waypoint; times_[0] = 0
+};
+
+}  // namespace maintbot::motion
