@@ -467,8 +467,7 @@ class Session {
     return exec(ap, Phase::kGetObj, failure);
   }
 
-  // (5) move → [roughPos] [finePos] to the pre-pose of the work. The wrist camera converges on
-  // the tool axis, so it sees the target's markers from there.
+  // (5) move → [roughPos] [finePos] to the pre-pose of the work.
   bool approach(const PlanStep& step, std::optional<StepFailure>& failure) {
     const std::size_t c = step.component;
     // In assembly the component comes down through any bore above its thread first.
@@ -480,7 +479,7 @@ class Session {
     const std::optional<std::size_t> target = in_.servo_target(c, sense_);
     const bool fine = target && rule_fine_pos(world_.objects[*target].source,
                                               !a_.component(*target).markers_C.empty());
-    const Pose& X_goal = X_pre;
+    const Pose& X_goal = X_pre;  // finePos servoes at the pre-pose itself
     if (rule_rough_pos(X_goal, world_.robot.X_WT, p_.position_tolerance, p_.angle_tolerance) &&
         !exec(rough_pos(X_goal, c, "(11) p_g != p_robot"), Phase::kMove, failure)) {
       return false;

@@ -52,7 +52,7 @@
                   <joint name="j6" range="-2.094 2.094" armature="0.05"/>
                   <inertial pos="0 0 0.05" mass="0.82" diaginertia="0.0012 0.0012 0.0006"/>
                   <geom name="link6_geom" type="cylinder" size="0.04 0.03" pos="0 0 0.055"/>
-                  <camera name="wrist_camera" pos="0.075 0 0.06" xyaxes="0 1 0 0.944 0 0.329" fovy="45"/>
+                  <camera name="wrist_camera" pos="0.075 0 0.06" xyaxes="0 1 0 1 0 0" fovy="45"/>
                   <geom name="camera_geom" type="box" size="0.015 0.03 0.012" pos="0.075 0 0.05"
                         rgba="0.1 0.1 0.1 1"/>
                   <body name="flange" pos="0 0 0.095">
