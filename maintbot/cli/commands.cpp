@@ -4,6 +4,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -15,6 +18,8 @@
 #include "maintbot/model/loader.hpp"
 #include "maintbot/model/summary.hpp"
 #include "maintbot/planning/task_planner.hpp"
+#include "maintbot/experiments/campaign.hpp"
+#include "maintbot/report/report.hpp"
 #include "maintbot/skills/dry_run.hpp"
 #include "maintbot/skills/interpreter.hpp"
 
@@ -197,6 +202,59 @@ int print_program(const model::Assembly& assembly, const planning::TaskPlan& tas
   return kSuccess;
 }
 
+int run_campaign_command(const std::string& target, int trials, std::uint64_t seed,
+                         const std::string& profile, const std::string& out_dir, bool json,
+                         std::ostream& out, std::ostream& err) {
+  std::vector<model::Assembly> scenarios;
+  if (target == "all") {
+    for (const char* name : {"peg_in_hole", "panel", "cooling_lubricant", "valve"}) {
+      scenarios.push_back(load_scenario(name));
+    }
+  } else {
+    scenarios.push_back(load_scenario(target));
+  }
+  experiments::CampaignOptions options;
+  options.profile = profile;
+  options.seed = seed;
+  options.trials = trials;
+  options.arm_mjcf = (fs::path(MAINTBOT_SOURCE_DIR) / "robots" / "lwa4p" / "lwa4p.xml").string();
+  if (isatty(STDERR_FILENO)) {
+    options.progress = [&err](int done, int total) {
+      constexpr int kWidth = 40;
+      const int filled = kWidth * done / std::max(total, 1);
+      err << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
+          << std::string(static_cast<std::size_t>(kWidth - filled), ' ') << "] " << done << "/"
+          << total << " trials" << (done == total ? "\n" : "") << std::flush;
+    };
+  }
+  const experiments::CampaignResult campaign = experiments::run_campaign(scenarios, options);
+  const nlohmann::json document = report::to_json(campaign);
+  if (const std::string shape = report::check_shape(document); !shape.empty()) {
+    err << "maintbot: internal error: the report does not have its documented shape: " << shape
+        << "\n";
+    return kTaskFailed;
+  }
+  report::write_report(campaign, out_dir);
+  bool all_succeeded = true;
+  for (const experiments::ScenarioMetrics& m : campaign.scenarios) {
+    all_succeeded = all_succeeded && m.success_rate >= 1.0;
+  }
+  if (json) {
+    out << document.dump(2) << "\n";
+  } else {
+    out << fmt::format("{:<18} {:>9} {:>8} {:>8} {:>8} {:>8} {:>5} {:>5}\n", "scenario", "t_exe[s]",
+                       "t_path", "t_vsc", "t_ftc", "t_n", "|MP|", "S");
+    for (const experiments::ScenarioMetrics& m : campaign.scenarios) {
+      out << fmt::format("{:<18} {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>5} {:>5.2f}\n",
+                         m.name, m.t_exe.mean, m.t_path.mean, m.t_vsc.mean, m.t_ftc.mean,
+                         m.t_n.mean, m.mp_count, m.success_rate);
+    }
+    out << fmt::format("report: {}/report.html ({:.1f} s wall time)\n", out_dir,
+                       campaign.wall_time_s);
+  }
+  return all_succeeded ? kSuccess : kTaskFailed;
+}
+
 }  // namespace
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -217,6 +275,20 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   program->add_option("scenario", file, "scenario folder or name, or an assembly.yaml")->required();
   program->add_flag("--json", json, "print one JSON document on stdout");
   CLI::App* plan = app.add_subcommand("plan", "disassembly and assembly plans, sdof and timing");
+  CLI::App* run = app.add_subcommand(
+      "run", "disassemble and reassemble on the simulated cell, measure Table II, write a report");
+  std::string run_target;
+  int trials = 5;
+  std::uint64_t seed = 1;
+  std::string profile = "fast";
+  std::string out_dir = "out";
+  run->add_option("scenario", run_target, "a scenario folder or name, or 'all'")->required();
+  run->add_option("--trials", trials, "trials per scenario")->check(CLI::Range(1, 1000));
+  run->add_option("--seed", seed, "seed of the first trial");
+  run->add_option("--profile", profile, "paper (50 Hz, the paper's gains) or fast (1 kHz)")
+      ->check(CLI::IsMember({"paper", "fast"}));
+  run->add_option("--out", out_dir, "folder for report.json and report.html");
+  run->add_flag("--json", json, "print the report JSON on stdout");
   plan->add_option("scenario", file, "scenario name or folder, or an assembly.yaml")->required();
   plan->add_flag("--json", json, "print one JSON document on stdout");
 
@@ -254,6 +326,9 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         return kBadInput;
       }
       return print_program(assembly, task_plan, json, out, err);
+    }
+    if (run->parsed()) {
+      return run_campaign_command(run_target, trials, seed, profile, out_dir, json, out, err);
     }
     if (plan->parsed()) {
       const model::Assembly assembly = load_scenario(file);

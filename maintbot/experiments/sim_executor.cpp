@@ -1,6 +1,7 @@
 #include "maintbot/experiments/sim_executor.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
@@ -468,6 +469,12 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
 
   result.outcome = signal == Signal::kNone ? skills::ApOutcome::kSuccess
                                            : skills::ApOutcome::kFailed;
+  {
+    const Vector3 p = robot_.tcp_pose().translation();
+    spdlog::debug("{:>8.2f} s {:<10} {:<8} tcp ({:.3f}, {:.3f}, {:.3f}) phi {:.2f} {}", now(),
+                  ap.name, signal == Signal::kNone ? "ok" : "FAILED", p.x(), p.y(), p.z(), phi_,
+                  detail);
+  }
   result.signal = signal;
   result.detail = detail;
   result.X_WT = about_z(robot_.tcp_pose(), -phi_);
@@ -555,6 +562,14 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
       }
       feature_error = matched > 0 ? feature_error / matched : 1e9;
 
+      if (matched < 3 && features_missing_since < 0.0) {
+        std::string seen;
+        for (const robot::ImagePoint& p : frame_.points) {
+          seen += fmt::format(" {}.{}@({:.0f},{:.0f})", p.component, p.marker, p.uv.x(), p.uv.y());
+        }
+        spdlog::debug("finePos: {} of {} markers of component {} visible; frame:{}", matched,
+                      hm.desired_features.count, *vsc_component, seen);
+      }
       if (matched >= 3) {
         control::HybridMove current = controller_.move();
         if (current.desired_features.count != desired.count) {

@@ -22,7 +22,8 @@ namespace maintbot::skills {
 
 // How the interpreter parameterizes skill primitives. Defaults suit the embedded cell.
 struct SkillParameters {
-  double approach_distance = 0.04;  // m, stand-off of the pre-pose along the tool axis
+  double approach_distance = 0.10;  // m, stand-off of the pre-pose along the tool axis (the
+                                    // wrist camera sees past the tool housing from there)
   double standoff = 0.002;          // m, gap left before force-controlled contact
   double lift_clearance = 0.03;     // m, lift beyond the contact travel after removal
   double engage_force = 10.0;       // N, screwdriver bit on the head

@@ -1,0 +1,51 @@
+// `maintbot run`: one short trial on the simulated cell writes both report files with the
+// documented shape, and the time split by control mode adds up to t_exe.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "maintbot/cli/commands.hpp"
+#include "maintbot/report/report.hpp"
+
+namespace maintbot::cli {
+namespace {
+
+TEST(RunCli, OneTrialWritesAReportWhoseModeTimesAddUp) {
+  const auto dir = std::filesystem::temp_directory_path() / "maintbot_run_cli_test";
+  std::filesystem::remove_all(dir);
+  std::ostringstream out, err;
+  const int code = run_cli({"run", "peg_in_hole", "--trials", "1", "--seed", "3", "--out",
+                            dir.string(), "--json"},
+                           out, err);
+  // 0 when the trial succeeded, 1 when it did not; never bad input.
+  EXPECT_TRUE(code == kSuccess || code == kTaskFailed) << err.str();
+  ASSERT_TRUE(std::filesystem::exists(dir / "report.html"));
+  std::ifstream in(dir / "report.json");
+  const nlohmann::json file = nlohmann::json::parse(in);
+  EXPECT_EQ(report::check_shape(file), "");
+  const nlohmann::json printed = nlohmann::json::parse(out.str());  // --json: one document
+  EXPECT_EQ(printed, file);
+  const auto& s = file["scenarios"]["peg_in_hole"];
+  ASSERT_EQ(s["trials"].size(), 1u);
+  const auto& t = s["trials"][0];
+  // DESIGN.md: every control cycle counts to exactly one mode, so the modes add up to t_exe
+  // (within one 1 ms control cycle of the fast profile).
+  const double sum = t["t_path"].get<double>() + t["t_vsc"].get<double>() +
+                     t["t_ftc"].get<double>() + t["t_n"].get<double>();
+  EXPECT_NEAR(sum, t["t_exe"].get<double>(), 1e-3);
+  EXPECT_GT(t["t_exe"].get<double>(), 0.0);
+  EXPECT_EQ(code == kSuccess, t["success"].get<bool>());
+}
+
+TEST(RunCli, UnknownProfileIsBadInput) {
+  std::ostringstream out, err;
+  EXPECT_EQ(run_cli({"run", "valve", "--profile", "slow"}, out, err), kBadInput);
+  EXPECT_EQ(run_cli({"run", "no_such_scenario"}, out, err), kBadInput);
+}
+
+}  // namespace
+}  // namespace maintbot::cli

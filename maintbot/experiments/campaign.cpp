@@ -1,0 +1,182 @@
+#include "maintbot/experiments/campaign.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include "maintbot/control/admittance_controller.hpp"
+#include "maintbot/control/ibvs_controller.hpp"
+#include "maintbot/experiments/profile.hpp"
+
+namespace maintbot::experiments {
+namespace {
+
+std::string machine_name() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      return fmt::format("{} ({} cores)", line.substr(colon + 2), std::thread::hardware_concurrency());
+    }
+  }
+  return fmt::format("{} cores", std::thread::hardware_concurrency());
+}
+
+}  // namespace
+
+CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
+                            const CampaignOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  CampaignResult result;
+  result.profile = options.profile;
+  result.seed = options.seed;
+  result.trials_per_scenario = options.trials;
+  result.machine = machine_name();
+  const int total = static_cast<int>(scenarios.size()) * options.trials;
+  std::vector<TrialRecord> records(static_cast<std::size_t>(total));
+  std::atomic<int> next{0};
+  std::mutex progress_mutex;
+  int done = 0;
+  const auto work = [&] {
+    for (int job = next++; job < total; job = next++) {
+      const std::size_t s = static_cast<std::size_t>(job / options.trials);
+      TrialOptions t;
+      t.profile = options.profile;
+      t.index = job % options.trials;
+      t.seed = options.seed + 1000 * s + static_cast<std::uint64_t>(t.index);
+      t.arm_mjcf = options.arm_mjcf;
+      records[static_cast<std::size_t>(job)] = run_trial(scenarios[s], t);
+      const std::lock_guard lock(progress_mutex);
+      ++done;
+      if (options.progress) options.progress(done, total);
+    }
+  };
+  const int workers = std::max(1, options.workers > 0 ? options.workers
+                                                      : static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::thread> threads;
+  for (int w = 0; w < std::min(workers, std::max(total, 1)); ++w) threads.emplace_back(work);
+  for (std::thread& t : threads) t.join();
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    std::vector<TrialRecord> trials(records.begin() + static_cast<long>(s) * options.trials,
+                                    records.begin() + static_cast<long>(s + 1) * options.trials);
+    result.scenarios.push_back(aggregate(scenarios[s].name(), std::move(trials)));
+  }
+  result.admittance = admittance_experiment(options.profile);
+  result.ibvs = ibvs_experiment(options.profile, options.seed);
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+std::vector<AdmittanceResponse> admittance_experiment(const std::string& profile_name) {
+  const ExecutionProfile profile = make_profile(profile_name);
+  const double T = profile.control_period;
+  // The tool presses on a surface 5 mm below it; contact stiffness 5 kN/m (a stiff foam pad on
+  // the table, inside the admittance's sampled-data stability bound at 50 Hz, docs/control.md).
+  constexpr double kContactStiffness = 5000.0;
+  constexpr double kGap = 0.005;
+  constexpr double kDuration = 10.0;
+  std::vector<AdmittanceResponse> out;
+  for (const double F_des : {10.0, 20.0, 30.0}) {
+    control::AdmittanceController admittance;
+    admittance.configure(profile.controller.admittance, T);
+    AdmittanceResponse r;
+    r.F_des = F_des;
+    double z = 0.0;  // tool position along its z (towards the surface)
+    double settled = 0.0;
+    int settled_samples = 0;
+    for (double t = 0.0; t <= kDuration; t += T) {
+      const double F_act = z > kGap ? kContactStiffness * (z - kGap) : 0.0;
+      Wrench error = Wrench::Zero();
+      error[2] = F_des - F_act;
+      const double u = admittance.update(error)[2];
+      z += u * T;  // the robot follows the velocity command for one period
+      r.t.push_back(t);
+      r.force.push_back(F_act);
+      r.command.push_back(u);
+      if (t > kDuration - 1.0) {
+        settled += F_act;
+        ++settled_samples;
+      }
+    }
+    r.settled_force = settled / std::max(settled_samples, 1);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<IbvsRun> ibvs_experiment(const std::string& profile_name, std::uint64_t seed) {
+  const ExecutionProfile profile = make_profile(profile_name);
+  control::IbvsController ibvs;
+  ibvs.configure(profile.controller.ibvs);
+  constexpr double kVisionPeriod = 0.05;  // 20 Hz (section VI-B)
+  constexpr double kFocal = 300.0;        // px, the scenarios' camera
+  constexpr double kPixelNoise = 0.5;
+  // Four markers 0.15 m apart, seen from 0.4 m at the goal (the paper's Fig. 6 set-up).
+  const std::vector<Vector3> p_W{{0.075, 0.075, 0.0}, {-0.075, 0.075, 0.0}, {-0.075, -0.075, 0.0},
+                                 {0.075, -0.075, 0.0}};
+  const Pose X_WG = pose_from_xyz_rpy(Vector3(0.0, 0.0, 0.4), Vector3(M_PI, 0.0, 0.0));
+  const std::vector<Vector3> starts{{0.05, 0.0, 0.0},
+                                    {0.0, -0.05, 0.0},
+                                    {0.0, 0.0, 0.05},
+                                    Vector3(1.0, 1.0, -1.0).normalized() * 0.05};
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, kPixelNoise / kFocal);
+  const auto features = [&](const Pose& X_WC, bool noisy) {
+    control::FeatureSet f;
+    for (const Vector3& p : p_W) {
+      const Vector3 c = X_WC.inverse() * p;
+      control::PointFeature pf;
+      pf.s = Eigen::Vector2d(c.x() / c.z(), c.y() / c.z());
+      if (noisy) pf.s += Eigen::Vector2d(noise(rng), noise(rng));
+      pf.depth = c.z();
+      f.push_back(pf);
+    }
+    return f;
+  };
+  const control::FeatureSet desired = features(X_WG, false);
+  std::vector<IbvsRun> out;
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    IbvsRun run;
+    run.pose = static_cast<int>(k + 1);
+    run.start_offset = starts[k];
+    Pose X_WC = X_WG;
+    X_WC.translation() += starts[k];
+    const double duration = 8.0 / profile.controller.ibvs.gain;  // eight time constants
+    for (double t = 0.0; t <= duration; t += kVisionPeriod) {
+      const control::FeatureSet current = features(X_WC, true);
+      Twist V_C;
+      (void)ibvs.update(current, desired, V_C);
+      // The camera twist (in C) moves the camera for one vision period.
+      const Vector3 v_W = X_WC.linear() * V_C.head<3>();
+      const Vector3 w_W = X_WC.linear() * V_C.tail<3>();
+      X_WC.translation() += v_W * kVisionPeriod;
+      if (w_W.norm() > 0.0) {
+        X_WC.linear() = Eigen::AngleAxisd(w_W.norm() * kVisionPeriod, w_W.normalized()) *
+                        X_WC.linear();
+      }
+      run.t.push_back(t);
+      run.path.push_back(X_WC.translation() - X_WG.translation());
+      std::vector<Eigen::Vector2d> uv;
+      double error = 0.0;
+      for (std::size_t i = 0; i < current.count; ++i) {
+        const Eigen::Vector2d px = kFocal * current.points[i].s + Eigen::Vector2d(160, 120);
+        uv.push_back(px);
+        error += kFocal * (current.points[i].s - desired.points[i].s).norm();
+      }
+      run.features.push_back(uv);
+      run.error_px.push_back(error / static_cast<double>(current.count));
+    }
+    run.final_error = translation_distance(X_WC, X_WG);
+    out.push_back(std::move(run));
+  }
+  return out;
+}
+
+}  // namespace maintbot::experiments

@@ -1,0 +1,37 @@
+// A campaign: every scenario × N trials, run in parallel on the available cores, aggregated into
+// Table II, plus the controller experiments behind the paper's Fig. 7 and Fig. 8.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "maintbot/experiments/campaign_result.hpp"
+#include "maintbot/experiments/trial.hpp"
+#include "maintbot/model/assembly.hpp"
+
+namespace maintbot::experiments {
+
+struct CampaignOptions {
+  std::string profile = "fast";
+  std::uint64_t seed = 1;
+  int trials = 5;
+  int workers = 0;  // 0: one per core
+  std::string arm_mjcf;
+  // Called after every finished trial with (done, total), from the worker threads (serialized).
+  std::function<void(int, int)> progress;
+};
+
+[[nodiscard]] CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
+                                          const CampaignOptions& options);
+
+// Fig. 7: admittance control of tool z against a stiff contact (spring environment) for
+// F_des ∈ {10, 20, 30} N at the profile's controller rate.
+[[nodiscard]] std::vector<AdmittanceResponse> admittance_experiment(const std::string& profile);
+
+// Fig. 8: IBVS of a camera over four point features from four start poses 0.05 m off the goal,
+// with the profile's gain and the 20 Hz vision rate, 0.5 px image noise.
+[[nodiscard]] std::vector<IbvsRun> ibvs_experiment(const std::string& profile, std::uint64_t seed);
+
+}  // namespace maintbot::experiments
