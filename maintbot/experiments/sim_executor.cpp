@@ -137,7 +137,7 @@ std::vector<Pose> SimExecutor::via_points(const Pose& X_WT, const Pose& X_WG) co
   if (horizontal > 0.03) {
     // Straight up out of where the tool is, across in joint space above everything, straight
     // down onto the goal.
-    via.push_back(translated(X_WT, Vector3(0, 0, 0.06)));
+    via.push_back(translated(X_WT, Vector3(0, 0, 0.10)));
     Pose above = X_WG;
     above.translation().z() = std::max(b.z() + 0.08, profile_.safe_height);
     via.push_back(above);
@@ -492,7 +492,8 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
                              const std::vector<Predicate>& success, bool all_of,
                              const std::vector<Predicate>& failure, double deadline,
                              bool wait_for_tool, skills::ModeTimes& times, std::string& detail) {
-  controller_.set_move(hm);
+  control::HybridMove active = hm;
+  controller_.set_move(active);
   const robot::Kinematics& kin = robot_.kinematics();
   const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
   const Pose X_LS = kin.frame_on_last_link(robot::ArmFrame::kForceTorque);
@@ -571,10 +572,11 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
                       hm.desired_features.count, *vsc_component, seen);
       }
       if (matched >= 3) {
-        control::HybridMove current = controller_.move();
-        if (current.desired_features.count != desired.count) {
-          current.desired_features = desired;
-          controller_.set_move(current);
+        // Servo on the markers seen in both sets (controller_.move() may still be the previous
+        // move until the next update, so the active one is kept here).
+        if (active.desired_features.count != desired.count) {
+          active.desired_features = desired;
+          controller_.set_move(active);
         }
         features_missing_since = -1.0;
       } else if (features_missing_since < 0.0) {

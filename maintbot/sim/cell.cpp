@@ -19,8 +19,10 @@ using model::ContactType;
 using model::FeatureType;
 
 // Tool geometry in the coupling frame K (z from the flange towards the tool tip).
-constexpr double kGripperHousingHalf[3] = {0.04, 0.03, 0.03};   // spans K z 0..0.06
-constexpr double kGripperFingerHalf[3] = {0.005, 0.012, 0.03};  // finger bodies from z 0.06
+// The fingers travel along K y, across the wrist camera's line of sight (the camera sits on the
+// flange's x side), so neither open fingers nor the housing's narrow side hide the work from it.
+constexpr double kGripperHousingHalf[3] = {0.03, 0.04, 0.03};   // spans K z 0..0.06
+constexpr double kGripperFingerHalf[3] = {0.012, 0.005, 0.03};  // finger bodies from z 0.06
 constexpr double kGripperFingerMass = 0.05;
 constexpr double kGripperTcpZ = 0.105;                          // between the finger pads
 constexpr double kDriverHousingHalf[3] = {0.025, 0.025, 0.05};  // spans K z 0..0.10
@@ -300,10 +302,10 @@ void add_tool(std::string& world, std::string& equality, std::string& actuators,
     for (const char* side : {"l", "r"}) {
       const double s = side[0] == 'l' ? 1.0 : -1.0;
       world += fmt::format(
-          R"(<body name="{0}_finger_{1}_body" pos="0 0 {2:.9g}"><joint name="{0}_finger_{1}" type="slide" axis="{3:.1f} 0 0" range="0 {4:.9g}" damping="10" armature="0.05"/>)"
-          R"(<geom name="{0}_pad_{1}" type="box" size="{5:.9g} {6:.9g} {7:.9g}" pos="{8:.9g} 0 {7:.9g}" mass="{9:.9g}" class="cell" friction="1.2 0.01 0.001" rgba="0.2 0.2 0.2 1"/></body>)",
+          R"(<body name="{0}_finger_{1}_body" pos="0 0 {2:.9g}"><joint name="{0}_finger_{1}" type="slide" axis="0 {3:.1f} 0" range="0 {4:.9g}" damping="10" armature="0.05"/>)"
+          R"(<geom name="{0}_pad_{1}" type="box" size="{5:.9g} {6:.9g} {7:.9g}" pos="0 {8:.9g} {7:.9g}" mass="{9:.9g}" class="cell" friction="1.2 0.01 0.001" rgba="0.2 0.2 0.2 1"/></body>)",
           body, side, base_z, s, travel, kGripperFingerHalf[0], kGripperFingerHalf[1],
-          kGripperFingerHalf[2], s * kGripperFingerHalf[0], kGripperFingerMass);
+          kGripperFingerHalf[2], s * kGripperFingerHalf[1], kGripperFingerMass);
       actuators += fmt::format(
           R"(<motor name="{0}_finger_{1}_motor" joint="{0}_finger_{1}" ctrlrange="{2:.9g} {3:.9g}"/>)",
           body, side, -tool.grip_force, tool.grip_force);

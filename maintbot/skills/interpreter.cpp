@@ -461,8 +461,14 @@ class Session {
         !exec(rough_pos(X_pre, c, "(11) p_g != p_robot"), Phase::kGetObj, failure)) {
       return false;
     }
-    SkillPrimitive ap = contact(ApKind::kGetObj, "getObj", X_WG, p_.place_force,
-                                p_.approach_distance + 0.01, c, "(14) MP in assemblySequence");
+    // The screwdriver's bit finds the head by force; the gripper's open fingers straddle the
+    // part, so it moves to the grasp pose and closes there.
+    const bool screwdriver = a_.tools()[tool].kind == model::ToolKind::kScrewdriver;
+    SkillPrimitive ap =
+        screwdriver ? contact(ApKind::kGetObj, "getObj", X_WG, p_.engage_force,
+                              p_.approach_distance + 0.01, c, "(14) MP in assemblySequence")
+                    : stroke("getObj", X_WG, c, "(14) MP in assemblySequence");
+    ap.kind = ApKind::kGetObj;
     ap.tau = {tool, ToolCmd::kClose, 0.0, true, 0.0};
     return exec(ap, Phase::kGetObj, failure);
   }
@@ -576,10 +582,8 @@ class Session {
       turn.lambda.timeout = 2.0 * turns * 2.0 * std::numbers::pi / p_.turn_rate + 5.0;
       if (!run(turn)) return false;
     } else if (step.mp == Mp::kPull) {
-      // Insertion: force along the axis, compliant (zero force) across it.
+      // Insertion: force along the axis, the fine-positioned axis held across it.
       SkillPrimitive insert = contact(ApKind::kProcess, "insert", X_target, p_.insert_force, 0.0, c, rule);
-      insert.hm.control = {ControlMode::kFtc, ControlMode::kFtc, ControlMode::kFtc,
-                           ControlMode::kPos, ControlMode::kPos, ControlMode::kPos};
       insert.lambda.success = {force_above(kZ, 0.8 * p_.insert_force),
                                travelled(p_.standoff + step.travel - 0.001)};
       insert.lambda.all_of = true;
