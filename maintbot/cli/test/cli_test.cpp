@@ -9,20 +9,13 @@
 #include <vector>
 
 #include "maintbot/cli/commands.hpp"
+#include "cli_test_support.hpp"
 
 namespace maintbot::cli {
 namespace {
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int code = run_cli(args, out, err);
-  return {code, out.str(), err.str()};
-}
+using test::Result;
+using test::run;
 
 TEST(Cli, ValidateValvePrintsSummaryAndExitsZero) {
   const Result r = run({"validate", std::string(MAINTBOT_SOURCE_DIR) + "/scenarios/valve/assembly.yaml"});
