@@ -557,13 +557,27 @@ class Session {
                           rule));
       }
       if (!run(stroke("approach", X_start, c, rule))) return false;
-      if (!run(tool_only("grasp", tool, ToolCmd::kClose, c, rule))) return false;
+      // Close compliant across the tool axis: the fingers centre on the part the assembly holds
+      // instead of pressing it against its bore.
+      SkillPrimitive grasp = tool_only("grasp", tool, ToolCmd::kClose, c, rule);
+      grasp.hm.frame = TaskFrame::kTool;
+      grasp.hm.control = all_axes(ControlMode::kPos);
+      grasp.hm.control[kX] = ControlMode::kFtc;
+      grasp.hm.control[kY] = ControlMode::kFtc;
+      if (!run(grasp)) return false;
       if (step.mp == Mp::kTwist && !turn_strokes(step, tool, ToolCmd::kTurnOut, c, rule, failure)) {
         return false;
       }
       SkillPrimitive lift = stroke(step.mp == Mp::kPull ? "pull" : "lift",
                                    translated(X_start, out * (clear + p_.lift_clearance)), c, rule,
                                    {force_above(kZ, p_.pull_guard_force)});
+      if (step.mp == Mp::kPull) {
+        // Out of a bore: compliant across the axis (zero force) so the part centres itself
+        // instead of binding, position-controlled along it under the force guard.
+        lift.hm.frame = TaskFrame::kTool;
+        lift.hm.control[kX] = ControlMode::kFtc;
+        lift.hm.control[kY] = ControlMode::kFtc;
+      }
       return run(lift);
     }
 
