@@ -86,8 +86,12 @@ DirectionSet all_directions(const SphereSamples& samples) {
   return all;
 }
 
-void half_space(const SphereSamples& samples, const Vector3& m, double threshold,
-                DirectionSet& out) {
+namespace {
+
+// The samples whose dot product with `m` passes `keep`, in index order. Branch-free compaction:
+// about half the samples pass a half-space test, so a branch would mispredict often.
+template <typename Keep>
+void select_by_dot(const SphereSamples& samples, const Vector3& m, DirectionSet& out, Keep keep) {
   const std::size_t n = samples.size();
   out.resize(n);
   const double* x = samples.x().data();
@@ -95,28 +99,23 @@ void half_space(const SphereSamples& samples, const Vector3& m, double threshold
   const double* z = samples.z().data();
   const double mx = m.x(), my = m.y(), mz = m.z();
   std::size_t k = 0;
-  // Branch-free compaction: about half the samples pass, so a branch would mispredict often.
   for (std::size_t i = 0; i < n; ++i) {
     out[k] = static_cast<std::uint32_t>(i);
-    k += static_cast<std::size_t>(x[i] * mx + y[i] * my + z[i] * mz > threshold);
+    k += static_cast<std::size_t>(keep(x[i] * mx + y[i] * my + z[i] * mz));
   }
   out.resize(k);
 }
 
+}  // namespace
+
+void half_space(const SphereSamples& samples, const Vector3& m, double threshold,
+                DirectionSet& out) {
+  select_by_dot(samples, m, out, [threshold](double d) { return d > threshold; });
+}
+
 void double_cone(const SphereSamples& samples, const Vector3& a, double threshold,
                  DirectionSet& out) {
-  const std::size_t n = samples.size();
-  out.resize(n);
-  const double* x = samples.x().data();
-  const double* y = samples.y().data();
-  const double* z = samples.z().data();
-  const double ax = a.x(), ay = a.y(), az = a.z();
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    out[k] = static_cast<std::uint32_t>(i);
-    k += static_cast<std::size_t>(std::abs(x[i] * ax + y[i] * ay + z[i] * az) >= threshold);
-  }
-  out.resize(k);
+  select_by_dot(samples, a, out, [threshold](double d) { return std::abs(d) >= threshold; });
 }
 
 void intersect_into(const DirectionSet& a, const DirectionSet& b, DirectionSet& out) {
