@@ -398,7 +398,6 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
   } else {
     if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component) {
       // Desired features: the markers seen from the pre-pose with the real camera mount.
-      const model::CameraIntrinsics& K = assembly_.camera();
       const Pose X_CamC = (hm.X_WG * X_TC).inverse() * world.objects[*ap.hm.vsc_component].X_WC;
       for (const Vector3& m : assembly_.component(*ap.hm.vsc_component).markers_C) {
         const Vector3 p = X_CamC * m;
@@ -406,7 +405,6 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
         f.s = Eigen::Vector2d(p.x() / p.z(), p.y() / p.z());
         f.depth = p.z();
         hm.desired_features.push_back(f);
-        (void)K;
       }
     }
     if (!ap.tau.at_end && ap.tau.cmd != ToolCmd::kNone && !issue_tool(ap, detail)) {

@@ -51,9 +51,6 @@ class SimExecutor final : public skills::Executor {
   [[nodiscard]] const ExecutionProfile& profile() const { return profile_; }
 
  private:
-  struct Goal;
-  enum class Phase { kMove, kTool };
-
   // Runs one hybrid move to its end; returns the signal that ended it (kNone = success).
   skills::ApResult::Signal run_move(const skills::SkillPrimitive& ap, const control::HybridMove& hm,
                                     const std::vector<skills::Predicate>& success, bool all_of,

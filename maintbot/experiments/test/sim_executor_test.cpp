@@ -3,6 +3,7 @@
 #include "maintbot/experiments/sim_executor.hpp"
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include "maintbot/model/loader.hpp"
 #include "maintbot/sim/cell.hpp"
@@ -91,10 +92,13 @@ TEST(SimExecutor, FetchesTheScrewdriverTransfersAboveTheScrewAndParksTheTool) {
   ASSERT_EQ(r.outcome, skills::ApOutcome::kSuccess) << r.detail;
   EXPECT_FALSE(r.mounted_tool.has_value());
   robot.run_for(0.3);
-  const Pose X_WR = cell.assembly.tools()[screwdriver].X_WR;
-  // The parked tool's tip: the flange is gone, so read the tool body from the simulator.
   EXPECT_TRUE(robot.tool_status().mounted_tool.empty());
-  (void)X_WR;
+  // The parked tool's tip, read from the simulator (the flange has left it): in its slot.
+  const int tip = mj_name2id(robot.model(), mjOBJ_SITE, "tool_screwdriver_tcp");
+  ASSERT_GE(tip, 0);
+  const double* p = robot.data()->site_xpos + 3 * tip;
+  EXPECT_LT((Vector3(p[0], p[1], p[2]) - cell.assembly.tools()[screwdriver].X_WR.translation()).norm(),
+            0.001);
 }
 
 TEST(Profiles, PaperProfileUsesThePapersRatesAndGains) {
