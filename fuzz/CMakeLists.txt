@@ -1,0 +1,42 @@
+# libFuzzer harnesses for the assembly and scenario loaders (docs/fuzzing.md). A separate project
+# so the normal build never needs clang: `cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++`.
+cmake_minimum_required(VERSION 3.22)
+project(maintbot_fuzz LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "fuzz/ needs clang++ (libFuzzer): run scripts/install-fuzz-deps and "
+                      "configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+
+get_filename_component(MAINTBOT_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
+
+# The code under test, instrumented for coverage and sanitizers; the tests are not part of it.
+# yaml-cpp, fmt and spdlog come from Debian and are not instrumented.
+file(GLOB loader_sources CONFIGURE_DEPENDS ${MAINTBOT_ROOT}/maintbot/core/*.cpp
+     ${MAINTBOT_ROOT}/maintbot/model/*.cpp)
+set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+
+add_library(maintbot_fuzz_loader STATIC ${loader_sources})
+target_include_directories(maintbot_fuzz_loader PUBLIC ${MAINTBOT_ROOT})
+target_link_libraries(maintbot_fuzz_loader PUBLIC Eigen3::Eigen fmt::fmt PRIVATE yaml-cpp
+                                                   spdlog::spdlog)
+target_compile_options(maintbot_fuzz_loader PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})
+
+foreach(harness assembly_fuzz scenario_fuzz)
+  add_executable(${harness} ${harness}.cpp)
+  target_link_libraries(${harness} PRIVATE maintbot_fuzz_loader)
+  target_compile_options(${harness} PRIVATE -fsanitize=fuzzer ${sanitizers})
+  target_link_options(${harness} PRIVATE -fsanitize=fuzzer ${sanitizers})
+endforeach()

@@ -1,0 +1,5 @@
+# expect: 5:3: YAML syntax error
+name: broken
+components:
+  - name: a
+  kind: [part
