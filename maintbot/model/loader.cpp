@@ -208,8 +208,9 @@ Feature read_feature(const Reader& r, const YAML::Node& node, const std::string&
   const char* key = f.type == FeatureType::kAxis ? "direction" : "normal";
   const char* wrong = f.type == FeatureType::kAxis ? "normal" : "direction";
   if (node[wrong]) {
-    r.fail(node[wrong], fmt::format("{}: a {} feature takes '{}', not '{}'", ctx,
-                                    to_string(f.type), key, wrong),
+    r.fail(node[wrong], fmt::format("{}: {} {} feature takes '{}', not '{}'", ctx,
+                                    f.type == FeatureType::kAxis ? "an" : "a", to_string(f.type),
+                                    key, wrong),
            wrong);
   }
   f.n_C = r.direction(r.require(node, key, ctx), fmt::format("{}.{}", ctx, key));
