@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <set>
 #include <utility>
 
@@ -67,6 +68,14 @@ namespace {
 bool is_finite(const Pose& X) { return X.matrix().allFinite(); }
 
 bool is_unit(const Vector3& n) { return n.allFinite() && std::abs(n.norm() - 1.0) < 1e-9; }
+
+// Each value on its own: a sum of large finite values overflows to infinity.
+bool all_finite(std::initializer_list<double> values) {
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
 
 // The SSR a contact type needs on each side.
 bool feature_fits(ContactType contact, FeatureType feature) {
@@ -170,7 +179,7 @@ void Assembly::validate() const {
       fail("a point contact needs a point feature on at least one side");
     }
     if (!(k.pitch >= 0.0) || !(k.thread_length >= 0.0) || !(k.retention_force >= 0.0) ||
-        !std::isfinite(k.pitch + k.thread_length + k.retention_force)) {
+        !all_finite({k.pitch, k.thread_length, k.retention_force})) {
       fail("pitch, thread_length and retention_force must be finite and >= 0");
     }
     if (k.type == ContactType::kScrewed && !(k.pitch > 0.0 && k.thread_length > 0.0)) {
@@ -200,18 +209,18 @@ void Assembly::validate() const {
       fail("a screwdriver needs a positive max_torque_Nm");
     }
     if (t.kind == ToolKind::kGripper &&
-        !(t.max_opening > 0.0 && t.grip_force > 0.0 && std::isfinite(t.max_opening + t.grip_force))) {
+        !(t.max_opening > 0.0 && t.grip_force > 0.0 && all_finite({t.max_opening, t.grip_force}))) {
       fail("a gripper needs a positive max_opening and grip_force_N");
     }
   }
 
   const CameraIntrinsics& cam = data_.camera;
   if (cam.width <= 0 || cam.height <= 0 || !(cam.fx > 0.0) || !(cam.fy > 0.0) ||
-      !(cam.rate_hz > 0.0) || !std::isfinite(cam.cx + cam.cy + cam.fx + cam.fy + cam.rate_hz)) {
+      !(cam.rate_hz > 0.0) || !all_finite({cam.cx, cam.cy, cam.fx, cam.fy, cam.rate_hz})) {
     throw InputError(file, "camera: width, height, fx, fy and rate_hz must be positive");
   }
   const Uncertainty& u = data_.uncertainty;
-  if (!(u.position >= 0.0) || !(u.rotation >= 0.0) || !std::isfinite(u.position + u.rotation)) {
+  if (!(u.position >= 0.0) || !(u.rotation >= 0.0) || !all_finite({u.position, u.rotation})) {
     throw InputError(file, "uncertainty: position_m and rotation_deg must be finite and >= 0");
   }
 }

@@ -131,6 +131,16 @@ class Reader {
     return v.normalized();
   }
 
+  // Degrees to radians; a finite angle above DBL_MAX / pi would overflow to infinity on the way.
+  [[nodiscard]] double radians(const YAML::Node& node, double angle_deg,
+                               std::string_view what) const {
+    const double angle_rad = deg_to_rad(angle_deg);
+    if (!std::isfinite(angle_rad)) {
+      fail(node, fmt::format("{}: {} degrees is out of range", what, angle_deg), std::string(what));
+    }
+    return angle_rad;
+  }
+
   // {xyz: [x, y, z], rpy_deg: [r, p, y]}, both optional.
   [[nodiscard]] Pose pose(const YAML::Node& node, std::string_view what) const {
     check_keys(node, {"xyz", "rpy_deg"}, what);
@@ -138,8 +148,9 @@ class Reader {
     Vector3 rpy = Vector3::Zero();
     if (node["xyz"]) p = vector3(node["xyz"], fmt::format("{}.xyz", what));
     if (node["rpy_deg"]) {
-      const Vector3 deg = vector3(node["rpy_deg"], fmt::format("{}.rpy_deg", what));
-      rpy = Vector3(deg_to_rad(deg.x()), deg_to_rad(deg.y()), deg_to_rad(deg.z()));
+      const std::string ctx = fmt::format("{}.rpy_deg", what);
+      const Vector3 deg = vector3(node["rpy_deg"], ctx);
+      for (int i = 0; i < 3; ++i) rpy[i] = radians(node["rpy_deg"][i], deg[i], ctx);
     }
     return pose_from_xyz_rpy(p, rpy);
   }
@@ -366,7 +377,8 @@ AssemblyData read_document(const Reader& r, const YAML::Node& root) {
     if (u["position_m"]) data.uncertainty.position = r.non_negative(u["position_m"], "uncertainty.position_m");
     if (u["rotation_deg"]) {
       data.uncertainty.rotation =
-          deg_to_rad(r.non_negative(u["rotation_deg"], "uncertainty.rotation_deg"));
+          r.radians(u["rotation_deg"], r.non_negative(u["rotation_deg"], "uncertainty.rotation_deg"),
+                    "uncertainty.rotation_deg");
     }
   }
   if (const YAML::Node tools = root["tools"]) {

@@ -133,6 +133,29 @@ components:
   EXPECT_NEAR((a.X_WC(0).linear() * Vector3::UnitX() - Vector3::UnitY()).norm(), 0.0, 1e-12);
 }
 
+TEST(Loader, LargeFiniteValuesAreNotMistakenForNonFinite) {
+  // Each value is finite and positive, so each passes the loader's own checks; each pair sums to
+  // above DBL_MAX (1.8e308). The model's validation once summed them and refused the file with a
+  // misleading error, for the camera without a line and column.
+  const Assembly a = load_assembly_from_string(R"(
+name: t
+camera: {fx: 1.0e308, fy: 1.0e308}
+uncertainty: {position_m: 1.79e308, rotation_deg: 5.0e307}
+tools:
+  - {name: g, kind: gripper, rack_pose: {}, mass: 0, max_opening: 1.0e308, grip_force_N: 1.0e308}
+components:
+  - {name: b, kind: base, mass: 1, shape: {type: box, size: [1, 1, 1]},
+     features: [{name: h, type: axis, direction: [0, 0, 1]}]}
+  - {name: s, kind: screw, mass: 1, shape: {type: box, size: [1, 1, 1]}, storage: {},
+     features: [{name: a, type: axis, direction: [0, 0, -1]}]}
+contacts:
+  - {name: k, type: screwed, a: s.a, b: b.h, pitch: 1.0e308, thread_length: 1.0e308}
+)",
+                                               "t.yaml");
+  EXPECT_EQ(a.camera().fx, 1.0e308);
+  EXPECT_EQ(a.contacts().at(0).thread_length, 1.0e308);
+}
+
 // --- Malformed inputs: each corpus file says on its first line where and what the error is ---
 
 struct Expectation {
@@ -186,14 +209,15 @@ INSTANTIATE_TEST_SUITE_P(
                       "negative_retention_force", "negative_uncertainty", "normal_on_axis",
                       "pitch_on_planar", "point_contact_between_planes", "radius_on_plane",
                       "ref_without_dot", "rpy_two_numbers", "screwdriver_without_torque",
-                      "self_contact", "too_few_markers", "unknown_tool_kind"));
+                      "self_contact", "too_few_markers", "unknown_tool_kind",
+                      "rpy_out_of_range"));
 
 TEST(MalformedInput, EveryCorpusFileIsInTheParameterList) {
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(MAINTBOT_TEST_DATA_DIR)) {
     if (entry.path().extension() == ".yaml") ++files;
   }
-  EXPECT_EQ(files, 44u) << "add new corpus files to INSTANTIATE_TEST_SUITE_P above";
+  EXPECT_EQ(files, 45u) << "add new corpus files to INSTANTIATE_TEST_SUITE_P above";
 }
 
 TEST(Loader, MissingFileIsAnInputErrorNamingIt) {
