@@ -1,0 +1,3 @@
+# expect: 3:13: components: the assembly has no components
+name: empty_components
+components: []

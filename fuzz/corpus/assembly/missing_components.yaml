@@ -1,0 +1,3 @@
+# expect: 2:1: assembly: missing field 'components'
+name: missing_components
+description: no components key at all
