@@ -8,7 +8,7 @@ RUN_OUT ?= out
 RUN_ARGS ?= all --trials 3 --profile fast --out $(RUN_OUT)
 SCENARIOS := peg_in_hole panel cooling_lubricant valve
 
-.PHONY: all deps configure build test run bench format lint clean
+.PHONY: all deps configure build test run bench fuzz format lint clean
 
 all: build
 
@@ -30,6 +30,13 @@ run: build
 
 bench: build
 	@scripts/run-benchmarks $(BUILD_DIR)
+
+# libFuzzer (clang, ASan + UBSan) on the assembly and scenario loaders; docs/fuzzing.md.
+FUZZ_SECONDS ?= 600
+FUZZ_SCENARIO_SECONDS ?= 120
+
+fuzz:
+	@scripts/run-fuzz $(FUZZ_SECONDS) $(FUZZ_SCENARIO_SECONDS)
 
 format:
 	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
