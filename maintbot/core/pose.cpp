@@ -42,6 +42,18 @@ double rotation_angle(const Pose& X_WA, const Pose& X_WB) {
   return Eigen::AngleAxisd(X_WA.linear().transpose() * X_WB.linear()).angle();
 }
 
+Pose translated(const Pose& X, const Vector3& d_W) {
+  Pose Y = X;
+  Y.translation() += d_W;
+  return Y;
+}
+
+Pose rotated_about_own_z(const Pose& X, double angle) {
+  Pose Y = X;
+  Y.linear() = X.linear() * Eigen::AngleAxisd(angle, Vector3::UnitZ()).toRotationMatrix();
+  return Y;
+}
+
 Rotation skew(const Vector3& v) {
   Rotation S;
   S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;

@@ -35,6 +35,11 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 [[nodiscard]] double translation_distance(const Pose& X_WA, const Pose& X_WB);
 [[nodiscard]] double rotation_angle(const Pose& X_WA, const Pose& X_WB);
 
+// X moved by d_W (world frame), orientation unchanged.
+[[nodiscard]] Pose translated(const Pose& X, const Vector3& d_W);
+// X turned by `angle` about its own z-axis (a tool turning about its axis).
+[[nodiscard]] Pose rotated_about_own_z(const Pose& X, double angle);
+
 // Skew-symmetric matrix [v]x with [v]x w = v x w.
 [[nodiscard]] Rotation skew(const Vector3& v);
 

@@ -45,17 +45,6 @@ bool is_tool_predicate(const Predicate& p) {
   return p.kind == PredicateKind::kToolDone || p.kind == PredicateKind::kToolFault;
 }
 
-Pose about_z(const Pose& X, double angle) {
-  Pose Y = X;
-  Y.linear() = X.linear() * Eigen::AngleAxisd(angle, Vector3::UnitZ()).toRotationMatrix();
-  return Y;
-}
-
-Pose translated(const Pose& X, const Vector3& d) {
-  Pose Y = X;
-  Y.translation() += d;
-  return Y;
-}
 
 // The highest point of the work piece, tools and storage, so transfers pass above all of it.
 double top_of_cell(const model::Assembly& a) {
@@ -238,7 +227,7 @@ double SimExecutor::choose_tool_symmetry(const Pose& X_WG) const {
   double best_phi = phi_, best_margin = -1e9;
   for (int k = 0; k < order; ++k) {
     const double phi = 2.0 * std::numbers::pi * k / order;
-    const std::optional<robot::VectorX> q = solve_ik(about_z(X_WG, phi));
+    const std::optional<robot::VectorX> q = solve_ik(rotated_about_own_z(X_WG, phi));
     if (!q) continue;
     const double margin = std::min((*q - limits.lower).minCoeff(), (limits.upper - *q).minCoeff());
     if (margin > best_margin + 1e-6) {
@@ -355,7 +344,7 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
   control::HybridMove hm;
   hm.frame = to_control(ap.hm.frame);
   for (std::size_t i = 0; i < 6; ++i) hm.axes[i] = to_control(ap.hm.control[i]);
-  hm.X_WG = about_z(ap.hm.X_WG, phi_);
+  hm.X_WG = rotated_about_own_z(ap.hm.X_WG, phi_);
   hm.F_des_K = ap.hm.F_des;
 
   std::vector<Predicate> success, tool_success;
@@ -475,7 +464,7 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
   }
   result.signal = signal;
   result.detail = detail;
-  result.X_WT = about_z(robot_.tcp_pose(), -phi_);
+  result.X_WT = rotated_about_own_z(robot_.tcp_pose(), -phi_);
   result.mounted_tool = mounted_tool_index();
   result.held_object = held_index();
   if (ap.tau.cmd == ToolCmd::kClose && !result.held_object && signal == Signal::kNone) {

@@ -74,17 +74,6 @@ using planning::Mp;
 using planning::PlanSense;
 using planning::PlanStep;
 
-Pose translated(const Pose& X, const Vector3& d_W) {
-  Pose Y = X;
-  Y.translation() += d_W;
-  return Y;
-}
-
-Pose rotated_about_tool_z(const Pose& X, double angle) {
-  Pose Y = X;
-  Y.linear() = X.linear() * Eigen::AngleAxisd(angle, Vector3::UnitZ()).toRotationMatrix();
-  return Y;
-}
 
 constexpr int kX = 0, kY = 1, kZ = 2;
 
@@ -633,7 +622,7 @@ class Session {
       turn.hm.frame = TaskFrame::kTool;
       turn.hm.control = force_along_z();
       turn.hm.F_des[kZ] = p_.follow_force;
-      turn.hm.X_WG = rotated_about_tool_z(translated(world_.robot.X_WT, out * rise), sign * angle);
+      turn.hm.X_WG = rotated_about_own_z(translated(world_.robot.X_WT, out * rise), sign * angle);
       turn.tau = {tool, cmd, sign * p_.turn_stroke, false, 0.0};
       turn.lambda.success = {tool_done()};
       turn.lambda.failure = {tool_fault()};
@@ -645,7 +634,7 @@ class Session {
         return false;
       }
       SkillPrimitive back = stroke("rotate_back",
-                                   rotated_about_tool_z(world_.robot.X_WT, -sign * angle), c, rule);
+                                   rotated_about_own_z(world_.robot.X_WT, -sign * angle), c, rule);
       back.hm.frame = TaskFrame::kTool;
       if (!exec(back, Phase::kProcess, failure)) return false;
       if (!exec(tool_only("grasp", tool, ToolCmd::kClose, c, rule), Phase::kProcess, failure)) {

@@ -71,3 +71,21 @@ TEST(Error, MessageCarriesFileLineAndColumn) {
 
 }  // namespace
 }  // namespace maintbot
+
+namespace maintbot {
+namespace {
+
+TEST(Pose, TranslatedAndRotatedAboutOwnZ) {
+  const Pose X = pose_from_xyz_rpy(Vector3(0.1, 0.2, 0.3), Vector3(M_PI, 0, 0));  // z points down
+  const Pose T = translated(X, Vector3(0, 0, 0.05));
+  EXPECT_NEAR(T.translation().z(), 0.35, 1e-15);
+  EXPECT_TRUE(T.linear().isApprox(X.linear()));
+  const Pose R = rotated_about_own_z(X, 0.3);
+  EXPECT_TRUE(R.translation().isApprox(X.translation()));
+  EXPECT_NEAR(rotation_angle(X, R), 0.3, 1e-12);
+  // The own z-axis (here world -z) is unchanged by a turn about it.
+  EXPECT_NEAR((R.linear().col(2) - X.linear().col(2)).norm(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace maintbot
