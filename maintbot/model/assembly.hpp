@@ -50,6 +50,7 @@ struct Feature {
   Vector3 p_CF = Vector3::Zero();  // a point on the feature
   Vector3 n_C = Vector3::UnitZ();  // unit: plane/point outward normal, axis direction
   double radius = 0.0;             // axis: radius of the shaft or bore (m), 0 if not modelled
+  double chamfer = 0.0;            // axis: 45° lead-in at the bore's mouth (m), 0 if none
   SourceLocation where;
 };
 

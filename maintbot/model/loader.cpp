@@ -208,7 +208,8 @@ Shape read_shape(const Reader& r, const YAML::Node& node, const std::string& ctx
 
 Feature read_feature(const Reader& r, const YAML::Node& node, const std::string& component) {
   const std::string ctx0 = fmt::format("component '{}' feature", component);
-  r.check_keys(node, {"name", "type", "point", "normal", "direction", "radius"}, ctx0);
+  r.check_keys(node, {"name", "type", "point", "normal", "direction", "radius", "chamfer"},
+               ctx0);
   Feature f;
   f.where = r.at(node);
   f.name = r.string(r.require(node, "name", ctx0), ctx0 + ".name");
@@ -230,6 +231,18 @@ Feature read_feature(const Reader& r, const YAML::Node& node, const std::string&
       r.fail(radius, fmt::format("{}: only axis features take a 'radius'", ctx), "radius");
     }
     f.radius = r.positive(radius, ctx + ".radius");
+  }
+  if (const YAML::Node chamfer = node["chamfer"]) {
+    if (f.type != FeatureType::kAxis || f.radius <= 0.0) {
+      r.fail(chamfer, fmt::format("{}: only axis features with a 'radius' take a 'chamfer'", ctx),
+             "chamfer");
+    }
+    f.chamfer = r.non_negative(chamfer, ctx + ".chamfer");
+    if (f.chamfer >= f.radius) {
+      r.fail(chamfer, fmt::format("{}: the chamfer ({} m) must be smaller than the radius ({} m)",
+                                  ctx, f.chamfer, f.radius),
+             "chamfer");
+    }
   }
   return f;
 }

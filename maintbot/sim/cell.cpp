@@ -155,6 +155,7 @@ struct Bore {
   Vector3 p_C;
   double radius = 0.0;
   double bottom_z = 0.0;  // in C
+  double chamfer = 0.0;
 };
 
 std::vector<Bore> bores_of(const Assembly& a, std::size_t base) {
@@ -175,7 +176,7 @@ std::vector<Bore> bores_of(const Assembly& a, std::size_t base) {
                        "radius",
                        contact.name);
     }
-    Bore bore{axis.p_CF, axis.radius, -half_height(c.shape) + 0.005};
+    Bore bore{axis.p_CF, axis.radius, -half_height(c.shape) + 0.005, axis.chamfer};
     // The hole bottom is the base's plane the peg stands on, if the model has that contact.
     for (const std::size_t j : a.contacts_of(base)) {
       const model::Contact& floor = a.contact(j);
@@ -188,41 +189,76 @@ std::vector<Bore> bores_of(const Assembly& a, std::size_t base) {
   return bores;
 }
 
-// A box base with octagonal bores: a floor slab under the bores, a square frame around each
+// A box base with an octagonal bore: a floor slab under the bore, a square frame around the
 // bore's square opening of half-width r, and four corner blocks turned 45 degrees whose inner
-// faces complete the octagon inscribed... circumscribing the bore circle (every face at distance
-// r from the axis, so the clearance is exact on all eight faces).
+// faces complete the octagon circumscribing the bore circle (every face at distance r from the
+// axis, so the clearance is exact on all eight faces). A chamfer w makes the top w of the bore an
+// octagon of radius r + w, with eight slabs tilted 45 degrees as the lead-in from r + w at the top
+// face down to r.
 std::string bored_box_geoms(const std::string& body, const Component& c, const Bore& bore,
                             const std::string& cls) {
   const Vector3 half = 0.5 * c.shape.box_size;
   const double top = half.z();
   const double r = bore.radius;
-  const double wall_half_z = 0.5 * (top - bore.bottom_z);
-  const double wall_z = 0.5 * (top + bore.bottom_z);
+  const double w = bore.chamfer;
   const double x0 = bore.p_C.x();
   const double y0 = bore.p_C.y();
   std::string xml;
   xml += fmt::format(
       R"(<geom name="{}_floor" type="box" size="{:.9g} {:.9g} {:.9g}" pos="0 0 {:.9g}" {}/>)", body,
       half.x(), half.y(), 0.5 * (bore.bottom_z + half.z()), 0.5 * (bore.bottom_z - half.z()), cls);
-  auto box = [&](const std::string& name, double cx, double cy, double hx, double hy,
-                 double angle) {
-    if (hx <= 0.0 || hy <= 0.0) return;
-    xml += fmt::format(
-        R"(<geom name="{}_{}" type="box" size="{:.9g} {:.9g} {:.9g}" pos="{:.9g} {:.9g} {:.9g}" euler="0 0 {:.9g}" {}/>)",
-        body, name, hx, hy, wall_half_z, cx, cy, wall_z, angle, cls);
+  // Named boxes of the given half-extents and centre, turned by yaw about z and then by tilt
+  // about the box's own y.
+  const auto box = [&](const std::string& name, const Vector3& h, const Vector3& p, double yaw,
+                       double tilt) {
+    if ((h.array() <= 0.0).any()) return;
+    Pose X = Pose::Identity();
+    X.translation() = p;
+    X.linear() = (Eigen::AngleAxisd(yaw, Vector3::UnitZ()) *
+                  Eigen::AngleAxisd(tilt, Vector3::UnitY())).toRotationMatrix();
+    xml += fmt::format(R"(<geom name="{}_{}" type="box" size="{:.9g} {:.9g} {:.9g}" {} {}/>)",
+                       body, name, h.x(), h.y(), h.z(), pose_attributes(X), cls);
   };
-  box("wall_px", 0.5 * (x0 + r + half.x()), 0.0, 0.5 * (half.x() - x0 - r), half.y(), 0.0);
-  box("wall_nx", 0.5 * (x0 - r - half.x()), 0.0, 0.5 * (half.x() + x0 - r), half.y(), 0.0);
-  box("wall_py", x0, 0.5 * (y0 + r + half.y()), r, 0.5 * (half.y() - y0 - r), 0.0);
-  box("wall_ny", x0, 0.5 * (y0 - r - half.y()), r, 0.5 * (half.y() + y0 - r), 0.0);
-  const double thickness_half = 0.5 * (std::numbers::sqrt2 - 1.0) * r;
-  const double tangent_half = (std::numbers::sqrt2 - 1.0) * r;
-  for (int k = 0; k < 4; ++k) {
-    const double angle = std::numbers::pi / 4.0 + k * std::numbers::pi / 2.0;
-    const double d = r + thickness_half;
-    box(fmt::format("corner{}", k), x0 + d * std::cos(angle), y0 + d * std::sin(angle),
-        thickness_half, tangent_half, angle);
+  // The walls of an octagonal opening of radius rho between heights z0 and z1.
+  const auto octagon = [&](const std::string& tag, double rho, double z0, double z1) {
+    const double hz = 0.5 * (z1 - z0);
+    const double z = 0.5 * (z0 + z1);
+    box(tag + "wall_px", {0.5 * (half.x() - x0 - rho), half.y(), hz},
+        {0.5 * (x0 + rho + half.x()), 0.0, z}, 0.0, 0.0);
+    box(tag + "wall_nx", {0.5 * (half.x() + x0 - rho), half.y(), hz},
+        {0.5 * (x0 - rho - half.x()), 0.0, z}, 0.0, 0.0);
+    box(tag + "wall_py", {rho, 0.5 * (half.y() - y0 - rho), hz},
+        {x0, 0.5 * (y0 + rho + half.y()), z}, 0.0, 0.0);
+    box(tag + "wall_ny", {rho, 0.5 * (half.y() + y0 - rho), hz},
+        {x0, 0.5 * (y0 - rho - half.y()), z}, 0.0, 0.0);
+    const double thickness_half = 0.5 * (std::numbers::sqrt2 - 1.0) * rho;
+    const double tangent_half = (std::numbers::sqrt2 - 1.0) * rho;
+    for (int k = 0; k < 4; ++k) {
+      const double angle = std::numbers::pi / 4.0 + k * std::numbers::pi / 2.0;
+      const double d = rho + thickness_half;
+      box(fmt::format("{}corner{}", tag, k), {thickness_half, tangent_half, hz},
+          {x0 + d * std::cos(angle), y0 + d * std::sin(angle), z}, angle, 0.0);
+    }
+  };
+  octagon("", r, bore.bottom_z, top - w);
+  if (w > 0.0) {
+    octagon("mouth_", r + w, top - w, top);
+    // Lead-in slabs: the inner face of each runs from (r, top - w) to (r + w, top) in the
+    // face's radial-vertical plane; 1.2 times the depth needed to fill the triangle behind it,
+    // and wide enough to meet its neighbours at the mouth's corners.
+    const double along_half = 0.5 * std::numbers::sqrt2 * w;
+    const double depth_half = 0.6 * w / std::numbers::sqrt2;
+    const double tangent_half = std::tan(std::numbers::pi / 8.0) * (r + w);
+    for (int k = 0; k < 8; ++k) {
+      const double angle = k * std::numbers::pi / 4.0;
+      // Mid-point of the face, moved half a slab depth into the material (outwards, downwards).
+      const double radial = r + 0.5 * w + depth_half / std::numbers::sqrt2;
+      const double z = top - 0.5 * w - depth_half / std::numbers::sqrt2;
+      // The slab's x is the radial direction tilted up by 45 degrees: turned about its own y.
+      box(fmt::format("lead_in{}", k), {along_half, tangent_half, depth_half},
+          {x0 + radial * std::cos(angle), y0 + radial * std::sin(angle), z}, angle,
+          -std::numbers::pi / 4.0);
+    }
   }
   return xml;
 }
@@ -486,8 +522,14 @@ CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) 
             tool.name, c.name);
       }
       if (tool.kind == model::ToolKind::kScrewdriver && c.drivable) {
+        // The bit holds a free screw rigidly (weld) and turns a threaded one about the screw's
+        // own axis (joint coupling: the recess transmits the turn, not the bit's small tilt or
+        // offset, which the thread's locks would fight).
         equality += fmt::format(
             R"(<weld name="bit_{0}_{1}" body1="tool_{0}_bit" body2="c_{1}" active="false" solref="0.004 1" solimp="0.99 0.999 0.001"/>)",
+            tool.name, c.name);
+        equality += fmt::format(
+            R"(<joint name="spin_{0}_{1}" joint1="c_{1}_rz" joint2="tool_{0}_bit_spin" polycoef="0 -1 0 0 0" active="false" solref="0.01 1" solimp="0.9 0.95 0.001"/>)",
             tool.name, c.name);
       }
     }

@@ -28,7 +28,8 @@ components:
     shape: {type: box, size: [0.10, 0.10, 0.06]}
     features:
       - {name: top, type: plane, point: [0, 0, 0.03], normal: [0, 0, 1]}
-      - {name: hole, type: axis, point: [0, 0, 0.03], direction: [0, 0, 1], radius: 0.0102}
+      - {name: hole, type: axis, point: [0, 0, 0.03], direction: [0, 0, 1], radius: 0.0102,
+         chamfer: 0.0015}
       - {name: hole_bottom, type: plane, point: [0, 0, -0.01], normal: [0, 0, 1]}
     markers: [[0.03, 0.03, 0.03], [-0.03, 0.03, 0.03], [-0.03, -0.03, 0.03], [0.03, -0.03, 0.03]]
 

@@ -210,14 +210,15 @@ INSTANTIATE_TEST_SUITE_P(
                       "pitch_on_planar", "point_contact_between_planes", "radius_on_plane",
                       "ref_without_dot", "rpy_two_numbers", "screwdriver_without_torque",
                       "self_contact", "too_few_markers", "unknown_tool_kind",
-                      "rpy_out_of_range", "huge_direction"));
+                      "rpy_out_of_range", "huge_direction", "chamfer_without_radius",
+                      "chamfer_too_large"));
 
 TEST(MalformedInput, EveryCorpusFileIsInTheParameterList) {
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(MAINTBOT_TEST_DATA_DIR)) {
     if (entry.path().extension() == ".yaml") ++files;
   }
-  EXPECT_EQ(files, 46u) << "add new corpus files to INSTANTIATE_TEST_SUITE_P above";
+  EXPECT_EQ(files, 48u) << "add new corpus files to INSTANTIATE_TEST_SUITE_P above";
 }
 
 TEST(Loader, MissingFileIsAnInputErrorNamingIt) {
