@@ -117,7 +117,8 @@ struct SimulatedRobot::Impl {
     int bit_spin_dof = -1;
     int bit_actuator = -1;
     int tip_site = -1;
-    std::vector<int> eq_bit;  // per component, -1 where not drivable
+    std::vector<int> eq_bit;   // per component, -1 where not drivable
+    std::vector<int> eq_spin;  // per component: the bit turning a threaded screw
   };
 
   CellLayout layout;
@@ -134,7 +135,9 @@ struct SimulatedRobot::Impl {
   JointCascade cascade;
   VectorX q, qd, tau, qd_command;
   int flange_body = -1, flange_site = -1, link6_body = -1, camera = -1;
-  int force_adr = -1, torque_adr = -1;
+  int ft_site = -1;
+  // Scratch for mechanical_load() (sized once per model; no allocation once warm).
+  std::vector<mjtNum> efc_select, qfrc_weld, jac_p, jac_r;
 
   // Cell.
   std::vector<std::string> names;
@@ -168,6 +171,8 @@ struct SimulatedRobot::Impl {
   std::normal_distribution<double> unit_normal{0.0, 1.0};
   std::uniform_real_distribution<double> unit_uniform{0.0, 1.0};
   Wrench wrench = Wrench::Zero();
+  Wrench filtered_wrench = Wrench::Zero();  // the sensor's low-pass state
+  bool wrench_filtered = false;
   int camera_period_steps = 50;
   long step_count = 0;
   robot::CameraFrame frame;
@@ -189,8 +194,7 @@ struct SimulatedRobot::Impl {
     flange_site = require_id(m, mjOBJ_SITE, kFlangeSite);
     link6_body = require_id(m, mjOBJ_BODY, "link6");
     camera = require_id(m, mjOBJ_CAMERA, kWristCamera);
-    force_adr = m->sensor_adr[require_id(m, mjOBJ_SENSOR, kForceSensor)];
-    torque_adr = m->sensor_adr[require_id(m, mjOBJ_SENSOR, kTorqueSensor)];
+    ft_site = require_id(m, mjOBJ_SITE, kForceTorqueSite);
 
     for (const ComponentLayout& c : layout.components) {
       const std::string body = "c_" + c.name;
@@ -259,6 +263,7 @@ struct SimulatedRobot::Impl {
       for (const ComponentLayout& c : layout.components) {
         tool.eq_grasp.push_back(find_id(m, mjOBJ_EQUALITY, "grasp_" + t.name + "_" + c.name));
         tool.eq_bit.push_back(find_id(m, mjOBJ_EQUALITY, "bit_" + t.name + "_" + c.name));
+        tool.eq_spin.push_back(find_id(m, mjOBJ_EQUALITY, "spin_" + t.name + "_" + c.name));
       }
       tools.push_back(std::move(tool));
     }
@@ -321,22 +326,109 @@ struct SimulatedRobot::Impl {
     }
   }
 
-  void update_force_torque() noexcept {
-    // MuJoCo reports what the parent (wrist) applies on the flange side; the interface reports
-    // what the tool side applies on the sensor: the opposite.
-    Wrench F;
-    for (int k = 0; k < 3; ++k) {
-      F[k] = -data->sensordata[force_adr + k];
-      F[3 + k] = -data->sensordata[torque_adr + k];
+  // What the tool side (flange, mounted tool and all it holds) applies on the sensor, in the
+  // sensor frame, about the sensor's point. MuJoCo's own force/torque sensors read through
+  // cfrc_int, which gets weld-constraint loads wrong (google-deepmind/mujoco#2533: a 20 N push
+  // on a welded tool read 1.6 N·m for 1.0 N·m, and a tool welded to a part that is itself held by
+  // a thread read couples of 10 N·m that no contact carries). So the reading is built here from
+  // what provably acts on the flange: the mount weld's constraint force mapped to the arm's joints
+  // (J^T f, the tool's own free joint takes the rest) and turned back into a wrench at the sensor
+  // through the 6x6 Jacobian of the sensor site, the contacts on the flange itself, and the
+  // flange's weight.
+  [[nodiscard]] Wrench mechanical_load() noexcept {
+    const mjModel* m = model.get();
+    Vector3 f_W = Vector3::Zero();
+    Vector3 tau_W = Vector3::Zero();
+    const Vector3 p_site(data->site_xpos[3 * ft_site], data->site_xpos[3 * ft_site + 1],
+                         data->site_xpos[3 * ft_site + 2]);
+    // The flange's weight at its centre of mass.
+    const Vector3 p_com(data->xipos[3 * flange_body], data->xipos[3 * flange_body + 1],
+                        data->xipos[3 * flange_body + 2]);
+    const Vector3 weight(m->opt.gravity[0] * m->body_mass[flange_body],
+                         m->opt.gravity[1] * m->body_mass[flange_body],
+                         m->opt.gravity[2] * m->body_mass[flange_body]);
+    f_W += weight;
+    tau_W += (p_com - p_site).cross(weight);
+    // Contacts on the flange's own geometry (the contact force acts on geom2's body; mjContact
+    // frames have the normal along their first row).
+    for (int i = 0; i < data->ncon; ++i) {
+      const mjContact& c = data->contact[i];
+      const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
+      if (b1 != flange_body && b2 != flange_body) continue;
+      mjtNum local[6];
+      mj_contactForce(m, data.get(), i, local);
+      Eigen::Matrix3d R_CW;
+      for (int r = 0; r < 3; ++r) {
+        for (int k = 0; k < 3; ++k) R_CW(r, k) = c.frame[3 * r + k];
+      }
+      Vector3 f = R_CW.transpose() * Vector3(local[0], local[1], local[2]);
+      if (b1 == flange_body) f = -f;
+      f_W += f;
+      tau_W += (Vector3(c.pos[0], c.pos[1], c.pos[2]) - p_site).cross(f);
     }
+    // The mount weld, if a tool is on.
+    if (mounted >= 0) {
+      const int eq = tools[static_cast<std::size_t>(mounted)].eq_mount;
+      efc_select.assign(static_cast<std::size_t>(data->nefc), 0.0);
+      bool any = false;
+      for (int r = 0; r < data->nefc; ++r) {
+        if (data->efc_type[r] == mjCNSTR_EQUALITY && data->efc_id[r] == eq) {
+          efc_select[static_cast<std::size_t>(r)] = data->efc_force[r];
+          any = true;
+        }
+      }
+      if (any) {
+        qfrc_weld.assign(static_cast<std::size_t>(m->nv), 0.0);
+        mj_mulJacTVec(m, data.get(), qfrc_weld.data(), efc_select.data());
+        jac_p.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
+        jac_r.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
+        mj_jacSite(m, data.get(), jac_p.data(), jac_r.data(), ft_site);
+        Eigen::Matrix<double, 6, 6> J;
+        Eigen::Matrix<double, 6, 1> q_arm;
+        for (std::size_t i = 0; i < 6; ++i) {
+          const int dof = arm_dof[i];
+          for (int r = 0; r < 3; ++r) {
+            J(r, static_cast<Eigen::Index>(i)) = jac_p[static_cast<std::size_t>(r * m->nv + dof)];
+            J(3 + r, static_cast<Eigen::Index>(i)) =
+                jac_r[static_cast<std::size_t>(r * m->nv + dof)];
+          }
+          q_arm[static_cast<Eigen::Index>(i)] = qfrc_weld[static_cast<std::size_t>(dof)];
+        }
+        // q_arm = J^T [f; tau] for the wrench the weld applies on the flange at the site.
+        const Eigen::Matrix<double, 6, 1> w = J.transpose().colPivHouseholderQr().solve(q_arm);
+        f_W += w.head<3>();
+        tau_W += w.tail<3>();
+      }
+    }
+    Eigen::Matrix3d R_WS;
+    for (int r = 0; r < 3; ++r) {
+      for (int k = 0; k < 3; ++k) R_WS(r, k) = data->site_xmat[9 * ft_site + 3 * r + k];
+    }
+    // The flange's loads are what the tool side applies on the sensor.
+    Wrench F;
+    F << R_WS.transpose() * f_W, R_WS.transpose() * tau_W;
+    return F;
+  }
+
+  void update_force_torque() noexcept {
+    Wrench F = mechanical_load();
+    // The sensor's low-pass on the mechanical load; the first sample starts it. Noise, bias and
+    // spikes come after it, with their configured statistics.
+    if (config.force_torque_cutoff_hz > 0.0 && wrench_filtered) {
+      const double alpha =
+          1.0 - std::exp(-2.0 * std::numbers::pi * config.force_torque_cutoff_hz * dt);
+      F = filtered_wrench + alpha * (F - filtered_wrench);
+    }
+    filtered_wrench = F;
+    wrench_filtered = true;
     const ForceTorqueFaults& f = config.faults.force_torque;
-    F += f.bias;
     if (f.force_noise_n > 0.0 || f.torque_noise_nm > 0.0) {
       for (int k = 0; k < 3; ++k) {
         F[k] += f.force_noise_n * unit_normal(rng);
         F[3 + k] += f.torque_noise_nm * unit_normal(rng);
       }
     }
+    F += f.bias;
     if (f.spike_probability > 0.0 && unit_uniform(rng) < f.spike_probability) {
       F[static_cast<Eigen::Index>(rng() % 3)] +=
           (unit_uniform(rng) < 0.5 ? -1.0 : 1.0) * f.spike_force_n;
@@ -399,6 +491,34 @@ struct SimulatedRobot::Impl {
     }
   }
 
+  // The bit's hold on the screw it engaged: a joint coupling of the turn while the screw is in
+  // its thread, a weld (where the two are now) once it is free.
+  void couple_bit(Tool& tool, std::size_t i) noexcept {
+    mjModel* m = model.get();
+    const Component& c = components[i];
+    const bool threaded = c.thread && c.thread->engaged && tool.eq_spin[i] >= 0;
+    if (threaded) {
+      // Both hinges turn about their body's z (cell.cpp).
+      const Vector3 bit_axis_W = body_pose(tool.bit_body).linear().col(2);
+      const Vector3 screw_axis_W = body_pose(c.body).linear().col(2);
+      const double sign = bit_axis_W.dot(screw_axis_W) < 0.0 ? -1.0 : 1.0;
+      mjtNum* poly = m->eq_data + mjNEQDATA * tool.eq_spin[i];
+      poly[1] = sign;
+      poly[0] = data->qpos[c.thread->rz_qpos] - sign * data->qpos[tool.bit_spin_qpos];
+      set_weld(tool.eq_bit[i], false, nullptr);
+      m->eq_active[tool.eq_spin[i]] = 1;
+    } else {
+      if (tool.eq_spin[i] >= 0) m->eq_active[tool.eq_spin[i]] = 0;
+      const Pose X_12 = relative_pose(tool.bit_body, c.body);
+      set_weld(tool.eq_bit[i], true, &X_12);
+    }
+  }
+
+  void uncouple_bit(Tool& tool, std::size_t i) noexcept {
+    set_weld(tool.eq_bit[i], false, nullptr);
+    if (tool.eq_spin[i] >= 0) model->eq_active[tool.eq_spin[i]] = 0;
+  }
+
   void update_screwdriver(Tool& tool) noexcept {
     const double angle = data->qpos[tool.bit_spin_qpos];
     if (!turning) return;
@@ -417,8 +537,7 @@ struct SimulatedRobot::Impl {
         if (lateral < kBitLateralTolerance && std::abs(axial) < kBitAxialTolerance &&
             angle_error < kBitAngleTolerance) {
           held = static_cast<int>(i);
-          const Pose X_12 = relative_pose(tool.bit_body, components[i].body);
-          set_weld(tool.eq_bit[i], true, &X_12);
+          couple_bit(tool, i);
           turn_start_angle = angle;
           break;
         }
@@ -440,15 +559,27 @@ struct SimulatedRobot::Impl {
     }
   }
 
+  // A screw on the bit catches its thread only while the bit turns it in (otherwise the bit's
+  // push would press a screw that just ran out back into its first turn).
+  [[nodiscard]] bool kept_out_by_bit(const Component& c) const noexcept {
+    const bool on_bit = mounted >= 0 && held >= 0 &&
+                        tools[static_cast<std::size_t>(mounted)].layout.type ==
+                            ToolType::kScrewdriver &&
+                        &components[static_cast<std::size_t>(held)] == &c;
+    return on_bit && !(turning && turn_direction == robot::TurnDirection::kTighten);
+  }
+
   void update_threads() noexcept {
     mjModel* m = model.get();
     for (Component& c : components) {
       if (!c.thread) continue;
       Thread& t = *c.thread;
       const double tz = data->qpos[t.tz_qpos];
+      const bool was_engaged = t.engaged;
       if (t.engaged && tz >= t.length) {
         set_thread(t, false);  // run out of the thread: a free body from here on
-      } else if (!t.engaged && tz >= 0.0 && tz <= t.length - kThreadReengageFraction * t.pitch &&
+      } else if (!t.engaged && !kept_out_by_bit(c) && tz >= 0.0 &&
+                 tz <= t.length - kThreadReengageFraction * t.pitch &&
                  std::abs(data->qpos[t.tx_qpos]) < kThreadLateralTolerance &&
                  std::abs(data->qpos[t.ty_qpos]) < kThreadLateralTolerance &&
                  std::abs(data->qpos[t.rx_qpos]) < kThreadAngleTolerance &&
@@ -456,6 +587,14 @@ struct SimulatedRobot::Impl {
         // Back on its hole axis at the thread start: the thread catches where it is.
         m->eq_data[mjNEQDATA * t.eq_thread] = tz - t.c1 * data->qpos[t.rz_qpos];
         set_thread(t, true);
+      }
+      // A screw on the bit changes how the bit holds it when its thread lets go or catches.
+      if (t.engaged != was_engaged && mounted >= 0 && held >= 0 &&
+          &components[static_cast<std::size_t>(held)] == &c) {
+        Tool& tool = tools[static_cast<std::size_t>(mounted)];
+        if (tool.layout.type == ToolType::kScrewdriver) {
+          couple_bit(tool, static_cast<std::size_t>(held));
+        }
       }
     }
   }
@@ -766,7 +905,7 @@ robot::CommandResult SimulatedRobot::command_tool(const robot::ToolCommand& comm
       if (tool == nullptr || tool->layout.type != ToolType::kScrewdriver) {
         return reject("no screwdriver mounted");
       }
-      if (s.held >= 0) s.set_weld(tool->eq_bit[static_cast<std::size_t>(s.held)], false, nullptr);
+      if (s.held >= 0) s.uncouple_bit(*tool, static_cast<std::size_t>(s.held));
       s.held = -1;
       s.turning = false;
       s.activity = ToolActivity::kDone;

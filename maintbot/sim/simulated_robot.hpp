@@ -53,6 +53,10 @@ struct SimConfig {
   std::uint64_t seed = 1;
   double velocity_bandwidth = 80.0;  // rad/s of the cascade's velocity loop
   double max_acceleration = 10.0;    // rad/s^2 ramp of commanded joint velocities
+  // The F/T sensor's own low-pass (first order, on every physics step; industrial sensors filter
+  // in their electronics at a few hundred Hz): rigid contacts in the simulation ring for a single
+  // step with impulses a real, compliant sensor never reports. 0 turns it off.
+  double force_torque_cutoff_hz = 150.0;
   SimFaults faults;
   std::optional<robot::VectorX> q_initial;  // default: the cell's home configuration
   // A tool already on the flange at t = 0 (initial condition, like a tool changed before).

@@ -50,13 +50,13 @@ TEST(Screw, AdvancesOnePitchPerTurn) {
   turn.torque_limit_nm = 3.0;
   turn.angle_rad = 2.0 * kTwoPi;
   ASSERT_EQ(robot.command_tool(turn), robot::CommandResult::kAccepted);
-  // The slope between half a turn and the end: the bit's constant axial push compresses the
-  // soft thread equality by a fixed amount once, which is not part of the pitch.
+  // The slope over the second turn: the bit's constant axial push compresses the soft thread
+  // equality by a fixed amount once while the turn starts, which is not part of the pitch.
   double rz_half = 0.0;
   double tz_half = 0.0;
   for (int i = 0; i < 4000 && robot.tool_status().activity == robot::ToolActivity::kBusy; ++i) {
     robot.step();
-    if (rz_half == 0.0 && robot.thread_turn_rad(screw) >= 0.5 * kTwoPi) {
+    if (rz_half == 0.0 && robot.thread_turn_rad(screw) >= kTwoPi) {
       rz_half = robot.thread_turn_rad(screw);
       tz_half = robot.thread_travel_m(screw);
     }

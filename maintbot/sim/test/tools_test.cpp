@@ -44,6 +44,51 @@ TEST(ForceTorque, ReadsTheMountedToolWeightWithinTwoPercent) {
   RecordProperty("tool_weight_N", std::to_string(-(f_loaded - f_bare).z()));
 }
 
+// The torque is about the sensor's own point: a known push on the mounted tool, applied at the
+// tool body's centre of mass, must read as f and r × f with r from the sensor site to that point,
+// in the sensor frame, within 3 % (MuJoCo's own torque sensor read 1.6 N·m for this 1.0 N·m;
+// the simulated sensor now derives the load from the mount weld, see mechanical_load()).
+TEST(ForceTorque, TorqueIsAboutTheSensorPoint) {
+  SimConfig config;
+  config.initial_tool = "gripper";
+  SimulatedRobot robot(test::scenario_cell("valve"), config);
+  robot.run_for(0.5);
+  const auto mean_wrench = [&](double seconds) {
+    Wrench sum = Wrench::Zero();
+    const auto n = static_cast<int>(seconds / robot.control_period_s());
+    for (int i = 0; i < n; ++i) {
+      robot.step();
+      sum += robot.wrist_wrench();
+    }
+    return Wrench(sum / n);
+  };
+  const Wrench before = mean_wrench(0.3);
+  const mjModel* m = robot.model();
+  // The test pushes on the tool the way a contact would; the robot offers no such input.
+  auto* d = const_cast<mjData*>(robot.data());
+  const int tool = mj_name2id(m, mjOBJ_BODY, "tool_gripper");
+  const int site = mj_name2id(m, mjOBJ_SITE, "ft");
+  ASSERT_GE(tool, 0);
+  ASSERT_GE(site, 0);
+  const Vector3 f_W(20.0, 0.0, 0.0);
+  for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * tool + k] = f_W[k];
+  robot.run_for(0.3);
+  const Wrench after = mean_wrench(0.3);
+  const Vector3 r_W = Vector3(d->xipos[3 * tool], d->xipos[3 * tool + 1], d->xipos[3 * tool + 2]) -
+                      Vector3(d->site_xpos[3 * site], d->site_xpos[3 * site + 1],
+                              d->site_xpos[3 * site + 2]);
+  Eigen::Matrix3d R_WS;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) R_WS(i, j) = d->site_xmat[9 * site + 3 * i + j];
+  }
+  const Vector3 f_S = R_WS.transpose() * f_W;
+  const Vector3 tau_S = R_WS.transpose() * r_W.cross(f_W);
+  const Wrench delta = after - before;
+  EXPECT_LT((delta.head<3>() - f_S).norm(), 0.03 * f_W.norm());
+  EXPECT_LT((delta.tail<3>() - tau_S).norm(), 0.03 * tau_S.norm());
+  RecordProperty("torque_Nm", std::to_string(delta.tail<3>().norm()));
+}
+
 // Configured noise and bias show up with their statistics: bias as the mean offset, noise as the
 // sample standard deviation (5000 seeded samples: the estimate is within 5 % of sigma).
 TEST(ForceTorque, NoiseAndBiasHaveTheConfiguredStatistics) {
