@@ -24,17 +24,17 @@ components:
   - name: tank
     kind: base
     mass: 12.0
-    pose: {xyz: [0.0, 0.0, 0.10]}
-    shape: {type: cylinder, radius: 0.12, length: 0.20}
+    pose: {xyz: [0.0, 0.0, 0.06]}
+    shape: {type: cylinder, radius: 0.12, length: 0.12}
     features:
-      - {name: top, type: plane, point: [0, 0, 0.10], normal: [0, 0, 1]}
-      - {name: neck, type: axis, point: [0, 0, 0.10], direction: [0, 0, 1], radius: 0.033}
-    markers: [[0.08, 0.08, 0.10], [-0.08, 0.08, 0.10], [-0.08, -0.08, 0.10], [0.08, -0.08, 0.10]]
+      - {name: top, type: plane, point: [0, 0, 0.06], normal: [0, 0, 1]}
+      - {name: neck, type: axis, point: [0, 0, 0.06], direction: [0, 0, 1], radius: 0.033}
+    markers: [[0.08, 0.08, 0.06], [-0.08, 0.08, 0.06], [-0.08, -0.08, 0.06], [0.08, -0.08, 0.06]]
 
   - name: cap
     kind: cover
     mass: 0.09
-    pose: {xyz: [0.0, 0.0, 0.215]}
+    pose: {xyz: [0.0, 0.0, 0.135]}
     shape: {type: cylinder, radius: 0.035, length: 0.03}
     features:
       - {name: thread, type: axis, point: [0, 0, 0], direction: [0, 0, 1], radius: 0.033}
