@@ -43,6 +43,15 @@ ExecutionProfile make_profile(std::string_view name) {
     throw InputError({}, "unknown profile '" + std::string(name) + "' (expected paper or fast)",
                      std::string(name));
   }
+  // Tilt axes: the same law with the torque/angular-velocity ratio scaled by a 0.1 m lever
+  // (τ = F·L, ω = v/L, so m, d, c shrink by L²): a 1 N·m moment turns the wrist as fast as 10 N
+  // moves it.
+  constexpr double kLever2 = 0.1 * 0.1;
+  for (int axis = 3; axis < 6; ++axis) {
+    c.admittance.mass[axis] = kLever2 * c.admittance.mass[0];
+    c.admittance.damping[axis] = kLever2 * c.admittance.damping[0];
+    c.admittance.stiffness[axis] = kLever2 * c.admittance.stiffness[0];
+  }
   c.period = p.control_period;
   return p;
 }

@@ -317,6 +317,9 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
 
   control::SwitchingControllerParams params = profile_.controller;
   params.X_TC = X_TC;
+  if (ap.hm.speed > 0.0) {
+    params.position.max_linear_velocity = std::min(params.position.max_linear_velocity, ap.hm.speed);
+  }
   params.X_TS = Pose::Identity();  // the wrench is handed over in T (see run_move)
   params.X_TL = Pose::Identity();
   // Force/torque tare before a contact move, unless the previous AP ended in contact: then its
@@ -327,17 +330,16 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
   const bool force_axes = skills::uses_mode(ap.hm.control, ControlMode::kFtc);
   const bool tool_only = !skills::moves(ap.hm.control);
 
-  // Keep the tool's symmetry turn while holding a part with the gripper (the part turns with
-  // it) and through strokes relative to the current pose; choose it afresh otherwise.
-  const bool relative = ap.tau.cmd == ToolCmd::kTurnOut || ap.tau.cmd == ToolCmd::kTurnIn ||
-                        ap.name == "rotate_back" || !skills::moves(ap.hm.control);
+  // The tool's symmetry turn is chosen on free-space transfers only, and kept through everything
+  // near or in contact (a wrist that turned while the bit sits in a screw head or the fingers
+  // hold a part would drag it along) and while the gripper holds a part (the part turns with it).
   const std::optional<std::size_t> mounted = mounted_tool_index();
   const bool gripper_holding = mounted &&
                                assembly_.tools()[*mounted].kind == model::ToolKind::kGripper &&
                                robot_.tool_status().held_component >= 0;
   if (ap.kind == ApKind::kGetTool || ap.kind == ApKind::kPutTool || !mounted) {
     phi_ = 0.0;
-  } else if (!relative && !gripper_holding) {
+  } else if ((ap.kind == ApKind::kRoughPos || ap.kind == ApKind::kRelease) && !gripper_holding) {
     phi_ = choose_tool_symmetry(ap.hm.X_WG);
   }
 
@@ -385,15 +387,28 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
     const std::vector<Pose> path = via_points(X_WT0, hm.X_WG);
     signal = follow(ap, hm, path, ap.lambda.failure, deadline, result.times, detail);
   } else {
+    servo_.clear();
     if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component) {
-      // Desired features: the markers seen from the pre-pose with the real camera mount.
-      const Pose X_CamC = (hm.X_WG * X_TC).inverse() * world.objects[*ap.hm.vsc_component].X_WC;
-      for (const Vector3& m : assembly_.component(*ap.hm.vsc_component).markers_C) {
-        const Vector3 p = X_CamC * m;
-        control::PointFeature f;
-        f.s = Eigen::Vector2d(p.x() / p.z(), p.y() / p.z());
-        f.depth = p.z();
-        hm.desired_features.push_back(f);
+      // Desired features: the markers seen from the pre-pose with the real camera mount; the
+      // servoed component's first, then those of every other component in place (their CAD
+      // poses relative to it hold), so the servo keeps three points when the tool hides some.
+      const Pose X_CamW = (hm.X_WG * X_TC).inverse();
+      const auto add = [&](std::size_t c) {
+        const std::vector<Vector3>& markers = assembly_.component(c).markers_C;
+        for (std::size_t k = 0; k < markers.size(); ++k) {
+          const Vector3 p = X_CamW * world.objects[c].X_WC * markers[k];
+          if (p.z() <= 0.0) continue;
+          ServoMarker m{static_cast<int>(c), static_cast<int>(k), {}};
+          m.desired.s = Eigen::Vector2d(p.x() / p.z(), p.y() / p.z());
+          m.desired.depth = p.z();
+          servo_.push_back(m);
+        }
+      };
+      add(*ap.hm.vsc_component);
+      for (std::size_t c = 0; c < world.objects.size(); ++c) {
+        const bool in_place = world.objects[c].status == skills::ObjectStatus::kInPlace ||
+                              assembly_.component(c).is_base();
+        if (c != *ap.hm.vsc_component && in_place) add(c);
       }
     }
     if (!ap.tau.at_end && ap.tau.cmd != ToolCmd::kNone && !issue_tool(ap, detail)) {
@@ -491,6 +506,7 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
                                [](auto a) { return a == control::AxisControl::kForce; });
   const bool moving = !(success.empty() && wait_for_tool);
   const std::optional<std::size_t> vsc_component = ap.hm.vsc_component;
+  servo_members_.clear();
   read_state();
   const Vector3 p_start = (kin.forward(joints_.q, X_LT)).translation();
   const int held_at_start = robot_.tool_status().held_component;
@@ -532,22 +548,25 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
     if (vsc && vsc_component && robot_.read_camera(frame_)) {
       in.features = {};
       control::FeatureSet desired;
-      int matched = 0;
-      for (std::size_t k = 0; k < hm.desired_features.count; ++k) {
+      std::vector<std::size_t> members;
+      for (std::size_t k = 0; k < servo_.size() && desired.count < control::kMaxFeaturePoints;
+           ++k) {
         for (const robot::ImagePoint& p : frame_.points) {
           const int c = p.component >= 0 ? component_of_robot_[static_cast<std::size_t>(p.component)]
                                          : -1;
-          if (c != static_cast<int>(*vsc_component) || p.marker != static_cast<int>(k)) continue;
+          if (c != servo_[k].component || p.marker != servo_[k].marker) continue;
           control::PointFeature f;
           f.s = Eigen::Vector2d((p.uv.x() - K.cx) / K.fx, (p.uv.y() - K.cy) / K.fy);
           f.depth = p.depth_m;
           in.features.push_back(f);
-          control::PointFeature d = hm.desired_features.points[k];
+          const control::PointFeature& d = servo_[k].desired;
           desired.push_back(d);
+          members.push_back(k);
           feature_error += std::hypot(K.fx * (f.s.x() - d.s.x()), K.fy * (f.s.y() - d.s.y()));
-          ++matched;
+          break;
         }
       }
+      const auto matched = static_cast<int>(members.size());
       feature_error = matched > 0 ? feature_error / matched : 1e9;
 
       if (matched < 3 && features_missing_since < 0.0) {
@@ -555,13 +574,14 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
         for (const robot::ImagePoint& p : frame_.points) {
           seen += fmt::format(" {}.{}@({:.0f},{:.0f})", p.component, p.marker, p.uv.x(), p.uv.y());
         }
-        spdlog::debug("finePos: {} of {} markers of component {} visible; frame:{}", matched,
-                      hm.desired_features.count, *vsc_component, seen);
+        spdlog::debug("finePos: {} of {} markers around component {} visible; frame:{}", matched,
+                      servo_.size(), *vsc_component, seen);
       }
       if (matched >= 3) {
         // Servo on the markers seen in both sets (controller_.move() may still be the previous
         // move until the next update, so the active one is kept here).
-        if (active.desired_features.count != desired.count) {
+        if (members != servo_members_) {
+          servo_members_ = members;
           active.desired_features = desired;
           controller_.set_move(active);
         }
@@ -581,7 +601,11 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
     }
     const control::ControlStatus status = controller_.update(in, out);
     if (status == control::ControlStatus::kStoppedForceLimit) {
-      detail = fmt::format("contact force {:.1f} N above the limit", out.F_K.head<3>().norm());
+      detail = fmt::format(
+          "contact wrench above the limit: force {:.1f} N, torque {:.2f} N m (F_K {:.1f} {:.1f} "
+          "{:.1f} N, {:.2f} {:.2f} {:.2f} N m)",
+          out.F_K.head<3>().norm(), out.F_K.tail<3>().norm(), out.F_K[0], out.F_K[1], out.F_K[2],
+          out.F_K[3], out.F_K[4], out.F_K[5]);
       return Signal::kForceLimit;
     }
     // Time by mode for this cycle (DESIGN.md).
@@ -610,9 +634,20 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
     peak_force = std::max(peak_force, force);
     const auto holds = [&](const Predicate& p) {
       switch (p.kind) {
-        case PredicateKind::kPoseReached:
-          return translation_distance(X_WT, hm.X_WG) < std::max(p.tolerance, 1e-4) &&
-                 rotation_angle(X_WT, hm.X_WG) < std::max(p.angle_tolerance, 1e-3);
+        case PredicateKind::kPoseReached: {
+          // Over the position-controlled axes only: compliant ones go where the contact lets them.
+          const Vector6 e_W = pose_error(X_WT, hm.X_WG);
+          const Rotation R_WK = hm.frame == control::TaskFrame::kWorld
+                                    ? Rotation(Rotation::Identity())
+                                    : Rotation(X_WT.linear());
+          Vector6 e_K;
+          e_K << R_WK.transpose() * e_W.head<3>(), R_WK.transpose() * e_W.tail<3>();
+          for (std::size_t i = 0; i < 6; ++i) {
+            if (hm.axes[i] != control::AxisControl::kPosition) e_K[static_cast<Eigen::Index>(i)] = 0.0;
+          }
+          return e_K.head<3>().norm() < std::max(p.tolerance, 1e-4) &&
+                 e_K.tail<3>().norm() < std::max(p.angle_tolerance, 1e-3);
+        }
         case PredicateKind::kFeatureError:
           return settled_frames >= static_cast<int>(profile_.feature_settle_frames);
         case PredicateKind::kForceAbove: return std::abs(out.F_K[p.axis]) > p.threshold;

@@ -103,6 +103,15 @@ class SimExecutor final : public skills::Executor {
   // interpreter only ever sees its own TCP.
   double phi_ = 0.0;
   robot::VectorX q_home_;  // the configuration at start-up, a second IK seed
+  // Fine positioning: every marker that may guide the servo, with its desired image point, and
+  // which of them the controller's move holds now.
+  struct ServoMarker {
+    int component = -1;  // assembly index
+    int marker = -1;
+    control::PointFeature desired;
+  };
+  std::vector<ServoMarker> servo_;
+  std::vector<std::size_t> servo_members_;
 };
 
 }  // namespace maintbot::experiments

@@ -75,7 +75,14 @@ using planning::PlanSense;
 using planning::PlanStep;
 
 
-constexpr int kX = 0, kY = 1, kZ = 2;
+constexpr int kX = 0, kY = 1, kZ = 2, kRx = 3, kRy = 4;
+
+// Compliant across the tool axis, in translation and tilt (zero force and torque there), like a
+// remote-centre-compliance wrist: a part in a bore, a cap on its thread or a bit in a screw head
+// centres and aligns itself instead of binding.
+void comply_across_axis(SkillPrimitive& ap) {
+  for (const int axis : {kX, kY, kRx, kRy}) ap.hm.control[static_cast<std::size_t>(axis)] = ControlMode::kFtc;
+}
 
 AxisModes force_along_z() {
   AxisModes m = all_axes(ControlMode::kPos);
@@ -306,6 +313,13 @@ class Session {
       const Pose X_CPre = o.X_WC.inverse() * ap.hm.X_WG;
       o.X_WC = robot.X_WT * X_CPre.inverse();
       o.source = PoseSource::kVerified;
+      // Servoed on a partner: the component still in place sits where the CAD puts it on it.
+      if (ap.component && *ap.component != *ap.hm.vsc_component &&
+          world_.objects[*ap.component].status == ObjectStatus::kInPlace) {
+        const Pose X_TC = a_.X_WC(*ap.hm.vsc_component).inverse() * a_.X_WC(*ap.component);
+        world_.objects[*ap.component].X_WC = o.X_WC * X_TC;
+        world_.objects[*ap.component].source = PoseSource::kVerified;
+      }
     } else if (r.X_WC_observed && ap.component && !robot.held_object && !held_before) {
       world_.objects[*ap.component].X_WC = *r.X_WC_observed;
       world_.objects[*ap.component].source = PoseSource::kPerceived;
@@ -471,7 +485,7 @@ class Session {
                              : 0.0;
     const Pose X_pre = translated(work_start(step),
                                   -step_direction_into(step) * (p_.approach_distance + extra));
-    const std::optional<std::size_t> target = in_.servo_target(c, sense_);
+    const std::optional<std::size_t> target = in_.servo_target(c, sense_, world_);
     const bool fine = target && rule_fine_pos(world_.objects[*target].source,
                                               !a_.component(*target).markers_C.empty());
     const Pose& X_goal = X_pre;  // finePos servoes at the pre-pose itself
@@ -530,12 +544,13 @@ class Session {
         // following the thread, retract holding the screw.
         if (!run(stroke("approach", translated(X_start, -into * p_.standoff), c, rule))) return false;
         if (!run(contact(ApKind::kProcess, "engage", X_start, p_.engage_force,
-                         p_.standoff + 0.005, c, rule))) {
+                         p_.standoff + p_.engage_travel, c, rule))) {
           return false;
         }
         SkillPrimitive turn = contact(ApKind::kProcess, "turn", translated(X_start, out * step.travel),
                                       p_.follow_force, 0.0, c, rule);
         // Half a turn beyond the thread's length makes sure it has run out.
+        comply_across_axis(turn);  // the bit follows the screw's axis, as in a floating holder
         turn.tau = {tool, ToolCmd::kUnscrew, torque, false,
                     2.0 * std::numbers::pi * (turns + 0.5)};
         turn.lambda.success = {tool_done()};
@@ -551,8 +566,7 @@ class Session {
       SkillPrimitive grasp = tool_only("grasp", tool, ToolCmd::kClose, c, rule);
       grasp.hm.frame = TaskFrame::kTool;
       grasp.hm.control = all_axes(ControlMode::kPos);
-      grasp.hm.control[kX] = ControlMode::kFtc;
-      grasp.hm.control[kY] = ControlMode::kFtc;
+      comply_across_axis(grasp);
       if (!run(grasp)) return false;
       if (step.mp == Mp::kTwist && !turn_strokes(step, tool, ToolCmd::kTurnOut, c, rule, failure)) {
         return false;
@@ -564,8 +578,8 @@ class Session {
         // Out of a bore: compliant across the axis (zero force) so the part centres itself
         // instead of binding, position-controlled along it under the force guard.
         lift.hm.frame = TaskFrame::kTool;
-        lift.hm.control[kX] = ControlMode::kFtc;
-        lift.hm.control[kY] = ControlMode::kFtc;
+        lift.hm.speed = p_.contact_speed;
+        comply_across_axis(lift);
       }
       return run(lift);
     }
@@ -574,19 +588,22 @@ class Session {
     const Pose X_target = translated(X_start, into * step.travel);
     if (!run(stroke("approach", translated(X_start, -into * p_.standoff), c, rule))) return false;
     if (screwdriver) {
-      if (!run(contact(ApKind::kProcess, "engage", X_start, p_.engage_force, p_.standoff + 0.005, c,
+      if (!run(contact(ApKind::kProcess, "engage", X_start, p_.engage_force, p_.standoff + p_.engage_travel, c,
                        rule))) {
         return false;
       }
       SkillPrimitive turn = contact(ApKind::kProcess, "turn", X_target, p_.follow_force, 0.0, c, rule);
+      comply_across_axis(turn);
       turn.tau = {tool, ToolCmd::kScrew, torque, false, 0.0};
       turn.lambda.success = {tool_done()};
       turn.lambda.failure = {tool_fault()};
       turn.lambda.timeout = 2.0 * turns * 2.0 * std::numbers::pi / p_.turn_rate + 5.0;
       if (!run(turn)) return false;
     } else if (step.mp == Mp::kPull) {
-      // Insertion: force along the axis, the fine-positioned axis held across it.
+      // Insertion: force along the axis, compliant across it (zero force) so the bore's lead-in
+      // centres the part, as in the pull.
       SkillPrimitive insert = contact(ApKind::kProcess, "insert", X_target, p_.insert_force, 0.0, c, rule);
+      comply_across_axis(insert);
       insert.lambda.success = {force_above(kZ, 0.8 * p_.insert_force),
                                travelled(p_.standoff + step.travel - 0.001)};
       insert.lambda.all_of = true;
@@ -621,6 +638,7 @@ class Session {
       SkillPrimitive turn = base(ApKind::kProcess, "turn", rule, c);
       turn.hm.frame = TaskFrame::kTool;
       turn.hm.control = force_along_z();
+      comply_across_axis(turn);  // the part turns about its own axis, not the TCP's
       turn.hm.F_des[kZ] = p_.follow_force;
       turn.hm.X_WG = rotated_about_own_z(translated(world_.robot.X_WT, out * rise), sign * angle);
       turn.tau = {tool, cmd, sign * p_.turn_stroke, false, 0.0};
@@ -730,17 +748,33 @@ Pose Interpreter::assembled_pose(std::size_t component, const WorldState& world)
 }
 
 std::optional<std::size_t> Interpreter::servo_target(std::size_t component,
-                                                     planning::PlanSense sense) const {
-  if (sense == planning::PlanSense::kDisassembly) {
-    if (!assembly_.component(component).markers_C.empty()) return component;
-    return std::nullopt;
-  }
-  // Assembly: servo on the partner the component is joined to, if it carries markers.
+                                                     planning::PlanSense sense,
+                                                     const WorldState& world) const {
+  const auto span = [&](std::size_t c) {
+    const std::vector<Vector3>& m = assembly_.component(c).markers_C;
+    double widest = 0.0;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      for (std::size_t j = i + 1; j < m.size(); ++j) widest = std::max(widest, (m[i] - m[j]).norm());
+    }
+    return widest;
+  };
+  std::optional<std::size_t> best;
+  double best_span = 0.0;
+  const auto consider = [&](std::size_t c) {
+    if (span(c) > best_span) {
+      best_span = span(c);
+      best = c;
+    }
+  };
+  if (sense == planning::PlanSense::kDisassembly) consider(component);
   for (std::size_t k : assembly_.contacts_of(component)) {
     const std::size_t other = assembly_.contact(k).other(component);
-    if (!assembly_.component(other).markers_C.empty()) return other;
+    if (assembly_.component(other).is_base() ||
+        world.objects[other].status == ObjectStatus::kInPlace) {
+      consider(other);
+    }
   }
-  return std::nullopt;
+  return best;
 }
 
 const Pose& Interpreter::camera_in_tcp(std::optional<std::size_t> tool) const {

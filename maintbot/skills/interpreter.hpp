@@ -27,10 +27,13 @@ struct SkillParameters {
   double standoff = 0.002;          // m, gap left before force-controlled contact
   double lift_clearance = 0.03;     // m, lift beyond the contact travel after removal
   double engage_force = 10.0;       // N, screwdriver bit on the head
+  double engage_travel = 0.012;     // m beyond the stand-off for the bit to find the head: a
+                                    // spring-loaded bit gives way by up to 6 mm before it bears
   double follow_force = 3.0;        // N, keeping the bit on a screw that moves
   double insert_force = 10.0;       // N, F_des for insertion (paper: 10, 20, 30 N)
   double place_force = 5.0;         // N, contact detection when putting down
   double pull_guard_force = 40.0;   // N, pulling stops with a failure above this
+  double contact_speed = 0.03;      // m/s, cap for position-controlled strokes in contact (pull)
   double position_tolerance = 0.0005;  // m, rule (11) and pose_reached
   double angle_tolerance = 0.01;       // rad
   double feature_tolerance = 1.0;      // px, finePos stop
@@ -110,9 +113,13 @@ class Interpreter {
   // The assembled world pose of `component`, following the believed pose of the component it is
   // joined to (so a displaced base carries its parts' targets along).
   [[nodiscard]] Pose assembled_pose(std::size_t component, const WorldState& world) const;
-  // The component whose markers guide fine positioning for `component` in `sense`.
+  // The component whose markers guide fine positioning for `component` in `sense`: of the
+  // component itself (disassembly only) and the partners it is joined to that stay in place, the
+  // one whose markers span the widest (a screw's 5 mm head markers fix its tilt and depth far
+  // worse than the 70 mm of the block it sits in, whose CAD pose relative to it is exact).
   [[nodiscard]] std::optional<std::size_t> servo_target(std::size_t component,
-                                                        planning::PlanSense sense) const;
+                                                        planning::PlanSense sense,
+                                                        const WorldState& world) const;
   // The camera pose in the TCP frame with tool `tool` mounted.
   [[nodiscard]] const Pose& camera_in_tcp(std::optional<std::size_t> tool) const;
   // Pinhole projection of a component's markers seen from a camera at X_WCam.
