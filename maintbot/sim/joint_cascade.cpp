@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "maintbot/core/error.hpp"
+
 namespace maintbot::sim {
 
 CascadeGains cascade_gains_for_inertia(const robot::VectorX& inertia, double velocity_bandwidth) {
@@ -33,6 +35,18 @@ void JointCascade::reset(const robot::VectorX& q, const robot::VectorX& tau_hold
   position_integral_.setZero();
   v_ff_.setZero();
   velocity_integral_ = tau_hold.cwiseQuotient(gains_.ki_velocity);
+}
+
+void JointCascade::set_state(const State& state) {
+  const auto n = q_ref_.size();
+  if (state.v_ff.size() != n || state.q_ref.size() != n || state.position_integral.size() != n ||
+      state.velocity_integral.size() != n) {
+    throw ScenarioError("joint cascade state of another size");
+  }
+  v_ff_ = state.v_ff;
+  q_ref_ = state.q_ref;
+  position_integral_ = state.position_integral;
+  velocity_integral_ = state.velocity_integral;
 }
 
 CascadeStatus JointCascade::update(const robot::VectorX& q, const robot::VectorX& qd,

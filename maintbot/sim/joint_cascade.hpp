@@ -43,6 +43,16 @@ class JointCascade {
 
   [[nodiscard]] const robot::VectorX& position_reference() const noexcept { return q_ref_; }
 
+  // The cascade's memory (ramped command, reference, integrators): what SimulatedRobot's
+  // snapshot() needs to continue bit for bit. The gains and limits come from configure().
+  struct State {
+    robot::VectorX v_ff, q_ref, position_integral, velocity_integral;
+  };
+  [[nodiscard]] State state() const {
+    return {v_ff_, q_ref_, position_integral_, velocity_integral_};
+  }
+  void set_state(const State& state);  // throws ScenarioError when the sizes do not match
+
  private:
   CascadeGains gains_;
   robot::JointLimits limits_;

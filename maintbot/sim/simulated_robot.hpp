@@ -59,6 +59,16 @@ struct SimConfig {
   std::string initial_tool;
 };
 
+// Everything that evolves in a SimulatedRobot, serialized: MuJoCo's state (time, qpos, qvel, act,
+// ctrl, applied forces, the solver's warm start, and the state before the last step, from which
+// the kinematic quantities read between steps are recomputed), the model switches written at run
+// time (eq_active, eq_data, jnt_limited, dof_frictionloss), the tool, thread, weld and retention
+// logic, the joint cascade, the last sensor readings and the random generators. The fault
+// configuration is not in it: it is an input the robot is built with. Opaque outside `sim`.
+struct SimSnapshot {
+  std::string bytes;
+};
+
 class SimulatedRobot final : public robot::RobotInterface {
  public:
   explicit SimulatedRobot(const CellDescription& cell, SimConfig config = {});
@@ -91,6 +101,11 @@ class SimulatedRobot final : public robot::RobotInterface {
   [[nodiscard]] double thread_travel_m(int component) const;  // axial slide out of the seat
   [[nodiscard]] double thread_turn_rad(int component) const;  // rotation about the thread axis
   [[nodiscard]] bool retained(int component) const;
+  // restore(snapshot()) on a robot built from the same cell and configuration continues bit for
+  // bit as the robot the snapshot was taken of (the execution journal resumes a run with it).
+  // Throws ScenarioError for a snapshot of another cell or format; the robot is then unchanged.
+  [[nodiscard]] SimSnapshot snapshot() const;
+  void restore(const SimSnapshot& snapshot);
   [[nodiscard]] const mjModel* model() const noexcept;
   [[nodiscard]] const mjData* data() const noexcept;
 
