@@ -47,6 +47,18 @@ std::string_view to_string(ApResult::Signal signal) {
   return "?";
 }
 
+std::string_view to_string(ApPhase phase) {
+  switch (phase) {
+    case ApPhase::kTool: return "tool";
+    case ApPhase::kGetObj: return "get_obj";
+    case ApPhase::kMove: return "move";
+    case ApPhase::kProcess: return "process";
+    case ApPhase::kPut: return "put";
+    case ApPhase::kPutTool: return "put_tool";
+  }
+  return "?";
+}
+
 FailureCause classify_failure(const SkillPrimitive& ap, const ApResult& result) {
   using S = ApResult::Signal;
   if (result.outcome == ApOutcome::kSuccess) return FailureCause::kNone;
@@ -99,7 +111,7 @@ Predicate tool_done() { return {PredicateKind::kToolDone, kZ, 0.0, 0.0, 0.0}; }
 Predicate tool_fault() { return {PredicateKind::kToolFault, kZ, 0.0, 0.0, 0.0}; }
 
 // Where a failed manipulation primitive is re-entered.
-enum class Phase { kTool, kGetObj, kMove, kProcess, kPut, kPutTool };
+using Phase = ApPhase;
 
 struct StepFailure {
   Phase phase = Phase::kTool;
@@ -111,13 +123,14 @@ struct StepFailure {
 class Session {
  public:
   Session(const Interpreter& interpreter, const model::Assembly& assembly, Executor& executor,
-          WorldState& world, double t0)
+          WorldState& world, double t0, const ApObserver& observer)
       : in_(interpreter),
         a_(assembly),
         p_(interpreter.parameters()),
         executor_(executor),
         world_(world),
-        t_(t0) {}
+        t_(t0),
+        observer_(observer) {}
 
   RunResult run(const planning::Plan& initial, const Replanner& replanner) {
     planning::Plan plan = initial;
@@ -254,6 +267,9 @@ class Session {
   // Runs one AP, logs it and updates the world state. Returns false (and fills `failure`) when
   // the AP did not succeed.
   bool exec(SkillPrimitive ap, Phase phase, std::optional<StepFailure>& failure) {
+    if (observer_.started) {
+      observer_.started({ap, sense_, phase, attempt_, t_, result_.log.size()});
+    }
     const ApResult r = executor_.execute(ap, world_);
     ApRecord rec;
     rec.ap = std::move(ap);
@@ -266,6 +282,7 @@ class Session {
     result_.times += r.times;
     apply(rec.ap, r);
     result_.log.push_back(rec);
+    if (observer_.ended) observer_.ended(result_.log.back(), world_);
     if (r.outcome == ApOutcome::kSuccess) return true;
     failure = StepFailure{phase, rec.ap, r};
     return false;
@@ -676,6 +693,7 @@ class Session {
   Executor& executor_;
   WorldState& world_;
   double t_;
+  const ApObserver& observer_;
   RunResult result_;
   PlanSense sense_ = PlanSense::kDisassembly;
   std::size_t mp_index_ = 0;
@@ -689,12 +707,13 @@ Interpreter::Interpreter(const model::Assembly& assembly, SkillParameters parame
     : assembly_(assembly), parameters_(std::move(parameters)) {}
 
 RunResult Interpreter::run(const planning::Plan& plan, Executor& executor, WorldState& world,
-                           const Replanner& replanner, double t0) const {
+                           const Replanner& replanner, double t0,
+                           const ApObserver& observer) const {
   if (world.objects.size() != assembly_.components().size()) {
     throw ScenarioError(fmt::format("world state has {} objects, the assembly {} components",
                                     world.objects.size(), assembly_.components().size()));
   }
-  Session session(*this, assembly_, executor, world, t0);
+  Session session(*this, assembly_, executor, world, t0, observer);
   return session.run(plan, replanner);
 }
 

@@ -94,13 +94,38 @@ struct RunResult {
 using Replanner = std::function<std::optional<planning::Plan>(
     const WorldState& world, const std::vector<std::size_t>& unremovable)>;
 
+// The part of a manipulation primitive's general sequence (4)–(6) a skill primitive belongs to;
+// also where a failed one is re-entered.
+enum class ApPhase { kTool, kGetObj, kMove, kProcess, kPut, kPutTool };
+[[nodiscard]] std::string_view to_string(ApPhase phase);
+
+// A skill primitive about to run.
+struct ApStart {
+  const SkillPrimitive& ap;
+  planning::PlanSense sense;
+  ApPhase phase;
+  int attempt;        // as ApRecord::attempt
+  double t_start;     // as ApRecord::t_start
+  std::size_t index;  // its place in RunResult::log
+};
+
+// Told about every skill primitive: before it runs, and after the world state has been updated
+// from its result, before the next one is decided. The execution journal is one.
+struct ApObserver {
+  std::function<void(const ApStart&)> started;
+  std::function<void(const ApRecord&, const WorldState&)> ended;
+};
+
 class Interpreter {
  public:
   Interpreter(const model::Assembly& assembly, SkillParameters parameters = {});
 
-  // Executes `plan` on `executor`, updating `world`. Log times continue from `t0`.
+  // Executes `plan` on `executor`, updating `world`. Log times continue from `t0`. The run is a
+  // function of the executor's results: given the same results it decides the same primitives,
+  // which is how a journaled run is replayed up to where it was interrupted.
   [[nodiscard]] RunResult run(const planning::Plan& plan, Executor& executor, WorldState& world,
-                              const Replanner& replanner = {}, double t0 = 0.0) const;
+                              const Replanner& replanner = {}, double t0 = 0.0,
+                              const ApObserver& observer = {}) const;
 
   [[nodiscard]] const SkillParameters& parameters() const { return parameters_; }
 
