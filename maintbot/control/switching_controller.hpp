@@ -90,6 +90,7 @@ class SwitchingController {
   void set_tool_frame(const Pose& X_TL) noexcept;
   // Force/torque bias; add unloaded samples before a force-controlled move (tare).
   [[nodiscard]] ForceTorqueBias& wrench_bias() noexcept { return bias_; }
+  [[nodiscard]] const ForceTorqueBias& wrench_bias() const noexcept { return bias_; }
   // Back to rest: zero history, the next command starts from zero.
   void reset() noexcept;
 

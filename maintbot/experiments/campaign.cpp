@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <fstream>
 #include <mutex>
 #include <random>
@@ -29,30 +30,56 @@ std::string machine_name() {
   return fmt::format("{} cores", std::thread::hardware_concurrency());
 }
 
-}  // namespace
-
-CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
-                            const CampaignOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+// The campaign's frame and the figures' experiments around its scenarios' metrics.
+CampaignResult campaign_result(std::vector<ScenarioMetrics> scenarios,
+                               const CampaignOptions& options) {
   CampaignResult result;
   result.profile = options.profile;
   result.seed = options.seed;
   result.trials_per_scenario = options.trials;
   result.machine = machine_name();
+  result.scenarios = std::move(scenarios);
+  result.admittance = admittance_experiment(options.profile);
+  result.ibvs = ibvs_experiment(options.profile, options.seed);
+  return result;
+}
+
+}  // namespace
+
+CampaignResult campaign_of_trials(const std::string& scenario, std::vector<TrialRecord> trials,
+                                  const CampaignOptions& options) {
+  return campaign_result({aggregate(scenario, std::move(trials))}, options);
+}
+
+CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
+                            const CampaignOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
   const int total = static_cast<int>(scenarios.size()) * options.trials;
   std::vector<TrialRecord> records(static_cast<std::size_t>(total));
   std::atomic<int> next{0};
   std::mutex progress_mutex;
   int done = 0;
+  // A trial that throws (bad input, a journal that cannot be written) stops the campaign; the
+  // first such error is rethrown once the workers have stopped.
+  std::exception_ptr error;
   const auto work = [&] {
     for (int job = next++; job < total; job = next++) {
-      const std::size_t s = static_cast<std::size_t>(job / options.trials);
-      TrialOptions t;
-      t.profile = options.profile;
-      t.index = job % options.trials;
-      t.seed = options.seed + 1000 * s + static_cast<std::uint64_t>(t.index);
-      t.arm_mjcf = options.arm_mjcf;
-      records[static_cast<std::size_t>(job)] = run_trial(scenarios[s], t);
+      try {
+        const std::size_t s = static_cast<std::size_t>(job / options.trials);
+        TrialOptions t;
+        t.profile = options.profile;
+        t.index = job % options.trials;
+        t.seed = options.seed + 1000 * s + static_cast<std::uint64_t>(t.index);
+        t.arm_mjcf = options.arm_mjcf;
+        const std::unique_ptr<TrialJournal> journal =
+            options.journal ? options.journal(s, t) : nullptr;
+        records[static_cast<std::size_t>(job)] = run_trial(scenarios[s], t, journal.get());
+      } catch (...) {
+        const std::lock_guard lock(progress_mutex);
+        if (!error) error = std::current_exception();
+        next = total;
+        return;
+      }
       const std::lock_guard lock(progress_mutex);
       ++done;
       if (options.progress) options.progress(done, total);
@@ -63,13 +90,14 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
   std::vector<std::thread> threads;
   for (int w = 0; w < std::min(workers, std::max(total, 1)); ++w) threads.emplace_back(work);
   for (std::thread& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  std::vector<ScenarioMetrics> metrics;
   for (std::size_t s = 0; s < scenarios.size(); ++s) {
     std::vector<TrialRecord> trials(records.begin() + static_cast<long>(s) * options.trials,
                                     records.begin() + static_cast<long>(s + 1) * options.trials);
-    result.scenarios.push_back(aggregate(scenarios[s].name(), std::move(trials)));
+    metrics.push_back(aggregate(scenarios[s].name(), std::move(trials)));
   }
-  result.admittance = admittance_experiment(options.profile);
-  result.ibvs = ibvs_experiment(options.profile, options.seed);
+  CampaignResult result = campaign_result(std::move(metrics), options);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,10 +22,20 @@ struct CampaignOptions {
   std::string arm_mjcf;
   // Called after every finished trial with (done, total), from the worker threads (serialized).
   std::function<void(int, int)> progress;
+  // Gives a trial its journal (the scenario's index, the trial's options), or null for none.
+  // Called from the worker threads; a journal serves one trial.
+  std::function<std::unique_ptr<TrialJournal>(std::size_t scenario, const TrialOptions& trial)>
+      journal;
 };
 
 [[nodiscard]] CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
                                           const CampaignOptions& options);
+
+// What run_campaign reports for one scenario's trials run elsewhere (a resumed trial): their
+// Table II row and the figures' experiments. `wall_time_s` is left to the caller.
+[[nodiscard]] CampaignResult campaign_of_trials(const std::string& scenario,
+                                                std::vector<TrialRecord> trials,
+                                                const CampaignOptions& options);
 
 // Fig. 7: admittance control of tool z against a stiff contact (spring environment) for
 // F_des ∈ {10, 20, 30} N at the profile's controller rate.

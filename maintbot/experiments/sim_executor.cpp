@@ -673,4 +673,17 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
   }
 }
 
+SimExecutor::CarriedState SimExecutor::carried_state() const {
+  return {phi_, turned_, in_contact_, controller_.wrench_bias().bias(),
+          controller_.wrench_bias().sample_count()};
+}
+
+void SimExecutor::restore(const CarriedState& state) {
+  phi_ = state.phi;
+  turned_ = state.turned;
+  in_contact_ = state.in_contact;
+  controller_.wrench_bias().reset();
+  if (state.ft_bias_samples > 0) (void)controller_.wrench_bias().add_sample(state.ft_bias);
+}
+
 }  // namespace maintbot::experiments

@@ -50,6 +50,22 @@ class SimExecutor final : public skills::Executor {
 
   [[nodiscard]] const ExecutionProfile& profile() const { return profile_; }
 
+  // What one skill primitive leaves to the next inside the executor (the robot holds the rest):
+  // the tool-symmetry turn, the gripper strokes turned so far, whether the last AP ended in
+  // contact and the F/T tare kept then. The execution journal stores it after every primitive
+  // and a resumed run restores it; everything else is set up afresh by execute().
+  struct CarriedState {
+    double phi = 0.0;
+    double turned = 0.0;
+    bool in_contact = false;
+    Wrench ft_bias = Wrench::Zero();  // mean of the tare's samples
+    int ft_bias_samples = 0;
+  };
+  [[nodiscard]] CarriedState carried_state() const;
+  // The tare comes back as one sample of its mean: the same bias() to the bit, and a non-zero
+  // count, which is all execute() asks of it.
+  void restore(const CarriedState& state);
+
  private:
   // Runs one hybrid move to its end; returns the signal that ended it (kNone = success).
   skills::ApResult::Signal run_move(const skills::SkillPrimitive& ap, const control::HybridMove& hm,

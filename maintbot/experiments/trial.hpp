@@ -5,10 +5,16 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "maintbot/core/error.hpp"
 #include "maintbot/experiments/metrics.hpp"
+#include "maintbot/experiments/sim_executor.hpp"
 #include "maintbot/model/assembly.hpp"
+#include "maintbot/planning/plan.hpp"
+#include "maintbot/skills/interpreter.hpp"
 
 namespace maintbot::experiments {
 
@@ -26,7 +32,83 @@ struct TrialOptions {
   bool randomize = true;              // off: the world is exactly the CAD prior
 };
 
-// Runs one trial; never throws for a task that fails (the record says why), only for bad input.
-[[nodiscard]] TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options);
+// The world a trial runs in: drawn from its seed, or read back from a journal to rebuild it.
+struct TrialWorld {
+  Pose X_WA_true = Pose::Identity();       // where the work piece really is
+  Pose X_WA_perceived = Pose::Identity();  // where localization puts it
+};
+[[nodiscard]] TrialWorld draw_trial_world(const model::Assembly& prior,
+                                          const TrialOptions& options);
+
+// The two interpreter runs of a trial.
+enum class TrialStage { kDisassembly, kAssembly };
+[[nodiscard]] std::string_view to_string(TrialStage stage);
+
+// What a trial is built from, known before its first skill primitive.
+struct TrialStart {
+  const TrialOptions& options;
+  const TrialWorld& world;
+  const planning::Plan& disassembly;
+  double planning_time_ms;
+};
+
+// What carries over from one skill primitive to the next outside the interpreter.
+struct TrialCheckpoint {
+  std::string sim;  // sim::SimulatedRobot::snapshot() bytes
+  SimExecutor::CarriedState executor;
+  double sim_time_s = 0.0;
+};
+
+// The record keeper of a trial (the execution journal implements it). Every call returns only
+// when what it was told is stored; a journal throws to stop a trial it cannot keep.
+class TrialJournal {
+ public:
+  virtual ~TrialJournal() = default;
+  virtual void begin(const TrialStart& start) = 0;
+  virtual void primitive_started(TrialStage stage, const skills::ApStart& start) = 0;
+  // After the world-state update, before the next primitive is decided.
+  virtual void primitive_ended(TrialStage stage, const skills::ApRecord& record,
+                               const skills::WorldState& world,
+                               const TrialCheckpoint& checkpoint) = 0;
+  // A resumed trial has replayed its journaled primitives and restored the cell; `world` is the
+  // interpreter's state re-derived from them.
+  virtual void resumed(const skills::WorldState& world) = 0;
+  virtual void finished(const TrialRecord& record) = 0;
+};
+
+// One completed skill primitive of a journaled trial: what identifies it and what it returned.
+struct JournaledPrimitive {
+  TrialStage stage = TrialStage::kDisassembly;
+  std::string name;
+  skills::ApKind kind = skills::ApKind::kRoughPos;
+  std::optional<std::size_t> component;
+  std::size_t mp_index = 0;
+  Pose X_WG = Pose::Identity();
+  skills::ApResult result;
+};
+
+// Where a journaled trial left off.
+struct TrialResume {
+  TrialWorld world;
+  double planning_time_ms = 0.0;
+  std::vector<JournaledPrimitive> done;  // in the order they ran
+  TrialCheckpoint checkpoint;            // after the last of `done`; unused when it is empty
+};
+
+// The rebuilt trial does not decide what the journal recorded (another build, scenario or
+// options): resuming it would not continue the same run.
+class ResumeError : public ScenarioError {
+ public:
+  using ScenarioError::ScenarioError;
+};
+
+// Runs one trial; never throws for a task that fails (the record says why), only for bad input
+// (and what `journal` throws). With `resume`, the trial is rebuilt in the recorded world, the
+// interpreter is fed the recorded results of `done` (it decides the same primitives, checked),
+// the cell and the executor are restored from the checkpoint and the run continues live from
+// there; throws ResumeError when the rebuilt run departs from the record.
+[[nodiscard]] TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
+                                    TrialJournal* journal = nullptr,
+                                    const TrialResume* resume = nullptr);
 
 }  // namespace maintbot::experiments
