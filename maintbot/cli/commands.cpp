@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -19,6 +20,7 @@
 #include "maintbot/model/summary.hpp"
 #include "maintbot/planning/task_planner.hpp"
 #include "maintbot/experiments/campaign.hpp"
+#include "maintbot/journal/journal.hpp"
 #include "maintbot/report/report.hpp"
 #include "maintbot/skills/dry_run.hpp"
 #include "maintbot/skills/interpreter.hpp"
@@ -37,8 +39,12 @@ std::vector<fs::path> scenario_search_dirs() {
   return dirs;
 }
 
+fs::path resolve_scenario(const std::string& argument) {
+  return fs::absolute(model::resolve_scenario(argument, scenario_search_dirs()));
+}
+
 model::Assembly load_scenario(const std::string& argument) {
-  return model::load_assembly(model::resolve_scenario(argument, scenario_search_dirs()));
+  return model::load_assembly(resolve_scenario(argument));
 }
 
 nlohmann::json vec_json(const Vector3& v) { return {v.x(), v.y(), v.z()}; }
@@ -202,32 +208,10 @@ int print_program(const model::Assembly& assembly, const planning::TaskPlan& tas
   return kSuccess;
 }
 
-int run_campaign_command(const std::string& target, int trials, std::uint64_t seed,
-                         const std::string& profile, const std::string& out_dir, bool json,
-                         std::ostream& out, std::ostream& err) {
-  std::vector<model::Assembly> scenarios;
-  if (target == "all") {
-    for (const char* name : {"peg_in_hole", "panel", "cooling_lubricant", "valve"}) {
-      scenarios.push_back(load_scenario(name));
-    }
-  } else {
-    scenarios.push_back(load_scenario(target));
-  }
-  experiments::CampaignOptions options;
-  options.profile = profile;
-  options.seed = seed;
-  options.trials = trials;
-  options.arm_mjcf = (fs::path(MAINTBOT_SOURCE_DIR) / "robots" / "lwa4p" / "lwa4p.xml").string();
-  if (isatty(STDERR_FILENO)) {
-    options.progress = [&err](int done, int total) {
-      constexpr int kWidth = 40;
-      const int filled = kWidth * done / std::max(total, 1);
-      err << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
-          << std::string(static_cast<std::size_t>(kWidth - filled), ' ') << "] " << done << "/"
-          << total << " trials" << (done == total ? "\n" : "") << std::flush;
-    };
-  }
-  const experiments::CampaignResult campaign = experiments::run_campaign(scenarios, options);
+// Shape-checks, writes and prints a campaign's report; the exit code says whether every trial
+// succeeded.
+int report_campaign(const experiments::CampaignResult& campaign, const std::string& out_dir,
+                    bool json, std::ostream& out, std::ostream& err) {
   const nlohmann::json document = report::to_json(campaign);
   if (const std::string shape = report::check_shape(document); !shape.empty()) {
     err << "maintbot: internal error: the report does not have its documented shape: " << shape
@@ -253,6 +237,94 @@ int run_campaign_command(const std::string& target, int trials, std::uint64_t se
                        campaign.wall_time_s);
   }
   return all_succeeded ? kSuccess : kTaskFailed;
+}
+
+// `--journal PATH`: a run of one trial writes its journal to PATH, unless PATH is a directory; a
+// run of several trials (or into a directory) writes PATH/<scenario>-<trial index>.sqlite. No
+// journal is overwritten: an existing one is refused before anything runs.
+std::vector<std::vector<fs::path>> journal_paths(const std::string& path,
+                                                 const std::vector<model::Assembly>& scenarios,
+                                                 int trials) {
+  std::vector<std::vector<fs::path>> paths(scenarios.size());
+  if (path.empty()) return paths;
+  const bool single = scenarios.size() == 1 && trials == 1 && !fs::is_directory(path);
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    for (int k = 0; k < trials; ++k) {
+      const fs::path file =
+          single ? fs::path(path)
+                 : fs::path(path) / fmt::format("{}-{}.sqlite", scenarios[s].name(), k);
+      if (fs::exists(file)) {
+        throw journal::JournalError(
+            file, "exists already; resume it with 'maintbot resume' or remove it");
+      }
+      paths[s].push_back(file);
+    }
+  }
+  return paths;
+}
+
+int run_campaign_command(const std::string& target, int trials, std::uint64_t seed,
+                         const std::string& profile, const std::string& out_dir,
+                         const std::string& journal_path, bool json, std::ostream& out,
+                         std::ostream& err) {
+  std::vector<fs::path> files;
+  if (target == "all") {
+    for (const char* name : {"peg_in_hole", "panel", "cooling_lubricant", "valve"}) {
+      files.push_back(resolve_scenario(name));
+    }
+  } else {
+    files.push_back(resolve_scenario(target));
+  }
+  std::vector<model::Assembly> scenarios;
+  for (const fs::path& file : files) scenarios.push_back(model::load_assembly(file));
+  experiments::CampaignOptions options;
+  options.profile = profile;
+  options.seed = seed;
+  options.trials = trials;
+  options.arm_mjcf = (fs::path(MAINTBOT_SOURCE_DIR) / "robots" / "lwa4p" / "lwa4p.xml").string();
+  if (isatty(STDERR_FILENO)) {
+    options.progress = [&err](int done, int total) {
+      constexpr int kWidth = 40;
+      const int filled = kWidth * done / std::max(total, 1);
+      err << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
+          << std::string(static_cast<std::size_t>(kWidth - filled), ' ') << "] " << done << "/"
+          << total << " trials" << (done == total ? "\n" : "") << std::flush;
+    };
+  }
+  const std::vector<std::vector<fs::path>> journals =
+      journal_paths(journal_path, scenarios, trials);
+  if (!journal_path.empty()) {
+    options.journal = [&](std::size_t s, const experiments::TrialOptions& t) {
+      return journal::Journal::create(journals[s][static_cast<std::size_t>(t.index)],
+                                      {files[s], seed, trials}, scenarios[s]);
+    };
+  }
+  const experiments::CampaignResult campaign = experiments::run_campaign(scenarios, options);
+  return report_campaign(campaign, out_dir, json, out, err);
+}
+
+// `maintbot resume`: rebuilds the journaled trial, replays its completed primitives, restores the
+// cell and the executor, runs the rest and reports as `run` would have.
+int resume_command(const std::string& path, const std::string& out_dir, bool json,
+                   std::ostream& out, std::ostream& err) {
+  const auto start = std::chrono::steady_clock::now();
+  const journal::ResumePoint point = journal::Journal::read(path);
+  const model::Assembly prior = model::load_assembly(point.context.scenario);
+  const std::unique_ptr<journal::Journal> journal = journal::Journal::resume(path, point, prior);
+  spdlog::info("resuming '{}' (seed {}) after {} completed primitives{}", prior.name(),
+               point.options.seed, point.resume.done.size(),
+               point.interrupted.empty() ? "" : "; interrupted in " + point.interrupted);
+  experiments::TrialRecord record =
+      experiments::run_trial(prior, point.options, journal.get(), &point.resume);
+  experiments::CampaignOptions options;
+  options.profile = point.options.profile;
+  options.seed = point.context.campaign_seed;
+  options.trials = 1;
+  experiments::CampaignResult campaign =
+      experiments::campaign_of_trials(prior.name(), {std::move(record)}, options);
+  campaign.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report_campaign(campaign, out_dir, json, out, err);
 }
 
 }  // namespace
@@ -289,6 +361,16 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ->check(CLI::IsMember({"paper", "fast"}));
   run->add_option("--out", out_dir, "folder for report.json and report.html");
   run->add_flag("--json", json, "print the report JSON on stdout");
+  std::string journal_path;
+  run->add_option("--journal", journal_path,
+                  "execution journal (SQLite): the file for one trial, else a folder with "
+                  "<scenario>-<trial>.sqlite per trial");
+  CLI::App* resume = app.add_subcommand(
+      "resume", "continue a journaled run after its process was stopped, and report it");
+  std::string resume_path;
+  resume->add_option("journal", resume_path, "the run's journal (.sqlite)")->required();
+  resume->add_option("--out", out_dir, "folder for report.json and report.html");
+  resume->add_flag("--json", json, "print the report JSON on stdout");
   plan->add_option("scenario", file, "scenario name or folder, or an assembly.yaml")->required();
   plan->add_flag("--json", json, "print one JSON document on stdout");
 
@@ -328,8 +410,10 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       return print_program(assembly, task_plan, json, out, err);
     }
     if (run->parsed()) {
-      return run_campaign_command(run_target, trials, seed, profile, out_dir, json, out, err);
+      return run_campaign_command(run_target, trials, seed, profile, out_dir, journal_path, json,
+                                  out, err);
     }
+    if (resume->parsed()) return resume_command(resume_path, out_dir, json, out, err);
     if (plan->parsed()) {
       const model::Assembly assembly = load_scenario(file);
       const planning::TaskPlan task_plan = planning::TaskPlanner().plan(assembly);

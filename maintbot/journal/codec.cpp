@@ -1,0 +1,168 @@
+#include "maintbot/journal/codec.hpp"
+
+#include <array>
+#include <string_view>
+
+namespace maintbot::journal {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::array<std::string_view, 5> kStatusNames{"in_place", "held", "stored", "loose",
+                                                       "absent"};
+constexpr std::array<std::string_view, 4> kSourceNames{"prior", "perceived", "verified",
+                                                       "predefined"};
+
+json optional_index(const std::optional<std::size_t>& i) { return i ? json(*i) : json(nullptr); }
+
+std::optional<std::size_t> index_from(const json& j) {
+  if (j.is_null()) return std::nullopt;
+  return j.get<std::size_t>();
+}
+
+json wrench_json(const Wrench& F) {
+  json out = json::array();
+  for (int k = 0; k < 6; ++k) out.push_back(F[k]);
+  return out;
+}
+
+}  // namespace
+
+json pose_to_json(const Pose& X) {
+  json out = json::array();
+  for (int k = 0; k < 3; ++k) out.push_back(X.translation()[k]);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out.push_back(X.linear()(r, c));
+  }
+  return out;
+}
+
+Pose pose_from_json(const json& j) {
+  if (!j.is_array() || j.size() != 12) throw std::invalid_argument("a pose needs 12 numbers");
+  Pose X = Pose::Identity();
+  for (int k = 0; k < 3; ++k) X.translation()[k] = j.at(static_cast<std::size_t>(k)).get<double>();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      X.linear()(r, c) = j.at(static_cast<std::size_t>(3 + 3 * r + c)).get<double>();
+    }
+  }
+  return X;
+}
+
+json world_to_json(const skills::WorldState& world, const model::Assembly& assembly) {
+  const skills::RobotState& robot = world.robot;
+  json objects = json::array();
+  for (std::size_t i = 0; i < world.objects.size(); ++i) {
+    const skills::ObjectState& o = world.objects[i];
+    objects.push_back({{"component", i < assembly.components().size() ? assembly.component(i).name
+                                                                      : std::string("?")},
+                       {"status", kStatusNames.at(static_cast<std::size_t>(o.status))},
+                       {"source", kSourceNames.at(static_cast<std::size_t>(o.source))},
+                       {"X_WC", pose_to_json(o.X_WC)}});
+  }
+  return {{"robot",
+           {{"mounted_tool", optional_index(robot.mounted_tool)},
+            {"held_object", optional_index(robot.held_object)},
+            {"X_WT", pose_to_json(robot.X_WT)},
+            {"X_TO", pose_to_json(robot.X_TO)}}},
+          {"objects", objects}};
+}
+
+json result_to_json(const skills::ApResult& r) {
+  return {{"outcome", skills::to_string(r.outcome)},
+          {"signal", skills::to_string(r.signal)},
+          {"detail", r.detail},
+          {"times", {r.times.path, r.times.vsc, r.times.ftc, r.times.idle}},
+          {"X_WT", pose_to_json(r.X_WT)},
+          {"mounted_tool", optional_index(r.mounted_tool)},
+          {"held_object", optional_index(r.held_object)},
+          {"X_WC_observed", r.X_WC_observed ? pose_to_json(*r.X_WC_observed) : json(nullptr)},
+          {"process_done", r.process_done}};
+}
+
+skills::ApResult result_from_json(const json& j) {
+  skills::ApResult r;
+  r.outcome = enum_from_string(j.at("outcome").get<std::string>(), skills::ApOutcome::kTimeout);
+  r.signal = enum_from_string(j.at("signal").get<std::string>(), skills::ApResult::Signal::kNoPath);
+  r.detail = j.at("detail").get<std::string>();
+  const json& t = j.at("times");
+  r.times = {t.at(0).get<double>(), t.at(1).get<double>(), t.at(2).get<double>(),
+             t.at(3).get<double>()};
+  r.X_WT = pose_from_json(j.at("X_WT"));
+  r.mounted_tool = index_from(j.at("mounted_tool"));
+  r.held_object = index_from(j.at("held_object"));
+  if (!j.at("X_WC_observed").is_null()) r.X_WC_observed = pose_from_json(j.at("X_WC_observed"));
+  r.process_done = j.at("process_done").get<bool>();
+  return r;
+}
+
+json executor_to_json(const experiments::SimExecutor::CarriedState& s) {
+  return {{"phi", s.phi},
+          {"turned", s.turned},
+          {"in_contact", s.in_contact},
+          {"ft_bias", wrench_json(s.ft_bias)},
+          {"ft_bias_samples", s.ft_bias_samples}};
+}
+
+experiments::SimExecutor::CarriedState executor_from_json(const json& j) {
+  experiments::SimExecutor::CarriedState s;
+  s.phi = j.at("phi").get<double>();
+  s.turned = j.at("turned").get<double>();
+  s.in_contact = j.at("in_contact").get<bool>();
+  const json& F = j.at("ft_bias");
+  for (int k = 0; k < 6; ++k) s.ft_bias[k] = F.at(static_cast<std::size_t>(k)).get<double>();
+  s.ft_bias_samples = j.at("ft_bias_samples").get<int>();
+  return s;
+}
+
+// Every field of TrialOptions is journaled: a resume rebuilds the trial from them. A field added
+// to the struct changes its size and stops the build here until it is added below.
+static_assert(sizeof(experiments::TrialOptions) == 136,
+              "TrialOptions changed: journal the new field in options_to_json/options_from_json");
+
+json options_to_json(const experiments::TrialOptions& o) {
+  return {{"profile", o.profile},
+          {"seed", o.seed},
+          {"index", o.index},
+          {"arm_mjcf", o.arm_mjcf},
+          {"ft_noise", o.ft_noise},
+          {"pixel_noise", o.pixel_noise},
+          {"localization_noise", o.localization_noise},
+          {"localization_angle_noise", o.localization_angle_noise},
+          {"position_tolerance", o.position_tolerance},
+          {"angle_tolerance", o.angle_tolerance},
+          {"randomize", o.randomize}};
+}
+
+experiments::TrialOptions options_from_json(const json& j) {
+  experiments::TrialOptions o;
+  o.profile = j.at("profile").get<std::string>();
+  o.seed = j.at("seed").get<std::uint64_t>();
+  o.index = j.at("index").get<int>();
+  o.arm_mjcf = j.at("arm_mjcf").get<std::string>();
+  o.ft_noise = j.at("ft_noise").get<double>();
+  o.pixel_noise = j.at("pixel_noise").get<double>();
+  o.localization_noise = j.at("localization_noise").get<double>();
+  o.localization_angle_noise = j.at("localization_angle_noise").get<double>();
+  o.position_tolerance = j.at("position_tolerance").get<double>();
+  o.angle_tolerance = j.at("angle_tolerance").get<double>();
+  o.randomize = j.at("randomize").get<bool>();
+  return o;
+}
+
+json plan_to_json(const planning::Plan& plan, const model::Assembly& assembly) {
+  json steps = json::array();
+  for (const planning::PlanStep& s : plan.steps) {
+    steps.push_back({planning::to_string(s.mp), assembly.component(s.component).name,
+                     model::to_string(s.tool), s.direction_W.x(), s.direction_W.y(),
+                     s.direction_W.z(), s.travel, s.clear_travel, s.pitch,
+                     planning::to_string(s.sdof)});
+  }
+  return {
+      {"sense", planning::to_string(plan.sense)},
+      {"columns",
+       {"mp", "component", "tool", "dx", "dy", "dz", "travel", "clear_travel", "pitch", "sdof"}},
+      {"steps", steps}};
+}
+
+}  // namespace maintbot::journal
