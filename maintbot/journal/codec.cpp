@@ -40,11 +40,10 @@ json pose_to_json(const Pose& X) {
 Pose pose_from_json(const json& j) {
   if (!j.is_array() || j.size() != 12) throw std::invalid_argument("a pose needs 12 numbers");
   Pose X = Pose::Identity();
-  for (int k = 0; k < 3; ++k) X.translation()[k] = j.at(static_cast<std::size_t>(k)).get<double>();
+  std::size_t next = 0;
+  for (int k = 0; k < 3; ++k) X.translation()[k] = j.at(next++).get<double>();
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      X.linear()(r, c) = j.at(static_cast<std::size_t>(3 + 3 * r + c)).get<double>();
-    }
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = j.at(next++).get<double>();
   }
   return X;
 }
