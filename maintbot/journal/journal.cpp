@@ -1,7 +1,9 @@
 #include "maintbot/journal/journal.hpp"
 
 #include <fmt/chrono.h>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -111,6 +113,29 @@ void configure_for_writing(Database& db) {
   db.exec("PRAGMA synchronous=FULL;");
 }
 
+// One writer per journal: two processes continuing the same run would interleave their rows. An
+// advisory lock on "<journal>-lock", held while the Journal lives; a killed process loses it with
+// its descriptors. Not on the database file itself: closing any descriptor of that file drops the
+// process's POSIX locks on it, SQLite's included.
+class WriterLock {
+ public:
+  explicit WriterLock(const fs::path& journal) {
+    const fs::path lock = journal.string() + "-lock";
+    fd_ = open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw JournalError(journal, "cannot open its lock file " + lock.string());
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      close(fd_);
+      throw JournalError(journal, "in use by another maintbot process");
+    }
+  }
+  ~WriterLock() { close(fd_); }
+  WriterLock(const WriterLock&) = delete;
+  WriterLock& operator=(const WriterLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace
 
 JournalError::JournalError(const fs::path& path, const std::string& why)
@@ -120,6 +145,7 @@ struct Journal::Impl {
   fs::path path;
   JournalContext context;
   const model::Assembly& prior;
+  WriterLock lock;  // before the database: taken first, released last
   Database db;
   // Resuming: what the rebuilt trial must agree with.
   bool resuming = false;
@@ -130,7 +156,7 @@ struct Journal::Impl {
   std::int64_t current_row = -1;
 
   Impl(fs::path p, JournalContext c, const model::Assembly& a, Database::Mode mode)
-      : path(std::move(p)), context(std::move(c)), prior(a), db(path, mode) {}
+      : path(std::move(p)), context(std::move(c)), prior(a), lock(path), db(path, mode) {}
 
   // Runs `write` in one transaction; any SQLite failure becomes a JournalError naming the file.
   template <class Write>

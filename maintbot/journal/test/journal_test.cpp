@@ -203,6 +203,26 @@ TEST_F(JournalTest, ResumeRefusesAnotherPlanAndAnotherWorld) {
   journal->resumed(w.world_state);  // the recorded one is accepted
 }
 
+TEST_F(JournalTest, OneProcessAtATimeContinuesARun) {
+  const model::Assembly prior = model::load_assembly(kScenario);
+  const fs::path path = dir_ / "run.sqlite";
+  (void)write_run(path, prior, 2, false);
+  const ResumePoint point = Journal::read(path);
+  {
+    const std::unique_ptr<Journal> first = Journal::resume(path, point, prior);
+    // A second writer (here in the same process; the lock is per open file description) is
+    // refused while the first lives; reading stays possible.
+    try {
+      (void)Journal::resume(path, point, prior);
+      ADD_FAILURE() << "two writers on one journal";
+    } catch (const JournalError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("in use by another maintbot process"));
+    }
+    EXPECT_EQ(read_progress(path).primitives_ended, 2);
+  }
+  EXPECT_NO_THROW((void)Journal::resume(path, point, prior));  // released with the first
+}
+
 // The message of the JournalError `read` throws for `path`.
 std::string refusal(const fs::path& path) {
   try {
