@@ -1026,7 +1026,7 @@ bool SimulatedRobot::retained(int component) const {
 // --- snapshot and restore ----------------------------------------------------------------------
 namespace {
 
-constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 1";
+constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 2";
 
 // Appends fields to a byte string; SnapshotReader reads them back in the same order.
 class SnapshotWriter {
@@ -1172,6 +1172,8 @@ void transfer_state(Archive& ar, S& s) {
   ar.vector(s.tau);
   ar.vector(s.qd_command);
   ar.wrench(s.wrench);
+  ar.wrench(s.filtered_wrench);
+  ar.value(s.wrench_filtered);
   ar.value(s.step_count);
   ar.value(s.have_frame);
   ar.value(s.frames_taken);
