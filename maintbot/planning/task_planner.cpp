@@ -177,6 +177,34 @@ TaskPlan TaskPlanner::plan(const model::Assembly& a, const Observations& observa
     }
   }
 
+  // Fixtures: a part held on by retention (a push-in hose) is pulled with the retention force on
+  // its partner, so it leaves while the wave-mates that hold that partner down are still there
+  // (pulled after the valve's screws, a 15 N hose lifts the 0.5 kg valve with it). Such parts go
+  // ahead of their wave.
+  {
+    std::vector<std::vector<std::size_t>> split;
+    for (std::vector<std::size_t>& w : waves) {
+      std::vector<std::size_t> first, rest;
+      for (const std::size_t c : w) {
+        bool ahead = false;
+        for (const std::size_t k : a.contacts_of(c)) {
+          const model::Contact& contact = a.contact(k);
+          if (contact.retention_force <= 0.0) continue;
+          const std::size_t partner = contact.other(c);
+          for (const std::size_t m : w) {
+            if (m == c) continue;
+            for (const std::size_t j : a.contacts_of(m)) ahead |= a.contact(j).other(m) == partner;
+          }
+        }
+        (ahead ? first : rest).push_back(c);
+      }
+      if (!first.empty() && !rest.empty()) split.push_back(std::move(first));
+      if (!first.empty() && rest.empty()) rest = std::move(first);
+      split.push_back(std::move(rest));
+    }
+    waves = std::move(split);
+  }
+
   // Sequencing: each wave as an open TSP path from where the last one ended, towards the next.
   const auto tool_of = [&](std::size_t i, Sdof sdof) {
     return infer_tool(a.component(i).kind, process_primitive(sdof));

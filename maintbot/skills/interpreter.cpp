@@ -785,7 +785,12 @@ std::optional<std::size_t> Interpreter::servo_target(std::size_t component,
       best = c;
     }
   };
-  if (sense == planning::PlanSense::kDisassembly) consider(component);
+  // A component in the gripper hides its own markers and moves with the camera: never servo on
+  // it.
+  if (sense == planning::PlanSense::kDisassembly &&
+      world.objects[component].status != ObjectStatus::kHeld) {
+    consider(component);
+  }
   for (std::size_t k : assembly_.contacts_of(component)) {
     const std::size_t other = assembly_.contact(k).other(component);
     if (assembly_.component(other).is_base() ||

@@ -17,31 +17,34 @@ namespace {
 using test::Result;
 using test::run;
 
-// Fig. 11's valve task: screws with the screwdriver, then the hose and the block with the
-// gripper; the assembly plan the reverse, directions negated.
+// Fig. 11's valve task, the hose first (its retention pull would lift the unscrewed valve):
+// the hose with the gripper, the screws with the screwdriver, the block with the gripper; the
+// assembly plan the reverse, directions negated.
 TEST(PlanCli, ValveJsonHasBothPlansWithToolsAndDirections) {
   const Result r = run({"plan", "valve", "--json"});
   ASSERT_EQ(r.code, kSuccess) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const nlohmann::json& d = j["disassembly"];
   ASSERT_EQ(d.size(), 8u);
-  for (int k : {0, 2}) {
+  EXPECT_EQ(d[0]["mp"], "pull");
+  EXPECT_EQ(d[0]["component"], "hose");
+  EXPECT_EQ(d[0]["tool"], "gripper");
+  for (int k : {2, 4}) {
     EXPECT_EQ(d[k]["mp"], "twist");
     EXPECT_EQ(d[k]["tool"], "screwdriver");
     EXPECT_THAT(d[k]["component"].get<std::string>(), ::testing::StartsWith("screw_"));
     EXPECT_EQ(d[k]["direction"], nlohmann::json({0.0, 0.0, 1.0}));
     EXPECT_EQ(d[k + 1]["mp"], "put");
   }
-  EXPECT_EQ(d[4]["mp"], "pull");
-  EXPECT_EQ(d[4]["component"], "hose");
-  EXPECT_EQ(d[4]["tool"], "gripper");
   EXPECT_EQ(d[6]["mp"], "move");
   EXPECT_EQ(d[6]["component"], "valve");
   const nlohmann::json& a = j["assembly"];
   ASSERT_EQ(a.size(), 8u);
   EXPECT_EQ(a[0]["component"], "valve");
-  EXPECT_EQ(a[7]["mp"], "twist");
-  EXPECT_EQ(a[7]["direction"][2].get<double>(), -1.0);
+  EXPECT_EQ(a[5]["mp"], "twist");
+  EXPECT_EQ(a[5]["direction"][2].get<double>(), -1.0);
+  EXPECT_EQ(a[7]["mp"], "pull");
+  EXPECT_EQ(a[7]["component"], "hose");
   EXPECT_EQ(j["sdof"]["valve"], "fix");
   EXPECT_EQ(j["sdof"]["screw_1"], "rot");
   EXPECT_EQ(j["sdof"]["hose"], "lin");

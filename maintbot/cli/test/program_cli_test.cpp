@@ -27,8 +27,9 @@ TEST(ProgramCli, ValveJsonListsEveryApWithItsRule) {
       EXPECT_EQ(ap["control"], "(vsc vsc vsc vsc vsc vsc)");
     }
   }
-  // Screwdriver once and gripper once in each half: four tool fetches for the valve exchange.
-  EXPECT_EQ(get_tool, 4);
+  // Gripper (hose), screwdriver (screws), gripper (valve) taking it apart; gripper (valve),
+  // screwdriver, gripper (hose) putting it back: six tool fetches.
+  EXPECT_EQ(get_tool, 6);
   EXPECT_GT(fine, 0);
   EXPECT_EQ(j.front()["ap"], "getTool");
   EXPECT_EQ(j.front()["rule"].get<std::string>().substr(0, 3), "(9)");

@@ -102,13 +102,21 @@ TEST(ScenarioSdof, SupportsLeftAloneLieOnAPlane) {
 }
 
 // Section VII / Fig. 11: both screws with the screwdriver, one tool change, the hose, the valve.
+// The hose (15 N retention) leaves first, while the screws still hold the 0.5 kg valve down
+// (the paper's Fig. 11 takes the screws first; in our model the pull would lift the loose valve),
+// then both screws, then the valve: two tool changes.
 TEST(ScenarioPlan, ValveStepByStep) {
   const model::Assembly a = scenario("valve");
   const TaskPlan p = TaskPlanner().plan(a);
   ASSERT_TRUE(p.complete());
   const auto& s = p.disassembly.steps;
   ASSERT_EQ(s.size(), 8u) << describe(a, p.disassembly);
-  for (std::size_t k : {0u, 2u}) {
+  EXPECT_EQ(s[0].mp, Mp::kPull);
+  EXPECT_EQ(s[0].component, index(a, "hose"));
+  EXPECT_EQ(s[0].tool, ToolKind::kGripper);
+  EXPECT_NEAR(s[0].travel, 0.012, 1e-12);  // plug 12 mm deep in the port
+  EXPECT_EQ(s[1].mp, Mp::kPut);
+  for (std::size_t k : {2u, 4u}) {
     EXPECT_EQ(s[k].mp, Mp::kTwist);
     EXPECT_EQ(a.component(s[k].component).kind, model::ComponentKind::kScrew);
     EXPECT_EQ(s[k].tool, ToolKind::kScrewdriver);
@@ -120,12 +128,7 @@ TEST(ScenarioPlan, ValveStepByStep) {
     EXPECT_EQ(s[k + 1].component, s[k].component);
     EXPECT_EQ(s[k + 1].tool, ToolKind::kScrewdriver);
   }
-  EXPECT_NE(s[0].component, s[2].component);
-  EXPECT_EQ(s[4].mp, Mp::kPull);
-  EXPECT_EQ(s[4].component, index(a, "hose"));
-  EXPECT_EQ(s[4].tool, ToolKind::kGripper);
-  EXPECT_NEAR(s[4].travel, 0.012, 1e-12);  // plug 12 mm deep in the port
-  EXPECT_EQ(s[5].mp, Mp::kPut);
+  EXPECT_NE(s[2].component, s[4].component);
   EXPECT_EQ(s[6].mp, Mp::kMove);
   EXPECT_EQ(s[6].component, index(a, "valve"));
   EXPECT_EQ(s[6].sdof, Sdof::kAgpp);
@@ -134,7 +137,9 @@ TEST(ScenarioPlan, ValveStepByStep) {
   expect_direction(s[7], -Vector3::UnitZ());
   std::size_t changes = 0;
   for (std::size_t k = 1; k < s.size(); ++k) changes += s[k].tool != s[k - 1].tool;
-  EXPECT_EQ(changes, 1u);
+  EXPECT_EQ(changes, 2u);
+  // Assembly mirrors it: the hose goes on last, onto the screwed valve.
+  EXPECT_EQ(p.assembly.steps.back().component, index(a, "hose"));
 }
 
 TEST(ScenarioPlan, PanelStepByStep) {
