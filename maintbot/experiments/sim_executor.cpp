@@ -88,7 +88,13 @@ SimExecutor::SimExecutor(const model::Assembly& assembly, robot::RobotInterface&
   J_.resize(6, robot_.kinematics().dof());
   robot_.read_joint_state(joints_);
   q_home_ = joints_.q;
-  profile_.safe_height = top_of_cell(assembly_) + 0.06;
+  // Above the work piece, the storage and the parked tools (their couplings stand X_KT above
+  // the rack's TCP pose), so no transfer sweeps through a neighbouring tool.
+  double top = top_of_cell(assembly_);
+  for (std::size_t t = 0; t < X_KT_.size(); ++t) {
+    top = std::max(top, assembly_.tools()[t].X_WR.translation().z() + X_KT_[t].translation().norm());
+  }
+  profile_.safe_height = top + 0.06;
   read_state();
 }
 
@@ -126,7 +132,9 @@ std::vector<Pose> SimExecutor::via_points(const Pose& X_WT, const Pose& X_WG) co
   if (horizontal > 0.03) {
     // Straight up out of where the tool is, across in joint space above everything, straight
     // down onto the goal.
-    via.push_back(translated(X_WT, Vector3(0, 0, 0.10)));
+    Pose up = translated(X_WT, Vector3(0, 0, 0.10));
+    up.translation().z() = std::max(up.translation().z(), profile_.safe_height);
+    via.push_back(up);
     Pose above = X_WG;
     above.translation().z() = std::max(b.z() + 0.08, profile_.safe_height);
     via.push_back(above);
