@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <numbers>
 #include <sstream>
@@ -975,20 +973,6 @@ void SimulatedRobot::step() {
   s.remember_step_input();
   mj_step(s.model.get(), s.data.get());
   ++s.step_count;
-  if (const char* w = std::getenv("MAINTBOT_CONTACTS"); w && s.step_count % 20 == 0) {
-    const double t0 = std::atof(w);
-    if (s.data->time > t0 && s.data->time < t0 + 0.4) {
-      for (int i = 0; i < s.data->ncon; ++i) {
-        const mjContact& c = s.data->contact[i];
-        mjtNum f[6];
-        mj_contactForce(s.model.get(), s.data.get(), i, f);
-        if (std::abs(f[0]) < 1.0) continue;
-        std::fprintf(stderr, "t %.3f contact %s / %s  fn %.1f at %.3f %.3f %.3f\n", s.data->time,
-                     mj_id2name(s.model.get(), mjOBJ_GEOM, c.geom1), mj_id2name(s.model.get(), mjOBJ_GEOM, c.geom2),
-                     f[0], c.pos[0], c.pos[1], c.pos[2]);
-      }
-    }
-  }
   s.read_arm();
   s.update_force_torque();
   if (s.mounted >= 0) {
