@@ -140,7 +140,7 @@ struct SimulatedRobot::Impl {
   int flange_body = -1, flange_site = -1, link6_body = -1, camera = -1;
   int ft_site = -1;
   // Scratch for mechanical_load() (sized once per model; no allocation once warm).
-  std::vector<mjtNum> efc_select, qfrc_weld, jac_p, jac_r;
+  std::vector<mjtNum> efc_select, qfrc_weld;
 
   // Cell.
   std::vector<std::string> names;
@@ -353,10 +353,9 @@ struct SimulatedRobot::Impl {
   // cfrc_int, which gets weld-constraint loads wrong (google-deepmind/mujoco#2533: a 20 N push
   // on a welded tool read 1.6 N·m for 1.0 N·m, and a tool welded to a part that is itself held by
   // a thread read couples of 10 N·m that no contact carries). So the reading is built here from
-  // what provably acts on the flange: the mount weld's constraint force mapped to the arm's joints
-  // (J^T f, the tool's own free joint takes the rest) and turned back into a wrench at the sensor
-  // through the 6x6 Jacobian of the sensor site, the contacts on the flange itself, and the
-  // flange's weight.
+  // what provably acts on the flange: the mount weld's constraint force (read where it acts on the
+  // tool's free joint, and taken with the opposite sign), the contacts on the flange itself, and
+  // the flange's weight.
   [[nodiscard]] Wrench mechanical_load() noexcept {
     const mjModel* m = model.get();
     Vector3 f_W = Vector3::Zero();
@@ -400,26 +399,20 @@ struct SimulatedRobot::Impl {
         }
       }
       if (any) {
+        // J^T f of the weld rows; on the tool's free joint it is the wrench the weld applies on
+        // the tool, about the tool body's origin (linear dofs in the world frame, angular ones in
+        // the body frame). The flange takes the opposite, on the same line of action: exact, with
+        // no inversion of the arm's Jacobian (which fails near a wrist singularity).
         qfrc_weld.assign(static_cast<std::size_t>(m->nv), 0.0);
         mj_mulJacTVec(m, data.get(), qfrc_weld.data(), efc_select.data());
-        jac_p.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
-        jac_r.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
-        mj_jacSite(m, data.get(), jac_p.data(), jac_r.data(), ft_site);
-        Eigen::Matrix<double, 6, 6> J;
-        Eigen::Matrix<double, 6, 1> q_arm;
-        for (std::size_t i = 0; i < 6; ++i) {
-          const int dof = arm_dof[i];
-          for (int r = 0; r < 3; ++r) {
-            J(r, static_cast<Eigen::Index>(i)) = jac_p[static_cast<std::size_t>(r * m->nv + dof)];
-            J(3 + r, static_cast<Eigen::Index>(i)) =
-                jac_r[static_cast<std::size_t>(r * m->nv + dof)];
-          }
-          q_arm[static_cast<Eigen::Index>(i)] = qfrc_weld[static_cast<std::size_t>(dof)];
-        }
-        // q_arm = J^T [f; tau] for the wrench the weld applies on the flange at the site.
-        const Eigen::Matrix<double, 6, 1> w = J.transpose().colPivHouseholderQr().solve(q_arm);
-        f_W += w.head<3>();
-        tau_W += w.tail<3>();
+        const Tool& tool = tools[static_cast<std::size_t>(mounted)];
+        const int dof = m->jnt_dofadr[m->body_jntadr[tool.body]];
+        const Pose X_WB = body_pose(tool.body);
+        const auto g = [&](int k) { return qfrc_weld[static_cast<std::size_t>(dof + k)]; };
+        const Vector3 f_on_tool(g(0), g(1), g(2));
+        const Vector3 tau_on_tool = X_WB.linear() * Vector3(g(3), g(4), g(5));
+        f_W -= f_on_tool;
+        tau_W -= tau_on_tool + (X_WB.translation() - p_site).cross(f_on_tool);
       }
     }
     Eigen::Matrix3d R_WS;
