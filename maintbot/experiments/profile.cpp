@@ -19,6 +19,9 @@ ExecutionProfile make_profile(std::string_view name) {
     c.position.max_linear_acceleration = 0.5;
     c.position.max_angular_acceleration = 2.0;
     p.screwdriver_speed = 3.0;
+    // IBVS at k = 0.125 1/s closes a 1 px band from a few millimetres of localization error in
+    // ln(e0/e)/k ≈ 25-35 s: the 30 s default would cut it off.
+    p.skills.timeout_fine = 60.0;
   } else if (name == "fast") {
     // The same laws at 1 kHz; a stiffer admittance (faster approach at the same forces) and a
     // higher visual-servoing gain, which the 20 Hz camera and the 1 kHz loop keep stable.
