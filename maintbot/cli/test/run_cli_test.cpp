@@ -1,5 +1,6 @@
-// `maintbot run`: one short trial on the simulated cell writes both report files with the
-// documented shape, and the time split by control mode adds up to t_exe.
+// `maintbot run`: one short trial on the simulated cell takes the peg out and puts it back, writes
+// both report files with the documented shape, and the time split by control mode adds up to
+// t_exe.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -21,8 +22,9 @@ TEST(RunCli, OneTrialWritesAReportWhoseModeTimesAddUp) {
   const int code = run_cli({"run", "peg_in_hole", "--trials", "1", "--seed", "3", "--out",
                             dir.string(), "--json"},
                            out, err);
-  // 0 when the trial succeeded, 1 when it did not; never bad input.
-  EXPECT_TRUE(code == kSuccess || code == kTaskFailed) << err.str();
+  // The peg is taken out and put back in the simulated cell: the task succeeds (exit 0) and the
+  // final state is right (issue 7's end-to-end test; the sim is deterministic for a seed).
+  EXPECT_EQ(code, kSuccess) << err.str();
   ASSERT_TRUE(std::filesystem::exists(dir / "report.html"));
   std::ifstream in(dir / "report.json");
   const nlohmann::json file = nlohmann::json::parse(in);
@@ -39,6 +41,11 @@ TEST(RunCli, OneTrialWritesAReportWhoseModeTimesAddUp) {
   EXPECT_NEAR(sum, t["t_exe"].get<double>(), 1e-3);
   EXPECT_GT(t["t_exe"].get<double>(), 0.0);
   EXPECT_EQ(code == kSuccess, t["success"].get<bool>());
+  ASSERT_FALSE(t["final_state"].empty());
+  for (const auto& c : t["final_state"]) {
+    EXPECT_TRUE(c["within_tolerance"].get<bool>()) << c.dump();
+    EXPECT_LT(c["position_error"].get<double>(), 0.002) << c.dump();
+  }
 }
 
 TEST(RunCli, UnknownProfileIsBadInput) {
