@@ -155,6 +155,30 @@ TEST(Interpreter, ValveProgramFetchesTheScrewdriverOnceAndChangesToolOnce) {
   }
 }
 
+// Fine positioning servoes on the widest marker set among the part and the partners that stay:
+// a screw's 5 mm head markers lose to the 70 mm of the valve block it sits in, the valve block
+// servoes on itself, a held part never, and in assembly the partner is the target.
+TEST(Interpreter, ServoTargetIsTheWidestMarkerSetThatStays) {
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, home_parameters());
+  WorldState world = WorldState::nominal(a, home());
+  const std::size_t valve = *a.find_component("valve");
+  const std::size_t screw = *a.find_component("screw_1");
+  using planning::PlanSense;
+  EXPECT_EQ(interpreter.servo_target(screw, PlanSense::kDisassembly, world), valve);
+  EXPECT_EQ(interpreter.servo_target(valve, PlanSense::kDisassembly, world), valve);
+  // Lifted off at the end of its disassembly: hose and screws stored, the valve in the gripper;
+  // the manifold, its only partner left, has no markers.
+  for (const char* name : {"hose", "screw_1", "screw_2"}) {
+    world.objects[*a.find_component(name)].status = ObjectStatus::kStored;
+  }
+  world.objects[valve].status = ObjectStatus::kHeld;
+  EXPECT_EQ(interpreter.servo_target(valve, PlanSense::kDisassembly, world), std::nullopt);
+  world.objects[valve].status = ObjectStatus::kInPlace;
+  world.objects[screw].status = ObjectStatus::kStored;
+  EXPECT_EQ(interpreter.servo_target(screw, PlanSense::kAssembly, world), valve);
+}
+
 TEST(Interpreter, ModeTimesAddUpToTheLoggedDuration) {
   const model::Assembly a = load("valve");
   const Interpreter interpreter(a, home_parameters());
