@@ -31,18 +31,14 @@ std::shared_ptr<fcl::CollisionGeometry<double>> geometry_of(const LinkShape& s) 
 
 CollisionChecker::CollisionChecker(const robot::SerialChain& chain, std::vector<LinkShape> shapes,
                                    std::shared_ptr<const octomap::OcTree> map)
-    : chain_(chain), shapes_(std::move(shapes)) {
-  for (const LinkShape& s : shapes_) {
-    if (s.link < 1 || s.link > chain_.dof()) {
-      throw InputError({}, "link shape on link " + std::to_string(s.link) + " of a " +
-                               std::to_string(chain_.dof()) + "-joint chain");
-    }
-    links_.push_back(std::make_unique<fcl::CollisionObject<double>>(geometry_of(s)));
-  }
+    : chain_(chain) {
+  set_attached(std::move(shapes));
+  own_shapes_ = shapes_.size();
   if (map) {
     environment_.push_back(
         std::make_unique<fcl::CollisionObject<double>>(std::make_shared<fcl::OcTree<double>>(map)));
   }
+  map_objects_ = environment_.size();
 }
 
 CollisionChecker::~CollisionChecker() = default;
@@ -53,6 +49,25 @@ void CollisionChecker::add_box(const Pose& X_WB, const Vector3& size) {
   object->setTransform(X_WB);
   object->computeAABB();
   environment_.push_back(std::move(object));
+}
+
+void CollisionChecker::clear_boxes() {
+  environment_.resize(map_objects_);
+}
+
+void CollisionChecker::set_attached(std::vector<LinkShape> attached) {
+  for (const LinkShape& s : attached) {
+    if (s.link < 1 || s.link > chain_.dof()) {
+      throw InputError({}, "link shape on link " + std::to_string(s.link) + " of a " +
+                               std::to_string(chain_.dof()) + "-joint chain");
+    }
+  }
+  shapes_.resize(own_shapes_);
+  links_.resize(own_shapes_);
+  for (LinkShape& s : attached) {
+    links_.push_back(std::make_unique<fcl::CollisionObject<double>>(geometry_of(s)));
+    shapes_.push_back(std::move(s));
+  }
 }
 
 bool CollisionChecker::in_collision(const robot::VectorX& q) const {

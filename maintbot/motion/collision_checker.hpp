@@ -29,6 +29,12 @@ class CollisionChecker {
 
   // A known obstacle (a fixture, or ground truth in tests).
   void add_box(const Pose& X_WB, const Vector3& size);
+  // Removes the known boxes (the map stays): for a world whose known objects move between
+  // queries, so one checker (and the planner holding it) serves a whole run.
+  void clear_boxes();
+  // Shapes carried beyond the constructor's ones (a mounted tool, a held part); replaces the
+  // previous set.
+  void set_attached(std::vector<LinkShape> attached);
 
   [[nodiscard]] bool in_collision(const robot::VectorX& q) const;
   // Checks the straight joint-space segment every `step_rad` (max-norm); true if all free.
@@ -41,8 +47,10 @@ class CollisionChecker {
  private:
   const robot::SerialChain& chain_;
   std::vector<LinkShape> shapes_;
+  std::size_t own_shapes_ = 0;  // the constructor's; attached ones follow
   std::vector<std::unique_ptr<fcl::CollisionObject<double>>> links_;
   std::vector<std::unique_ptr<fcl::CollisionObject<double>>> environment_;
+  std::size_t map_objects_ = 0;  // environment_ entries before the known boxes
   mutable std::vector<Pose> X_WL_;
   mutable std::size_t checks_ = 0;
 };

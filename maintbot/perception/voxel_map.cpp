@@ -49,6 +49,23 @@ void VoxelMap::insert(const PointCloud& cloud) {
   ++frames_;
 }
 
+void VoxelMap::clear(const Aabb& area) {
+  const octomap::OcTreeKey lo = tree_->coordToKey(to_octomap(area.lower));
+  const octomap::OcTreeKey hi = tree_->coordToKey(to_octomap(area.upper));
+  const float free_log_odds = tree_->getClampingThresMinLog();
+  octomap::OcTreeKey key;
+  for (unsigned x = lo[0]; x <= hi[0]; ++x) {
+    for (unsigned y = lo[1]; y <= hi[1]; ++y) {
+      for (unsigned z = lo[2]; z <= hi[2]; ++z) {
+        key[0] = static_cast<octomap::key_type>(x);
+        key[1] = static_cast<octomap::key_type>(y);
+        key[2] = static_cast<octomap::key_type>(z);
+        tree_->setNodeValue(key, free_log_odds);
+      }
+    }
+  }
+}
+
 VoxelState VoxelMap::state(const Vector3& p_W) const {
   const octomap::OcTreeNode* node = tree_->search(to_octomap(p_W));
   if (node == nullptr) return VoxelState::kUnknown;

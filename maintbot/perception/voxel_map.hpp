@@ -51,6 +51,10 @@ class VoxelMap {
   // Ray-casts one frame into the map (occupied end points, free space along the rays).
   void insert(const PointCloud& cloud);
 
+  // Marks every voxel whose centre lies in `area` free: for volumes the caller models exactly
+  // (a tool rack slot whose tool comes and goes), so stale observations of them do not block.
+  void clear(const Aabb& area);
+
   [[nodiscard]] VoxelState state(const Vector3& p_W) const;
   // Counts the leaf voxels whose centres lie in `area`.
   [[nodiscard]] VoxelCounts count(const Aabb& area) const;
