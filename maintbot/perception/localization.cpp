@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nanoflann.hpp>
 #include <numeric>
+#include <optional>
 
 #include "maintbot/core/error.hpp"
 
@@ -232,6 +233,27 @@ double Localizer::inlier_fraction(const SurfaceSamples& samples, const Pose& X_W
   return expected == 0 ? 0.0 : static_cast<double>(inliers) / static_cast<double>(expected);
 }
 
+namespace {
+
+// The prior pose of c moved as its largest registered removable neighbour moved from its prior,
+// when that neighbour was found in place (within the prior's uncertainty: the work piece's own
+// offset, which c shares); a displaced neighbour says nothing about c, which may have stayed.
+Pose start_pose(const model::Assembly& prior, std::size_t c,
+                const std::vector<std::optional<Pose>>& found) {
+  std::optional<std::size_t> best;
+  for (const std::size_t k : prior.contacts_of(c)) {
+    const std::size_t other = prior.contact(k).other(c);
+    if (!found[other] || prior.component(other).is_base()) continue;
+    if (!best || volume(prior.component(other).shape) > volume(prior.component(*best).shape)) {
+      best = other;
+    }
+  }
+  if (!best) return prior.X_WC(c);
+  return *found[*best] * prior.X_WC(*best).inverse() * prior.X_WC(c);
+}
+
+}  // namespace
+
 std::vector<Observation> Localizer::localize(const model::Assembly& prior,
                                              const Scene& scene) const {
   const std::size_t n = prior.components().size();
@@ -244,6 +266,7 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
   });
   std::vector<bool> explained(scene.points_W.size(), false);
   std::vector<PlacedShape> registered;
+  std::vector<std::optional<Pose>> found(n);  // registered in place, by component
   std::vector<Vector3> target;
   std::vector<Vector3> target_normals;
   for (const std::size_t c : order) {
@@ -253,9 +276,13 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
     obs.name = component.name;
     obs.X_WC_prior = prior.X_WC(c);
     obs.X_WC = obs.X_WC_prior;
+    // Start where the largest registered removable neighbour says (parts sit on and in each
+    // other: a screw moves with the block it holds), else at the prior. A screw head is too
+    // small to pull a fit far, so without this it stays off by the work piece's own offset.
+    const Pose X_WC_start = start_pose(prior, c, found);
     const SurfaceSamples samples = samples_for(component.shape);
     const double crop = bounding_radius(component.shape) + options_.crop_margin;
-    const Vector3 centre = obs.X_WC_prior.translation();
+    const Vector3 centre = X_WC_start.translation();
     target.clear();
     target_normals.clear();
     for (std::size_t j = 0; j < scene.points_W.size(); ++j) {
@@ -264,13 +291,12 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
       target_normals.push_back(scene.normals_W[j]);
     }
     const ShapeFit fit =
-        register_shape(samples, obs.X_WC_prior, target, target_normals, scene.origins_W);
+        register_shape(samples, X_WC_start, target, target_normals, scene.origins_W);
     std::size_t expected_prior = 0;
     std::size_t expected_fit = 0;
     const double at_prior =
-        inlier_fraction(samples, obs.X_WC_prior, scene.images, registered, expected_prior);
-    const bool fit_in_range =
-        translation_distance(fit.X_WC, obs.X_WC_prior) <= options_.crop_margin;
+        inlier_fraction(samples, X_WC_start, scene.images, registered, expected_prior);
+    const bool fit_in_range = translation_distance(fit.X_WC, X_WC_start) <= options_.crop_margin;
     const double at_fit =
         fit_in_range ? inlier_fraction(samples, fit.X_WC, scene.images, registered, expected_fit)
                      : 0.0;
@@ -287,12 +313,24 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
       obs.status = ComponentStatus::kAbsent;
       continue;
     }
-    obs.X_WC = at_fit >= at_prior ? fit.X_WC : obs.X_WC_prior;
+    // A component that starts where its neighbour moved it keeps that pose unless its own fit
+    // explains clearly more of its surface: a screw head's few points let ICP slide and tilt it
+    // by millimetres at no cost in fit quality.
+    const bool seeded = !X_WC_start.isApprox(obs.X_WC_prior);
+    const double gain_needed = seeded ? options_.seeded_fit_gain : 0.0;
+    obs.X_WC = at_fit >= at_prior + gain_needed ? fit.X_WC : X_WC_start;
+    // A cylinder's turn about its own axis is neither observable nor a displacement.
+    const double turned =
+        component.shape.type == model::ShapeType::kCylinder
+            ? std::acos(std::clamp(
+                  obs.X_WC.linear().col(2).dot(obs.X_WC_prior.linear().col(2)), -1.0, 1.0))
+            : rotation_angle(obs.X_WC, obs.X_WC_prior);
     const bool moved =
         translation_distance(obs.X_WC, obs.X_WC_prior) > options_.displaced_distance ||
-        rotation_angle(obs.X_WC, obs.X_WC_prior) > options_.displaced_angle;
+        turned > options_.displaced_angle;
     obs.status = moved ? ComponentStatus::kDisplaced : ComponentStatus::kPresent;
     registered.push_back({component.shape, obs.X_WC});
+    if (!moved) found[c] = obs.X_WC;
     const Pose X_CW = obs.X_WC.inverse();
     for (std::size_t j = 0; j < scene.points_W.size(); ++j) {
       if (!explained[j] && distance_to_surface(component.shape, X_CW * scene.points_W[j]) <

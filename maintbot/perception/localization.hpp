@@ -1,7 +1,8 @@
 // Localization of components against their CAD prior (paper sections I and IV-B: deviations
 // between prior plan information and reality). Each component's shape surface is sampled, and the
 // samples are registered to the observed cloud by point-to-plane ICP with nanoflann k-d trees,
-// starting from the prior pose:
+// starting from the prior pose, or from where the registration of a larger removable neighbour it
+// touches has moved it (a screw moves with the block it holds):
 //  - model to data: samples facing a camera find their nearest observed point,
 //  - data to model: observed points near the component find their nearest sample (this is what
 //    pins a thin plate laterally: points beyond its edge pull on the edge),
@@ -65,6 +66,10 @@ struct LocalizerOptions {
   // something else.
   double crop_margin = 0.02;
   double absent_below = 0.4;          // inlier fraction under which a component is absent
+  // A component registered after a larger neighbour it touches starts at the pose that
+  // neighbour's registration implies; its own fit replaces that start only when it raises the
+  // inlier fraction by this much.
+  double seeded_fit_gain = 0.1;
   std::size_t min_expected = 8;       // fewer expected samples: unobserved
   double displaced_distance = 0.008;  // m; the model's uncertainty is 3 mm per axis
   double displaced_angle = 0.07;      // rad (4 degrees); the model's is 2 degrees
