@@ -31,6 +31,24 @@ bool clip_ray(const Vector3& p, const Vector3& d, const Aabb& box, double& t0, d
   return t0 <= t1;
 }
 
+// Calls f with the key of every leaf voxel whose centre lies in `area`.
+template <typename F>
+void for_each_key(const octomap::OcTree& tree, const Aabb& area, F&& f) {
+  const octomap::OcTreeKey lo = tree.coordToKey(to_octomap(area.lower));
+  const octomap::OcTreeKey hi = tree.coordToKey(to_octomap(area.upper));
+  octomap::OcTreeKey key;
+  for (unsigned x = lo[0]; x <= hi[0]; ++x) {
+    for (unsigned y = lo[1]; y <= hi[1]; ++y) {
+      for (unsigned z = lo[2]; z <= hi[2]; ++z) {
+        key[0] = static_cast<octomap::key_type>(x);
+        key[1] = static_cast<octomap::key_type>(y);
+        key[2] = static_cast<octomap::key_type>(z);
+        f(key);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 VoxelMap::VoxelMap(VoxelMapOptions options)
@@ -50,20 +68,9 @@ void VoxelMap::insert(const PointCloud& cloud) {
 }
 
 void VoxelMap::clear(const Aabb& area) {
-  const octomap::OcTreeKey lo = tree_->coordToKey(to_octomap(area.lower));
-  const octomap::OcTreeKey hi = tree_->coordToKey(to_octomap(area.upper));
   const float free_log_odds = tree_->getClampingThresMinLog();
-  octomap::OcTreeKey key;
-  for (unsigned x = lo[0]; x <= hi[0]; ++x) {
-    for (unsigned y = lo[1]; y <= hi[1]; ++y) {
-      for (unsigned z = lo[2]; z <= hi[2]; ++z) {
-        key[0] = static_cast<octomap::key_type>(x);
-        key[1] = static_cast<octomap::key_type>(y);
-        key[2] = static_cast<octomap::key_type>(z);
-        tree_->setNodeValue(key, free_log_odds);
-      }
-    }
-  }
+  for_each_key(*tree_, area,
+               [&](const octomap::OcTreeKey& key) { tree_->setNodeValue(key, free_log_odds); });
 }
 
 VoxelState VoxelMap::state(const Vector3& p_W) const {
@@ -74,26 +81,16 @@ VoxelState VoxelMap::state(const Vector3& p_W) const {
 
 VoxelCounts VoxelMap::count(const Aabb& area) const {
   VoxelCounts counts;
-  const octomap::OcTreeKey lo = tree_->coordToKey(to_octomap(area.lower));
-  const octomap::OcTreeKey hi = tree_->coordToKey(to_octomap(area.upper));
-  octomap::OcTreeKey key;
-  for (unsigned x = lo[0]; x <= hi[0]; ++x) {
-    for (unsigned y = lo[1]; y <= hi[1]; ++y) {
-      for (unsigned z = lo[2]; z <= hi[2]; ++z) {
-        key[0] = static_cast<octomap::key_type>(x);
-        key[1] = static_cast<octomap::key_type>(y);
-        key[2] = static_cast<octomap::key_type>(z);
-        const octomap::OcTreeNode* node = tree_->search(key);
-        if (node == nullptr) {
-          ++counts.unknown;
-        } else if (tree_->isNodeOccupied(node)) {
-          ++counts.occupied;
-        } else {
-          ++counts.free;
-        }
-      }
+  for_each_key(*tree_, area, [&](const octomap::OcTreeKey& key) {
+    const octomap::OcTreeNode* node = tree_->search(key);
+    if (node == nullptr) {
+      ++counts.unknown;
+    } else if (tree_->isNodeOccupied(node)) {
+      ++counts.occupied;
+    } else {
+      ++counts.free;
     }
-  }
+  });
   return counts;
 }
 

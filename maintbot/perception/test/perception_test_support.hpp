@@ -13,6 +13,7 @@
 
 #include "maintbot/model/loader.hpp"
 #include "maintbot/perception/point_cloud.hpp"
+#include "maintbot/perception/view_pose.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
 #include "maintbot/sim/simulated_robot.hpp"
@@ -52,44 +53,8 @@ inline model::Assembly moved(const model::Assembly& a, const std::string& name, 
   return model::Assembly(d);
 }
 
-// Optical-frame pose at `eye` looking at `target`, image x horizontal.
-inline Pose look_at(const Vector3& eye, const Vector3& target) {
-  const Vector3 z = (target - eye).normalized();
-  Vector3 x = Vector3::UnitZ().cross(z);
-  if (x.norm() < 1e-6) x = Vector3::UnitY();
-  x.normalize();
-  Pose X = Pose::Identity();
-  X.linear().col(0) = x;
-  X.linear().col(1) = z.cross(x);
-  X.linear().col(2) = z;
-  X.translation() = eye;
-  return X;
-}
-
-// Damped least-squares IK of the camera: its origin to X_WC's and its optical axis along
-// X_WC's z (the roll about the optical axis is left free); nullopt when it does not converge.
-inline std::optional<robot::VectorX> camera_ik(const robot::Kinematics& kin, const Pose& X_LC,
-                                               const Pose& X_WC, robot::VectorX q) {
-  const Vector3 z_goal = X_WC.linear().col(2);
-  robot::Matrix6X J(6, kin.dof());
-  for (int it = 0; it < 500; ++it) {
-    const Pose X = kin.forward(q, X_LC);
-    Vector6 e;
-    e.head<3>() = X_WC.translation() - X.translation();
-    e.tail<3>() = X.linear().col(2).cross(z_goal);
-    if (e.norm() < 1e-9) return q;
-    kin.jacobian(q, X_LC, J);
-    const Matrix6 JJt = J * J.transpose() + 1e-4 * Matrix6::Identity();
-    q += J.transpose() * JJt.ldlt().solve(e);
-    q = q.cwiseMax(kin.limits().lower).cwiseMin(kin.limits().upper);
-  }
-  const Pose X = kin.forward(q, X_LC);
-  if ((X.translation() - X_WC.translation()).norm() < 1e-5 &&
-      X.linear().col(2).dot(z_goal) > 1.0 - 1e-8) {
-    return q;
-  }
-  return std::nullopt;
-}
+using perception::camera_ik;
+using perception::look_at;
 
 // A cell with a robot whose camera can be placed at views.
 class SceneCamera {
