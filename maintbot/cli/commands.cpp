@@ -202,9 +202,16 @@ int print_program(const model::Assembly& assembly, const planning::TaskPlan& tas
   return kSuccess;
 }
 
+// How `run` perceives and moves (issue 8), and the world it runs in.
+struct RunChoices {
+  std::string perception = "rendered";
+  std::string path_planner = "rrt_connect";
+  std::string variant = "none";
+};
+
 int run_campaign_command(const std::string& target, int trials, std::uint64_t seed,
                          const std::string& profile, const std::string& out_dir, bool json,
-                         std::ostream& out, std::ostream& err) {
+                         const RunChoices& choices, std::ostream& out, std::ostream& err) {
   std::vector<model::Assembly> scenarios;
   if (target == "all") {
     for (const char* name : {"peg_in_hole", "panel", "cooling_lubricant", "valve"}) {
@@ -217,6 +224,9 @@ int run_campaign_command(const std::string& target, int trials, std::uint64_t se
   options.profile = profile;
   options.seed = seed;
   options.trials = trials;
+  options.perception = experiments::parse_perception_mode(choices.perception);
+  options.transfers = experiments::parse_transfer_method(choices.path_planner);
+  options.variant = choices.variant == "none" ? "" : choices.variant;
   options.arm_mjcf = (fs::path(MAINTBOT_SOURCE_DIR) / "robots" / "lwa4p" / "lwa4p.xml").string();
   if (isatty(STDERR_FILENO)) {
     options.progress = [&err](int done, int total) {
@@ -289,6 +299,16 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ->check(CLI::IsMember({"paper", "fast"}));
   run->add_option("--out", out_dir, "folder for report.json and report.html");
   run->add_flag("--json", json, "print the report JSON on stdout");
+  RunChoices choices;
+  run->add_option("--perception", choices.perception,
+                  "rendered (depth frames, voxel map, ICP; default) or noise_model (truth + noise)")
+      ->check(CLI::IsMember({"rendered", "noise_model"}));
+  run->add_option("--path-planner", choices.path_planner,
+                  "transfers: rrt_connect (default), global_search (A*) or straight")
+      ->check(CLI::IsMember({"rrt_connect", "global_search", "straight"}));
+  run->add_option("--variant", choices.variant,
+                  "none, or missing_screw (a screw gone, the part it held turned 6 deg)")
+      ->check(CLI::IsMember({"none", "missing_screw"}));
   plan->add_option("scenario", file, "scenario name or folder, or an assembly.yaml")->required();
   plan->add_flag("--json", json, "print one JSON document on stdout");
 
@@ -328,7 +348,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       return print_program(assembly, task_plan, json, out, err);
     }
     if (run->parsed()) {
-      return run_campaign_command(run_target, trials, seed, profile, out_dir, json, out, err);
+      return run_campaign_command(run_target, trials, seed, profile, out_dir, json, choices, out,
+                                  err);
     }
     if (plan->parsed()) {
       const model::Assembly assembly = load_scenario(file);

@@ -13,6 +13,7 @@
 #include "maintbot/control/admittance_controller.hpp"
 #include "maintbot/control/ibvs_controller.hpp"
 #include "maintbot/experiments/profile.hpp"
+#include "maintbot/experiments/variant.hpp"
 
 namespace maintbot::experiments {
 namespace {
@@ -39,6 +40,8 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
   result.seed = options.seed;
   result.trials_per_scenario = options.trials;
   result.machine = machine_name();
+  // Bad input surfaces here, not inside a worker thread.
+  for (const model::Assembly& s : scenarios) (void)make_variant(s, options.variant);
   const int total = static_cast<int>(scenarios.size()) * options.trials;
   std::vector<TrialRecord> records(static_cast<std::size_t>(total));
   std::atomic<int> next{0};
@@ -52,6 +55,9 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
       t.index = job % options.trials;
       t.seed = options.seed + 1000 * s + static_cast<std::uint64_t>(t.index);
       t.arm_mjcf = options.arm_mjcf;
+      t.perception = options.perception;
+      t.transfers = options.transfers;
+      t.variant = options.variant;
       records[static_cast<std::size_t>(job)] = run_trial(scenarios[s], t);
       const std::lock_guard lock(progress_mutex);
       ++done;

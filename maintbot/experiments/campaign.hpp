@@ -18,6 +18,9 @@ struct CampaignOptions {
   std::uint64_t seed = 1;
   int trials = 5;
   int workers = 0;  // 0: one per core
+  PerceptionMode perception = PerceptionMode::kRendered;
+  TransferMethod transfers = TransferMethod::kSampling;
+  std::string variant;  // make_variant name
   std::string arm_mjcf;
   // Called after every finished trial with (done, total), from the worker threads (serialized).
   std::function<void(int, int)> progress;

@@ -35,6 +35,38 @@ struct ComponentCheck {
   bool within_tolerance = false;
 };
 
+// What perception made of one component, against the simulator's ground truth.
+struct ComponentPerception {
+  std::string component;
+  std::string status;           // present | displaced | absent | unobserved (perception's call)
+  bool in_world = true;         // false: the component is really not there
+  double position_error = 0.0;  // m, perceived vs. true pose (0 when not in the world)
+  double angle_error = 0.0;     // rad (axis direction only for cylinders)
+};
+
+struct PerceptionRecord {
+  std::string method;  // rendered | noise_model
+  int frames = 0;      // depth frames taken (rendered)
+  double coverage = 0.0;         // known fraction of the work area's voxels
+  double motion_time_s = 0.0;    // robot time moving between views (also counted in t_path)
+  double compute_ms = 0.0;       // wall time: rendering, voxel map, view choice, localization
+  double localization_ms = 0.0;  // of which ICP and fit tests
+  // Worst over the removable components in the world that perception found (the base is
+  // listed but left out: its sides meet the table, docs/perception.md).
+  double max_position_error = 0.0;
+  double max_angle_error = 0.0;
+  std::vector<ComponentPerception> components;
+};
+
+// Path planning of the transfers (rough positioning).
+struct PathRecord {
+  std::string method;  // rrt_connect | global_search | straight
+  int queries = 0;
+  int failures = 0;           // queries that found no path (moved in a straight line instead)
+  double t_plan_ms = 0.0;     // all queries
+  std::vector<double> query_ms;
+};
+
 struct TrialRecord {
   int index = 0;
   std::uint64_t seed = 0;
@@ -47,6 +79,10 @@ struct TrialRecord {
   int ap_count = 0;         // skill primitives executed
   double planning_time_ms = 0.0;
   double wall_time_s = 0.0;  // how long the trial took to simulate
+  std::string variant;                // the world's deviation from the prior, if any
+  std::vector<std::string> plan;      // components in the disassembly plan's order
+  PerceptionRecord perception;
+  PathRecord paths;
   std::vector<FailureEvent> events;
   std::vector<ComponentCheck> final_state;
 };

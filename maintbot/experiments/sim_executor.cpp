@@ -249,7 +249,7 @@ Signal SimExecutor::follow(const SkillPrimitive& ap, control::HybridMove hm,
     if (transfer) {
       const std::optional<robot::VectorX> q = solve_ik(path[k]);
       if (q) {
-        signal = run_joint_move(*q, deadline, times, detail);
+        signal = run_transfer(*q, deadline, times, detail);
         continue;
       }
     }
@@ -269,7 +269,6 @@ Signal SimExecutor::run_joint_move(const robot::VectorX& q_goal, double deadline
   control::SafetyFilter safety;
   safety.configure(params.safety, params.joints, profile_.control_period);
   const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
-  const Pose X_LS = kin.frame_on_last_link(robot::ArmFrame::kForceTorque);
   // Synchronized: every joint arrives together, the slowest at the profile's joint speed.
   const double speed = std::min(1.0, params.position.max_angular_velocity);
   const double gain = 2.0 * params.position.gain_angular;
@@ -283,10 +282,7 @@ Signal SimExecutor::run_joint_move(const robot::VectorX& q_goal, double deadline
     if (peak > speed) qd *= speed / peak;
     (void)safety.limit_joint_velocity(q, qd);
     const Pose X_WT = kin.forward(joints_.q, X_LT);
-    const Pose X_WS = kin.forward(joints_.q, X_LS);
-    const Wrench F_T = -control::transform_wrench(X_WS.inverse() * X_WT, robot_.wrist_wrench());
-    if (safety.check_contact(controller_.wrench_bias().remove(F_T)) ==
-        control::ControlStatus::kStoppedForceLimit) {
+    if (transfer_force_exceeded(safety, joints_.q)) {
       detail = "contact force above the limit during a transfer";
       return Signal::kForceLimit;
     }
@@ -307,6 +303,7 @@ Signal SimExecutor::run_joint_move(const robot::VectorX& q_goal, double deadline
 
 ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState& world) {
   ApResult result;
+  world_ = &world;
   read_state();
   const robot::Kinematics& kin = robot_.kinematics();
   const Pose X_FT = robot_.tool_status().X_FT;

@@ -6,12 +6,14 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "maintbot/control/safety_filter.hpp"
 #include "maintbot/control/switching_controller.hpp"
 #include "maintbot/experiments/profile.hpp"
+#include "maintbot/experiments/transfer_planner.hpp"
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/robot/robot_interface.hpp"
 #include "maintbot/skills/executor.hpp"
@@ -50,6 +52,12 @@ class SimExecutor final : public skills::Executor {
 
   [[nodiscard]] const ExecutionProfile& profile() const { return profile_; }
 
+  // Transfers on planned paths through `planner` (null: straight joint-space lines). Shared,
+  // so that the caller can read the planner's query records.
+  void set_transfer_planner(std::shared_ptr<TransferPlanner> planner) {
+    transfer_planner_ = std::move(planner);
+  }
+
  private:
   // Runs one hybrid move to its end; returns the signal that ended it (kNone = success).
   skills::ApResult::Signal run_move(const skills::SkillPrimitive& ap, const control::HybridMove& hm,
@@ -86,6 +94,19 @@ class SimExecutor final : public skills::Executor {
   // Cartesian line would wind the last wrist joint into its limit), under the same safety checks.
   skills::ApResult::Signal run_joint_move(const robot::VectorX& q_goal, double deadline,
                                           skills::ModeTimes& times, std::string& detail);
+  // A transfer to q_goal on a planned path when a planner is set, else (or when planning
+  // fails) the straight joint-space move (sim_executor_transfer.cpp).
+  skills::ApResult::Signal run_transfer(const robot::VectorX& q_goal, double deadline,
+                                        skills::ModeTimes& times, std::string& detail);
+  skills::ApResult::Signal run_timed_path(const motion::TimedPath& path, double deadline,
+                                          skills::ModeTimes& times, std::string& detail);
+  // The transfer's contact guard: true when the bias-free wrist force exceeds the safety limit.
+  [[nodiscard]] bool transfer_force_exceeded(control::SafetyFilter& safety,
+                                             const robot::VectorX& q);
+  // What the arm carries (mounted tool, held part) and the known boxes of the objects the run
+  // has put where the voxel map never saw them (parked tools, stored parts).
+  [[nodiscard]] std::vector<motion::LinkShape> carried_shapes() const;
+  [[nodiscard]] std::vector<KnownBox> known_boxes() const;
 
   const model::Assembly& assembly_;
   robot::RobotInterface& robot_;
@@ -103,6 +124,8 @@ class SimExecutor final : public skills::Executor {
   // interpreter only ever sees its own TCP.
   double phi_ = 0.0;
   robot::VectorX q_home_;  // the configuration at start-up, a second IK seed
+  std::shared_ptr<TransferPlanner> transfer_planner_;
+  const skills::WorldState* world_ = nullptr;  // of the AP being executed
 };
 
 }  // namespace maintbot::experiments

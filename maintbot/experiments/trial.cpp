@@ -5,17 +5,95 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
+#include <tuple>
 
+#include "maintbot/core/error.hpp"
 #include "maintbot/experiments/profile.hpp"
 #include "maintbot/experiments/sim_executor.hpp"
+#include "maintbot/experiments/survey.hpp"
+#include "maintbot/experiments/variant.hpp"
 #include "maintbot/planning/task_planner.hpp"
+#include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
 #include "maintbot/sim/simulated_robot.hpp"
 #include "maintbot/skills/interpreter.hpp"
 
 namespace maintbot::experiments {
+
+std::string_view to_string(PerceptionMode mode) {
+  return mode == PerceptionMode::kRendered ? "rendered" : "noise_model";
+}
+
+PerceptionMode parse_perception_mode(std::string_view name) {
+  if (name == "rendered") return PerceptionMode::kRendered;
+  if (name == "noise_model") return PerceptionMode::kNoiseModel;
+  throw InputError({}, "unknown perception '" + std::string(name) +
+                           "' (expected rendered or noise_model)",
+                   std::string(name));
+}
+
 namespace {
+
+// Position and angle between two poses of a component (a cylinder's axis direction only: its
+// turn about the axis is neither observable nor relevant).
+std::pair<double, double> component_error(const model::Shape& shape, const Pose& X_a, const Pose& X_b) {
+  const double angle =
+      shape.type == model::ShapeType::kCylinder
+          ? std::acos(std::clamp(X_a.linear().col(2).dot(X_b.linear().col(2)), -1.0, 1.0))
+          : rotation_angle(X_a, X_b);
+  return {translation_distance(X_a, X_b), angle};
+}
+
+// The world with boxes no model knows standing in it (static, like the machine's base).
+model::Assembly with_obstacles(const model::Assembly& world, const std::vector<KnownBox>& boxes) {
+  if (boxes.empty()) return world;
+  model::AssemblyData d = world.data();
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    model::Component box;
+    box.name = fmt::format("obstacle_{}", k + 1);
+    box.kind = model::ComponentKind::kBase;
+    box.mass = 1.0;
+    box.shape.type = model::ShapeType::kBox;
+    box.shape.box_size = boxes[k].size;
+    box.X_AC = d.X_WA.inverse() * boxes[k].X_WB;
+    d.components.push_back(box);
+  }
+  return model::Assembly(d);
+}
+
+// Perceived observations from the ground truth with one common pose noise on the work piece
+// (the stand-in for perception): what is not in the world is absent, what the variant moved is
+// displaced.
+std::vector<perception::Observation> noise_model_observations(const model::Assembly& prior,
+                                                              const model::Assembly& world,
+                                                              const Pose& X_noise) {
+  std::vector<perception::Observation> out;
+  for (std::size_t i = 0; i < prior.components().size(); ++i) {
+    perception::Observation o;
+    o.component = i;
+    o.name = prior.component(i).name;
+    o.X_WC_prior = prior.X_WC(i);
+    o.X_WC = o.X_WC_prior;
+    const std::optional<std::size_t> j = world.find_component(o.name);
+    if (!j) {
+      o.status = perception::ComponentStatus::kAbsent;
+    } else {
+      o.X_WC = world.X_WA() * X_noise * world.component(*j).X_AC;
+      // Displaced by the same thresholds as perception's (beyond the prior's uncertainty).
+      const perception::LocalizerOptions thresholds;
+      const auto [distance, angle] = component_error(
+          prior.component(i).shape, world.component(*j).X_AC, prior.component(i).X_AC);
+      const bool moved =
+          distance > thresholds.displaced_distance || angle > thresholds.displaced_angle;
+      o.status = moved ? perception::ComponentStatus::kDisplaced
+                       : perception::ComponentStatus::kPresent;
+    }
+    out.push_back(o);
+  }
+  return out;
+}
 
 Pose yaw_and_shift(double dx, double dy, double yaw) {
   return pose_from_xyz_rpy(Vector3(dx, dy, 0.0), Vector3(0.0, 0.0, yaw));
@@ -48,40 +126,134 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
   };
   std::normal_distribution<double> normal(0.0, 1.0);
 
-  // The real world: the work piece off its CAD prior within the scenario's uncertainty.
+  // The real world: the work piece off its CAD prior within the scenario's uncertainty, and
+  // the variant's deviations beyond it.
   model::AssemblyData truth_data = prior.data();
   if (options.randomize) {
     const model::Uncertainty& u = prior.uncertainty();
     truth_data.X_WA =
         prior.X_WA() * yaw_and_shift(uniform(u.position), uniform(u.position), uniform(u.rotation));
   }
-  const model::Assembly truth(truth_data);
-  const sim::CellDescription cell = sim::build_cell(truth, options.arm_mjcf);
+  const ScenarioVariant variant = make_variant(prior, options.variant);
+  record.variant = variant.description;
+  const model::Assembly truth = apply_variant(model::Assembly(truth_data), variant);
+  const sim::CellDescription cell =
+      sim::build_cell(with_obstacles(truth, options.obstacles), options.arm_mjcf);
   sim::SimConfig config;
   config.seed = options.seed;
   config.faults.force_torque.force_noise_n = options.ft_noise;
   config.faults.force_torque.torque_noise_nm = 0.1 * options.ft_noise;
   config.faults.camera.pixel_noise_px = options.pixel_noise;
   sim::SimulatedRobot robot(cell, config);
+  const robot::SerialChain chain = sim::load_arm_kinematics(options.arm_mjcf);
+  ExecutionProfile profile = make_profile(options.profile);
 
-  // Perception: the work piece localized with noise (stands in for the RGB-D localization).
-  const Pose X_WA_perceived =
-      truth.X_WA() * yaw_and_shift(options.localization_noise * normal(rng),
-                                   options.localization_noise * normal(rng),
-                                   options.localization_angle_noise * normal(rng));
-  skills::WorldState world = skills::WorldState::nominal(prior, robot.tcp_pose());
-  for (std::size_t i = 0; i < world.objects.size(); ++i) {
-    world.objects[i].X_WC = X_WA_perceived * prior.component(i).X_AC;
-    world.objects[i].source = skills::PoseSource::kPerceived;
+  // Perception.
+  std::vector<perception::Observation> observations;
+  std::shared_ptr<perception::VoxelMap> map;
+  double perception_motion_s = 0.0;
+  record.perception.method = std::string(to_string(options.perception));
+  if (options.perception == PerceptionMode::kRendered) {
+    SurveyOptions survey_options;
+    survey_options.depth_noise_m = options.depth_noise;
+    survey_options.seed = options.seed;
+    survey_options.joint_speed = std::min(1.0, profile.controller.position.max_angular_velocity);
+    const SurveyResult surveyed = survey(robot, chain, prior, plan_survey(prior), survey_options);
+    if (!surveyed.failure.empty()) {
+      record.failure_cause = "sense_and_control";
+      record.reason = "perception: " + surveyed.failure;
+      return record;
+    }
+    observations = surveyed.observations;
+    map = surveyed.map;
+    perception_motion_s = surveyed.motion_time_s;
+    record.perception.frames = static_cast<int>(surveyed.frames);
+    record.perception.coverage = surveyed.coverage;
+    record.perception.motion_time_s = surveyed.motion_time_s;
+    record.perception.compute_ms = surveyed.compute_ms;
+    record.perception.localization_ms = surveyed.localization_ms;
+  } else {
+    const Pose X_noise = yaw_and_shift(options.localization_noise * normal(rng),
+                                       options.localization_noise * normal(rng),
+                                       options.localization_angle_noise * normal(rng));
+    observations = noise_model_observations(prior, truth, X_noise);
+  }
+  // Against the simulator's ground truth.
+  for (const perception::Observation& o : observations) {
+    ComponentPerception c;
+    c.component = o.name;
+    c.status = std::string(perception::to_string(o.status));
+    c.in_world = truth.find_component(o.name).has_value();
+    if (c.in_world) {
+      const Pose X_true = robot.component_pose(robot.component_index(o.name));
+      std::tie(c.position_error, c.angle_error) =
+          component_error(prior.component(o.component).shape, o.X_WC, X_true);
+      const bool found = o.status == perception::ComponentStatus::kPresent ||
+                         o.status == perception::ComponentStatus::kDisplaced;
+      if (found && !prior.component(o.component).is_base()) {
+        record.perception.max_position_error =
+            std::max(record.perception.max_position_error, c.position_error);
+        record.perception.max_angle_error =
+            std::max(record.perception.max_angle_error, c.angle_error);
+      }
+    }
+    record.perception.components.push_back(c);
   }
 
-  // Plan.
-  const planning::TaskPlanner planner;
-  const planning::TaskPlan plan = planner.plan(prior);
+  // The interpreter works on the perceived poses, the planner on the deviations. The planner
+  // keeps the present components at their prior poses, so a displaced one is handed over
+  // relative to the perceived base (the work piece's own offset within its uncertainty would
+  // otherwise break its contacts with neighbours at their prior poses).
+  Pose X_correction = Pose::Identity();
+  for (const perception::Observation& o : observations) {
+    const bool found = o.status == perception::ComponentStatus::kPresent ||
+                       o.status == perception::ComponentStatus::kDisplaced;
+    if (found && prior.component(o.component).is_base()) {
+      X_correction = o.X_WC * o.X_WC_prior.inverse();
+      break;
+    }
+  }
+  skills::WorldState world = skills::WorldState::nominal(prior, robot.tcp_pose());
+  planning::Observations seen;
+  for (const perception::Observation& o : observations) {
+    skills::ObjectState& object = world.objects[o.component];
+    switch (o.status) {
+      case perception::ComponentStatus::kAbsent:
+        if (prior.component(o.component).is_base()) break;  // a failed view, not a gone machine
+        object.status = skills::ObjectStatus::kAbsent;
+        seen.absent.push_back(o.component);
+        break;
+      case perception::ComponentStatus::kDisplaced:
+        seen.displaced.push_back({o.component, X_correction.inverse() * o.X_WC});
+        [[fallthrough]];
+      case perception::ComponentStatus::kPresent:
+        object.X_WC = o.X_WC;
+        object.source = skills::PoseSource::kPerceived;
+        break;
+      case perception::ComponentStatus::kUnobserved: break;  // the prior stands
+    }
+  }
+
+  // Plan. Perceived poses carry millimetres of error: axes that close are one line (the model's
+  // own 0.1 mm tolerance would turn a perceived bore and its screw's thread into two).
+  planning::PlannerOptions planner_options;
+  planner_options.tolerances.coaxial_m = 0.003;
+  const planning::TaskPlanner planner(planner_options);
+  const planning::TaskPlan plan = planner.plan(prior, seen);
   record.planning_time_ms = plan.planning_time_ms;
+  for (const planning::PlanStep& s : plan.disassembly.steps) {
+    if (record.plan.empty() || record.plan.back() != prior.component(s.component).name) {
+      record.plan.push_back(prior.component(s.component).name);
+    }
+  }
   if (!plan.complete()) {
     record.failure_cause = "planning";
     record.reason = planning::describe_blockage(prior, plan);
+    return record;
+  }
+  if (!options.execute) {
+    record.success = true;
+    record.reason = "not executed";
     return record;
   }
 
@@ -92,10 +264,27 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
       if (l.name == t.name) X_KT.push_back(l.X_KT);
     }
   }
-  ExecutionProfile profile = make_profile(options.profile);
   profile.skills.X_WT_home = robot.tcp_pose();
   profile.skills.X_TCam_per_tool = camera_in_tool_frames(robot, X_KT);
   SimExecutor executor(prior, robot, profile, X_KT);
+  std::shared_ptr<TransferPlanner> transfers;
+  if (options.transfers != TransferMethod::kStraight) {
+    // The rack slots are modelled exactly (their tools come and go), not by the map's stale view.
+    if (map) {
+      for (std::size_t t = 0; t < prior.tools().size(); ++t) {
+        map->clear(bounds_of(parked_tool_box(prior.tools()[t], X_KT[t]), 0.015));
+      }
+    }
+    TransferPlannerOptions transfer_options;
+    transfer_options.method = options.transfers;
+    transfer_options.path.velocity_scale =
+        std::min(1.0, profile.controller.position.max_angular_velocity) /
+        chain.limits().velocity.maxCoeff();
+    transfer_options.path.seed = options.seed;
+    transfers = std::make_shared<TransferPlanner>(
+        chain, map ? map->octree() : nullptr, transfer_options);
+    executor.set_transfer_planner(transfers);
+  }
   const skills::Interpreter interpreter(prior, profile.skills);
   const skills::Replanner replanner = [&](const skills::WorldState& w,
                                           const std::vector<std::size_t>& unremovable)
@@ -106,7 +295,7 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
       if (w.objects[i].status == skills::ObjectStatus::kStored) request.already_removed.push_back(i);
     }
     if (w.robot.mounted_tool) request.current_tool = prior.tools()[*w.robot.mounted_tool].kind;
-    const planning::TaskPlan again = planner.plan(prior, {}, request);
+    const planning::TaskPlan again = planner.plan(prior, seen, request);
     if (again.disassembly.steps.empty()) return std::nullopt;
     return again.disassembly;
   };
@@ -124,24 +313,33 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
 
   record.times = dis.times;
   record.times += as.times;
+  record.times.path += perception_motion_s;  // moving between views is position-controlled
   record.t_exe = record.times.total();
   record.mp_count = static_cast<int>(plan.disassembly.steps.size() + removed.steps.size());
   record.ap_count = static_cast<int>(dis.log.size() + as.log.size());
+  if (transfers) {
+    record.paths.method = std::string(to_string(options.transfers));
+    for (const PathQuery& q : transfers->queries()) {
+      ++record.paths.queries;
+      if (!q.success) ++record.paths.failures;
+      record.paths.t_plan_ms += q.planning_time_ms;
+      record.paths.query_ms.push_back(q.planning_time_ms);
+    }
+  } else {
+    record.paths.method = "straight";
+  }
 
   // Final state against the real assembly.
   bool all_back = true;
   for (std::size_t i = 0; i < prior.components().size(); ++i) {
     const model::Component& c = prior.component(i);
-    if (c.is_base()) continue;
+    const std::optional<std::size_t> in_world = truth.find_component(c.name);
+    if (c.is_base() || !in_world) continue;  // what is not there cannot come back
     ComponentCheck check;
     check.component = c.name;
     const Pose X_true = robot.component_pose(robot.component_index(c.name));
-    const Pose X_goal = truth.X_WC(i);
-    check.position_error = translation_distance(X_true, X_goal);
-    check.angle_error =
-        c.shape.type == model::ShapeType::kCylinder
-            ? std::acos(std::clamp(X_true.linear().col(2).dot(X_goal.linear().col(2)), -1.0, 1.0))
-            : rotation_angle(X_true, X_goal);
+    std::tie(check.position_error, check.angle_error) =
+        component_error(c.shape, X_true, truth.X_WC(*in_world));
     check.within_tolerance = check.position_error <= options.position_tolerance &&
                              check.angle_error <= options.angle_tolerance;
     all_back = all_back && check.within_tolerance;

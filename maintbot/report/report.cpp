@@ -159,7 +159,8 @@ std::string trials_table(const ScenarioMetrics& m) {
   std::string h = fmt::format(
       "<h3>{}</h3><table><tr><th>trial</th><th>seed</th><th>result</th><th>t_exe</th>"
       "<th>t_path</th><th>t_vsc</th><th>t_ftc</th><th>t_n</th><th>APs</th><th>worst final "
-      "error [mm]</th><th class=l>events</th></tr>\n",
+      "error [mm]</th><th>perception: frames, ms, worst error [mm / °]</th>"
+      "<th>path queries, t_plan [ms]</th><th class=l>events</th></tr>\n",
       esc(m.name));
   for (const TrialRecord& t : m.trials) {
     double worst = 0.0;
@@ -171,9 +172,16 @@ std::string trials_table(const ScenarioMetrics& m) {
     }
     h += fmt::format(
         "<tr><td>{}</td><td>{}</td><td class={}>{}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}"
-        "</td><td>{:.1f}</td><td>{:.1f}</td><td>{}</td><td>{:.2f}</td><td class=l>{}</td></tr>\n",
+        "</td><td>{:.1f}</td><td>{:.1f}</td><td>{}</td><td>{:.2f}</td><td>{}</td><td>{}</td>"
+        "<td class=l>{}</td></tr>\n",
         t.index, t.seed, t.success ? "ok" : "bad", t.success ? "success" : esc(t.reason), t.t_exe,
-        t.times.path, t.times.vsc, t.times.ftc, t.times.idle, t.ap_count, worst * 1e3, events);
+        t.times.path, t.times.vsc, t.times.ftc, t.times.idle, t.ap_count, worst * 1e3,
+        fmt::format("{} {}, {:.0f}, {:.2f} / {:.2f}", esc(t.perception.method), t.perception.frames,
+                    t.perception.compute_ms, 1e3 * t.perception.max_position_error,
+                    t.perception.max_angle_error * 180.0 / M_PI),
+        fmt::format("{} {} ({} failed), {:.1f}", esc(t.paths.method), t.paths.queries,
+                    t.paths.failures, t.paths.t_plan_ms),
+        (t.variant.empty() ? "" : "variant: " + esc(t.variant) + "<br>") + events);
   }
   return h + "</table>\n";
 }
@@ -197,6 +205,28 @@ json to_json(const TrialRecord& t) {
                            {"angle_error", c.angle_error},
                            {"within_tolerance", c.within_tolerance}});
   }
+  json components = json::array();
+  for (const auto& c : t.perception.components) {
+    components.push_back({{"component", c.component},
+                          {"status", c.status},
+                          {"in_world", c.in_world},
+                          {"position_error", c.position_error},
+                          {"angle_error", c.angle_error}});
+  }
+  const json perception = {{"method", t.perception.method},
+                           {"frames", t.perception.frames},
+                           {"coverage", t.perception.coverage},
+                           {"motion_time_s", t.perception.motion_time_s},
+                           {"compute_ms", t.perception.compute_ms},
+                           {"localization_ms", t.perception.localization_ms},
+                           {"max_position_error", t.perception.max_position_error},
+                           {"max_angle_error", t.perception.max_angle_error},
+                           {"components", components}};
+  const json paths = {{"method", t.paths.method},
+                      {"queries", t.paths.queries},
+                      {"failures", t.paths.failures},
+                      {"t_plan_ms", t.paths.t_plan_ms},
+                      {"query_ms", t.paths.query_ms}};
   return {{"index", t.index},
           {"seed", t.seed},
           {"success", t.success},
@@ -211,6 +241,10 @@ json to_json(const TrialRecord& t) {
           {"ap_count", t.ap_count},
           {"planning_time_ms", t.planning_time_ms},
           {"wall_time_s", t.wall_time_s},
+          {"variant", t.variant},
+          {"plan", t.plan},
+          {"perception", perception},
+          {"paths", paths},
           {"events", events},
           {"final_state", final_state}};
 }
@@ -335,6 +369,34 @@ std::string check_shape(const json& r) {
     }
     if (!s.contains("trials") || !s["trials"].is_array()) {
       return fmt::format("scenarios.{}.trials is not a list", name);
+    }
+    for (std::size_t i = 0; i < s["trials"].size(); ++i) {
+      const json& t = s["trials"][i];
+      const auto where = [&](const char* key) {
+        return fmt::format("scenarios.{}.trials[{}].{}", name, i, key);
+      };
+      if (!t.contains("plan") || !t["plan"].is_array()) return where("plan") + " is not a list";
+      if (!t.contains("perception") || !t["perception"].is_object()) {
+        return where("perception") + " is missing";
+      }
+      for (const char* key : {"frames", "coverage", "motion_time_s", "compute_ms",
+                              "localization_ms", "max_position_error", "max_angle_error"}) {
+        if (!t["perception"].contains(key) || !t["perception"][key].is_number()) {
+          return where("perception") + "." + key + " is not a number";
+        }
+      }
+      if (!t["perception"].contains("components") || !t["perception"]["components"].is_array()) {
+        return where("perception") + ".components is not a list";
+      }
+      if (!t.contains("paths") || !t["paths"].is_object()) return where("paths") + " is missing";
+      for (const char* key : {"queries", "failures", "t_plan_ms"}) {
+        if (!t["paths"].contains(key) || !t["paths"][key].is_number()) {
+          return where("paths") + "." + key + " is not a number";
+        }
+      }
+      if (!t["paths"].contains("query_ms") || !t["paths"]["query_ms"].is_array()) {
+        return where("paths") + ".query_ms is not a list";
+      }
     }
   }
   return {};

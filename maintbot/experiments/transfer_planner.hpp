@@ -1,0 +1,113 @@
+// Rough positioning on planned paths (paper section IV-B, issue 8): collision-free joint paths
+// for the transfers between places, planned on the voxel map of the perceived cell and the arm's
+// link shapes (motion::PathPlanner: RRT-Connect + simplification, or the A* global search), and
+// followed on the robot along their time parameterization.
+//
+// One planner serves a whole trial: the voxel map is fixed after perception, what changes between
+// queries is what the arm carries (the mounted tool, a held part) and the objects the run has
+// moved to places the map never saw (parked tools, stored parts), given per query as known boxes.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "maintbot/model/assembly.hpp"
+#include "maintbot/motion/path_planner.hpp"
+#include "maintbot/robot/robot_interface.hpp"
+
+namespace maintbot::experiments {
+
+// How transfers move: straight joint-space lines (no planning), or planned paths.
+enum class TransferMethod { kStraight, kSampling, kGlobalSearch };
+
+[[nodiscard]] std::string_view to_string(TransferMethod method);
+// "straight", "rrt_connect" or "global_search"; throws InputError otherwise.
+[[nodiscard]] TransferMethod parse_transfer_method(std::string_view name);
+
+struct KnownBox {
+  Pose X_WB = Pose::Identity();
+  Vector3 size = Vector3::Zero();
+};
+
+// The body of a tool between its coupling and its TCP (X_KT), across a gripper's fully open
+// fingers (sim/cell.cpp's tool geometry, to the centimetre): on the flange when mounted ...
+[[nodiscard]] Vector3 tool_body_size(const model::Tool& tool, const Pose& X_KT);
+// ... and parked in its rack slot.
+[[nodiscard]] KnownBox parked_tool_box(const model::Tool& tool, const Pose& X_KT);
+// The axis-aligned bounds of a box, grown by margin (m).
+[[nodiscard]] perception::Aabb bounds_of(const KnownBox& box, double margin);
+
+// One path query, for the report.
+struct PathQuery {
+  // What planned the path; "straight" when planning failed and the caller moves in a straight
+  // joint line instead.
+  std::string method;
+  bool success = false;
+  std::string reason;  // why planning failed, when it did
+  double planning_time_ms = 0.0;  // all attempts
+  std::size_t collision_checks = 0;
+  double duration_s = 0.0;  // of the timed path
+};
+
+struct TransferPlannerOptions {
+  TransferMethod method = TransferMethod::kSampling;
+  // m added around the arm's links and what it carries: a voxel (the map's edges erode by up to
+  // one where rays graze them) and the path tracking's millimetres.
+  double padding = 0.02;
+  // Collision checks every 0.01 rad along joint segments: the tool tip, 0.7 m out, moves 7 mm
+  // between checks (motion's 0.03 rad default lets it cut 2 cm into a corner).
+  motion::PathPlannerOptions path = [] {
+    motion::PathPlannerOptions o;
+    o.check_step_rad = 0.01;
+    return o;
+  }();
+};
+
+class TransferPlanner {
+ public:
+  // `map` may be null (known boxes only). The chain is copied.
+  TransferPlanner(const robot::SerialChain& chain, std::shared_ptr<const octomap::OcTree> map,
+                  TransferPlannerOptions options);
+  ~TransferPlanner();
+  TransferPlanner(const TransferPlanner&) = delete;
+  TransferPlanner& operator=(const TransferPlanner&) = delete;
+
+  // A path from q_start to q_goal with `attached` shapes on the last link, avoiding the map and
+  // `boxes`. The global search falls back to RRT-Connect when it finds nothing (both recorded).
+  [[nodiscard]] motion::PathResult plan(const robot::VectorX& q_start,
+                                        const robot::VectorX& q_goal,
+                                        std::vector<motion::LinkShape> attached,
+                                        std::span<const KnownBox> boxes);
+  [[nodiscard]] const std::vector<PathQuery>& queries() const { return queries_; }
+  [[nodiscard]] const TransferPlannerOptions& options() const { return options_; }
+  [[nodiscard]] const robot::SerialChain& chain() const { return chain_; }
+
+ private:
+  TransferPlannerOptions options_;
+  robot::SerialChain chain_;
+  motion::CollisionChecker checker_;
+  motion::PathPlanner planner_;
+  std::vector<PathQuery> queries_;
+};
+
+// Follows a timed joint path on `robot`: the path's velocity fed forward plus `gain` times the
+// position error, one command every control_period (a multiple of the robot's period), until
+// the path's end is held within settle_rad. `on_cycle` sees the joint state and the command
+// before it is sent, may limit the command, and ends the motion by returning false.
+struct PathTracking {
+  double control_period = 0.001;
+  double gain = 8.0;         // 1/s
+  double settle_rad = 2e-3;  // max-norm at the end
+  double deadline = 1e300;   // robot time
+};
+enum class TrackingOutcome { kArrived, kStopped, kTimedOut };
+[[nodiscard]] TrackingOutcome track_joint_path(
+    robot::RobotInterface& robot, const motion::TimedPath& path, const PathTracking& tracking,
+    const std::function<bool(const robot::JointState&, robot::VectorX&)>& on_cycle = {});
+
+}  // namespace maintbot::experiments
