@@ -20,11 +20,10 @@ Vector3 bounding_size(const model::Shape& s) {
 
 }  // namespace
 
-bool SimExecutor::transfer_force_exceeded(control::SafetyFilter& safety,
-                                          const robot::VectorX& q) {
+bool SimExecutor::transfer_force_exceeded(control::SafetyFilter& safety, const robot::VectorX& q) {
   const robot::Kinematics& kin = robot_.kinematics();
-  const Pose X_WT = kin.forward(q, kin.frame_on_last_link(robot::ArmFrame::kFlange) *
-                                       robot_.tool_status().X_FT);
+  const Pose X_WT =
+      kin.forward(q, kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT);
   const Pose X_WS = kin.forward(q, robot::ArmFrame::kForceTorque);
   const Wrench F_T = -control::transform_wrench(X_WS.inverse() * X_WT, robot_.wrist_wrench());
   return safety.check_contact(controller_.wrench_bias().remove(F_T)) ==
@@ -46,10 +45,9 @@ std::vector<motion::LinkShape> SimExecutor::carried_shapes() const {
     motion::LinkShape part;
     part.link = kin.dof();
     part.kind = motion::ShapeKind::kBox;
-    part.box_size = bounding_size(assembly_.component(*held).shape) +
-                    Vector3::Constant(2.0 * padding);
-    const Pose X_LT =
-        kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+    part.box_size =
+        bounding_size(assembly_.component(*held).shape) + Vector3::Constant(2.0 * padding);
+    const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
     part.X_LS = X_LT * rotated_about_own_z(Pose::Identity(), -phi_) * world_->robot.X_TO;
     shapes.push_back(part);
   }
@@ -76,8 +74,7 @@ Signal SimExecutor::run_transfer(const robot::VectorX& q_goal, double deadline,
   if (!transfer_planner_) return run_joint_move(q_goal, deadline, times, detail);
   read_state();
   const std::vector<KnownBox> boxes = known_boxes();
-  const motion::PathResult r =
-      transfer_planner_->plan(joints_.q, q_goal, carried_shapes(), boxes);
+  const motion::PathResult r = transfer_planner_->plan(joints_.q, q_goal, carried_shapes(), boxes);
   if (!r.success) {
     // Counted in the planner's records as a straight query; the contact guard still watches.
     spdlog::warn("transfer: no planned path ({}); moving in a straight joint line", r.reason);

@@ -117,8 +117,9 @@ SurveyResult survey(robot::RobotInterface& robot, const robot::SerialChain& chai
     motion::PathResult r = planner.plan(js.q, q_goal);
     if (!r.success) {
       spdlog::debug("survey: no planned path to the view ({}); straight", r.reason);
-      r.path = motion::TimedPath({js.q, q_goal}, path_options.velocity_scale * chain.limits().velocity,
-                                 robot::VectorX::Constant(chain.dof(), path_options.max_acceleration));
+      r.path =
+          motion::TimedPath({js.q, q_goal}, path_options.velocity_scale * chain.limits().velocity,
+                            robot::VectorX::Constant(chain.dof(), path_options.max_acceleration));
     }
     PathTracking tracking;
     tracking.control_period = robot.control_period_s();

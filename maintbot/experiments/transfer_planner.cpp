@@ -1,5 +1,7 @@
 #include "maintbot/experiments/transfer_planner.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,9 +11,12 @@ namespace maintbot::experiments {
 
 std::string_view to_string(TransferMethod method) {
   switch (method) {
-    case TransferMethod::kStraight: return "straight";
-    case TransferMethod::kSampling: return "rrt_connect";
-    case TransferMethod::kGlobalSearch: return "global_search";
+    case TransferMethod::kStraight:
+      return "straight";
+    case TransferMethod::kSampling:
+      return "rrt_connect";
+    case TransferMethod::kGlobalSearch:
+      return "global_search";
   }
   return "straight";
 }
@@ -42,8 +47,7 @@ KnownBox parked_tool_box(const model::Tool& tool, const Pose& X_KT) {
 }
 
 perception::Aabb bounds_of(const KnownBox& box, double margin) {
-  const Vector3 half = box.X_WB.linear().cwiseAbs() * (0.5 * box.size) +
-                       Vector3::Constant(margin);
+  const Vector3 half = box.X_WB.linear().cwiseAbs() * (0.5 * box.size) + Vector3::Constant(margin);
   return {box.X_WB.translation() - half, box.X_WB.translation() + half};
 }
 
@@ -82,6 +86,7 @@ motion::PathResult TransferPlanner::plan(const robot::VectorX& q_start,
   query.collision_checks = r.collision_checks;
   std::string reason = r.reason;
   if (!r.success && r.method == motion::PathMethod::kGlobalSearch) {
+    spdlog::debug("transfer: global search found no path ({}); RRT-Connect", r.reason);
     motion::PathResult again = planner_.plan(q_start, q_goal, motion::PathMethod::kSampling);
     query.planning_time_ms += again.planning_time_ms;
     query.collision_checks += again.collision_checks;
@@ -100,8 +105,8 @@ motion::PathResult TransferPlanner::plan(const robot::VectorX& q_start,
 TrackingOutcome track_joint_path(
     robot::RobotInterface& robot, const motion::TimedPath& path, const PathTracking& tracking,
     const std::function<bool(const robot::JointState&, robot::VectorX&)>& on_cycle) {
-  const int steps =
-      std::max(1, static_cast<int>(std::lround(tracking.control_period / robot.control_period_s())));
+  const int steps = std::max(
+      1, static_cast<int>(std::lround(tracking.control_period / robot.control_period_s())));
   const robot::VectorX q_end = path.waypoints().back();
   robot::JointState js;
   const double t0 = robot.time_s();

@@ -48,7 +48,7 @@ struct PathQuery {
   // joint line instead.
   std::string method;
   bool success = false;
-  std::string reason;  // why planning failed, when it did
+  std::string reason;             // why planning failed, when it did
   double planning_time_ms = 0.0;  // all attempts
   std::size_t collision_checks = 0;
   double duration_s = 0.0;  // of the timed path
@@ -79,8 +79,7 @@ class TransferPlanner {
 
   // A path from q_start to q_goal with `attached` shapes on the last link, avoiding the map and
   // `boxes`. The global search falls back to RRT-Connect when it finds nothing (both recorded).
-  [[nodiscard]] motion::PathResult plan(const robot::VectorX& q_start,
-                                        const robot::VectorX& q_goal,
+  [[nodiscard]] motion::PathResult plan(const robot::VectorX& q_start, const robot::VectorX& q_goal,
                                         std::vector<motion::LinkShape> attached,
                                         std::span<const KnownBox> boxes);
   [[nodiscard]] const std::vector<PathQuery>& queries() const { return queries_; }

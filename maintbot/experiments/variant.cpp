@@ -24,7 +24,7 @@ std::optional<std::size_t> fastened_part(const model::Assembly& a, std::size_t s
 
 // The axis (point and direction in A) of a screw's screwed contact.
 std::optional<std::pair<Vector3, Vector3>> thread_axis(const model::Assembly& a,
-                                                        std::size_t screw) {
+                                                       std::size_t screw) {
   for (const std::size_t k : a.contacts_of(screw)) {
     const model::Contact& c = a.contact(k);
     if (c.type != model::ContactType::kScrewed) continue;
@@ -76,22 +76,23 @@ ScenarioVariant missing_screw_variant(const model::Assembly& prior, double angle
         v.moved.push_back(other);
       }
     }
-    v.description = fmt::format("{} missing; {} turned {:.1f} deg about {}",
-                                prior.component(screw).name, prior.component(*part).name,
-                                angle_rad * 180.0 / std::numbers::pi, pivot);
+    v.description =
+        fmt::format("{} missing; {} turned {:.1f} deg about {}", prior.component(screw).name,
+                    prior.component(*part).name, angle_rad * 180.0 / std::numbers::pi, pivot);
     return v;
   }
-  throw InputError({}, fmt::format("variant '{}' needs a screw that fastens a part; '{}' has none",
-                                   kMissingScrewVariant, prior.name()),
+  throw InputError({},
+                   fmt::format("variant '{}' needs a screw that fastens a part; '{}' has none",
+                               kMissingScrewVariant, prior.name()),
                    prior.name());
 }
 
 ScenarioVariant make_variant(const model::Assembly& prior, std::string_view name) {
   if (name.empty() || name == "none") return {};
   if (name == kMissingScrewVariant) return missing_screw_variant(prior);
-  throw InputError({}, fmt::format("unknown variant '{}' (expected none or {})", name,
-                                   kMissingScrewVariant),
-                   std::string(name));
+  throw InputError(
+      {}, fmt::format("unknown variant '{}' (expected none or {})", name, kMissingScrewVariant),
+      std::string(name));
 }
 
 model::Assembly apply_variant(const model::Assembly& truth, const ScenarioVariant& variant) {

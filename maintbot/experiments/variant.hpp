@@ -14,7 +14,7 @@
 namespace maintbot::experiments {
 
 struct ScenarioVariant {
-  std::string name;  // empty: the nominal world
+  std::string name;                 // empty: the nominal world
   std::vector<std::size_t> absent;  // components not in the world (indices of the prior)
   // A rigid motion in the assembly frame A (X_AC' = T_A X_AC) of `moved`: the displaced part
   // and what travels with it.

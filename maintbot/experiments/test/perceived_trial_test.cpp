@@ -47,8 +47,7 @@ void print_perception(const TrialRecord& r) {
               r.perception.compute_ms, r.perception.localization_ms);
   for (const ComponentPerception& c : r.perception.components) {
     std::printf("  %-10s %-10s %s %.2f mm %.2f deg\n", c.component.c_str(), c.status.c_str(),
-                c.in_world ? "in world" : "gone    ", 1e3 * c.position_error,
-                c.angle_error / kDeg);
+                c.in_world ? "in world" : "gone    ", 1e3 * c.position_error, c.angle_error / kDeg);
   }
 }
 
@@ -63,7 +62,9 @@ TEST(Variant, MissingScrewTurnsTheValveAboutTheOtherScrew) {
   EXPECT_EQ(v.displaced, valve);
   const model::Assembly world = apply_variant(prior, v);
   EXPECT_FALSE(world.find_component("screw_1").has_value());
-  const auto X = [&](std::size_t i) { return world.X_WC(*world.find_component(prior.component(i).name)); };
+  const auto X = [&](std::size_t i) {
+    return world.X_WC(*world.find_component(prior.component(i).name));
+  };
   // 6 degrees about screw_2's axis, 30 mm from the block's centre: the centre moves
   // 2 · 30 mm · sin 3° = 3.14 mm, screw_2 stays on its thread, the hose rides in its port.
   EXPECT_NEAR(rotation_angle(X(valve), prior.X_WC(valve)), 6.0 * kDeg, 1e-9);
@@ -166,8 +167,8 @@ skills::SkillPrimitive rough_pos_above_screw(const model::Assembly& a) {
 struct TransferRun {
   bool arrived = false;  // both APs succeeded
   std::string detail;
-  int contact_cycles = 0;       // control cycles in which the arm or its tool touched the box
-  std::vector<Vector3> p_WT;    // the bit tip during the rough positioning
+  int contact_cycles = 0;     // control cycles in which the arm or its tool touched the box
+  std::vector<Vector3> p_WT;  // the bit tip during the rough positioning
   Pose X_WT_end = Pose::Identity();
   std::vector<PathQuery> queries;
 };
@@ -259,8 +260,8 @@ TransferRun run_transfers(const model::Assembly& a, const std::optional<KnownBox
       if (m->geom_bodyid[c.geom1] != obstacle && m->geom_bodyid[c.geom2] != obstacle) continue;
       const Vector3 p = robot.tcp_pose().translation();
       std::printf("  touching: %s - %s at (%.3f %.3f %.3f), tcp (%.3f %.3f %.3f)\n",
-                  mj_id2name(m, mjOBJ_GEOM, c.geom1), mj_id2name(m, mjOBJ_GEOM, c.geom2),
-                  c.pos[0], c.pos[1], c.pos[2], p.x(), p.y(), p.z());
+                  mj_id2name(m, mjOBJ_GEOM, c.geom1), mj_id2name(m, mjOBJ_GEOM, c.geom2), c.pos[0],
+                  c.pos[1], c.pos[2], p.x(), p.y(), p.z());
     }
   }
   run.arrived = r.outcome == skills::ApOutcome::kSuccess;
