@@ -6,16 +6,20 @@
 namespace maintbot::perception {
 namespace {
 
+// Pixel (u, v) covers [u, u + 1) x [v, v + 1) of the image plane's (fx x/z + cx, fy y/z + cy)
+// coordinates (the renderer's convention: cx = width / 2 is the optical axis, between two
+// pixels); its ray goes through its centre. Taking u itself put every point half a pixel off
+// (0.7 mm at 0.3 m), the same way in every view.
 Vector3 back_project(const robot::CameraIntrinsics& K, double u, double v, double z) {
-  return {z * (u - K.cx) / K.fx, z * (v - K.cy) / K.fy, z};
+  return {z * (u + 0.5 - K.cx) / K.fx, z * (v + 0.5 - K.cy) / K.fy, z};
 }
 
 }  // namespace
 
 bool project(const robot::CameraIntrinsics& K, const Vector3& p_C, int& u, int& v) {
   if (p_C.z() <= 1e-6) return false;
-  u = static_cast<int>(std::lround(K.fx * p_C.x() / p_C.z() + K.cx));
-  v = static_cast<int>(std::lround(K.fy * p_C.y() / p_C.z() + K.cy));
+  u = static_cast<int>(std::floor(K.fx * p_C.x() / p_C.z() + K.cx));
+  v = static_cast<int>(std::floor(K.fy * p_C.y() / p_C.z() + K.cy));
   return u >= 0 && v >= 0 && u < K.width && v < K.height;
 }
 
