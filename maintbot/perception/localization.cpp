@@ -276,61 +276,92 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
     obs.name = component.name;
     obs.X_WC_prior = prior.X_WC(c);
     obs.X_WC = obs.X_WC_prior;
-    // Start where the largest registered removable neighbour says (parts sit on and in each
-    // other: a screw moves with the block it holds), else at the prior. A screw head is too
-    // small to pull a fit far, so without this it stays off by the work piece's own offset.
-    const Pose X_WC_start = start_pose(prior, c, found);
-    const SurfaceSamples samples = samples_for(component.shape);
-    const double crop = bounding_radius(component.shape) + options_.crop_margin;
-    const Vector3 centre = X_WC_start.translation();
-    target.clear();
-    target_normals.clear();
-    for (std::size_t j = 0; j < scene.points_W.size(); ++j) {
-      if (explained[j] || (scene.points_W[j] - centre).norm() > crop) continue;
-      target.push_back(scene.points_W[j]);
-      target_normals.push_back(scene.normals_W[j]);
+    // Registration from one start: the fit replaces the start only when it explains at least
+    // `gain` more of the expected surface.
+    struct Attempt {
+      Pose X_WC = Pose::Identity();
+      double inliers = 0.0;
+      std::size_t expected = 0;
+      std::size_t most_expected = 0;  // at the start or the fit
+      ShapeFit fit;
+    };
+    const auto attempt = [&](const Pose& X_WC_start, double gain) {
+      // Samples buried in a registered neighbour (a screw's shank in its block) cannot be seen;
+      // left in, the camera-facing ones pull the fit sideways onto that neighbour's edges.
+      SurfaceSamples samples;
+      const SurfaceSamples all = samples_for(component.shape);
+      for (std::size_t i = 0; i < all.points_C.size(); ++i) {
+        const Vector3 p_W = X_WC_start * all.points_C[i];
+        const bool hidden = std::any_of(registered.begin(), registered.end(), [&](const auto& r) {
+          return buried(r.shape, r.X_WC.inverse() * p_W, options_.explained_distance);
+        });
+        if (hidden) continue;
+        samples.points_C.push_back(all.points_C[i]);
+        samples.normals_C.push_back(all.normals_C[i]);
+      }
+      const double crop = bounding_radius(component.shape) + options_.crop_margin;
+      target.clear();
+      target_normals.clear();
+      for (std::size_t j = 0; j < scene.points_W.size(); ++j) {
+        if (explained[j] || (scene.points_W[j] - X_WC_start.translation()).norm() > crop) continue;
+        target.push_back(scene.points_W[j]);
+        target_normals.push_back(scene.normals_W[j]);
+      }
+      Attempt a;
+      a.fit = register_shape(samples, X_WC_start, target, target_normals, scene.origins_W);
+      std::size_t expected_start = 0;
+      std::size_t expected_fit = 0;
+      const double at_start =
+          inlier_fraction(samples, X_WC_start, scene.images, registered, expected_start);
+      const bool fit_in_range =
+          translation_distance(a.fit.X_WC, X_WC_start) <= options_.crop_margin;
+      const double at_fit = fit_in_range ? inlier_fraction(samples, a.fit.X_WC, scene.images,
+                                                           registered, expected_fit)
+                                         : 0.0;
+      a.most_expected = std::max(expected_start, expected_fit);
+      const bool take_fit = at_fit >= at_start + gain;
+      a.X_WC = take_fit ? a.fit.X_WC : X_WC_start;
+      a.inliers = take_fit ? at_fit : at_start;
+      a.expected = take_fit ? expected_fit : expected_start;
+      return a;
+    };
+    // From the prior, and from where the largest registered removable neighbour it touches says
+    // (parts sit on and in each other: a screw moves with the block it holds). A screw head's
+    // few points let ICP slide and tilt it by millimetres at no cost in fit quality, so from
+    // that seeded start its own fit must explain clearly more (seeded_fit_gain); the start
+    // that explains more of the surface wins (the seed, when the neighbour carried it along).
+    Attempt best = attempt(obs.X_WC_prior, 0.0);
+    const Pose X_WC_seed = start_pose(prior, c, found);
+    if (!X_WC_seed.isApprox(obs.X_WC_prior)) {
+      Attempt seeded = attempt(X_WC_seed, options_.seeded_fit_gain);
+      if (seeded.inliers >= best.inliers) best = std::move(seeded);
     }
-    const ShapeFit fit =
-        register_shape(samples, X_WC_start, target, target_normals, scene.origins_W);
-    std::size_t expected_prior = 0;
-    std::size_t expected_fit = 0;
-    const double at_prior =
-        inlier_fraction(samples, X_WC_start, scene.images, registered, expected_prior);
-    const bool fit_in_range = translation_distance(fit.X_WC, X_WC_start) <= options_.crop_margin;
-    const double at_fit =
-        fit_in_range ? inlier_fraction(samples, fit.X_WC, scene.images, registered, expected_fit)
-                     : 0.0;
-    obs.rms_m = fit.rms_m;
-    obs.correspondences = fit.correspondences;
-    obs.iterations = fit.iterations;
-    if (std::max(expected_prior, expected_fit) < options_.min_expected) {
+    obs.rms_m = best.fit.rms_m;
+    obs.correspondences = best.fit.correspondences;
+    obs.iterations = best.fit.iterations;
+    if (best.most_expected < options_.min_expected) {
       obs.status = ComponentStatus::kUnobserved;
       continue;
     }
-    obs.inlier_fraction = std::max(at_fit, at_prior);
-    obs.expected_samples = at_fit >= at_prior ? expected_fit : expected_prior;
+    obs.inlier_fraction = best.inliers;
+    obs.expected_samples = best.expected;
     if (obs.inlier_fraction < options_.absent_below) {
       obs.status = ComponentStatus::kAbsent;
       continue;
     }
-    // A component that starts where its neighbour moved it keeps that pose unless its own fit
-    // explains clearly more of its surface: a screw head's few points let ICP slide and tilt it
-    // by millimetres at no cost in fit quality.
-    const bool seeded = !X_WC_start.isApprox(obs.X_WC_prior);
-    const double gain_needed = seeded ? options_.seeded_fit_gain : 0.0;
-    obs.X_WC = at_fit >= at_prior + gain_needed ? fit.X_WC : X_WC_start;
+    obs.X_WC = best.X_WC;
     // A cylinder's turn about its own axis is neither observable nor a displacement.
     const double turned =
         component.shape.type == model::ShapeType::kCylinder
-            ? std::acos(std::clamp(
-                  obs.X_WC.linear().col(2).dot(obs.X_WC_prior.linear().col(2)), -1.0, 1.0))
+            ? std::acos(std::clamp(obs.X_WC.linear().col(2).dot(obs.X_WC_prior.linear().col(2)),
+                                   -1.0, 1.0))
             : rotation_angle(obs.X_WC, obs.X_WC_prior);
     const bool moved =
         translation_distance(obs.X_WC, obs.X_WC_prior) > options_.displaced_distance ||
         turned > options_.displaced_angle;
     obs.status = moved ? ComponentStatus::kDisplaced : ComponentStatus::kPresent;
     registered.push_back({component.shape, obs.X_WC});
-    if (!moved) found[c] = obs.X_WC;
+    found[c] = obs.X_WC;
     const Pose X_CW = obs.X_WC.inverse();
     for (std::size_t j = 0; j < scene.points_W.size(); ++j) {
       if (!explained[j] && distance_to_surface(component.shape, X_CW * scene.points_W[j]) <

@@ -83,6 +83,14 @@ double distance_to_surface(const model::Shape& shape, const Vector3& p_C) {
   return outside > 0.0 ? outside : -std::max(radial, axial);
 }
 
+bool buried(const model::Shape& shape, const Vector3& p_C, double depth) {
+  if (shape.type == model::ShapeType::kBox) {
+    return ((0.5 * shape.box_size - p_C.cwiseAbs()).array() > depth).all();
+  }
+  return shape.radius - p_C.head<2>().norm() > depth &&
+         0.5 * shape.length - std::abs(p_C.z()) > depth;
+}
+
 double surface_area(const model::Shape& shape) {
   if (shape.type == model::ShapeType::kBox) {
     const Vector3& a = shape.box_size;

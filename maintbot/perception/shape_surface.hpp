@@ -20,6 +20,9 @@ struct SurfaceSamples {
 // Unsigned distance from p_C to the shape's surface (inside points too).
 [[nodiscard]] double distance_to_surface(const model::Shape& shape, const Vector3& p_C);
 
+// True when p_C lies inside the shape, deeper than `depth` (m) below its surface.
+[[nodiscard]] bool buried(const model::Shape& shape, const Vector3& p_C, double depth);
+
 // Surface area (m^2) and volume (m^3).
 [[nodiscard]] double surface_area(const model::Shape& shape);
 [[nodiscard]] double volume(const model::Shape& shape);
