@@ -45,8 +45,8 @@ struct ComponentPerception {
 };
 
 struct PerceptionRecord {
-  std::string method;  // rendered | noise_model
-  int frames = 0;      // depth frames taken (rendered)
+  std::string method;            // rendered | noise_model
+  int frames = 0;                // depth frames taken (rendered)
   double coverage = 0.0;         // known fraction of the work area's voxels
   double motion_time_s = 0.0;    // robot time moving between views (also counted in t_path)
   double compute_ms = 0.0;       // wall time: rendering, voxel map, view choice, localization
@@ -62,8 +62,8 @@ struct PerceptionRecord {
 struct PathRecord {
   std::string method;  // rrt_connect | global_search | straight
   int queries = 0;
-  int failures = 0;           // queries that found no path (moved in a straight line instead)
-  double t_plan_ms = 0.0;     // all queries
+  int failures = 0;        // queries that found no path (moved in a straight line instead)
+  double t_plan_ms = 0.0;  // all queries
   std::vector<double> query_ms;
 };
 
@@ -79,8 +79,8 @@ struct TrialRecord {
   int ap_count = 0;         // skill primitives executed
   double planning_time_ms = 0.0;
   double wall_time_s = 0.0;  // how long the trial took to simulate
-  std::string variant;                // the world's deviation from the prior, if any
-  std::vector<std::string> plan;      // components in the disassembly plan's order
+  std::string variant;       // the world's deviation from the prior, if any
+  std::vector<std::string> plan;  // components in the disassembly plan's order
   PerceptionRecord perception;
   PathRecord paths;
   std::vector<FailureEvent> events;

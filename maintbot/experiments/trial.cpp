@@ -29,16 +29,17 @@ std::string_view to_string(PerceptionMode mode) {
 PerceptionMode parse_perception_mode(std::string_view name) {
   if (name == "rendered") return PerceptionMode::kRendered;
   if (name == "noise_model") return PerceptionMode::kNoiseModel;
-  throw InputError({}, "unknown perception '" + std::string(name) +
-                           "' (expected rendered or noise_model)",
-                   std::string(name));
+  throw InputError(
+      {}, "unknown perception '" + std::string(name) + "' (expected rendered or noise_model)",
+      std::string(name));
 }
 
 namespace {
 
 // Position and angle between two poses of a component (a cylinder's axis direction only: its
 // turn about the axis is neither observable nor relevant).
-std::pair<double, double> component_error(const model::Shape& shape, const Pose& X_a, const Pose& X_b) {
+std::pair<double, double> component_error(const model::Shape& shape, const Pose& X_a,
+                                          const Pose& X_b) {
   const double angle =
       shape.type == model::ShapeType::kCylinder
           ? std::acos(std::clamp(X_a.linear().col(2).dot(X_b.linear().col(2)), -1.0, 1.0))
@@ -87,8 +88,8 @@ std::vector<perception::Observation> noise_model_observations(const model::Assem
           prior.component(i).shape, world.component(*j).X_AC, prior.component(i).X_AC);
       const bool moved =
           distance > thresholds.displaced_distance || angle > thresholds.displaced_angle;
-      o.status = moved ? perception::ComponentStatus::kDisplaced
-                       : perception::ComponentStatus::kPresent;
+      o.status =
+          moved ? perception::ComponentStatus::kDisplaced : perception::ComponentStatus::kPresent;
     }
     out.push_back(o);
   }
@@ -230,7 +231,8 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
         object.X_WC = o.X_WC;
         object.source = skills::PoseSource::kPerceived;
         break;
-      case perception::ComponentStatus::kUnobserved: break;  // the prior stands
+      case perception::ComponentStatus::kUnobserved:
+        break;  // the prior stands
     }
   }
 
@@ -281,8 +283,8 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
         std::min(1.0, profile.controller.position.max_angular_velocity) /
         chain.limits().velocity.maxCoeff();
     transfer_options.path.seed = options.seed;
-    transfers = std::make_shared<TransferPlanner>(
-        chain, map ? map->octree() : nullptr, transfer_options);
+    transfers =
+        std::make_shared<TransferPlanner>(chain, map ? map->octree() : nullptr, transfer_options);
     executor.set_transfer_planner(transfers);
   }
   const skills::Interpreter interpreter(prior, profile.skills);

@@ -51,9 +51,7 @@ void CollisionChecker::add_box(const Pose& X_WB, const Vector3& size) {
   environment_.push_back(std::move(object));
 }
 
-void CollisionChecker::clear_boxes() {
-  environment_.resize(map_objects_);
-}
+void CollisionChecker::clear_boxes() { environment_.resize(map_objects_); }
 
 void CollisionChecker::set_attached(std::vector<LinkShape> attached) {
   for (const LinkShape& s : attached) {
