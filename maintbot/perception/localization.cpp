@@ -319,7 +319,8 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
                                                            registered, expected_fit)
                                          : 0.0;
       a.most_expected = std::max(expected_start, expected_fit);
-      const bool take_fit = at_fit >= at_start + gain;
+      // A pose that expects fewer than min_expected samples is no evidence either way.
+      const bool take_fit = expected_fit >= options_.min_expected && at_fit >= at_start + gain;
       a.X_WC = take_fit ? a.fit.X_WC : X_WC_start;
       a.inliers = take_fit ? at_fit : at_start;
       a.expected = take_fit ? expected_fit : expected_start;
@@ -334,7 +335,9 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
     const Pose X_WC_seed = start_pose(prior, c, found);
     if (!X_WC_seed.isApprox(obs.X_WC_prior)) {
       Attempt seeded = attempt(X_WC_seed, options_.seeded_fit_gain);
-      if (seeded.inliers >= best.inliers) best = std::move(seeded);
+      if (seeded.expected >= options_.min_expected && seeded.inliers >= best.inliers) {
+        best = std::move(seeded);
+      }
     }
     obs.rms_m = best.fit.rms_m;
     obs.correspondences = best.fit.correspondences;
