@@ -58,6 +58,22 @@ class SimExecutor final : public skills::Executor {
     transfer_planner_ = std::move(planner);
   }
 
+  // What one skill primitive leaves to the next inside the executor (the robot holds the rest):
+  // the tool-symmetry turn, the gripper strokes turned so far, whether the last AP ended in
+  // contact and the F/T tare kept then. The execution journal stores it after every primitive
+  // and a resumed run restores it; everything else is set up afresh by execute().
+  struct CarriedState {
+    double phi = 0.0;
+    double turned = 0.0;
+    bool in_contact = false;
+    Wrench ft_bias = Wrench::Zero();  // mean of the tare's samples
+    int ft_bias_samples = 0;
+  };
+  [[nodiscard]] CarriedState carried_state() const;
+  // The tare comes back as one sample of its mean: the same bias() to the bit, and a non-zero
+  // count, which is all execute() asks of it.
+  void restore(const CarriedState& state);
+
  private:
   // Runs one hybrid move to its end; returns the signal that ended it (kNone = success).
   skills::ApResult::Signal run_move(const skills::SkillPrimitive& ap, const control::HybridMove& hm,
@@ -126,6 +142,16 @@ class SimExecutor final : public skills::Executor {
   robot::VectorX q_home_;  // the configuration at start-up, a second IK seed
   std::shared_ptr<TransferPlanner> transfer_planner_;
   const skills::WorldState* world_ = nullptr;  // of the AP being executed
+
+  // Fine positioning: every marker that may guide the servo, with its desired image point, and
+  // which of them the controller's move holds now.
+  struct ServoMarker {
+    int component = -1;  // assembly index
+    int marker = -1;
+    control::PointFeature desired;
+  };
+  std::vector<ServoMarker> servo_;
+  std::vector<std::size_t> servo_members_;
 };
 
 }  // namespace maintbot::experiments

@@ -180,7 +180,7 @@ SurveyResult survey(robot::RobotInterface& robot, const robot::SerialChain& chai
   result.motion_time_s = robot.time_s() - t_start;
   if (images.empty()) {
     result.failure = "no depth frame could be taken";
-  } else {
+  } else if (options.localize) {
     const auto t_loc = Clock::now();
     const perception::Scene scene = perception::make_scene(std::move(images));
     result.observations = perception::Localizer(options.localizer).localize(prior, scene);

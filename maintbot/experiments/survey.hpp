@@ -26,6 +26,8 @@ struct SurveyOptions {
   perception::ViewPlanOptions views{perception::ViewStrategy::kNextBestView, 0.9, 6, 8};
   double joint_speed = 1.0;  // rad/s, the slowest joint of a move between views
   perception::LocalizerOptions localizer;
+  // false: the views and the map only (a resumed trial has its observations from the journal).
+  bool localize = true;
 };
 
 // Where the survey looks: camera poses around the work piece, over the tool rack, over the

@@ -58,7 +58,7 @@ struct TransferPlannerOptions {
   TransferMethod method = TransferMethod::kSampling;
   // m added around the arm's links and what it carries: a voxel (the map's edges erode by up to
   // one where rays graze them) and the path tracking's millimetres.
-  double padding = 0.02;
+  double padding = 0.03;
   // Collision checks every 0.01 rad along joint segments: the tool tip, 0.7 m out, moves 7 mm
   // between checks (motion's 0.03 rad default lets it cut 2 cm into a corner).
   motion::PathPlannerOptions path = [] {
@@ -83,6 +83,8 @@ class TransferPlanner {
                                         std::vector<motion::LinkShape> attached,
                                         std::span<const KnownBox> boxes);
   [[nodiscard]] const std::vector<PathQuery>& queries() const { return queries_; }
+  // A resumed trial's queries before it was interrupted (from the journal).
+  void restore_queries(std::vector<PathQuery> queries) { queries_ = std::move(queries); }
   [[nodiscard]] const TransferPlannerOptions& options() const { return options_; }
   [[nodiscard]] const robot::SerialChain& chain() const { return chain_; }
 

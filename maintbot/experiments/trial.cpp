@@ -114,27 +114,113 @@ void add_events(const model::Assembly& a, const skills::RunResult& run, double t
   }
 }
 
+// Feeds the interpreter the journaled results of a resumed trial (checking that it decides the
+// recorded primitives), then restores the cell and the executor to where the journal left them
+// and hands over to the live executor.
+class ResumingExecutor final : public skills::Executor {
+ public:
+  ResumingExecutor(SimExecutor& live, sim::SimulatedRobot& robot, TransferPlanner* transfers,
+                   const TrialResume* resume, TrialJournal* journal)
+      : live_(live), robot_(robot), transfers_(transfers), resume_(resume), journal_(journal) {}
+
+  void set_stage(TrialStage stage) { stage_ = stage; }
+
+  skills::ApResult execute(const skills::SkillPrimitive& ap,
+                           const skills::WorldState& world) override {
+    if (resume_ && next_ < resume_->done.size()) {
+      const JournaledPrimitive& p = resume_->done[next_];
+      if (p.stage != stage_ || p.name != ap.name || p.kind != ap.kind ||
+          p.component != ap.component || p.mp_index != ap.mp_index ||
+          p.X_WG.matrix() != ap.hm.X_WG.matrix()) {
+        throw ResumeError(fmt::format(
+            "primitive {}: the journal recorded '{}' of MP {} in the {} run, the rebuilt trial "
+            "decides '{}' of MP {} in the {} run{}",
+            next_, p.name, p.mp_index, to_string(p.stage), ap.name, ap.mp_index, to_string(stage_),
+            p.name == ap.name ? " with another goal pose" : ""));
+      }
+      ++next_;
+      return p.result;
+    }
+    hand_over(world);
+    return live_.execute(ap, world);
+  }
+
+  // Once every journaled primitive is replayed: the cell and the executor as they were after the
+  // last one. Also called when the trial ends, for a journal that ended with its last primitive.
+  void hand_over(const skills::WorldState& world) {
+    if (!resume_ || handed_over_) return;
+    if (next_ != resume_->done.size()) {
+      throw ResumeError(
+          fmt::format("the rebuilt trial ended after {} of the {} journaled primitives", next_,
+                      resume_->done.size()));
+    }
+    handed_over_ = true;
+    if (!resume_->done.empty()) {
+      robot_.restore({resume_->checkpoint.sim});
+      live_.restore(resume_->checkpoint.executor);
+      if (transfers_) transfers_->restore_queries(resume_->checkpoint.paths);
+    }
+    if (journal_) journal_->resumed(world);
+  }
+
+ private:
+  SimExecutor& live_;
+  sim::SimulatedRobot& robot_;
+  TransferPlanner* transfers_;
+  const TrialResume* resume_;
+  TrialJournal* journal_;
+  TrialStage stage_ = TrialStage::kDisassembly;
+  std::size_t next_ = 0;
+  bool handed_over_ = false;
+};
+
 }  // namespace
 
-TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  TrialRecord record;
-  record.index = options.index;
-  record.seed = options.seed;
+std::string_view to_string(TrialStage stage) {
+  return stage == TrialStage::kDisassembly ? "disassembly" : "assembly";
+}
+
+TrialWorld draw_trial_world(const model::Assembly& prior, const TrialOptions& options) {
   std::mt19937_64 rng(options.seed);
   const auto uniform = [&](double half) {
     return std::uniform_real_distribution<double>(-half, half)(rng);
   };
   std::normal_distribution<double> normal(0.0, 1.0);
-
-  // The real world: the work piece off its CAD prior within the scenario's uncertainty, and
-  // the variant's deviations beyond it.
-  model::AssemblyData truth_data = prior.data();
+  TrialWorld world;
+  // The real world: the work piece off its CAD prior within the scenario's uncertainty.
+  world.X_WA_true = prior.X_WA();
   if (options.randomize) {
     const model::Uncertainty& u = prior.uncertainty();
-    truth_data.X_WA =
+    world.X_WA_true =
         prior.X_WA() * yaw_and_shift(uniform(u.position), uniform(u.position), uniform(u.rotation));
   }
+  // The noise model's localization (drawn with rendered perception too: the same stream).
+  const Pose X_noise = yaw_and_shift(options.localization_noise * normal(rng),
+                                     options.localization_noise * normal(rng),
+                                     options.localization_angle_noise * normal(rng));
+  world.X_WA_perceived = world.X_WA_true;
+  world.perception.method = std::string(to_string(options.perception));
+  if (options.perception == PerceptionMode::kNoiseModel) {
+    world.X_WA_perceived = world.X_WA_true * X_noise;
+    model::AssemblyData truth_data = prior.data();
+    truth_data.X_WA = world.X_WA_true;
+    const model::Assembly truth =
+        apply_variant(model::Assembly(truth_data), make_variant(prior, options.variant));
+    world.observations = noise_model_observations(prior, truth, X_noise);
+  }
+  return world;
+}
+
+TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
+                      TrialJournal* journal, const TrialResume* resume) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  TrialRecord record;
+  record.index = options.index;
+  record.seed = options.seed;
+  TrialWorld trial_world = resume ? resume->world : draw_trial_world(prior, options);
+  // The real world: the drawn pose and the variant's deviations beyond the prior's uncertainty.
+  model::AssemblyData truth_data = prior.data();
+  truth_data.X_WA = trial_world.X_WA_true;
   const ScenarioVariant variant = make_variant(prior, options.variant);
   record.variant = variant.description;
   const model::Assembly truth = apply_variant(model::Assembly(truth_data), variant);
@@ -149,36 +235,37 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
   const robot::SerialChain chain = sim::load_arm_kinematics(options.arm_mjcf);
   ExecutionProfile profile = make_profile(options.profile);
 
-  // Perception.
-  std::vector<perception::Observation> observations;
+  // Perception: the survey's views build the map for the transfers and localize the
+  // components. A resumed trial has what perception decided from the journal; it takes the
+  // survey's views again (deterministic: the same motion, frames and map) but does not localize.
   std::shared_ptr<perception::VoxelMap> map;
-  double perception_motion_s = 0.0;
-  record.perception.method = std::string(to_string(options.perception));
   if (options.perception == PerceptionMode::kRendered) {
     SurveyOptions survey_options;
     survey_options.depth_noise_m = options.depth_noise;
     survey_options.seed = options.seed;
     survey_options.joint_speed = std::min(1.0, profile.controller.position.max_angular_velocity);
+    survey_options.localize = resume == nullptr;
     const SurveyResult surveyed = survey(robot, chain, prior, plan_survey(prior), survey_options);
     if (!surveyed.failure.empty()) {
+      record.perception = trial_world.perception;
       record.failure_cause = "sense_and_control";
       record.reason = "perception: " + surveyed.failure;
       return record;
     }
-    observations = surveyed.observations;
     map = surveyed.map;
-    perception_motion_s = surveyed.motion_time_s;
-    record.perception.frames = static_cast<int>(surveyed.frames);
-    record.perception.coverage = surveyed.coverage;
-    record.perception.motion_time_s = surveyed.motion_time_s;
-    record.perception.compute_ms = surveyed.compute_ms;
-    record.perception.localization_ms = surveyed.localization_ms;
-  } else {
-    const Pose X_noise = yaw_and_shift(options.localization_noise * normal(rng),
-                                       options.localization_noise * normal(rng),
-                                       options.localization_angle_noise * normal(rng));
-    observations = noise_model_observations(prior, truth, X_noise);
+    if (!resume) {
+      trial_world.observations = surveyed.observations;
+      trial_world.perception.frames = static_cast<int>(surveyed.frames);
+      trial_world.perception.coverage = surveyed.coverage;
+      trial_world.perception.motion_time_s = surveyed.motion_time_s;
+      trial_world.perception.compute_ms = surveyed.compute_ms;
+      trial_world.perception.localization_ms = surveyed.localization_ms;
+    }
   }
+  const std::vector<perception::Observation>& observations = trial_world.observations;
+  record.perception = trial_world.perception;
+  record.perception.components.clear();
+  const double perception_motion_s = record.perception.motion_time_s;
   // Against the simulator's ground truth.
   for (const perception::Observation& o : observations) {
     ComponentPerception c;
@@ -214,6 +301,9 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
       break;
     }
   }
+  if (options.perception == PerceptionMode::kRendered && !resume) {
+    trial_world.X_WA_perceived = X_correction * prior.X_WA();
+  }
   skills::WorldState world = skills::WorldState::nominal(prior, robot.tcp_pose());
   planning::Observations seen;
   for (const perception::Observation& o : observations) {
@@ -242,7 +332,9 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
   planner_options.tolerances.coaxial_m = 0.003;
   const planning::TaskPlanner planner(planner_options);
   const planning::TaskPlan plan = planner.plan(prior, seen);
-  record.planning_time_ms = plan.planning_time_ms;
+  // A resumed trial reports the planning time of the run it continues.
+  record.planning_time_ms = resume ? resume->planning_time_ms : plan.planning_time_ms;
+  if (journal) journal->begin({options, trial_world, plan.disassembly, record.planning_time_ms});
   for (const planning::PlanStep& s : plan.disassembly.steps) {
     if (record.plan.empty() || record.plan.back() != prior.component(s.component).name) {
       record.plan.push_back(prior.component(s.component).name);
@@ -251,6 +343,7 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
   if (!plan.complete()) {
     record.failure_cause = "planning";
     record.reason = planning::describe_blockage(prior, plan);
+    if (journal) journal->finished(record);
     return record;
   }
   if (!options.execute) {
@@ -268,7 +361,7 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
   }
   profile.skills.X_WT_home = robot.tcp_pose();
   profile.skills.X_TCam_per_tool = camera_in_tool_frames(robot, X_KT);
-  SimExecutor executor(prior, robot, profile, X_KT);
+  SimExecutor live(prior, robot, profile, X_KT);
   std::shared_ptr<TransferPlanner> transfers;
   if (options.transfers != TransferMethod::kStraight) {
     // The rack slots are modelled exactly (their tools come and go), not by the map's stale view.
@@ -285,8 +378,30 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
     transfer_options.path.seed = options.seed;
     transfers =
         std::make_shared<TransferPlanner>(chain, map ? map->octree() : nullptr, transfer_options);
-    executor.set_transfer_planner(transfers);
+    live.set_transfer_planner(transfers);
   }
+  ResumingExecutor executor(live, robot, transfers.get(), resume, journal);
+  // The journal hears of every primitive that runs live (not of those a resume replays), after
+  // the world update and with the checkpoint of the cell and the executor.
+  const std::size_t replayed = resume ? resume->done.size() : 0;
+  std::size_t ended = 0;
+  const auto observer_for = [&](TrialStage stage) {
+    skills::ApObserver observer;
+    if (journal == nullptr) return observer;
+    observer.started = [&, stage](const skills::ApStart& start) {
+      if (ended >= replayed) journal->primitive_started(stage, start);
+    };
+    observer.ended = [&, stage](const skills::ApRecord& ap, const skills::WorldState& w) {
+      if (ended++ < replayed) return;
+      journal->primitive_ended(
+          stage, ap, w,
+          {robot.snapshot().bytes, live.carried_state(), robot.time_s(),
+           transfers ? transfers->queries() : std::vector<PathQuery>{}});
+    };
+    return observer;
+  };
+  const skills::ApObserver dis_observer = observer_for(TrialStage::kDisassembly);
+  const skills::ApObserver as_observer = observer_for(TrialStage::kAssembly);
   const skills::Interpreter interpreter(prior, profile.skills);
   const skills::Replanner replanner = [&](const skills::WorldState& w,
                                           const std::vector<std::size_t>& unremovable)
@@ -301,7 +416,8 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
     if (again.disassembly.steps.empty()) return std::nullopt;
     return again.disassembly;
   };
-  const skills::RunResult dis = interpreter.run(plan.disassembly, executor, world, replanner);
+  const skills::RunResult dis =
+      interpreter.run(plan.disassembly, executor, world, replanner, 0.0, dis_observer);
   add_events(prior, dis, 0.0, record);
   // Assembly: the inverse of what was taken apart.
   planning::Plan removed{planning::PlanSense::kDisassembly, {}};
@@ -309,8 +425,10 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
     if (world.objects[s.component].status == skills::ObjectStatus::kStored) removed.steps.push_back(s);
   }
   const double t_dis = dis.times.total();
+  executor.set_stage(TrialStage::kAssembly);
   const skills::RunResult as =
-      interpreter.run(planning::inverse(removed), executor, world, {}, t_dis);
+      interpreter.run(planning::inverse(removed), executor, world, {}, t_dis, as_observer);
+  executor.hand_over(world);
   add_events(prior, as, 0.0, record);
 
   record.times = dis.times;
@@ -364,6 +482,7 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options)
   }
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (journal) journal->finished(record);
   return record;
 }
 

@@ -28,7 +28,7 @@ struct PathPlannerOptions {
   double time_limit_s = 2.0;     // OMPL solve budget
   double check_step_rad = 0.03;  // collision checks along joint segments (max-norm)
   double rrt_range_rad = 0.6;    // RRT-Connect extension
-  std::uint64_t seed = 1;        // OMPL's RNG (process-wide, fixed at the first planner)
+  std::uint64_t seed = 1;        // with a query's end points, seeds its sampler and simplifier
   // Global search.
   perception::Aabb workspace{Vector3(-0.3, -0.8, 0.0), Vector3(0.9, 0.8, 0.9)};
   double grid_cell = 0.02;  // m

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
+#include <sstream>
+#include <type_traits>
 
 #include "maintbot/core/error.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
@@ -117,7 +120,8 @@ struct SimulatedRobot::Impl {
     int bit_spin_dof = -1;
     int bit_actuator = -1;
     int tip_site = -1;
-    std::vector<int> eq_bit;  // per component, -1 where not drivable
+    std::vector<int> eq_bit;   // per component, -1 where not drivable
+    std::vector<int> eq_spin;  // per component: the bit turning a threaded screw
   };
 
   CellLayout layout;
@@ -134,7 +138,9 @@ struct SimulatedRobot::Impl {
   JointCascade cascade;
   VectorX q, qd, tau, qd_command;
   int flange_body = -1, flange_site = -1, link6_body = -1, camera = -1;
-  int force_adr = -1, torque_adr = -1;
+  int ft_site = -1;
+  // Scratch for mechanical_load() (sized once per model; no allocation once warm).
+  std::vector<mjtNum> efc_select, qfrc_weld, jac_p, jac_r;
 
   // Cell.
   std::vector<std::string> names;
@@ -168,6 +174,8 @@ struct SimulatedRobot::Impl {
   std::normal_distribution<double> unit_normal{0.0, 1.0};
   std::uniform_real_distribution<double> unit_uniform{0.0, 1.0};
   Wrench wrench = Wrench::Zero();
+  Wrench filtered_wrench = Wrench::Zero();  // the sensor's low-pass state
+  bool wrench_filtered = false;
   int camera_period_steps = 50;
   long step_count = 0;
   robot::CameraFrame frame;
@@ -175,6 +183,25 @@ struct SimulatedRobot::Impl {
   std::uint64_t frames_taken = 0;
   std::unique_ptr<RgbdRenderer> renderer;
   bool renderer_failed = false;
+
+  // MuJoCo's state before the last step: mj_step leaves the kinematic quantities (body and site
+  // poses, contacts) of that state in mjData, and restore() recomputes them from it.
+  struct StepInput {
+    double time = 0.0;
+    std::vector<double> qpos, qvel, act, qacc_warmstart;
+  };
+  StepInput before_step;
+  bool stepped = false;
+
+  void remember_step_input() noexcept {
+    const mjModel* m = model.get();
+    before_step.time = data->time;
+    std::copy_n(data->qpos, m->nq, before_step.qpos.begin());
+    std::copy_n(data->qvel, m->nv, before_step.qvel.begin());
+    std::copy_n(data->act, m->na, before_step.act.begin());
+    std::copy_n(data->qacc_warmstart, m->nv, before_step.qacc_warmstart.begin());
+    stepped = true;
+  }
 
   // --- construction ---------------------------------------------------------------------------
   void resolve() {
@@ -189,8 +216,7 @@ struct SimulatedRobot::Impl {
     flange_site = require_id(m, mjOBJ_SITE, kFlangeSite);
     link6_body = require_id(m, mjOBJ_BODY, "link6");
     camera = require_id(m, mjOBJ_CAMERA, kWristCamera);
-    force_adr = m->sensor_adr[require_id(m, mjOBJ_SENSOR, kForceSensor)];
-    torque_adr = m->sensor_adr[require_id(m, mjOBJ_SENSOR, kTorqueSensor)];
+    ft_site = require_id(m, mjOBJ_SITE, kForceTorqueSite);
 
     for (const ComponentLayout& c : layout.components) {
       const std::string body = "c_" + c.name;
@@ -259,6 +285,7 @@ struct SimulatedRobot::Impl {
       for (const ComponentLayout& c : layout.components) {
         tool.eq_grasp.push_back(find_id(m, mjOBJ_EQUALITY, "grasp_" + t.name + "_" + c.name));
         tool.eq_bit.push_back(find_id(m, mjOBJ_EQUALITY, "bit_" + t.name + "_" + c.name));
+        tool.eq_spin.push_back(find_id(m, mjOBJ_EQUALITY, "spin_" + t.name + "_" + c.name));
       }
       tools.push_back(std::move(tool));
     }
@@ -321,22 +348,109 @@ struct SimulatedRobot::Impl {
     }
   }
 
-  void update_force_torque() noexcept {
-    // MuJoCo reports what the parent (wrist) applies on the flange side; the interface reports
-    // what the tool side applies on the sensor: the opposite.
-    Wrench F;
-    for (int k = 0; k < 3; ++k) {
-      F[k] = -data->sensordata[force_adr + k];
-      F[3 + k] = -data->sensordata[torque_adr + k];
+  // What the tool side (flange, mounted tool and all it holds) applies on the sensor, in the
+  // sensor frame, about the sensor's point. MuJoCo's own force/torque sensors read through
+  // cfrc_int, which gets weld-constraint loads wrong (google-deepmind/mujoco#2533: a 20 N push
+  // on a welded tool read 1.6 N·m for 1.0 N·m, and a tool welded to a part that is itself held by
+  // a thread read couples of 10 N·m that no contact carries). So the reading is built here from
+  // what provably acts on the flange: the mount weld's constraint force mapped to the arm's joints
+  // (J^T f, the tool's own free joint takes the rest) and turned back into a wrench at the sensor
+  // through the 6x6 Jacobian of the sensor site, the contacts on the flange itself, and the
+  // flange's weight.
+  [[nodiscard]] Wrench mechanical_load() noexcept {
+    const mjModel* m = model.get();
+    Vector3 f_W = Vector3::Zero();
+    Vector3 tau_W = Vector3::Zero();
+    const Vector3 p_site(data->site_xpos[3 * ft_site], data->site_xpos[3 * ft_site + 1],
+                         data->site_xpos[3 * ft_site + 2]);
+    // The flange's weight at its centre of mass.
+    const Vector3 p_com(data->xipos[3 * flange_body], data->xipos[3 * flange_body + 1],
+                        data->xipos[3 * flange_body + 2]);
+    const Vector3 weight(m->opt.gravity[0] * m->body_mass[flange_body],
+                         m->opt.gravity[1] * m->body_mass[flange_body],
+                         m->opt.gravity[2] * m->body_mass[flange_body]);
+    f_W += weight;
+    tau_W += (p_com - p_site).cross(weight);
+    // Contacts on the flange's own geometry (the contact force acts on geom2's body; mjContact
+    // frames have the normal along their first row).
+    for (int i = 0; i < data->ncon; ++i) {
+      const mjContact& c = data->contact[i];
+      const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
+      if (b1 != flange_body && b2 != flange_body) continue;
+      mjtNum local[6];
+      mj_contactForce(m, data.get(), i, local);
+      Eigen::Matrix3d R_CW;
+      for (int r = 0; r < 3; ++r) {
+        for (int k = 0; k < 3; ++k) R_CW(r, k) = c.frame[3 * r + k];
+      }
+      Vector3 f = R_CW.transpose() * Vector3(local[0], local[1], local[2]);
+      if (b1 == flange_body) f = -f;
+      f_W += f;
+      tau_W += (Vector3(c.pos[0], c.pos[1], c.pos[2]) - p_site).cross(f);
     }
+    // The mount weld, if a tool is on.
+    if (mounted >= 0) {
+      const int eq = tools[static_cast<std::size_t>(mounted)].eq_mount;
+      efc_select.assign(static_cast<std::size_t>(data->nefc), 0.0);
+      bool any = false;
+      for (int r = 0; r < data->nefc; ++r) {
+        if (data->efc_type[r] == mjCNSTR_EQUALITY && data->efc_id[r] == eq) {
+          efc_select[static_cast<std::size_t>(r)] = data->efc_force[r];
+          any = true;
+        }
+      }
+      if (any) {
+        qfrc_weld.assign(static_cast<std::size_t>(m->nv), 0.0);
+        mj_mulJacTVec(m, data.get(), qfrc_weld.data(), efc_select.data());
+        jac_p.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
+        jac_r.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
+        mj_jacSite(m, data.get(), jac_p.data(), jac_r.data(), ft_site);
+        Eigen::Matrix<double, 6, 6> J;
+        Eigen::Matrix<double, 6, 1> q_arm;
+        for (std::size_t i = 0; i < 6; ++i) {
+          const int dof = arm_dof[i];
+          for (int r = 0; r < 3; ++r) {
+            J(r, static_cast<Eigen::Index>(i)) = jac_p[static_cast<std::size_t>(r * m->nv + dof)];
+            J(3 + r, static_cast<Eigen::Index>(i)) =
+                jac_r[static_cast<std::size_t>(r * m->nv + dof)];
+          }
+          q_arm[static_cast<Eigen::Index>(i)] = qfrc_weld[static_cast<std::size_t>(dof)];
+        }
+        // q_arm = J^T [f; tau] for the wrench the weld applies on the flange at the site.
+        const Eigen::Matrix<double, 6, 1> w = J.transpose().colPivHouseholderQr().solve(q_arm);
+        f_W += w.head<3>();
+        tau_W += w.tail<3>();
+      }
+    }
+    Eigen::Matrix3d R_WS;
+    for (int r = 0; r < 3; ++r) {
+      for (int k = 0; k < 3; ++k) R_WS(r, k) = data->site_xmat[9 * ft_site + 3 * r + k];
+    }
+    // The flange's loads are what the tool side applies on the sensor.
+    Wrench F;
+    F << R_WS.transpose() * f_W, R_WS.transpose() * tau_W;
+    return F;
+  }
+
+  void update_force_torque() noexcept {
+    Wrench F = mechanical_load();
+    // The sensor's low-pass on the mechanical load; the first sample starts it. Noise, bias and
+    // spikes come after it, with their configured statistics.
+    if (config.force_torque_cutoff_hz > 0.0 && wrench_filtered) {
+      const double alpha =
+          1.0 - std::exp(-2.0 * std::numbers::pi * config.force_torque_cutoff_hz * dt);
+      F = filtered_wrench + alpha * (F - filtered_wrench);
+    }
+    filtered_wrench = F;
+    wrench_filtered = true;
     const ForceTorqueFaults& f = config.faults.force_torque;
-    F += f.bias;
     if (f.force_noise_n > 0.0 || f.torque_noise_nm > 0.0) {
       for (int k = 0; k < 3; ++k) {
         F[k] += f.force_noise_n * unit_normal(rng);
         F[3 + k] += f.torque_noise_nm * unit_normal(rng);
       }
     }
+    F += f.bias;
     if (f.spike_probability > 0.0 && unit_uniform(rng) < f.spike_probability) {
       F[static_cast<Eigen::Index>(rng() % 3)] +=
           (unit_uniform(rng) < 0.5 ? -1.0 : 1.0) * f.spike_force_n;
@@ -399,6 +513,34 @@ struct SimulatedRobot::Impl {
     }
   }
 
+  // The bit's hold on the screw it engaged: a joint coupling of the turn while the screw is in
+  // its thread, a weld (where the two are now) once it is free.
+  void couple_bit(Tool& tool, std::size_t i) noexcept {
+    mjModel* m = model.get();
+    const Component& c = components[i];
+    const bool threaded = c.thread && c.thread->engaged && tool.eq_spin[i] >= 0;
+    if (threaded) {
+      // Both hinges turn about their body's z (cell.cpp).
+      const Vector3 bit_axis_W = body_pose(tool.bit_body).linear().col(2);
+      const Vector3 screw_axis_W = body_pose(c.body).linear().col(2);
+      const double sign = bit_axis_W.dot(screw_axis_W) < 0.0 ? -1.0 : 1.0;
+      mjtNum* poly = m->eq_data + mjNEQDATA * tool.eq_spin[i];
+      poly[1] = sign;
+      poly[0] = data->qpos[c.thread->rz_qpos] - sign * data->qpos[tool.bit_spin_qpos];
+      set_weld(tool.eq_bit[i], false, nullptr);
+      m->eq_active[tool.eq_spin[i]] = 1;
+    } else {
+      if (tool.eq_spin[i] >= 0) m->eq_active[tool.eq_spin[i]] = 0;
+      const Pose X_12 = relative_pose(tool.bit_body, c.body);
+      set_weld(tool.eq_bit[i], true, &X_12);
+    }
+  }
+
+  void uncouple_bit(Tool& tool, std::size_t i) noexcept {
+    set_weld(tool.eq_bit[i], false, nullptr);
+    if (tool.eq_spin[i] >= 0) model->eq_active[tool.eq_spin[i]] = 0;
+  }
+
   void update_screwdriver(Tool& tool) noexcept {
     const double angle = data->qpos[tool.bit_spin_qpos];
     if (!turning) return;
@@ -417,8 +559,7 @@ struct SimulatedRobot::Impl {
         if (lateral < kBitLateralTolerance && std::abs(axial) < kBitAxialTolerance &&
             angle_error < kBitAngleTolerance) {
           held = static_cast<int>(i);
-          const Pose X_12 = relative_pose(tool.bit_body, components[i].body);
-          set_weld(tool.eq_bit[i], true, &X_12);
+          couple_bit(tool, i);
           turn_start_angle = angle;
           break;
         }
@@ -440,15 +581,27 @@ struct SimulatedRobot::Impl {
     }
   }
 
+  // A screw on the bit catches its thread only while the bit turns it in (otherwise the bit's
+  // push would press a screw that just ran out back into its first turn).
+  [[nodiscard]] bool kept_out_by_bit(const Component& c) const noexcept {
+    const bool on_bit = mounted >= 0 && held >= 0 &&
+                        tools[static_cast<std::size_t>(mounted)].layout.type ==
+                            ToolType::kScrewdriver &&
+                        &components[static_cast<std::size_t>(held)] == &c;
+    return on_bit && !(turning && turn_direction == robot::TurnDirection::kTighten);
+  }
+
   void update_threads() noexcept {
     mjModel* m = model.get();
     for (Component& c : components) {
       if (!c.thread) continue;
       Thread& t = *c.thread;
       const double tz = data->qpos[t.tz_qpos];
+      const bool was_engaged = t.engaged;
       if (t.engaged && tz >= t.length) {
         set_thread(t, false);  // run out of the thread: a free body from here on
-      } else if (!t.engaged && tz >= 0.0 && tz <= t.length - kThreadReengageFraction * t.pitch &&
+      } else if (!t.engaged && !kept_out_by_bit(c) && tz >= 0.0 &&
+                 tz <= t.length - kThreadReengageFraction * t.pitch &&
                  std::abs(data->qpos[t.tx_qpos]) < kThreadLateralTolerance &&
                  std::abs(data->qpos[t.ty_qpos]) < kThreadLateralTolerance &&
                  std::abs(data->qpos[t.rx_qpos]) < kThreadAngleTolerance &&
@@ -456,6 +609,14 @@ struct SimulatedRobot::Impl {
         // Back on its hole axis at the thread start: the thread catches where it is.
         m->eq_data[mjNEQDATA * t.eq_thread] = tz - t.c1 * data->qpos[t.rz_qpos];
         set_thread(t, true);
+      }
+      // A screw on the bit changes how the bit holds it when its thread lets go or catches.
+      if (t.engaged != was_engaged && mounted >= 0 && held >= 0 &&
+          &components[static_cast<std::size_t>(held)] == &c) {
+        Tool& tool = tools[static_cast<std::size_t>(mounted)];
+        if (tool.layout.type == ToolType::kScrewdriver) {
+          couple_bit(tool, static_cast<std::size_t>(held));
+        }
       }
     }
   }
@@ -566,6 +727,10 @@ SimulatedRobot::SimulatedRobot(const CellDescription& cell, SimConfig config)
   s.model->cam_fovy[cam] =
       2.0 * std::atan(0.5 * s.layout.camera.height / s.layout.camera.fy) * 180.0 / std::numbers::pi;
   s.data.reset(mj_makeData(s.model.get()));
+  s.before_step.qpos.resize(static_cast<std::size_t>(s.model->nq));
+  s.before_step.qvel.resize(static_cast<std::size_t>(s.model->nv));
+  s.before_step.act.resize(static_cast<std::size_t>(s.model->na));
+  s.before_step.qacc_warmstart.resize(static_cast<std::size_t>(s.model->nv));
   s.resolve();
   s.rng.seed(s.config.seed);
   s.camera_period_steps =
@@ -766,7 +931,7 @@ robot::CommandResult SimulatedRobot::command_tool(const robot::ToolCommand& comm
       if (tool == nullptr || tool->layout.type != ToolType::kScrewdriver) {
         return reject("no screwdriver mounted");
       }
-      if (s.held >= 0) s.set_weld(tool->eq_bit[static_cast<std::size_t>(s.held)], false, nullptr);
+      if (s.held >= 0) s.uncouple_bit(*tool, static_cast<std::size_t>(s.held));
       s.held = -1;
       s.turning = false;
       s.activity = ToolActivity::kDone;
@@ -805,6 +970,7 @@ void SimulatedRobot::step() {
   for (std::size_t i = 0; i < 6; ++i)
     s.data->ctrl[s.arm_actuator[i]] = s.tau[static_cast<Eigen::Index>(i)];
   s.control_tools();
+  s.remember_step_input();
   mj_step(s.model.get(), s.data.get());
   ++s.step_count;
   s.read_arm();
@@ -855,6 +1021,278 @@ double SimulatedRobot::thread_turn_rad(int component) const {
 
 bool SimulatedRobot::retained(int component) const {
   return impl_->components.at(static_cast<std::size_t>(component)).retained;
+}
+
+// --- snapshot and restore ----------------------------------------------------------------------
+namespace {
+
+constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 2";
+
+// Appends fields to a byte string; SnapshotReader reads them back in the same order.
+class SnapshotWriter {
+ public:
+  template <class T>
+  void value(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  template <class T>
+  void array(const T* p, int n) {
+    value(n);
+    out_.append(reinterpret_cast<const char*>(p), sizeof(T) * static_cast<std::size_t>(n));
+  }
+  void text(const std::string& t) {
+    value(t.size());
+    out_.append(t);
+  }
+  // Fields that steer the reading (sizes, flags, the format tag).
+  template <class T>
+  void control(const T& v) {
+    value(v);
+  }
+  void control_text(const std::string& t) { text(t); }
+  void vector(const VectorX& v) { array(v.data(), static_cast<int>(v.size())); }
+  void pose(const Pose& X) { array(X.data(), 16); }
+  void wrench(const Wrench& F) { array(F.data(), 6); }
+  [[nodiscard]] std::string take() { return std::move(out_); }
+
+ private:
+  std::string out_;
+};
+
+// Reads what SnapshotWriter wrote. With `apply` false it only checks that every field is there
+// with the sizes this robot has, and changes nothing.
+class SnapshotReader {
+ public:
+  SnapshotReader(const std::string& in, bool apply) : in_(in), apply_(apply) {}
+
+  template <class T>
+  void value(T& v) {
+    const T read = raw<T>();
+    if (apply_) v = read;
+  }
+  template <class T>
+  void array(T* p, int n) {
+    if (raw<int>() != n) fail("an array of another size");
+    bytes(p, sizeof(T) * static_cast<std::size_t>(n));
+  }
+  void text(std::string& t) {
+    const auto size = raw<std::size_t>();
+    if (size > in_.size() - pos_) fail("truncated");
+    if (apply_) t.assign(in_, pos_, size);
+    pos_ += size;
+  }
+  void vector(VectorX& v) {
+    if (raw<int>() != v.size()) fail("a vector of another size");
+    bytes(v.data(), sizeof(double) * static_cast<std::size_t>(v.size()));
+  }
+  void pose(Pose& X) { array(X.data(), 16); }
+  void wrench(Wrench& F) { array(F.data(), 6); }
+  // Read whether applying or not: the reading depends on them.
+  template <class T>
+  void control(T& v) {
+    v = raw<T>();
+  }
+  void control_text(std::string& t) {
+    const bool apply = apply_;
+    apply_ = true;
+    text(t);
+    apply_ = apply;
+  }
+  void finish() const {
+    if (pos_ != in_.size()) fail("trailing bytes");
+  }
+
+ private:
+  template <class T>
+  T raw() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    T v;
+    if (sizeof v > in_.size() - pos_) fail("truncated");
+    std::memcpy(&v, in_.data() + pos_, sizeof v);
+    pos_ += sizeof v;
+    return v;
+  }
+  void bytes(void* p, std::size_t n) {
+    if (n > in_.size() - pos_) fail("truncated");
+    if (apply_) std::memcpy(p, in_.data() + pos_, n);
+    pos_ += n;
+  }
+  [[noreturn]] static void fail(const std::string& why) {
+    throw ScenarioError("simulator snapshot does not fit this cell: " + why);
+  }
+
+  const std::string& in_;
+  std::size_t pos_ = 0;
+  bool apply_;
+};
+
+}  // namespace
+
+// Every evolving field, once, in one order, for both directions (`S` is Impl or const Impl).
+template <class Archive, class S>
+void transfer_state(Archive& ar, S& s) {
+  const mjModel* m = s.model.get();
+  mjData* d = s.data.get();
+  std::string magic(kSnapshotMagic);
+  ar.control_text(magic);
+  if (magic != kSnapshotMagic) throw ScenarioError("not a simulator snapshot of this version");
+  // Sizes first, so a snapshot of another cell is refused before anything is read into place.
+  for (int size : {m->nq, m->nv, m->na, m->nu, m->neq, m->njnt, m->nbody, m->nmocap,
+                   static_cast<int>(s.components.size()), static_cast<int>(s.tools.size())}) {
+    int recorded = size;
+    ar.control(recorded);
+    if (recorded != size) throw ScenarioError("simulator snapshot of another cell");
+  }
+  // MuJoCo: state and inputs of the next step, and the state before the last one.
+  ar.value(d->time);
+  ar.array(d->qpos, m->nq);
+  ar.array(d->qvel, m->nv);
+  ar.array(d->act, m->na);
+  ar.array(d->ctrl, m->nu);
+  ar.array(d->qacc_warmstart, m->nv);
+  ar.array(d->qfrc_applied, m->nv);
+  ar.array(d->xfrc_applied, 6 * m->nbody);
+  ar.array(d->mocap_pos, 3 * m->nmocap);
+  ar.array(d->mocap_quat, 4 * m->nmocap);
+  ar.value(s.stepped);
+  ar.value(s.before_step.time);
+  ar.array(s.before_step.qpos.data(), m->nq);
+  ar.array(s.before_step.qvel.data(), m->nv);
+  ar.array(s.before_step.act.data(), m->na);
+  ar.array(s.before_step.qacc_warmstart.data(), m->nv);
+  // The model fields written at run time (see the header).
+  ar.array(s.model->eq_active, m->neq);
+  ar.array(s.model->eq_data, mjNEQDATA * m->neq);
+  ar.array(s.model->jnt_limited, m->njnt);
+  ar.array(s.model->dof_frictionloss, m->nv);
+  // Arm, cascade and sensors.
+  ar.vector(s.q);
+  ar.vector(s.qd);
+  ar.vector(s.tau);
+  ar.vector(s.qd_command);
+  ar.wrench(s.wrench);
+  ar.wrench(s.filtered_wrench);
+  ar.value(s.wrench_filtered);
+  ar.value(s.step_count);
+  ar.value(s.have_frame);
+  ar.value(s.frames_taken);
+  ar.value(s.frame.time_s);
+  ar.value(s.frame.sequence);
+  ar.pose(s.frame.X_WC);
+  std::size_t points = s.frame.points.size();
+  ar.control(points);
+  if (points > 4096) throw ScenarioError("simulator snapshot with an implausible camera frame");
+  std::vector<robot::ImagePoint> frame_points(s.frame.points.begin(), s.frame.points.end());
+  frame_points.resize(points);
+  for (robot::ImagePoint& p : frame_points) {
+    ar.value(p.component);
+    ar.value(p.marker);
+    ar.array(p.uv.data(), 2);
+    ar.value(p.depth_m);
+  }
+  if constexpr (!std::is_const_v<S>)
+    s.frame.points.assign(frame_points.begin(), frame_points.end());
+  // Tools, threads, welds, retention.
+  ar.value(s.mounted);
+  ar.value(s.activity);
+  ar.text(s.message);
+  ar.value(s.gripper_closed);
+  ar.value(s.finger_still_time);
+  ar.value(s.settle_opening);
+  ar.value(s.held);
+  ar.value(s.held_since);
+  ar.value(s.slipped);
+  ar.value(s.turning);
+  ar.value(s.turn_sign);
+  ar.value(s.turn_speed);
+  ar.value(s.turn_torque_limit);
+  ar.value(s.turn_angle_goal);
+  ar.value(s.turn_start_angle);
+  ar.value(s.bit_integral);
+  ar.value(s.bit_torque);
+  ar.value(s.stall_time);
+  ar.value(s.stalled);
+  ar.value(s.turn_direction);
+  for (auto& c : s.components) {
+    bool threaded = c.thread.has_value();
+    ar.control(threaded);
+    if (threaded != c.thread.has_value()) throw ScenarioError("simulator snapshot of another cell");
+    if (c.thread) {
+      ar.value(c.thread->engaged);
+      ar.value(c.thread->friction);
+    }
+    ar.value(c.retained);
+    ar.value(c.retention_armed);
+  }
+}
+
+SimSnapshot SimulatedRobot::snapshot() const {
+  const Impl& s = *impl_;
+  SnapshotWriter writer;
+  transfer_state(writer, s);
+  // The cascade's memory, then the random generators in their standard text form (exact).
+  const JointCascade::State cascade = s.cascade.state();
+  for (const VectorX* v :
+       {&cascade.v_ff, &cascade.q_ref, &cascade.position_integral, &cascade.velocity_integral}) {
+    writer.vector(*v);
+  }
+  std::ostringstream random;
+  random << s.rng << ' ' << s.unit_normal << ' ' << s.unit_uniform;
+  writer.text(random.str());
+  return {writer.take()};
+}
+
+void SimulatedRobot::restore(const SimSnapshot& snapshot) {
+  Impl& s = *impl_;
+  JointCascade::State cascade = s.cascade.state();
+  std::string random;
+  const auto read = [&](bool apply) {
+    SnapshotReader reader(snapshot.bytes, apply);
+    transfer_state(reader, s);
+    for (VectorX* v :
+         {&cascade.v_ff, &cascade.q_ref, &cascade.position_integral, &cascade.velocity_integral}) {
+      reader.vector(*v);
+    }
+    reader.control_text(random);
+    reader.finish();
+  };
+  read(false);  // throws before anything changes
+  std::istringstream random_in(random);
+  std::mt19937_64 rng;
+  std::normal_distribution<double> unit_normal;
+  std::uniform_real_distribution<double> unit_uniform;
+  random_in >> rng >> unit_normal >> unit_uniform;
+  if (!random_in) throw ScenarioError("simulator snapshot with an unreadable random state");
+  read(true);
+  s.cascade.set_state(cascade);
+  s.rng = rng;
+  s.unit_normal = unit_normal;
+  s.unit_uniform = unit_uniform;
+
+  // mjData's derived quantities (poses, contacts) are those of the state before the last step,
+  // as mj_step leaves them: recompute them from it, then put the current state back.
+  const mjModel* m = s.model.get();
+  mjData* d = s.data.get();
+  if (!s.stepped) {
+    mj_forward(m, d);
+    return;
+  }
+  const double time = d->time;
+  const std::vector<double> qpos(d->qpos, d->qpos + m->nq), qvel(d->qvel, d->qvel + m->nv),
+      act(d->act, d->act + m->na), warmstart(d->qacc_warmstart, d->qacc_warmstart + m->nv);
+  d->time = s.before_step.time;
+  std::copy(s.before_step.qpos.begin(), s.before_step.qpos.end(), d->qpos);
+  std::copy(s.before_step.qvel.begin(), s.before_step.qvel.end(), d->qvel);
+  std::copy(s.before_step.act.begin(), s.before_step.act.end(), d->act);
+  std::copy(s.before_step.qacc_warmstart.begin(), s.before_step.qacc_warmstart.end(),
+            d->qacc_warmstart);
+  mj_forward(m, d);
+  d->time = time;
+  std::copy(qpos.begin(), qpos.end(), d->qpos);
+  std::copy(qvel.begin(), qvel.end(), d->qvel);
+  std::copy(act.begin(), act.end(), d->act);
+  std::copy(warmstart.begin(), warmstart.end(), d->qacc_warmstart);
 }
 
 }  // namespace maintbot::sim

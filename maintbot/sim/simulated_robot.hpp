@@ -53,10 +53,24 @@ struct SimConfig {
   std::uint64_t seed = 1;
   double velocity_bandwidth = 80.0;  // rad/s of the cascade's velocity loop
   double max_acceleration = 10.0;    // rad/s^2 ramp of commanded joint velocities
+  // The F/T sensor's own low-pass (first order, on every physics step; industrial sensors filter
+  // in their electronics at a few hundred Hz): rigid contacts in the simulation ring for a single
+  // step with impulses a real, compliant sensor never reports. 0 turns it off.
+  double force_torque_cutoff_hz = 150.0;
   SimFaults faults;
   std::optional<robot::VectorX> q_initial;  // default: the cell's home configuration
   // A tool already on the flange at t = 0 (initial condition, like a tool changed before).
   std::string initial_tool;
+};
+
+// Everything that evolves in a SimulatedRobot, serialized: MuJoCo's state (time, qpos, qvel, act,
+// ctrl, applied forces, the solver's warm start, and the state before the last step, from which
+// the kinematic quantities read between steps are recomputed), the model switches written at run
+// time (eq_active, eq_data, jnt_limited, dof_frictionloss), the tool, thread, weld and retention
+// logic, the joint cascade, the last sensor readings and the random generators. The fault
+// configuration is not in it: it is an input the robot is built with. Opaque outside `sim`.
+struct SimSnapshot {
+  std::string bytes;
 };
 
 class SimulatedRobot final : public robot::RobotInterface {
@@ -91,6 +105,11 @@ class SimulatedRobot final : public robot::RobotInterface {
   [[nodiscard]] double thread_travel_m(int component) const;  // axial slide out of the seat
   [[nodiscard]] double thread_turn_rad(int component) const;  // rotation about the thread axis
   [[nodiscard]] bool retained(int component) const;
+  // restore(snapshot()) on a robot built from the same cell and configuration continues bit for
+  // bit as the robot the snapshot was taken of (the execution journal resumes a run with it).
+  // Throws ScenarioError for a snapshot of another cell or format; the robot is then unchanged.
+  [[nodiscard]] SimSnapshot snapshot() const;
+  void restore(const SimSnapshot& snapshot);
   [[nodiscard]] const mjModel* model() const noexcept;
   [[nodiscard]] const mjData* data() const noexcept;
 

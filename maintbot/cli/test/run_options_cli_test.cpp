@@ -20,7 +20,7 @@ TEST(RunOptionsCli, MissingScrewVariantIsPerceivedAndLeftOutOfThePlan) {
   std::filesystem::remove_all(dir);
   std::ostringstream out, err;
   const int code = run_cli({"run", "valve", "--trials", "1", "--seed", "5", "--variant",
-                            "missing_screw", "--out", dir.string()},
+                            "missing_screw", "--path-planner", "rrt_connect", "--out", dir.string()},
                            out, err);
   EXPECT_TRUE(code == kSuccess || code == kTaskFailed) << err.str();
   std::ifstream in(dir / "report.json");
