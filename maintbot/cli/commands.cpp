@@ -208,6 +208,13 @@ int print_program(const model::Assembly& assembly, const planning::TaskPlan& tas
   return kSuccess;
 }
 
+// How `run` perceives and moves (issue 8), and the world it runs in.
+struct RunChoices {
+  std::string perception = "rendered";
+  std::string path_planner = "straight";
+  std::string variant = "none";
+};
+
 // Shape-checks, writes and prints a campaign's report; the exit code says whether every trial
 // succeeded.
 int report_campaign(const experiments::CampaignResult& campaign, const std::string& out_dir,
@@ -265,8 +272,8 @@ std::vector<std::vector<fs::path>> journal_paths(const std::string& path,
 
 int run_campaign_command(const std::string& target, int trials, std::uint64_t seed,
                          const std::string& profile, const std::string& out_dir,
-                         const std::string& journal_path, bool json, std::ostream& out,
-                         std::ostream& err) {
+                         const std::string& journal_path, bool json, const RunChoices& choices,
+                         std::ostream& out, std::ostream& err) {
   std::vector<fs::path> files;
   if (target == "all") {
     for (const char* name : {"peg_in_hole", "panel", "cooling_lubricant", "valve"}) {
@@ -281,6 +288,9 @@ int run_campaign_command(const std::string& target, int trials, std::uint64_t se
   options.profile = profile;
   options.seed = seed;
   options.trials = trials;
+  options.perception = experiments::parse_perception_mode(choices.perception);
+  options.transfers = experiments::parse_transfer_method(choices.path_planner);
+  options.variant = choices.variant == "none" ? "" : choices.variant;
   options.arm_mjcf = (fs::path(MAINTBOT_SOURCE_DIR) / "robots" / "lwa4p" / "lwa4p.xml").string();
   if (isatty(STDERR_FILENO)) {
     options.progress = [&err](int done, int total) {
@@ -361,6 +371,16 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ->check(CLI::IsMember({"paper", "fast"}));
   run->add_option("--out", out_dir, "folder for report.json and report.html");
   run->add_flag("--json", json, "print the report JSON on stdout");
+  RunChoices choices;
+  run->add_option("--perception", choices.perception,
+                  "rendered (depth frames, voxel map, ICP; default) or noise_model (truth + noise)")
+      ->check(CLI::IsMember({"rendered", "noise_model"}));
+  run->add_option("--path-planner", choices.path_planner,
+                  "transfers: straight (default), rrt_connect or global_search (A*)")
+      ->check(CLI::IsMember({"rrt_connect", "global_search", "straight"}));
+  run->add_option("--variant", choices.variant,
+                  "none, or missing_screw (a screw gone, the part it held turned 6 deg)")
+      ->check(CLI::IsMember({"none", "missing_screw"}));
   std::string journal_path;
   run->add_option("--journal", journal_path,
                   "execution journal (SQLite): the file for one trial, else a folder with "
@@ -411,7 +431,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     }
     if (run->parsed()) {
       return run_campaign_command(run_target, trials, seed, profile, out_dir, journal_path, json,
-                                  out, err);
+                                  choices, out, err);
     }
     if (resume->parsed()) return resume_command(resume_path, out_dir, json, out, err);
     if (plan->parsed()) {

@@ -11,12 +11,23 @@
 
 #include "maintbot/core/error.hpp"
 #include "maintbot/experiments/metrics.hpp"
+#include "maintbot/experiments/transfer_planner.hpp"
 #include "maintbot/experiments/sim_executor.hpp"
 #include "maintbot/model/assembly.hpp"
+#include "maintbot/perception/localization.hpp"
 #include "maintbot/planning/plan.hpp"
 #include "maintbot/skills/interpreter.hpp"
 
 namespace maintbot::experiments {
+
+// How the trial learns where things are: depth frames rendered from the wrist camera, a voxel
+// map and ICP against the CAD prior (the default), or the ground truth with Gaussian noise (the
+// stand-in used before perception existed; cheap, for tests of other stages).
+enum class PerceptionMode { kRendered, kNoiseModel };
+
+[[nodiscard]] std::string_view to_string(PerceptionMode mode);
+// "rendered" or "noise_model"; throws InputError otherwise.
+[[nodiscard]] PerceptionMode parse_perception_mode(std::string_view name);
 
 struct TrialOptions {
   std::string profile = "fast";
@@ -25,18 +36,38 @@ struct TrialOptions {
   std::string arm_mjcf;               // the arm's MJCF (robots/lwa4p/lwa4p.xml)
   double ft_noise = 0.3;              // N, σ per axis of the wrist F/T
   double pixel_noise = 0.5;           // px, σ of the point features
+  PerceptionMode perception = PerceptionMode::kRendered;
+  double depth_noise = 0.001;         // m, σ of the rendered depth (kRendered)
   double localization_noise = 0.001;  // m, σ per axis of the perceived work-piece position
-  double localization_angle_noise = 0.005;  // rad, σ of the perceived yaw
+  double localization_angle_noise = 0.005;  // rad, σ of the perceived yaw (both kNoiseModel)
+  // Transfers between places: planned on the voxel map (kRendered; known boxes only with the
+  // noise model) or straight joint-space lines.
+  TransferMethod transfers = TransferMethod::kStraight;
+  std::string variant;  // experiments::make_variant name; empty: the world is the prior's
+  // Boxes standing in the world that no model knows (the perceived map is all that sees them).
+  std::vector<KnownBox> obstacles;
+  bool execute = true;  // false: stop after perception and planning (the record says what)
   double position_tolerance = 0.002;  // m: a component is "back" within this of its place
   double angle_tolerance = 0.05;      // rad (axis direction only for cylinders)
   bool randomize = true;              // off: the world is exactly the CAD prior
 };
 
-// The world a trial runs in: drawn from its seed, or read back from a journal to rebuild it.
+// The world a trial runs in and what perception decided about it: drawn from its seed and
+// perceived, or read back from a journal to rebuild the trial without perceiving again.
 struct TrialWorld {
-  Pose X_WA_true = Pose::Identity();       // where the work piece really is
-  Pose X_WA_perceived = Pose::Identity();  // where localization puts it
+  Pose X_WA_true = Pose::Identity();  // where the work piece really is
+  // Where localization puts it: the noise model's draw, or where the perceived base puts the
+  // work piece (rendered; the prior's pose when the base was not found).
+  Pose X_WA_perceived = Pose::Identity();
+  // One per prior component: status and perceived pose, what the planner and the interpreter's
+  // world state are built from. Empty before a rendered survey has run.
+  std::vector<perception::Observation> observations;
+  // How perception went (method, frames, coverage, motion and compute times); the per-component
+  // errors against the simulator are left empty, the trial derives them.
+  PerceptionRecord perception;
 };
+// The true pose and, with the noise model, the perceived one and its observations; a rendered
+// trial perceives in run_trial (the survey needs the simulated cell).
 [[nodiscard]] TrialWorld draw_trial_world(const model::Assembly& prior,
                                           const TrialOptions& options);
 
@@ -57,6 +88,7 @@ struct TrialCheckpoint {
   std::string sim;  // sim::SimulatedRobot::snapshot() bytes
   SimExecutor::CarriedState executor;
   double sim_time_s = 0.0;
+  std::vector<PathQuery> paths;  // every transfer query so far, for the report
 };
 
 // The record keeper of a trial (the execution journal implements it). Every call returns only

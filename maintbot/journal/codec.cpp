@@ -116,18 +116,29 @@ experiments::SimExecutor::CarriedState executor_from_json(const json& j) {
 
 // Every field of TrialOptions is journaled: a resume rebuilds the trial from them. A field added
 // to the struct changes its size and stops the build here until it is added below.
-static_assert(sizeof(experiments::TrialOptions) == 136,
+static_assert(sizeof(experiments::TrialOptions) == 224,
               "TrialOptions changed: journal the new field in options_to_json/options_from_json");
 
 json options_to_json(const experiments::TrialOptions& o) {
+  json obstacles = json::array();
+  for (const experiments::KnownBox& b : o.obstacles) {
+    obstacles.push_back(
+        {{"X_WB", pose_to_json(b.X_WB)}, {"size", {b.size.x(), b.size.y(), b.size.z()}}});
+  }
   return {{"profile", o.profile},
           {"seed", o.seed},
           {"index", o.index},
           {"arm_mjcf", o.arm_mjcf},
           {"ft_noise", o.ft_noise},
           {"pixel_noise", o.pixel_noise},
+          {"perception", experiments::to_string(o.perception)},
+          {"depth_noise", o.depth_noise},
           {"localization_noise", o.localization_noise},
           {"localization_angle_noise", o.localization_angle_noise},
+          {"transfers", experiments::to_string(o.transfers)},
+          {"variant", o.variant},
+          {"obstacles", obstacles},
+          {"execute", o.execute},
           {"position_tolerance", o.position_tolerance},
           {"angle_tolerance", o.angle_tolerance},
           {"randomize", o.randomize}};
@@ -141,12 +152,107 @@ experiments::TrialOptions options_from_json(const json& j) {
   o.arm_mjcf = j.at("arm_mjcf").get<std::string>();
   o.ft_noise = j.at("ft_noise").get<double>();
   o.pixel_noise = j.at("pixel_noise").get<double>();
+  o.perception = experiments::parse_perception_mode(j.at("perception").get<std::string>());
+  o.depth_noise = j.at("depth_noise").get<double>();
   o.localization_noise = j.at("localization_noise").get<double>();
   o.localization_angle_noise = j.at("localization_angle_noise").get<double>();
+  o.transfers = experiments::parse_transfer_method(j.at("transfers").get<std::string>());
+  o.variant = j.at("variant").get<std::string>();
+  for (const json& b : j.at("obstacles")) {
+    experiments::KnownBox box;
+    box.X_WB = pose_from_json(b.at("X_WB"));
+    const json& size = b.at("size");
+    box.size =
+        Vector3(size.at(0).get<double>(), size.at(1).get<double>(), size.at(2).get<double>());
+    o.obstacles.push_back(box);
+  }
+  o.execute = j.at("execute").get<bool>();
   o.position_tolerance = j.at("position_tolerance").get<double>();
   o.angle_tolerance = j.at("angle_tolerance").get<double>();
   o.randomize = j.at("randomize").get<bool>();
   return o;
+}
+
+json observations_to_json(const std::vector<perception::Observation>& observations) {
+  json out = json::array();
+  for (const perception::Observation& o : observations) {
+    out.push_back({{"component", o.component},
+                   {"name", o.name},
+                   {"status", perception::to_string(o.status)},
+                   {"X_WC", pose_to_json(o.X_WC)},
+                   {"X_WC_prior", pose_to_json(o.X_WC_prior)},
+                   {"rms_m", o.rms_m},
+                   {"inlier_fraction", o.inlier_fraction},
+                   {"expected_samples", o.expected_samples},
+                   {"correspondences", o.correspondences},
+                   {"iterations", o.iterations}});
+  }
+  return out;
+}
+
+std::vector<perception::Observation> observations_from_json(const json& j) {
+  std::vector<perception::Observation> out;
+  for (const json& e : j) {
+    perception::Observation o;
+    o.component = e.at("component").get<std::size_t>();
+    o.name = e.at("name").get<std::string>();
+    o.status = enum_from_string(e.at("status").get<std::string>(),
+                                perception::ComponentStatus::kUnobserved);
+    o.X_WC = pose_from_json(e.at("X_WC"));
+    o.X_WC_prior = pose_from_json(e.at("X_WC_prior"));
+    o.rms_m = e.at("rms_m").get<double>();
+    o.inlier_fraction = e.at("inlier_fraction").get<double>();
+    o.expected_samples = e.at("expected_samples").get<std::size_t>();
+    o.correspondences = e.at("correspondences").get<std::size_t>();
+    o.iterations = e.at("iterations").get<int>();
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+json perception_to_json(const experiments::PerceptionRecord& r) {
+  return {{"method", r.method},         {"frames", r.frames},
+          {"coverage", r.coverage},     {"motion_time_s", r.motion_time_s},
+          {"compute_ms", r.compute_ms}, {"localization_ms", r.localization_ms}};
+}
+
+experiments::PerceptionRecord perception_from_json(const json& j) {
+  experiments::PerceptionRecord r;
+  r.method = j.at("method").get<std::string>();
+  r.frames = j.at("frames").get<int>();
+  r.coverage = j.at("coverage").get<double>();
+  r.motion_time_s = j.at("motion_time_s").get<double>();
+  r.compute_ms = j.at("compute_ms").get<double>();
+  r.localization_ms = j.at("localization_ms").get<double>();
+  return r;
+}
+
+json paths_to_json(const std::vector<experiments::PathQuery>& queries) {
+  json out = json::array();
+  for (const experiments::PathQuery& q : queries) {
+    out.push_back({{"method", q.method},
+                   {"success", q.success},
+                   {"reason", q.reason},
+                   {"planning_time_ms", q.planning_time_ms},
+                   {"collision_checks", q.collision_checks},
+                   {"duration_s", q.duration_s}});
+  }
+  return out;
+}
+
+std::vector<experiments::PathQuery> paths_from_json(const json& j) {
+  std::vector<experiments::PathQuery> out;
+  for (const json& e : j) {
+    experiments::PathQuery q;
+    q.method = e.at("method").get<std::string>();
+    q.success = e.at("success").get<bool>();
+    q.reason = e.at("reason").get<std::string>();
+    q.planning_time_ms = e.at("planning_time_ms").get<double>();
+    q.collision_checks = e.at("collision_checks").get<std::size_t>();
+    q.duration_s = e.at("duration_s").get<double>();
+    out.push_back(std::move(q));
+  }
+  return out;
 }
 
 json plan_to_json(const planning::Plan& plan, const model::Assembly& assembly) {

@@ -36,6 +36,19 @@ namespace maintbot::journal {
 [[nodiscard]] nlohmann::json options_to_json(const experiments::TrialOptions& o);
 [[nodiscard]] experiments::TrialOptions options_from_json(const nlohmann::json& j);
 
+// What perception decided (one observation per prior component) and how it went (the record
+// without its per-component errors, which a resume derives again): the run header's, so that a
+// resume rebuilds the trial without perceiving again.
+[[nodiscard]] nlohmann::json observations_to_json(
+    const std::vector<perception::Observation>& observations);
+[[nodiscard]] std::vector<perception::Observation> observations_from_json(const nlohmann::json& j);
+[[nodiscard]] nlohmann::json perception_to_json(const experiments::PerceptionRecord& r);
+[[nodiscard]] experiments::PerceptionRecord perception_from_json(const nlohmann::json& j);
+
+// The transfer path queries so far (a primitive's checkpoint).
+[[nodiscard]] nlohmann::json paths_to_json(const std::vector<experiments::PathQuery>& queries);
+[[nodiscard]] std::vector<experiments::PathQuery> paths_from_json(const nlohmann::json& j);
+
 // Written only: a resume plans again and compares.
 [[nodiscard]] nlohmann::json plan_to_json(const planning::Plan& plan,
                                           const model::Assembly& assembly);

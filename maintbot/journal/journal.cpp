@@ -41,6 +41,8 @@ CREATE TABLE run (
   options TEXT NOT NULL,
   X_WA_true TEXT NOT NULL,
   X_WA_perceived TEXT NOT NULL,
+  observations TEXT NOT NULL,
+  perception TEXT NOT NULL,
   plan TEXT NOT NULL,
   planning_time_ms REAL NOT NULL,
   started_at TEXT NOT NULL,
@@ -73,7 +75,8 @@ CREATE TABLE primitive (
   world TEXT,
   executor TEXT,
   sim_time REAL,
-  sim_snapshot BLOB);
+  sim_snapshot BLOB,
+  paths TEXT);
 CREATE TABLE resumption (
   seq INTEGER PRIMARY KEY AUTOINCREMENT,
   resumed_at TEXT NOT NULL,
@@ -258,7 +261,8 @@ ResumePoint Journal::read(const fs::path& path) {
     }
     Statement run(db,
                   "SELECT scenario, fingerprint, campaign_seed, trials_per_scenario, options, "
-                  "X_WA_true, X_WA_perceived, planning_time_ms, finished_at, success FROM run");
+                  "X_WA_true, X_WA_perceived, planning_time_ms, finished_at, success, observations, "
+                  "perception FROM run");
     if (!run.step()) {
       throw JournalError(path,
                          "no run header: the run was stopped before it started; run it again");
@@ -275,6 +279,8 @@ ResumePoint Journal::read(const fs::path& path) {
     point.resume.world.X_WA_true = pose_from_json(json::parse(run.text(5)));
     point.resume.world.X_WA_perceived = pose_from_json(json::parse(run.text(6)));
     point.resume.planning_time_ms = run.real(7);
+    point.resume.world.observations = observations_from_json(json::parse(run.text(10)));
+    point.resume.world.perception = perception_from_json(json::parse(run.text(11)));
     const std::string recorded = run.text(1);
     const std::string now = fingerprint({point.context.scenario, point.options.arm_mjcf});
     if (recorded != now) {
@@ -285,7 +291,7 @@ ResumePoint Journal::read(const fs::path& path) {
     }
     Statement rows(db,
                    "SELECT ap_index, stage, name, kind, component_index, mp_index, X_WG, result, "
-                   "executor, sim_time, sim_snapshot FROM primitive WHERE t_end IS NOT NULL "
+                   "executor, sim_time, sim_snapshot, paths FROM primitive WHERE t_end IS NOT NULL "
                    "ORDER BY seq");
     while (rows.step()) {
       if (rows.integer(0) != static_cast<std::int64_t>(point.resume.done.size())) {
@@ -306,6 +312,7 @@ ResumePoint Journal::read(const fs::path& path) {
       point.resume.checkpoint.executor = executor_from_json(json::parse(rows.text(8)));
       point.resume.checkpoint.sim_time_s = rows.real(9);
       point.resume.checkpoint.sim = rows.text(10);
+      point.resume.checkpoint.paths = paths_from_json(json::parse(rows.text(11)));
     }
     Statement open(db,
                    "SELECT ap_index, name, mp_index, stage FROM primitive WHERE t_end IS NULL AND "
@@ -358,8 +365,9 @@ void Journal::begin(const experiments::TrialStart& start) {
   s.transaction("the run header", [&] {
     Statement q(s.db,
                 "INSERT INTO run (id, scenario, fingerprint, campaign_seed, trials_per_scenario, "
-                "seed, profile, trial_index, options, X_WA_true, X_WA_perceived, plan, "
-                "planning_time_ms, started_at) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                "seed, profile, trial_index, options, X_WA_true, X_WA_perceived, observations, "
+                "perception, plan, planning_time_ms, started_at) VALUES (1, ?, ?, ?, ?, ?, ?, ?, "
+                "?, ?, ?, ?, ?, ?, ?, ?)");
     q.bind(1, s.context.scenario.string())
         .bind(2, fingerprint({s.context.scenario, start.options.arm_mjcf}))
         .bind(3, static_cast<std::int64_t>(s.context.campaign_seed))
@@ -370,9 +378,11 @@ void Journal::begin(const experiments::TrialStart& start) {
         .bind(8, options_to_json(start.options).dump())
         .bind(9, pose_to_json(start.world.X_WA_true).dump())
         .bind(10, pose_to_json(start.world.X_WA_perceived).dump())
-        .bind(11, plan)
-        .bind(12, start.planning_time_ms)
-        .bind(13, now_utc())
+        .bind(11, observations_to_json(start.world.observations).dump())
+        .bind(12, perception_to_json(start.world.perception).dump())
+        .bind(13, plan)
+        .bind(14, start.planning_time_ms)
+        .bind(15, now_utc())
         .run();
   });
 }
@@ -413,8 +423,8 @@ void Journal::primitive_ended(experiments::TrialStage, const skills::ApRecord& r
   s.transaction("a primitive's end", [&] {
     Statement q(s.db,
                 "UPDATE primitive SET t_end = ?, ended_at = ?, outcome = ?, signal = ?, cause = ?, "
-                "detail = ?, result = ?, world = ?, executor = ?, sim_time = ?, sim_snapshot = ? "
-                "WHERE seq = ?");
+                "detail = ?, result = ?, world = ?, executor = ?, sim_time = ?, sim_snapshot = ?, "
+                "paths = ? WHERE seq = ?");
     q.bind(1, record.t_end)
         .bind(2, now_utc())
         .bind(3, skills::to_string(record.result.outcome))
@@ -426,7 +436,8 @@ void Journal::primitive_ended(experiments::TrialStage, const skills::ApRecord& r
         .bind(9, executor_to_json(checkpoint.executor).dump())
         .bind(10, checkpoint.sim_time_s)
         .bind_blob(11, checkpoint.sim)
-        .bind(12, s.current_row)
+        .bind(12, paths_to_json(checkpoint.paths).dump())
+        .bind(13, s.current_row)
         .run();
   });
   ++s.next_index;

@@ -20,7 +20,9 @@
 namespace maintbot::journal {
 
 inline constexpr std::string_view kFormat = "maintbot-journal";
-inline constexpr int kSchemaVersion = 1;
+// 2: the run header carries perception's observations and record, a primitive's end the
+// transfer path queries so far.
+inline constexpr int kSchemaVersion = 2;
 
 // A journal that cannot be created, read or continued. The message names the file and why.
 class JournalError : public ScenarioError {

@@ -1,6 +1,7 @@
 #include "maintbot/motion/path_planner.hpp"
 
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <queue>
 
@@ -61,6 +63,40 @@ void configure_ompl_once(std::uint64_t seed) {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // OMPL's info goes to stdout otherwise
     ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
   });
+}
+
+// OMPL's generators draw their seeds from one process-wide sequence: a query's path would depend
+// on every query the process made before it (on other threads too), and a resumed trial would not
+// move as the run it continues. The sampler and the simplifier of a query are seeded by the query.
+class SeededSampler final : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed)
+      : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+class SeededSimplifier final : public og::PathSimplifier {
+ public:
+  SeededSimplifier(ob::SpaceInformationPtr si, const ob::GoalPtr& goal, std::uint_fast32_t seed)
+      : og::PathSimplifier(std::move(si), goal) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+// FNV-1a over the planner's seed and the bits of the query's end points.
+std::uint_fast32_t query_seed(std::uint64_t seed, const robot::VectorX& a,
+                              const robot::VectorX& b) {
+  std::uint64_t h = 14695981039346656037ull;
+  const auto mix = [&](const void* data, std::size_t n) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+  };
+  mix(&seed, sizeof seed);
+  mix(a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
+  mix(b.data(), sizeof(double) * static_cast<std::size_t>(b.size()));
+  const auto folded = static_cast<std::uint32_t>(h ^ (h >> 32));
+  return folded == 0 ? 1u : folded;  // OMPL takes 0 as "no seed"
 }
 
 // Greedy shortcut: from each kept waypoint jump to the farthest later one reachable in a
@@ -188,6 +224,10 @@ PathResult PathPlanner::plan_sampling(const robot::VectorX& q_start,
     bounds.setHigh(static_cast<unsigned>(i), limits.upper[i]);
   }
   space->setBounds(bounds);
+  const std::uint_fast32_t seed = query_seed(options_.seed, q_start, q_goal);
+  space->setStateSamplerAllocator([seed](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+    return std::make_shared<SeededSampler>(s, seed);
+  });
   og::SimpleSetup setup(space);
   robot::VectorX q(dof);
   setup.setStateValidityChecker([&, dof](const ob::State* state) {
@@ -216,6 +256,8 @@ PathResult PathPlanner::plan_sampling(const robot::VectorX& q_start,
                     " s (" + status.asString() + ")";
     return failed;
   }
+  setup.getPathSimplifier() = std::make_shared<SeededSimplifier>(
+      setup.getSpaceInformation(), setup.getProblemDefinition()->getGoal(), seed + 1);
   setup.simplifySolution();
   std::vector<robot::VectorX> waypoints;
   for (const ob::State* state : setup.getSolutionPath().getStates()) {

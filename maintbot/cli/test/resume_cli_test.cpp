@@ -98,6 +98,12 @@ json task_report(const fs::path& dir) {
     for (json& trial : scenario["trials"]) {
       trial.erase("wall_time_s");
       trial.erase("planning_time_ms");
+      // The live queries' planning times (those before the kill are the killed process's).
+      trial["paths"].erase("t_plan_ms");
+      trial["paths"].erase("query_ms");
+      // Perception's compute times are the first process's (the resume does not localize).
+      trial["perception"].erase("compute_ms");
+      trial["perception"].erase("localization_ms");
     }
   }
   return report;

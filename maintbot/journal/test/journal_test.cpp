@@ -91,10 +91,18 @@ TEST(JournalCodec, ResultsPosesOptionsAndExecutorStateRoundTripToTheBit) {
   o.index = 7;
   o.ft_noise = 1.0 / 3.0;
   o.randomize = false;
+  o.perception = experiments::PerceptionMode::kNoiseModel;
+  o.transfers = experiments::TransferMethod::kGlobalSearch;
+  o.variant = "missing_screw";
+  o.obstacles.push_back({awkward_pose(rng), Vector3(0.1, 1.0 / 3.0, 0.7)});
+  o.execute = false;
   const experiments::TrialOptions ob =
       options_from_json(nlohmann::json::parse(options_to_json(o).dump()));
   EXPECT_EQ(options_to_json(ob), options_to_json(o));
   EXPECT_EQ(ob.seed, o.seed);
+  EXPECT_EQ(ob.transfers, o.transfers);
+  ASSERT_EQ(ob.obstacles.size(), 1u);
+  EXPECT_TRUE(bit_equal(ob.obstacles[0].X_WB, o.obstacles[0].X_WB));
 
   experiments::SimExecutor::CarriedState s{2.0 * M_PI / 12.0, 1.0 / 7.0, true,
                                            Wrench::Constant(0.1 + 0.2), 10};
@@ -122,7 +130,19 @@ Written write_run(const fs::path& path, const model::Assembly& prior, int ended,
   options.seed = 3;
   options.arm_mjcf = kArm.string();
   Written w;
-  w.world = {awkward_pose(rng), awkward_pose(rng)};
+  w.world.X_WA_true = awkward_pose(rng);
+  w.world.X_WA_perceived = awkward_pose(rng);
+  perception::Observation o;
+  o.component = 1;
+  o.name = prior.component(1).name;
+  o.status = perception::ComponentStatus::kDisplaced;
+  o.X_WC = awkward_pose(rng);
+  o.X_WC_prior = awkward_pose(rng);
+  o.rms_m = 1.0 / 3.0;
+  w.world.observations.push_back(o);
+  w.world.perception.method = "rendered";
+  w.world.perception.frames = 7;
+  w.world.perception.coverage = 0.1 + 0.2;
   const planning::Plan plan{planning::PlanSense::kDisassembly, {planning::PlanStep{}}};
   journal->begin({options, w.world, plan, 0.25});
   w.world_state = skills::WorldState::nominal(prior, awkward_pose(rng));
@@ -148,7 +168,12 @@ Written write_run(const fs::path& path, const model::Assembly& prior, int ended,
     for (char& c : snapshot) c = static_cast<char>(rng() & 0xff);
     w.last_snapshot = snapshot;
     journal->primitive_ended(stage, record, w.world_state,
-                             {snapshot, {0.5, 0.25, k % 2 == 0, Wrench::Constant(k), k}, 2.0 * k});
+                             {snapshot,
+                              {0.5, 0.25, k % 2 == 0, Wrench::Constant(k), k},
+                              2.0 * k,
+                              std::vector<experiments::PathQuery>(
+                                  static_cast<std::size_t>(k),
+                                  {"rrt_connect", true, "", 1.0 / 3.0, 40, 2.5})});
   }
   return w;
 }
@@ -173,6 +198,20 @@ TEST_F(JournalTest, WrittenRunReadsBackAsItsResumePoint) {
   EXPECT_TRUE(bit_equal(point.resume.world.X_WA_true, w.world.X_WA_true));
   EXPECT_TRUE(bit_equal(point.resume.world.X_WA_perceived, w.world.X_WA_perceived));
   EXPECT_EQ(point.resume.planning_time_ms, 0.25);
+  ASSERT_EQ(point.resume.world.observations.size(), 1u);
+  const perception::Observation& ob = point.resume.world.observations[0];
+  EXPECT_EQ(ob.component, 1u);
+  EXPECT_EQ(ob.name, prior.component(1).name);
+  EXPECT_EQ(ob.status, perception::ComponentStatus::kDisplaced);
+  EXPECT_TRUE(bit_equal(ob.X_WC, w.world.observations[0].X_WC));
+  EXPECT_TRUE(bit_equal(ob.X_WC_prior, w.world.observations[0].X_WC_prior));
+  EXPECT_EQ(ob.rms_m, 1.0 / 3.0);
+  EXPECT_EQ(point.resume.world.perception.method, "rendered");
+  EXPECT_EQ(point.resume.world.perception.frames, 7);
+  EXPECT_EQ(point.resume.world.perception.coverage, 0.1 + 0.2);
+  ASSERT_EQ(point.resume.checkpoint.paths.size(), 2u);  // those of the last ended primitive
+  EXPECT_EQ(point.resume.checkpoint.paths[1].planning_time_ms, 1.0 / 3.0);
+  EXPECT_EQ(point.resume.checkpoint.paths[1].collision_checks, 40u);
   ASSERT_EQ(point.resume.done.size(), 3u);
   EXPECT_EQ(point.resume.done[0].name, "getTool");
   EXPECT_EQ(point.resume.done[0].kind, skills::ApKind::kGetTool);
@@ -249,8 +288,8 @@ TEST_F(JournalTest, BadJournalsAreRefusedNamingTheFileAndWhy) {
   const fs::path future = dir_ / "future.sqlite";
   (void)write_run(future, prior, 1, false);
   internal::Database(future, internal::Database::Mode::kReadWrite)
-      .exec("UPDATE meta SET value = '2' WHERE key = 'schema_version';");
-  EXPECT_THAT(refusal(future), HasSubstr("schema version 2, this maintbot reads version 1"));
+      .exec("UPDATE meta SET value = '3' WHERE key = 'schema_version';");
+  EXPECT_THAT(refusal(future), HasSubstr("schema version 3, this maintbot reads version 2"));
 
   const fs::path headless = dir_ / "headless.sqlite";
   (void)Journal::create(headless, {kScenario, 1, 1}, prior);
