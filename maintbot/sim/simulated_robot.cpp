@@ -139,8 +139,6 @@ struct SimulatedRobot::Impl {
   VectorX q, qd, tau, qd_command;
   int flange_body = -1, flange_site = -1, link6_body = -1, camera = -1;
   int ft_site = -1;
-  // Scratch for mechanical_load() (sized once per model; no allocation once warm).
-  std::vector<mjtNum> efc_select, qfrc_weld;
 
   // Cell.
   std::vector<std::string> names;
@@ -387,33 +385,34 @@ struct SimulatedRobot::Impl {
       f_W += f;
       tau_W += (Vector3(c.pos[0], c.pos[1], c.pos[2]) - p_site).cross(f);
     }
-    // The mount weld, if a tool is on.
+    // The mount weld, if a tool is on: J^T f of its rows on the tool's free joint is the wrench
+    // the weld applies on the tool, about the tool body's origin (linear dofs in the world frame,
+    // angular ones in the body frame). The flange takes the opposite, on the same line of action:
+    // exact, with no inversion of the arm's Jacobian (which fails near a wrist singularity). Only
+    // the weld's rows and the tool's six columns are read.
     if (mounted >= 0) {
-      const int eq = tools[static_cast<std::size_t>(mounted)].eq_mount;
-      efc_select.assign(static_cast<std::size_t>(data->nefc), 0.0);
-      bool any = false;
+      const Tool& tool = tools[static_cast<std::size_t>(mounted)];
+      const int dof = m->jnt_dofadr[m->body_jntadr[tool.body]];
+      const bool sparse = mj_isSparse(m) != 0;
+      Vector6 g = Vector6::Zero();
       for (int r = 0; r < data->nefc; ++r) {
-        if (data->efc_type[r] == mjCNSTR_EQUALITY && data->efc_id[r] == eq) {
-          efc_select[static_cast<std::size_t>(r)] = data->efc_force[r];
-          any = true;
+        if (data->efc_type[r] != mjCNSTR_EQUALITY || data->efc_id[r] != tool.eq_mount) continue;
+        const double f = data->efc_force[r];
+        if (sparse) {
+          const int begin = data->efc_J_rowadr[r];
+          for (int k = begin; k < begin + data->efc_J_rownnz[r]; ++k) {
+            const int col = data->efc_J_colind[k];
+            if (col >= dof && col < dof + 6) g[col - dof] += data->efc_J[k] * f;
+          }
+        } else {
+          for (int k = 0; k < 6; ++k) g[k] += data->efc_J[r * m->nv + dof + k] * f;
         }
       }
-      if (any) {
-        // J^T f of the weld rows; on the tool's free joint it is the wrench the weld applies on
-        // the tool, about the tool body's origin (linear dofs in the world frame, angular ones in
-        // the body frame). The flange takes the opposite, on the same line of action: exact, with
-        // no inversion of the arm's Jacobian (which fails near a wrist singularity).
-        qfrc_weld.assign(static_cast<std::size_t>(m->nv), 0.0);
-        mj_mulJacTVec(m, data.get(), qfrc_weld.data(), efc_select.data());
-        const Tool& tool = tools[static_cast<std::size_t>(mounted)];
-        const int dof = m->jnt_dofadr[m->body_jntadr[tool.body]];
-        const Pose X_WB = body_pose(tool.body);
-        const auto g = [&](int k) { return qfrc_weld[static_cast<std::size_t>(dof + k)]; };
-        const Vector3 f_on_tool(g(0), g(1), g(2));
-        const Vector3 tau_on_tool = X_WB.linear() * Vector3(g(3), g(4), g(5));
-        f_W -= f_on_tool;
-        tau_W -= tau_on_tool + (X_WB.translation() - p_site).cross(f_on_tool);
-      }
+      const Pose X_WB = body_pose(tool.body);
+      const Vector3 f_on_tool = g.head<3>();
+      const Vector3 tau_on_tool = X_WB.linear() * g.tail<3>();
+      f_W -= f_on_tool;
+      tau_W -= tau_on_tool + (X_WB.translation() - p_site).cross(f_on_tool);
     }
     Eigen::Matrix3d R_WS;
     for (int r = 0; r < 3; ++r) {
