@@ -115,7 +115,9 @@ int env_int(const char* name, int fallback) {
 }
 
 TEST(ResumeCli, RunKilledAtRandomPointsAndResumedEndsAsTheUninterruptedRun) {
-  const fs::path dir = fs::temp_directory_path() / "maintbot_resume_cli_test";
+  // One folder per test process: two builds running this test at once must not share journals.
+  const fs::path dir =
+      fs::temp_directory_path() / ("maintbot_resume_cli_test." + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   // peg_in_hole seed 3 gets through the disassembly and into the assembly (24 primitives).
@@ -194,10 +196,12 @@ TEST(ResumeCli, RunKilledAtRandomPointsAndResumedEndsAsTheUninterruptedRun) {
     EXPECT_EQ(resumed.primitives_ended, reference.primitives_ended);
     EXPECT_TRUE(resumed.world == reference.world) << "the interpreter's final world state";
   }
+  if (!::testing::Test::HasFailure()) fs::remove_all(dir);  // kept for a look when it failed
 }
 
 TEST(ResumeCli, BadJournalsExitTwoNamingTheFile) {
-  const fs::path dir = fs::temp_directory_path() / "maintbot_resume_cli_bad";
+  const fs::path dir =
+      fs::temp_directory_path() / ("maintbot_resume_cli_bad." + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ostringstream out, err;
@@ -210,6 +214,7 @@ TEST(ResumeCli, BadJournalsExitTwoNamingTheFile) {
   EXPECT_EQ(run_cli({"resume", text.string()}, out, err), kBadInput);
   EXPECT_THAT(err.str(), ::testing::HasSubstr("not a maintbot journal"));
   EXPECT_TRUE(out.str().empty());
+  if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 
 }  // namespace
