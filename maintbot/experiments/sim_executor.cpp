@@ -394,9 +394,9 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
   } else {
     servo_.clear();
     if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component) {
-      // Desired features: the markers seen from the pre-pose with the real camera mount; the
-      // servoed component's first, then those of every other component in place (their CAD
-      // poses relative to it hold), so the servo keeps three points when the tool hides some.
+      // Desired features: the markers seen from the pre-pose with the real camera mount, each at
+      // its component's believed pose; the servoed component's first, then those of every other
+      // component in place, so the servo keeps three points when the tool hides some.
       const Pose X_CamW = (hm.X_WG * X_TC).inverse();
       const auto add = [&](std::size_t c) {
         const std::vector<Vector3>& markers = assembly_.component(c).markers_C;

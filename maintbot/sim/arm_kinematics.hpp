@@ -17,8 +17,6 @@ inline constexpr std::array<const char*, 6> kArmActuators{"a1", "a2", "a3", "a4"
 inline constexpr const char* kFlangeBody = "flange";
 inline constexpr const char* kFlangeSite = "flange_site";  // the flange face: frame F
 inline constexpr const char* kForceTorqueSite = "ft";
-inline constexpr const char* kForceSensor = "ft_force";
-inline constexpr const char* kTorqueSensor = "ft_torque";
 inline constexpr const char* kWristCamera = "wrist_camera";
 
 // The chain of the arm joints in `m`. Joint frames are taken from the bodies at qpos0 (the arm

@@ -358,8 +358,8 @@ struct SimulatedRobot::Impl {
     const mjModel* m = model.get();
     Vector3 f_W = Vector3::Zero();
     Vector3 tau_W = Vector3::Zero();
-    const Vector3 p_site(data->site_xpos[3 * ft_site], data->site_xpos[3 * ft_site + 1],
-                         data->site_xpos[3 * ft_site + 2]);
+    const Pose X_WS = site_pose(ft_site);
+    const Vector3& p_site = X_WS.translation();
     // The flange's weight at its centre of mass.
     const Vector3 p_com(data->xipos[3 * flange_body], data->xipos[3 * flange_body + 1],
                         data->xipos[3 * flange_body + 2]);
@@ -414,13 +414,9 @@ struct SimulatedRobot::Impl {
       f_W -= f_on_tool;
       tau_W -= tau_on_tool + (X_WB.translation() - p_site).cross(f_on_tool);
     }
-    Eigen::Matrix3d R_WS;
-    for (int r = 0; r < 3; ++r) {
-      for (int k = 0; k < 3; ++k) R_WS(r, k) = data->site_xmat[9 * ft_site + 3 * r + k];
-    }
     // The flange's loads are what the tool side applies on the sensor.
     Wrench F;
-    F << R_WS.transpose() * f_W, R_WS.transpose() * tau_W;
+    F << X_WS.linear().transpose() * f_W, X_WS.linear().transpose() * tau_W;
     return F;
   }
 
@@ -573,14 +569,17 @@ struct SimulatedRobot::Impl {
     }
   }
 
+  // `c` is the screw on the mounted screwdriver's bit.
+  [[nodiscard]] bool on_bit(const Component& c) const noexcept {
+    return mounted >= 0 && held >= 0 &&
+           tools[static_cast<std::size_t>(mounted)].layout.type == ToolType::kScrewdriver &&
+           &components[static_cast<std::size_t>(held)] == &c;
+  }
+
   // A screw on the bit catches its thread only while the bit turns it in (otherwise the bit's
   // push would press a screw that just ran out back into its first turn).
   [[nodiscard]] bool kept_out_by_bit(const Component& c) const noexcept {
-    const bool on_bit = mounted >= 0 && held >= 0 &&
-                        tools[static_cast<std::size_t>(mounted)].layout.type ==
-                            ToolType::kScrewdriver &&
-                        &components[static_cast<std::size_t>(held)] == &c;
-    return on_bit && !(turning && turn_direction == robot::TurnDirection::kTighten);
+    return on_bit(c) && !(turning && turn_direction == robot::TurnDirection::kTighten);
   }
 
   void update_threads() noexcept {
@@ -603,12 +602,8 @@ struct SimulatedRobot::Impl {
         set_thread(t, true);
       }
       // A screw on the bit changes how the bit holds it when its thread lets go or catches.
-      if (t.engaged != was_engaged && mounted >= 0 && held >= 0 &&
-          &components[static_cast<std::size_t>(held)] == &c) {
-        Tool& tool = tools[static_cast<std::size_t>(mounted)];
-        if (tool.layout.type == ToolType::kScrewdriver) {
-          couple_bit(tool, static_cast<std::size_t>(held));
-        }
+      if (t.engaged != was_engaged && on_bit(c)) {
+        couple_bit(tools[static_cast<std::size_t>(mounted)], static_cast<std::size_t>(held));
       }
     }
   }

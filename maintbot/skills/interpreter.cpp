@@ -780,8 +780,9 @@ std::optional<std::size_t> Interpreter::servo_target(std::size_t component,
   std::optional<std::size_t> best;
   double best_span = 0.0;
   const auto consider = [&](std::size_t c) {
-    if (span(c) > best_span) {
-      best_span = span(c);
+    const double widest = span(c);
+    if (widest > best_span) {
+      best_span = widest;
       best = c;
     }
   };
