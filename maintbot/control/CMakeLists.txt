@@ -8,5 +8,6 @@ maintbot_module(control
     differential_ik.cpp
     safety_filter.cpp
     switching_controller.cpp
+    safety_monitor.cpp
   DEPS maintbot::core)
 maintbot_module_tests(control)

@@ -14,8 +14,10 @@
 #include "maintbot/control/differential_ik.hpp"
 #include "maintbot/control/ibvs_controller.hpp"
 #include "maintbot/control/safety_filter.hpp"
+#include "maintbot/control/safety_monitor.hpp"
 #include "maintbot/control/switching_controller.hpp"
 #include "maintbot/control/test/arm_kinematics.hpp"
+#include "maintbot/control/wrench_spike_filter.hpp"
 
 extern "C" {
 void* __libc_malloc(std::size_t size);
@@ -192,6 +194,28 @@ TEST(Realtime, ComponentUpdatesNeverAllocate) {
     (void)safety.limit_joint_velocity(q, qd);
   }
   EXPECT_EQ(guard.count(), 0);
+}
+
+// The monitor runs in every simulated step and the spike filter in every F/T read: neither may
+// allocate.
+TEST(Realtime, SafetyMonitorCheckAndSpikeFilterNeverAllocate) {
+  SafetyMonitor monitor;
+  monitor.configure(SafetyMonitorLimits{});
+  WrenchSpikeFilter filter;
+  SafetySample s;
+  AllocationGuard guard;
+  for (int k = 0; k < 1000; ++k) {
+    s.t = 0.001 * k;
+    s.contact_force = k % 100 == 0 ? 120.0 : 10.0;
+    s.data_age = k % 300 == 0 ? 0.1 : 0.0;
+    s.qd_cmd[0] = k % 200 == 0 ? 3.0 : 0.1;  // above the 2 rad/s limit now and then
+    (void)monitor.check(s);
+    Wrench F = Wrench::Constant(k % 50 == 0 ? 150.0 : 1.0);
+    filter.add(s.t, F);
+  }
+  EXPECT_EQ(guard.count(), 0);
+  EXPECT_GT(monitor.report().total_violations(), 0);  // the stream did breach
+  EXPECT_GT(filter.spikes(), 0);
 }
 
 }  // namespace
