@@ -128,6 +128,9 @@ class RobotInterface {
   // F/T sensor, expressed in the sensor frame S about its origin: a hanging tool of mass m pulls
   // with m g along gravity. Raw sensor values (bias and noise included); tare above this layer.
   [[nodiscard]] virtual Wrench wrist_wrench() const noexcept = 0;
+  // When the wrench returned by wrist_wrench() was sampled (robot clock); the watchdog compares it
+  // with time_s(). A robot whose sensor is sampled every step may keep the default.
+  [[nodiscard]] virtual double wrist_wrench_time_s() const noexcept { return time_s(); }
   // Latest point-feature frame; false if none has arrived yet.
   virtual bool read_camera(CameraFrame& out) const = 0;
   // Renders an RGB-D image now (slow: for perception, not in control loops); nullopt when the

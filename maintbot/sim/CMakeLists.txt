@@ -3,8 +3,8 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 
 maintbot_module(sim
   SOURCES mujoco_support.cpp arm_kinematics.cpp joint_cascade.cpp cell.cpp simulated_robot.cpp
-          rgbd_renderer.cpp
-  DEPS maintbot::robot maintbot::model mujoco::mujoco
+          rgbd_renderer.cpp fault_injection.cpp
+  DEPS maintbot::robot maintbot::model maintbot::control mujoco::mujoco
   PRIVATE_DEPS OpenGL::EGL fmt::fmt spdlog::spdlog)
 target_compile_definitions(maintbot_sim PRIVATE MAINTBOT_REPO_DIR="${PROJECT_SOURCE_DIR}")
 maintbot_module_tests(sim)

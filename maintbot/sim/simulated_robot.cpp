@@ -975,6 +975,18 @@ void SimulatedRobot::step() {
   s.update_camera();
 }
 
+double SimulatedRobot::contact_force_n() const noexcept {
+  const Impl& s = *impl_;
+  const mjModel* m = s.model.get();
+  double mass = m->body_mass[s.flange_body];
+  if (s.mounted >= 0)
+    mass += m->body_subtreemass[s.tools[static_cast<std::size_t>(s.mounted)].body];
+  if (s.held >= 0) mass += m->body_mass[s.components[static_cast<std::size_t>(s.held)].body];
+  const Vector3 g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
+  const Vector3 f_W = s.site_pose(s.ft_site).linear() * s.filtered_wrench.head<3>();
+  return (f_W - mass * g).norm();
+}
+
 void SimulatedRobot::set_faults(const SimFaults& faults) {
   impl_->config.faults = faults;
   impl_->apply_faults();

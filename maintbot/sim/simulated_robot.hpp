@@ -105,6 +105,10 @@ class SimulatedRobot final : public robot::RobotInterface {
   [[nodiscard]] double thread_travel_m(int component) const;  // axial slide out of the seat
   [[nodiscard]] double thread_turn_rad(int component) const;  // rotation about the thread axis
   [[nodiscard]] bool retained(int component) const;
+  // |f| of the contact on the tool side, ground truth for the safety monitor: the F/T's low-passed
+  // mechanical load before noise, bias and spikes, less the static weight of the flange, the
+  // mounted tool and the held part (N, in W).
+  [[nodiscard]] double contact_force_n() const noexcept;
   // restore(snapshot()) on a robot built from the same cell and configuration continues bit for
   // bit as the robot the snapshot was taken of (the execution journal resumes a run with it).
   // Throws ScenarioError for a snapshot of another cell or format; the robot is then unchanged.
