@@ -337,6 +337,18 @@ class Session {
         world_.objects[*ap.component].X_WC = o.X_WC * X_TC;
         world_.objects[*ap.component].source = PoseSource::kVerified;
       }
+    } else if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component && r.X_WC_observed) {
+      // The servo failed and the executor re-localized its target (issue 9: the fall-back to
+      // position control goes on this pose); a component in place on it moves with it.
+      ObjectState& o = world_.objects[*ap.hm.vsc_component];
+      o.X_WC = *r.X_WC_observed;
+      o.source = PoseSource::kPerceived;
+      if (ap.component && *ap.component != *ap.hm.vsc_component &&
+          world_.objects[*ap.component].status == ObjectStatus::kInPlace) {
+        const Pose X_TC = a_.X_WC(*ap.hm.vsc_component).inverse() * a_.X_WC(*ap.component);
+        world_.objects[*ap.component].X_WC = o.X_WC * X_TC;
+        world_.objects[*ap.component].source = PoseSource::kPerceived;
+      }
     } else if (r.X_WC_observed && ap.component && !robot.held_object && !held_before) {
       world_.objects[*ap.component].X_WC = *r.X_WC_observed;
       world_.objects[*ap.component].source = PoseSource::kPerceived;
@@ -350,6 +362,7 @@ class Session {
     mp_index_ = index;
     Phase entry = Phase::kTool;
     torque_scale_ = 1.0;
+    position_fallback_ = false;
     for (attempt_ = 0; attempt_ <= p_.max_retries; ++attempt_) {
       std::optional<StepFailure> failure;
       if (run_phases(step, next, entry, failure)) return true;
@@ -369,9 +382,28 @@ class Session {
         retry = recover(step, *failure, entry, rec.recovery);
       }
       result_.failures.push_back(rec);
+      if (!let_go_of_stuck_screw(step, *failure)) return false;
       if (!retry) return false;
     }
     return false;
+  }
+
+  // A bit that stalled in a screw head (or slipped in it) still holds the screw the thread holds:
+  // it lets go before the arm moves, else the next move drags the tool against the thread.
+  bool let_go_of_stuck_screw(const PlanStep& step, const StepFailure& f) {
+    using S = ApResult::Signal;
+    if (f.result.signal != S::kTorqueLimit && f.result.signal != S::kCamOut) return true;
+    const auto tool = world_.robot.mounted_tool;
+    if (!tool || a_.tools()[*tool].kind != model::ToolKind::kScrewdriver ||
+        !holding(step.component)) {
+      return true;
+    }
+    std::optional<StepFailure> ignored;
+    const bool ok = exec(tool_only("disengage", *tool, ToolCmd::kOpen, step.component,
+                                   "recovery: let go of the screw"),
+                         Phase::kProcess, ignored);
+    if (ok && !result_.failures.empty()) result_.failures.back().recovery += "; bit disengaged";
+    return ok;
   }
 
   // Chooses the re-entry point for a retry and prepares the state. Returns false when a retry
@@ -407,6 +439,15 @@ class Session {
       case S::kToolChangerFault:
         entry = f.phase == Phase::kPutTool ? Phase::kPutTool : Phase::kTool;
         what = "retry the tool change";
+        return true;
+      case S::kFeaturesLost:
+        if (f.ap.kind != ApKind::kFinePos || !f.result.X_WC_observed) break;
+        // The servo cannot close; the executor re-localized its target: the retry positions on
+        // that pose under position control and leaves the last millimetre to the compliant
+        // contact skill.
+        position_fallback_ = true;
+        entry = Phase::kMove;
+        what = "visual servoing lost: re-localized, fall back to position control";
         return true;
       default: break;
     }
@@ -503,8 +544,9 @@ class Session {
     const Pose X_pre = translated(work_start(step),
                                   -step_direction_into(step) * (p_.approach_distance + extra));
     const std::optional<std::size_t> target = in_.servo_target(c, sense_, world_);
-    const bool fine = target && rule_fine_pos(world_.objects[*target].source,
-                                              !a_.component(*target).markers_C.empty());
+    const bool fine =
+        !position_fallback_ && target &&
+        rule_fine_pos(world_.objects[*target].source, !a_.component(*target).markers_C.empty());
     const Pose& X_goal = X_pre;  // finePos servoes at the pre-pose itself
     if (rule_rough_pos(X_goal, world_.robot.X_WT, p_.position_tolerance, p_.angle_tolerance) &&
         !exec(rough_pos(X_goal, c, "(11) p_g != p_robot"), Phase::kMove, failure)) {
@@ -717,6 +759,7 @@ class Session {
   std::size_t mp_index_ = 0;
   int attempt_ = 0;
   double torque_scale_ = 1.0;
+  bool position_fallback_ = false;  // this MP's servo failed: position control only
 };
 
 }  // namespace
