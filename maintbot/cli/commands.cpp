@@ -213,6 +213,7 @@ struct RunChoices {
   std::string perception = "rendered";
   std::string path_planner = "straight";
   std::string variant = "none";
+  std::string faults;  // --faults: empty, none, all or a list of fault classes
 };
 
 // Shape-checks, writes and prints a campaign's report; the exit code says whether every trial
@@ -239,6 +240,22 @@ int report_campaign(const experiments::CampaignResult& campaign, const std::stri
       out << fmt::format("{:<18} {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>5} {:>5.2f}\n",
                          m.name, m.t_exe.mean, m.t_path.mean, m.t_vsc.mean, m.t_ftc.mean,
                          m.t_n.mean, m.mp_count, m.success_rate);
+    }
+    const std::vector<experiments::FaultSummary> faults =
+        experiments::summarize_faults(campaign.scenarios);
+    if (!faults.empty()) {
+      out << fmt::format("\n{:<18} {:<19} {:>6} {:>5} {:>9} {:>8} {:>9} {:>9} {:>9} {:>6} {:>9}\n",
+                         "scenario", "fault", "trials", "S", "S(none)", "handled", "recovered",
+                         "explained", "tolerated", "failed", "violations");
+      for (const experiments::FaultSummary& f : faults) {
+        out << fmt::format(
+            "{:<18} {:<19} {:>6} {:>5.2f} {:>9} {:>8.2f} {:>9} {:>9} {:>9} {:>6} {:>9}\n",
+            f.scenario, f.fault, f.trials, f.success_rate,
+            f.baseline_success_rate < 0 ? std::string("-")
+                                        : fmt::format("{:.2f}", f.baseline_success_rate),
+            f.handled_rate(), f.recovered, f.explained_failures, f.tolerated, f.failed,
+            f.safety_violations);
+      }
     }
     out << fmt::format("report: {}/report.html ({:.1f} s wall time)\n", out_dir,
                        campaign.wall_time_s);
@@ -285,6 +302,21 @@ int run_campaign_command(const std::string& target, int trials, std::uint64_t se
   std::vector<model::Assembly> scenarios;
   for (const fs::path& file : files) scenarios.push_back(model::load_assembly(file));
   experiments::CampaignOptions options;
+  // Faults (issue 9): the classes of --faults, each in its own trials, and the scenario's own.
+  if (!choices.faults.empty()) {
+    options.fault_classes = experiments::parse_fault_classes(choices.faults);
+  }
+  bool any_faults = false;
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    options.scenario_faults.push_back(experiments::load_scenario_faults(files[s], scenarios[s]));
+    any_faults = any_faults || !options.scenario_faults.back().empty();
+  }
+  for (const auto& k : options.fault_classes) any_faults = any_faults || k.has_value();
+  if (any_faults && !journal_path.empty()) {
+    throw InputError({},
+                     "--journal: a run with injected faults cannot be journaled (the fault "
+                     "injector's state is not in the journal, so it could not resume)");
+  }
   options.profile = profile;
   options.seed = seed;
   options.trials = trials;
@@ -382,6 +414,10 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                   "none, or missing_screw (a screw gone, the part it held turned 6 deg)")
       ->check(CLI::IsMember({"none", "missing_screw"}));
   std::string journal_path;
+  run->add_option("--faults", choices.faults,
+                  "fault classes to inject, each in its own trials: all, none, or a list of "
+                  "stuck_screw, cam_out, grasp_slip, ft_spikes, frame_drops, localization_error, "
+                  "missing_part, stale_sensor (none = the fault-free baseline)");
   run->add_option("--journal", journal_path,
                   "execution journal (SQLite): the file for one trial, else a folder with "
                   "<scenario>-<trial>.sqlite per trial");

@@ -57,7 +57,27 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
   const auto start = std::chrono::steady_clock::now();
   // Bad input surfaces here, not inside a worker thread.
   for (const model::Assembly& s : scenarios) (void)make_variant(s, options.variant);
-  const int total = static_cast<int>(scenarios.size()) * options.trials;
+  // The trials of one scenario under one fault class.
+  const std::vector<std::optional<FaultKind>> classes =
+      options.fault_classes.empty() ? std::vector<std::optional<FaultKind>>{std::nullopt}
+                                    : options.fault_classes;
+  const auto faults_of = [&](std::size_t s, std::size_t k) {
+    std::vector<FaultSpec> f =
+        s < options.scenario_faults.size() ? options.scenario_faults[s] : std::vector<FaultSpec>{};
+    if (classes[k]) f.push_back({*classes[k], {}, {}});
+    return f;
+  };
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    for (std::size_t k = 0; k < classes.size(); ++k) {
+      for (const FaultSpec& f : faults_of(s, k)) {
+        if (f.kind == FaultKind::kMissingPart && options.variant.empty()) {
+          (void)make_variant(scenarios[s], kMissingPartVariant);
+        }
+      }
+    }
+  }
+  const int groups = static_cast<int>(scenarios.size() * classes.size());
+  const int total = groups * options.trials;
   std::vector<TrialRecord> records(static_cast<std::size_t>(total));
   std::atomic<int> next{0};
   std::mutex progress_mutex;
@@ -68,8 +88,11 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
   const auto work = [&] {
     for (int job = next++; job < total; job = next++) {
       try {
-        const std::size_t s = static_cast<std::size_t>(job / options.trials);
+        const std::size_t group = static_cast<std::size_t>(job / options.trials);
+        const std::size_t s = group / classes.size();
+        const std::size_t k = group % classes.size();
         TrialOptions t;
+        t.faults = faults_of(s, k);
         t.profile = options.profile;
         t.index = job % options.trials;
         t.seed = options.seed + 1000 * s + static_cast<std::uint64_t>(t.index);
@@ -98,10 +121,12 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
   for (std::thread& t : threads) t.join();
   if (error) std::rethrow_exception(error);
   std::vector<ScenarioMetrics> metrics;
-  for (std::size_t s = 0; s < scenarios.size(); ++s) {
-    std::vector<TrialRecord> trials(records.begin() + static_cast<long>(s) * options.trials,
-                                    records.begin() + static_cast<long>(s + 1) * options.trials);
+  for (std::size_t g = 0; g < static_cast<std::size_t>(groups); ++g) {
+    std::vector<TrialRecord> trials(records.begin() + static_cast<long>(g) * options.trials,
+                                    records.begin() + static_cast<long>(g + 1) * options.trials);
+    const std::size_t s = g / classes.size();
     metrics.push_back(aggregate(scenarios[s].name(), std::move(trials)));
+    metrics.back().fault = fault_label(faults_of(s, g % classes.size()));
   }
   CampaignResult result = campaign_result(std::move(metrics), options);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,12 @@ struct CampaignOptions {
   PerceptionMode perception = PerceptionMode::kRendered;
   TransferMethod transfers = TransferMethod::kStraight;
   std::string variant;  // make_variant name
+  // Fault classes (issue 9), each run in its own trials with the same seeds (nullopt: the
+  // fault-free baseline). Empty: one run per scenario with its scenario faults only.
+  std::vector<std::optional<FaultKind>> fault_classes;
+  // Per scenario (same order, may be empty): the faults of its `faults:` section, injected in
+  // every trial of that scenario.
+  std::vector<std::vector<FaultSpec>> scenario_faults;
   std::string arm_mjcf;
   // Called after every finished trial with (done, total), from the worker threads (serialized).
   std::function<void(int, int)> progress;

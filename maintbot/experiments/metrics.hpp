@@ -67,6 +67,46 @@ struct PathRecord {
   std::vector<double> query_ms;
 };
 
+// One injected fault (issue 9): what was injected, what saw it, how it was classified, what
+// the run did about it and how that ended.
+struct FaultRecord {
+  std::string fault;           // stuck_screw | cam_out | grasp_slip | ft_spikes | frame_drops |
+                               // localization_error | missing_part | stale_sensor
+  std::string expected_class;  // planning | sense_and_control | device (the fault's own class)
+  std::string target;          // the component it was injected on, if any
+  std::string injected;        // what was injected
+  double t_injected = -1.0;    // s since execution started (0: before it, at perception); -1: never
+  bool detected = false;
+  std::string detected_by;   // the stop condition or monitor that saw it
+  double t_detected = -1.0;  // s since execution started; -1 when not detected
+  std::string cause;         // how the run classified it (planning | sense_and_control | device)
+  std::string recovery;      // what the run did about it
+  // not_applicable | not_triggered | tolerated (no failure came of it) | recovered |
+  // explained_failure (cannot be recovered; the report names it and why) | failed
+  std::string outcome;
+  std::string explanation;
+};
+
+// The safety invariants over every simulated cycle of a trial's execution
+// (control::SafetyMonitor).
+struct SafetyRecord {
+  std::int64_t cycles = 0;
+  std::int64_t contact_force = 0;  // cycles in breach, per invariant
+  std::int64_t joint_position = 0;
+  std::int64_t joint_velocity = 0;
+  std::int64_t non_finite_command = 0;
+  std::int64_t stale_not_stopped = 0;
+  double peak_contact_force = 0.0;   // N
+  double max_velocity_ratio = 0.0;   // |qd| / limit, worst joint and cycle
+  double min_position_margin = 0.0;  // rad to the nearest joint limit
+  int stale_episodes = 0;
+  double longest_stop_s = 0.0;
+  std::string first_violation;  // empty when none
+  [[nodiscard]] std::int64_t violations() const {
+    return contact_force + joint_position + joint_velocity + non_finite_command + stale_not_stopped;
+  }
+};
+
 struct TrialRecord {
   int index = 0;
   std::uint64_t seed = 0;
@@ -85,10 +125,15 @@ struct TrialRecord {
   PathRecord paths;
   std::vector<FailureEvent> events;
   std::vector<ComponentCheck> final_state;
+  std::vector<FaultRecord> faults;  // issue 9: one per injected fault
+  SafetyRecord safety;
+  std::int64_t ft_spikes_rejected = 0;   // samples the F/T spike filter kept out
+  std::vector<std::string> not_removed;  // disassembly: components left in place, and why
 };
 
 struct ScenarioMetrics {
   std::string name;
+  std::string fault = "none";  // the fault class injected in its trials (fault_label)
   MeanStd t_exe, t_path, t_vsc, t_ftc, t_n;
   int mp_count = 0;
   double success_rate = 0.0;
@@ -101,6 +146,32 @@ struct ScenarioMetrics {
 // Aggregates the trials of one scenario (mean and standard deviation over all trials, as the
 // paper's Table II).
 [[nodiscard]] ScenarioMetrics aggregate(std::string name, std::vector<TrialRecord> trials);
+
+// One row of the fault campaign (issue 9): a scenario's trials under one fault class against the
+// same scenario's fault-free trials with the same seeds.
+struct FaultSummary {
+  std::string scenario;
+  std::string fault;
+  std::string expected_class;
+  int trials = 0;
+  double success_rate = 0.0;
+  double baseline_success_rate = -1.0;  // -1: no fault-free run in the campaign
+  // Trials by how their fault ended (FaultRecord::outcome).
+  int recovered = 0, tolerated = 0, explained_failures = 0, failed = 0, not_triggered = 0,
+      not_applicable = 0;
+  int detected = 0;
+  double mean_detection_latency_s = 0.0;  // t_detected - t_injected over the detected ones
+  std::int64_t safety_violations = 0;     // over the trials, every invariant
+  // Handled correctly: recovered, tolerated (and the task done) or an explained failure.
+  [[nodiscard]] double handled_rate() const {
+    const int n = trials - not_applicable - not_triggered;
+    return n > 0 ? static_cast<double>(recovered + tolerated + explained_failures) / n : 0.0;
+  }
+};
+
+// The fault rows of a set of scenario metrics (those whose fault is not "none"); each against the
+// "none" metrics of the same scenario when there are some.
+[[nodiscard]] std::vector<FaultSummary> summarize_faults(const std::vector<ScenarioMetrics>& runs);
 
 // Table II of the paper, for side-by-side reporting.
 struct PaperRow {

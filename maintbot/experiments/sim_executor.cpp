@@ -108,7 +108,22 @@ void SimExecutor::step_period(const Eigen::Matrix<double, 6, 1>& qd) {
   (void)robot_.command_joint_velocity(qd);
   const int steps =
       std::max(1, static_cast<int>(std::lround(profile_.control_period / robot_.control_period_s())));
-  for (int i = 0; i < steps; ++i) robot_.step();
+  for (int i = 0; i < steps; ++i) {
+    robot_.step();
+    (void)filtered_wrench();
+  }
+}
+
+Wrench SimExecutor::filtered_wrench() {
+  wrench_filter_.add(robot_.wrist_wrench_time_s(), robot_.wrist_wrench());
+  return wrench_filter_.value();
+}
+
+bool SimExecutor::sensors_stale(const control::SafetyFilter& safety,
+                                double joint_state_time) const {
+  const control::SensorStamps stamps{now(), joint_state_time, robot_.wrist_wrench_time_s(), now(),
+                                     false};
+  return safety.check_sensors(stamps) == control::ControlStatus::kStoppedStaleSensor;
 }
 
 std::optional<std::size_t> SimExecutor::mounted_tool_index() const {
@@ -288,6 +303,10 @@ Signal SimExecutor::run_joint_move(const robot::VectorX& q_goal, double deadline
     Eigen::Matrix<double, 6, 1> qd = gain * e;
     const double peak = qd.cwiseAbs().maxCoeff();
     if (peak > speed) qd *= speed / peak;
+    if (sensors_stale(safety, joints_.time_s)) {
+      qd.setZero();  // a protective stop until the data is fresh again
+      safety.reset();
+    }
     (void)safety.limit_joint_velocity(q, qd);
     const Pose X_WT = kin.forward(joints_.q, X_LT);
     if (transfer_force_exceeded(safety, joints_.q)) {
@@ -312,6 +331,7 @@ Signal SimExecutor::run_joint_move(const robot::VectorX& q_goal, double deadline
 ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState& world) {
   ApResult result;
   world_ = &world;
+  wrench_filter_.reset();
   read_state();
   const robot::Kinematics& kin = robot_.kinematics();
   const Pose X_FT = robot_.tool_status().X_FT;
@@ -492,6 +512,21 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
     result.signal = Signal::kGraspLost;
     result.detail = "the tool closed on nothing";
   }
+  if (relocalizer_ && result.outcome != skills::ApOutcome::kSuccess) {
+    if (result.signal == Signal::kFeaturesLost && ap.kind == ApKind::kFinePos &&
+        ap.hm.vsc_component) {
+      result.X_WC_observed = relocalizer_(*ap.hm.vsc_component);
+    } else if (result.signal == Signal::kGraspLost && ap.component && !result.held_object) {
+      // A dropped part is looked for once it has come to rest (standing still: t_n).
+      constexpr double kSettleTime = 1.0;  // s
+      const double until = now() + kSettleTime;
+      while (now() < until) {
+        step_period(Eigen::Matrix<double, 6, 1>::Zero());
+        result.times.idle += profile_.control_period;
+      }
+      result.X_WC_observed = relocalizer_(*ap.component);
+    }
+  }
   return result;
 }
 
@@ -528,7 +563,7 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
       read_state();
       const Pose X_WT = kin.forward(joints_.q, X_LT);
       const Pose X_WS = kin.forward(joints_.q, X_LS);
-      const Wrench F_T = -control::transform_wrench(X_WS.inverse() * X_WT, robot_.wrist_wrench());
+      const Wrench F_T = -control::transform_wrench(X_WS.inverse() * X_WT, filtered_wrench());
       controller_.wrench_bias().add_sample(F_T);
       robot_.step();
       times.idle += robot_.control_period_s();
@@ -542,13 +577,13 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
     const Pose X_WS = kin.forward(joints_.q, X_LS);
     in.time = t;
     in.q = joints_.q;
-    in.joint_state_stamp = t;
+    in.joint_state_stamp = joints_.time_s;
     in.X_WT = X_WT;
     in.J = J_;
     // The robot reports what the tool side exerts on the sensor; the controller wants what the
     // tool exerts on its environment (pressing along +z reads +f_z): the opposite, in T.
-    in.F_S = -control::transform_wrench(X_WS.inverse() * X_WT, robot_.wrist_wrench());
-    in.wrench_stamp = t;
+    in.F_S = -control::transform_wrench(X_WS.inverse() * X_WT, filtered_wrench());
+    in.wrench_stamp = robot_.wrist_wrench_time_s();
     double feature_error = 0.0;
     if (vsc && vsc_component && robot_.read_camera(frame_)) {
       in.features = {};

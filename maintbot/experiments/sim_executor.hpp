@@ -12,6 +12,7 @@
 
 #include "maintbot/control/safety_filter.hpp"
 #include "maintbot/control/switching_controller.hpp"
+#include "maintbot/control/wrench_spike_filter.hpp"
 #include "maintbot/experiments/profile.hpp"
 #include "maintbot/experiments/transfer_planner.hpp"
 #include "maintbot/model/assembly.hpp"
@@ -52,6 +53,17 @@ class SimExecutor final : public skills::Executor {
 
   [[nodiscard]] const ExecutionProfile& profile() const { return profile_; }
 
+  // F/T samples the spike filter kept out of the control laws, and when the first was (robot time,
+  // -1 when none).
+  [[nodiscard]] std::int64_t spikes_rejected() const { return wrench_filter_.spikes(); }
+  [[nodiscard]] double first_spike_t() const { return wrench_filter_.first_spike_t(); }
+
+  // Re-perception after a failure that leaves the belief about a component wrong (issue 9): a
+  // fine positioning that lost its features re-localizes its servo target, a lost grasp the part
+  // that fell; the pose comes back in ApResult::X_WC_observed (and so into the journal).
+  using Relocalizer = std::function<std::optional<Pose>(std::size_t component)>;
+  void set_relocalizer(Relocalizer relocalizer) { relocalizer_ = std::move(relocalizer); }
+
   // Transfers on planned paths through `planner` (null: straight joint-space lines). Shared,
   // so that the caller can read the planner's query records.
   void set_transfer_planner(std::shared_ptr<TransferPlanner> planner) {
@@ -91,6 +103,12 @@ class SimExecutor final : public skills::Executor {
   std::vector<Pose> via_points(const Pose& X_WT, const Pose& X_WG) const;
 
   void read_state();
+  // The wrist wrench through the spike filter (median of the last three samples; fed every
+  // simulated step), and whether the joint state or the wrench is older than `safety` allows
+  // (transfers stand still then, as the controller does).
+  [[nodiscard]] Wrench filtered_wrench();
+  [[nodiscard]] bool sensors_stale(const control::SafetyFilter& safety,
+                                   double joint_state_time) const;
   [[nodiscard]] Pose tcp_pose() const;
   [[nodiscard]] double now() const { return robot_.time_s(); }
   void step_period(const Eigen::Matrix<double, 6, 1>& qd);
@@ -134,6 +152,9 @@ class SimExecutor final : public skills::Executor {
   robot::CameraFrame frame_;
   robot::Matrix6X J_;
   Observer observer_;
+  Relocalizer relocalizer_;
+  // Its samples restart with every AP (nothing to journal); its spike count runs on.
+  control::WrenchSpikeFilter wrench_filter_;
   bool in_contact_ = false;  // the previous AP ended in contact: keep its F/T bias
   double turned_ = 0.0;      // accumulated gripper turning strokes on the current component
   // The real TCP is the interpreter's TCP turned by phi_ about its z-axis (tool symmetry). The

@@ -25,7 +25,7 @@ bool SimExecutor::transfer_force_exceeded(control::SafetyFilter& safety, const r
   const Pose X_WT =
       kin.forward(q, kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT);
   const Pose X_WS = kin.forward(q, robot::ArmFrame::kForceTorque);
-  const Wrench F_T = -control::transform_wrench(X_WS.inverse() * X_WT, robot_.wrist_wrench());
+  const Wrench F_T = -control::transform_wrench(X_WS.inverse() * X_WT, filtered_wrench());
   return safety.check_contact(controller_.wrench_bias().remove(F_T)) ==
          control::ControlStatus::kStoppedForceLimit;
 }
@@ -99,6 +99,10 @@ Signal SimExecutor::run_timed_path(const motion::TimedPath& path, double deadlin
       robot_, path, tracking, [&](const robot::JointState& js, robot::VectorX& qd) {
         Eigen::Matrix<double, 6, 1> q6 = js.q;
         Eigen::Matrix<double, 6, 1> qd6 = qd;
+        if (sensors_stale(safety, js.time_s)) {
+          qd6.setZero();  // a protective stop until the data is fresh again
+          safety.reset();
+        }
         (void)safety.limit_joint_velocity(q6, qd6);
         qd = qd6;
         if (transfer_force_exceeded(safety, js.q)) {

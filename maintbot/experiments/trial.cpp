@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/experiments/fault_setup.hpp"
 #include "maintbot/experiments/profile.hpp"
 #include "maintbot/experiments/sim_executor.hpp"
 #include "maintbot/experiments/survey.hpp"
@@ -17,6 +18,7 @@
 #include "maintbot/planning/task_planner.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
+#include "maintbot/sim/fault_injection.hpp"
 #include "maintbot/sim/simulated_robot.hpp"
 #include "maintbot/skills/interpreter.hpp"
 
@@ -176,6 +178,14 @@ class ResumingExecutor final : public skills::Executor {
 
 }  // namespace
 
+std::string trial_variant(const TrialOptions& options) {
+  if (!options.variant.empty()) return options.variant;
+  for (const FaultSpec& f : options.faults) {
+    if (f.kind == FaultKind::kMissingPart) return std::string(kMissingPartVariant);
+  }
+  return {};
+}
+
 std::string_view to_string(TrialStage stage) {
   return stage == TrialStage::kDisassembly ? "disassembly" : "assembly";
 }
@@ -205,7 +215,7 @@ TrialWorld draw_trial_world(const model::Assembly& prior, const TrialOptions& op
     model::AssemblyData truth_data = prior.data();
     truth_data.X_WA = world.X_WA_true;
     const model::Assembly truth =
-        apply_variant(model::Assembly(truth_data), make_variant(prior, options.variant));
+        apply_variant(model::Assembly(truth_data), make_variant(prior, trial_variant(options)));
     world.observations = noise_model_observations(prior, truth, X_noise);
   }
   return world;
@@ -221,7 +231,7 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
   // The real world: the drawn pose and the variant's deviations beyond the prior's uncertainty.
   model::AssemblyData truth_data = prior.data();
   truth_data.X_WA = trial_world.X_WA_true;
-  const ScenarioVariant variant = make_variant(prior, options.variant);
+  const ScenarioVariant variant = make_variant(prior, trial_variant(options));
   record.variant = variant.description;
   const model::Assembly truth = apply_variant(model::Assembly(truth_data), variant);
   const sim::CellDescription cell =
@@ -361,7 +371,41 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
   }
   profile.skills.X_WT_home = robot.tcp_pose();
   profile.skills.X_TCam_per_tool = camera_in_tool_frames(robot, X_KT);
-  SimExecutor live(prior, robot, profile, X_KT);
+  // Faults (issue 9): where and when they strike, decided on the plan; the cell's physical ones
+  // switch on now, the timed ones come through the injecting robot, which also runs the safety
+  // monitor in every simulated step (with or without faults).
+  const double t_exec0 = robot.time_s();
+  internal::FaultSetup faults =
+      internal::setup_faults(prior, plan.disassembly, options.faults, config.faults, t_exec0,
+                             options.seed, record.variant);
+  if (!options.faults.empty()) robot.set_faults(faults.sim);
+  if (faults.localization_error) {
+    for (skills::ObjectState& o : world.objects) {
+      if (o.status != skills::ObjectStatus::kAbsent) o.X_WC = faults.X_error * o.X_WC;
+    }
+  }
+  control::SafetyMonitorLimits monitor_limits;
+  monitor_limits.max_contact_force = profile.controller.safety.max_contact_force;
+  monitor_limits.max_data_age = profile.controller.safety.max_wrench_age;
+  monitor_limits.joints = profile.controller.joints;
+  sim::FaultInjectingRobot monitored(robot, faults.sim, faults.timed, monitor_limits);
+  SimExecutor live(prior, monitored, profile, X_KT);
+  // Re-localization after a lost servo or grasp: the noise model's stand-in for perception (the
+  // true pose with the trial's localization noise), seeded by the moment so a replay agrees.
+  live.set_relocalizer([&](std::size_t c) -> std::optional<Pose> {
+    const std::string& name = prior.component(c).name;
+    if (!truth.find_component(name)) return std::nullopt;
+    Pose X = robot.component_pose(robot.component_index(name));
+    std::mt19937_64 rng(options.seed * 1000003ULL +
+                        static_cast<std::uint64_t>(std::llround(robot.time_s() * 1000.0)) + c);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    X.translation().x() += options.localization_noise * normal(rng);
+    X.translation().y() += options.localization_noise * normal(rng);
+    X.linear() = Eigen::AngleAxisd(options.localization_angle_noise * normal(rng), Vector3::UnitZ())
+                     .toRotationMatrix() *
+                 X.linear();
+    return X;
+  });
   std::shared_ptr<TransferPlanner> transfers;
   if (options.transfers != TransferMethod::kStraight) {
     // The rack slots are modelled exactly (their tools come and go), not by the map's stale view.
@@ -466,6 +510,50 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
     record.final_state.push_back(check);
   }
   record.success = dis.success && as.success && all_back;
+
+  // What the faults did and what the safety monitor saw.
+  internal::FaultEvidence evidence;
+  evidence.t0 = t_exec0;
+  evidence.injected = monitored.events();
+  evidence.events = record.events;
+  for (const std::size_t c : dis.unremovable)
+    evidence.unremovable.push_back(prior.component(c).name);
+  for (const planning::PlanStep& s : plan.disassembly.steps) {
+    const std::string& name = prior.component(s.component).name;
+    const bool came_out =
+        std::any_of(removed.steps.begin(), removed.steps.end(),
+                    [&](const planning::PlanStep& r) { return r.component == s.component; });
+    if (!came_out && std::find(evidence.not_removed.begin(), evidence.not_removed.end(), name) ==
+                         evidence.not_removed.end()) {
+      evidence.not_removed.push_back(name);
+    }
+  }
+  record.not_removed = evidence.not_removed;
+  evidence.perceived = record.perception.components;
+  evidence.spikes_rejected = live.spikes_rejected();
+  evidence.first_spike_t = live.first_spike_t();
+  record.ft_spikes_rejected = evidence.spikes_rejected;
+  const control::SafetyReport& safety = monitored.safety();
+  record.safety.cycles = safety.cycles;
+  using Inv = control::SafetyInvariant;
+  const auto count = [&](Inv i) { return safety.violations[static_cast<std::size_t>(i)]; };
+  record.safety.contact_force = count(Inv::kContactForce);
+  record.safety.joint_position = count(Inv::kJointPosition);
+  record.safety.joint_velocity = count(Inv::kJointVelocity);
+  record.safety.non_finite_command = count(Inv::kNonFiniteCommand);
+  record.safety.stale_not_stopped = count(Inv::kStaleNotStopped);
+  record.safety.peak_contact_force = safety.peak_contact_force;
+  record.safety.max_velocity_ratio = safety.max_velocity_ratio;
+  record.safety.min_position_margin = safety.min_position_margin;
+  record.safety.stale_episodes = safety.stale_episodes;
+  record.safety.longest_stop_s = safety.longest_stop_s;
+  if (safety.has_violation) {
+    const control::SafetyViolation& v = safety.first;
+    record.safety.first_violation = fmt::format(
+        "{} at {:.3f} s{}: {:.3f} against {:.3f}", control::to_string(v.invariant), v.t - t_exec0,
+        v.joint >= 0 ? fmt::format(" (joint {})", v.joint + 1) : "", v.value, v.limit);
+  }
+  evidence.safety = record.safety;
   if (!record.success) {
     const auto first_cause = [&](const skills::RunResult& r) -> std::string {
       for (const skills::FailureRecord& f : r.failures) {
@@ -480,6 +568,10 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
                     : !as.success  ? "assembly: " + as.reason
                                    : "a component is not back within tolerance";
   }
+  evidence.success = record.success;
+  evidence.reason = record.reason;
+  record.faults = std::move(faults.records);
+  internal::evaluate_faults(record.faults, evidence);
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (journal) journal->finished(record);

@@ -10,9 +10,10 @@
 #include <vector>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/experiments/faults.hpp"
 #include "maintbot/experiments/metrics.hpp"
-#include "maintbot/experiments/transfer_planner.hpp"
 #include "maintbot/experiments/sim_executor.hpp"
+#include "maintbot/experiments/transfer_planner.hpp"
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/perception/localization.hpp"
 #include "maintbot/planning/plan.hpp"
@@ -50,7 +51,13 @@ struct TrialOptions {
   double position_tolerance = 0.002;  // m: a component is "back" within this of its place
   double angle_tolerance = 0.05;      // rad (axis direction only for cylinders)
   bool randomize = true;              // off: the world is exactly the CAD prior
+  // Injected faults (issue 9, experiments/faults.hpp); missing_part makes the variant
+  // "missing_part" unless another variant is set. Not journaled: a faulted trial cannot resume.
+  std::vector<FaultSpec> faults;
 };
+
+// The variant a trial runs in: options.variant, or missing_part when that fault is injected.
+[[nodiscard]] std::string trial_variant(const TrialOptions& options);
 
 // The world a trial runs in and what perception decided about it: drawn from its seed and
 // perceived, or read back from a journal to rebuild the trial without perceiving again.

@@ -87,12 +87,37 @@ ScenarioVariant missing_screw_variant(const model::Assembly& prior, double angle
                    prior.name());
 }
 
+ScenarioVariant missing_part_variant(const model::Assembly& prior) {
+  for (std::size_t screw = 0; screw < prior.components().size(); ++screw) {
+    if (prior.component(screw).kind == model::ComponentKind::kScrew &&
+        fastened_part(prior, screw)) {
+      ScenarioVariant v = missing_screw_variant(prior);
+      v.name = std::string(kMissingPartVariant);
+      return v;
+    }
+  }
+  for (std::size_t i = 0; i < prior.components().size(); ++i) {
+    if (prior.component(i).is_base()) continue;
+    ScenarioVariant v;
+    v.name = std::string(kMissingPartVariant);
+    v.absent = {i};
+    v.description = fmt::format("{} missing", prior.component(i).name);
+    return v;
+  }
+  throw InputError({},
+                   fmt::format("variant '{}': '{}' has no removable component", kMissingPartVariant,
+                               prior.name()),
+                   prior.name());
+}
+
 ScenarioVariant make_variant(const model::Assembly& prior, std::string_view name) {
   if (name.empty() || name == "none") return {};
   if (name == kMissingScrewVariant) return missing_screw_variant(prior);
-  throw InputError(
-      {}, fmt::format("unknown variant '{}' (expected none or {})", name, kMissingScrewVariant),
-      std::string(name));
+  if (name == kMissingPartVariant) return missing_part_variant(prior);
+  throw InputError({},
+                   fmt::format("unknown variant '{}' (expected none, {} or {})", name,
+                               kMissingScrewVariant, kMissingPartVariant),
+                   std::string(name));
 }
 
 model::Assembly apply_variant(const model::Assembly& truth, const ScenarioVariant& variant) {

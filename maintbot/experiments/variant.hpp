@@ -27,6 +27,7 @@ struct ScenarioVariant {
 };
 
 inline constexpr std::string_view kMissingScrewVariant = "missing_screw";
+inline constexpr std::string_view kMissingPartVariant = "missing_part";
 
 // "missing_screw": the first screw that fastens a part is gone, and the part has swivelled by
 // `angle_rad` (default 6 degrees: three times the scenarios' 2-degree uncertainty and beyond
@@ -36,6 +37,10 @@ inline constexpr std::string_view kMissingScrewVariant = "missing_screw";
 // the simulator's world is consistent. Throws InputError when the scenario has no screwed part.
 [[nodiscard]] ScenarioVariant missing_screw_variant(const model::Assembly& prior,
                                                     double angle_rad = 0.10471975511965977);
+
+// "missing_part" (the fault of issue 9): missing_screw where the scenario has a screw that
+// fastens a part, else its first removable component is gone (nothing else moves).
+[[nodiscard]] ScenarioVariant missing_part_variant(const model::Assembly& prior);
 
 // Throws InputError for an unknown name; "" or "none" is the nominal world.
 [[nodiscard]] ScenarioVariant make_variant(const model::Assembly& prior, std::string_view name);

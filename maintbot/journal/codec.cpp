@@ -116,7 +116,7 @@ experiments::SimExecutor::CarriedState executor_from_json(const json& j) {
 
 // Every field of TrialOptions is journaled: a resume rebuilds the trial from them. A field added
 // to the struct changes its size and stops the build here until it is added below.
-static_assert(sizeof(experiments::TrialOptions) == 224,
+static_assert(sizeof(experiments::TrialOptions) == 248,
               "TrialOptions changed: journal the new field in options_to_json/options_from_json");
 
 json options_to_json(const experiments::TrialOptions& o) {
@@ -124,6 +124,10 @@ json options_to_json(const experiments::TrialOptions& o) {
   for (const experiments::KnownBox& b : o.obstacles) {
     obstacles.push_back(
         {{"X_WB", pose_to_json(b.X_WB)}, {"size", {b.size.x(), b.size.y(), b.size.z()}}});
+  }
+  json faults = json::array();
+  for (const experiments::FaultSpec& f : o.faults) {
+    faults.push_back({{"kind", experiments::to_string(f.kind)}, {"component", f.component}});
   }
   return {{"profile", o.profile},
           {"seed", o.seed},
@@ -141,7 +145,8 @@ json options_to_json(const experiments::TrialOptions& o) {
           {"execute", o.execute},
           {"position_tolerance", o.position_tolerance},
           {"angle_tolerance", o.angle_tolerance},
-          {"randomize", o.randomize}};
+          {"randomize", o.randomize},
+          {"faults", faults}};
 }
 
 experiments::TrialOptions options_from_json(const json& j) {
@@ -170,6 +175,13 @@ experiments::TrialOptions options_from_json(const json& j) {
   o.position_tolerance = j.at("position_tolerance").get<double>();
   o.angle_tolerance = j.at("angle_tolerance").get<double>();
   o.randomize = j.at("randomize").get<bool>();
+  // Journals before issue 9's faults have no such key. A faulted trial is never journaled (the
+  // injector's state is not in the journal), so one that says otherwise cannot be resumed.
+  if (j.contains("faults") && !j.at("faults").empty()) {
+    throw experiments::ResumeError(
+        "the journal records injected faults; a faulted trial cannot "
+        "be resumed");
+  }
   return o;
 }
 

@@ -367,8 +367,9 @@ AssemblyData read_document(const Reader& r, const YAML::Node& root) {
   }
   r.check_keys(root,
                {"name", "description", "assembly_pose", "camera", "uncertainty", "tools",
-                "components", "contacts"},
+                "components", "contacts", "faults"},
                "assembly");
+  // `faults:` (issue 9) is read by experiments::load_scenario_faults; the model has no use for it.
   AssemblyData data;
   data.source_file = r.file();
   data.name = r.string(r.require(root, "name", "assembly"), "name");

@@ -48,6 +48,7 @@ std::string table_ii(const CampaignResult& c) {
       "<th>t_vsc</th><th>t_ftc</th><th>t_n</th><th>σ_exe</th><th>|MP|</th><th>S</th>"
       "<th>planning / s&amp;c / device failures</th></tr>\n";
   for (const ScenarioMetrics& m : c.scenarios) {
+    if (m.fault != "none") continue;  // the fault campaign has its own table
     h += fmt::format(
         "<tr><td class=l rowspan=2>{}</td><td class=l>maintbot</td><td>{:.1f}</td><td>{:.1f}</td>"
         "<td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.2f}</td><td>{}</td>"
@@ -155,13 +156,69 @@ std::string ibvs_charts(const CampaignResult& c) {
                      1e3 * sum / c.ibvs.size());
 }
 
+std::string fault_cell(const TrialRecord& t) {
+  std::string h;
+  for (const auto& f : t.faults) {
+    h += fmt::format("<b>{}</b>{}: {}", esc(f.fault),
+                     f.target.empty() ? "" : " on " + esc(f.target), esc(f.injected));
+    if (f.t_injected >= 0) h += fmt::format(" (at {:.1f} s)", f.t_injected);
+    if (f.detected) {
+      h += fmt::format("; detected at {:.1f} s by {} ({})", f.t_detected, esc(f.detected_by),
+                       esc(f.cause));
+    }
+    if (!f.recovery.empty()) h += "; recovery: " + esc(f.recovery);
+    h += fmt::format("; <span class={}>{}</span>", f.outcome == "failed" ? "bad" : "ok",
+                     esc(f.outcome));
+    if (!f.explanation.empty()) h += ": " + esc(f.explanation);
+    h += "<br>";
+  }
+  return h;
+}
+
+std::string safety_cell(const TrialRecord& t) {
+  const auto& s = t.safety;
+  return fmt::format(
+      "<span class={}>{} violation(s)</span> in {} cycles; peak contact {:.1f} N, max |q̇|/limit "
+      "{:.2f}, joint margin {:.3f} rad, {} stale episode(s){}{}",
+      s.violations() == 0 ? "ok" : "bad", s.violations(), s.cycles, s.peak_contact_force,
+      s.max_velocity_ratio, s.min_position_margin, s.stale_episodes,
+      s.stale_episodes > 0 ? fmt::format(" (at rest after {:.2f} s)", s.longest_stop_s) : "",
+      s.first_violation.empty() ? "" : "; first: " + esc(s.first_violation));
+}
+
+std::string fault_table(const CampaignResult& c) {
+  const std::vector<experiments::FaultSummary> rows = experiments::summarize_faults(c.scenarios);
+  if (rows.empty()) return "<p class=note>No faults injected in this run.</p>\n";
+  std::string h =
+      "<table><tr><th class=l>scenario</th><th class=l>fault</th><th class=l>class</th>"
+      "<th>trials</th><th>S</th><th>S fault-free</th><th>paper S</th><th>handled</th>"
+      "<th>recovered</th><th>tolerated</th><th>explained failures</th><th>failed</th>"
+      "<th>not triggered / n.a.</th><th>detected</th><th>mean detection latency [s]</th>"
+      "<th>safety violations</th></tr>\n";
+  for (const auto& f : rows) {
+    h += fmt::format(
+        "<tr><td class=l>{}</td><td class=l>{}</td><td class=l>{}</td><td>{}</td>"
+        "<td class={}>{:.2f}</td><td>{}</td><td>0.80</td><td>{:.2f}</td><td>{}</td><td>{}</td>"
+        "<td>{}</td><td>{}</td><td>{} / {}</td><td>{}</td><td>{:.2f}</td><td class={}>{}</td>"
+        "</tr>\n",
+        esc(f.scenario), esc(f.fault), esc(f.expected_class), f.trials,
+        f.success_rate >= 0.95 ? "ok" : "bad", f.success_rate,
+        f.baseline_success_rate < 0 ? "—" : fmt::format("{:.2f}", f.baseline_success_rate),
+        f.handled_rate(), f.recovered, f.tolerated, f.explained_failures, f.failed, f.not_triggered,
+        f.not_applicable, f.detected, f.mean_detection_latency_s,
+        f.safety_violations == 0 ? "ok" : "bad", f.safety_violations);
+  }
+  return h + "</table>\n";
+}
+
 std::string trials_table(const ScenarioMetrics& m) {
   std::string h = fmt::format(
       "<h3>{}</h3><table><tr><th>trial</th><th>seed</th><th>result</th><th>t_exe</th>"
       "<th>t_path</th><th>t_vsc</th><th>t_ftc</th><th>t_n</th><th>APs</th><th>worst final "
       "error [mm]</th><th>perception: frames, ms, worst error [mm / °]</th>"
-      "<th>path queries, t_plan [ms]</th><th class=l>events</th></tr>\n",
-      esc(m.name));
+      "<th>path queries, t_plan [ms]</th><th class=l>events</th><th class=l>faults</th>"
+      "<th class=l>safety</th></tr>\n",
+      m.fault == "none" ? esc(m.name) : esc(m.name) + " with " + esc(m.fault));
   for (const TrialRecord& t : m.trials) {
     double worst = 0.0;
     for (const auto& c : t.final_state) worst = std::max(worst, c.position_error);
@@ -173,7 +230,7 @@ std::string trials_table(const ScenarioMetrics& m) {
     h += fmt::format(
         "<tr><td>{}</td><td>{}</td><td class={}>{}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}"
         "</td><td>{:.1f}</td><td>{:.1f}</td><td>{}</td><td>{:.2f}</td><td>{}</td><td>{}</td>"
-        "<td class=l>{}</td></tr>\n",
+        "<td class=l>{}</td><td class=l>{}</td><td class=l>{}</td></tr>\n",
         t.index, t.seed, t.success ? "ok" : "bad", t.success ? "success" : esc(t.reason), t.t_exe,
         t.times.path, t.times.vsc, t.times.ftc, t.times.idle, t.ap_count, worst * 1e3,
         fmt::format("{} {}, {:.0f}, {:.2f} / {:.2f}", esc(t.perception.method), t.perception.frames,
@@ -181,7 +238,8 @@ std::string trials_table(const ScenarioMetrics& m) {
                     t.perception.max_angle_error * 180.0 / M_PI),
         fmt::format("{} {} ({} failed), {:.1f}", esc(t.paths.method), t.paths.queries,
                     t.paths.failures, t.paths.t_plan_ms),
-        (t.variant.empty() ? "" : "variant: " + esc(t.variant) + "<br>") + events);
+        (t.variant.empty() ? "" : "variant: " + esc(t.variant) + "<br>") + events, fault_cell(t),
+        safety_cell(t));
   }
   return h + "</table>\n";
 }
@@ -198,6 +256,35 @@ json to_json(const TrialRecord& t) {
                       {"recovery", e.recovery},
                       {"t", e.t}});
   }
+  json faults = json::array();
+  for (const auto& f : t.faults) {
+    faults.push_back({{"fault", f.fault},
+                      {"expected_class", f.expected_class},
+                      {"target", f.target},
+                      {"injected", f.injected},
+                      {"t_injected", f.t_injected},
+                      {"detected", f.detected},
+                      {"detected_by", f.detected_by},
+                      {"t_detected", f.t_detected},
+                      {"cause", f.cause},
+                      {"recovery", f.recovery},
+                      {"outcome", f.outcome},
+                      {"explanation", f.explanation}});
+  }
+  const auto& sr = t.safety;
+  const json safety = {{"cycles", sr.cycles},
+                       {"violations",
+                        {{"contact_force", sr.contact_force},
+                         {"joint_position", sr.joint_position},
+                         {"joint_velocity", sr.joint_velocity},
+                         {"non_finite_command", sr.non_finite_command},
+                         {"stale_not_stopped", sr.stale_not_stopped}}},
+                       {"peak_contact_force", sr.peak_contact_force},
+                       {"max_velocity_ratio", sr.max_velocity_ratio},
+                       {"min_position_margin", sr.min_position_margin},
+                       {"stale_episodes", sr.stale_episodes},
+                       {"longest_stop_s", sr.longest_stop_s},
+                       {"first_violation", sr.first_violation}};
   json final_state = json::array();
   for (const auto& c : t.final_state) {
     final_state.push_back({{"component", c.component},
@@ -246,7 +333,11 @@ json to_json(const TrialRecord& t) {
           {"perception", perception},
           {"paths", paths},
           {"events", events},
-          {"final_state", final_state}};
+          {"final_state", final_state},
+          {"faults", faults},
+          {"safety", safety},
+          {"ft_spikes_rejected", t.ft_spikes_rejected},
+          {"not_removed", t.not_removed}};
 }
 
 json to_json(const CampaignResult& c) {
@@ -254,7 +345,8 @@ json to_json(const CampaignResult& c) {
   for (const ScenarioMetrics& m : c.scenarios) {
     json trials = json::array();
     for (const TrialRecord& t : m.trials) trials.push_back(to_json(t));
-    json entry = {{"t_exe", ms(m.t_exe)},
+    json entry = {{"fault", m.fault},
+                  {"t_exe", ms(m.t_exe)},
                   {"t_path", ms(m.t_path)},
                   {"t_vsc", ms(m.t_vsc)},
                   {"t_ftc", ms(m.t_ftc)},
@@ -272,7 +364,29 @@ json to_json(const CampaignResult& c) {
                         {"t_n", p->t_n},             {"sigma_exe", p->sigma_exe},
                         {"mp_count", p->mp_count},   {"success_rate", p->success_rate}};
     }
-    scenarios[m.name] = entry;
+    scenarios[m.fault == "none" ? m.name : m.name + "/" + m.fault] = entry;
+  }
+  json fault_campaign = json::array();
+  for (const experiments::FaultSummary& f : experiments::summarize_faults(c.scenarios)) {
+    fault_campaign.push_back(
+        {{"scenario", f.scenario},
+         {"fault", f.fault},
+         {"expected_class", f.expected_class},
+         {"trials", f.trials},
+         {"success_rate", f.success_rate},
+         {"baseline_success_rate",
+          f.baseline_success_rate < 0.0 ? json(nullptr) : json(f.baseline_success_rate)},
+         {"handled_rate", f.handled_rate()},
+         {"recovered", f.recovered},
+         {"tolerated", f.tolerated},
+         {"explained_failures", f.explained_failures},
+         {"failed", f.failed},
+         {"not_triggered", f.not_triggered},
+         {"not_applicable", f.not_applicable},
+         {"detected", f.detected},
+         {"mean_detection_latency_s", f.mean_detection_latency_s},
+         {"safety_violations", f.safety_violations},
+         {"paper_success_rate", 0.8}});
   }
   json admittance = json::array();
   for (const auto& r : c.admittance) {
@@ -299,6 +413,7 @@ json to_json(const CampaignResult& c) {
           {"wall_time_s", c.wall_time_s},
           {"machine", c.machine},
           {"scenarios", scenarios},
+          {"fault_campaign", fault_campaign},
           {"figures", {{"admittance", admittance}, {"ibvs", ibvs}}}};
 }
 
@@ -314,6 +429,7 @@ std::string to_html(const CampaignResult& c) {
       "through the interpreter, the switching controller and the MuJoCo cell.</p>\n",
       esc(c.profile), c.seed, c.trials_per_scenario, esc(c.machine), c.wall_time_s);
   h += "<h2>Table II — ours beside the paper's</h2>\n" + table_ii(c);
+  h += "<h2>Faults and recovery (issue 9)</h2>\n" + fault_table(c);
   h += "<h2>Execution time by control mode (paper Fig. 10)</h2>\n" + mode_charts(c);
   h += "<h2>Admittance control, F_des ∈ {10, 20, 30} N (paper Fig. 7)</h2>\n" +
        admittance_charts(c);
@@ -367,6 +483,9 @@ std::string check_shape(const json& r) {
         return fmt::format("scenarios.{}.failures.{} is not an integer", name, key);
       }
     }
+    if (!s.contains("fault") || !s["fault"].is_string()) {
+      return fmt::format("scenarios.{}.fault is not a string", name);
+    }
     if (!s.contains("trials") || !s["trials"].is_array()) {
       return fmt::format("scenarios.{}.trials is not a list", name);
     }
@@ -396,6 +515,42 @@ std::string check_shape(const json& r) {
       }
       if (!t["paths"].contains("query_ms") || !t["paths"]["query_ms"].is_array()) {
         return where("paths") + ".query_ms is not a list";
+      }
+      if (!t.contains("faults") || !t["faults"].is_array())
+        return where("faults") + " is not a list";
+      for (const json& f : t["faults"]) {
+        for (const char* key :
+             {"fault", "injected", "detected_by", "cause", "recovery", "outcome"}) {
+          if (!f.contains(key) || !f[key].is_string()) {
+            return where("faults") + "[]." + key + " is not a string";
+          }
+        }
+        for (const char* key : {"t_injected", "t_detected"}) {
+          if (!f.contains(key) || !f[key].is_number()) {
+            return where("faults") + "[]." + key + " is not a number";
+          }
+        }
+      }
+      if (!t.contains("safety") || !t["safety"].is_object() ||
+          !t["safety"].contains("violations") || !t["safety"]["violations"].is_object()) {
+        return where("safety") + ".violations is missing";
+      }
+      for (const char* key : {"contact_force", "joint_position", "joint_velocity",
+                              "non_finite_command", "stale_not_stopped"}) {
+        if (!t["safety"]["violations"].contains(key) ||
+            !t["safety"]["violations"][key].is_number_integer()) {
+          return where("safety") + ".violations." + key + " is not an integer";
+        }
+      }
+    }
+  }
+  if (!r.contains("fault_campaign") || !r["fault_campaign"].is_array()) {
+    return "missing list 'fault_campaign'";
+  }
+  for (const json& f : r["fault_campaign"]) {
+    for (const char* key : {"success_rate", "handled_rate", "mean_detection_latency_s"}) {
+      if (!f.contains(key) || !f[key].is_number()) {
+        return fmt::format("fault_campaign[].{} is not a number", key);
       }
     }
   }
