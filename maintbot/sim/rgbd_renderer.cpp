@@ -118,7 +118,10 @@ RgbdRenderer::~RgbdRenderer() {
     eglMakeCurrent(s.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (s.context != EGL_NO_CONTEXT) eglDestroyContext(s.display, s.context);
     if (s.surface != EGL_NO_SURFACE) eglDestroySurface(s.display, s.surface);
-    eglTerminate(s.display);
+    // Not eglTerminate: the surfaceless display is one per process, shared by every renderer
+    // (a campaign's workers each have one); terminating it under another thread's renderer
+    // crashed libEGL_mesa (segfault in a refcount) and failed that thread's eglChooseConfig.
+    eglReleaseThread();
   }
 }
 
