@@ -233,6 +233,75 @@ TEST(Interpreter, FailedFinePositioningIsRetriedAfterReLocalization) {
   EXPECT_EQ(count(r, "getTool"), 1);  // the retry re-enters at the move, not at the tool
 }
 
+// Issue 9: a finePos that lost its features and comes back with a re-localized target (the
+// executor looked again) is not servoed again: the retry approaches the re-localized pose under
+// position control only.
+TEST(Interpreter, LostServoWithARelocalizedTargetFallsBackToPositionControl) {
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, home_parameters());
+  NominalExecutor executor(a);
+  WorldState world = WorldState::nominal(a, home());
+  const Vector3 shift(0.003, -0.002, 0.0);
+  std::optional<std::size_t> servoed;
+  std::vector<Pose> rough_goals;
+  executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
+    if (ap.kind == ApKind::kRoughPos) rough_goals.push_back(ap.hm.X_WG);
+    if (ap.kind != ApKind::kFinePos) return std::nullopt;
+    servoed = ap.hm.vsc_component;
+    ApResult fail;
+    fail.outcome = ApOutcome::kFailed;
+    fail.signal = ApResult::Signal::kFeaturesLost;
+    fail.detail = "fewer than three markers visible";
+    fail.X_WC_observed = translated(a.X_WC(*ap.hm.vsc_component), shift);
+    return fail;
+  });
+  const Plan plan{PlanSense::kDisassembly,
+                  {step(a, Mp::kTwist, "screw_1", model::ToolKind::kScrewdriver, 0.008, 0.0007)}};
+  const RunResult r = interpreter.run(plan, executor, world);
+  ASSERT_TRUE(r.success) << r.reason;
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_EQ(r.failures[0].cause, FailureCause::kSenseAndControl);
+  EXPECT_EQ(r.failures[0].recovery,
+            "visual servoing lost: re-localized, fall back to position control");
+  EXPECT_EQ(count(r, "finePos"), 1);  // never servoed again
+  ASSERT_TRUE(servoed.has_value());
+  // The retry's pre-pose moved with the re-localized block (the screw in it moves along); the
+  // third roughPos is the way to the storage.
+  ASSERT_EQ(rough_goals.size(), 3u);
+  EXPECT_NEAR((rough_goals[1].translation() - rough_goals[0].translation() - shift).norm(), 0.0,
+              1e-9);
+}
+
+// Issue 9: a bit that stalled in the screw lets go of it (a tool command, no motion) before the
+// arm moves again, on every stall, the last one before the replan included.
+TEST(Interpreter, StalledBitLetsGoOfTheScrewBeforeTheArmMoves) {
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, home_parameters());
+  NominalExecutor executor(a);
+  const std::size_t stuck = *a.find_component("screw_2");
+  executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
+    if (ap.name != "turn" || ap.component != stuck) return std::nullopt;
+    ApResult fail;
+    fail.outcome = ApOutcome::kFailed;
+    fail.signal = ApResult::Signal::kTorqueLimit;
+    fail.held_object = stuck;  // as the simulated bit: it holds the screw head it engaged
+    return fail;
+  });
+  WorldState world = WorldState::nominal(a, home());
+  const RunResult r = interpreter.run(valve_disassembly(a), executor, world);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(count(r, "disengage"), 2);
+  for (std::size_t i = 0; i + 1 < r.log.size(); ++i) {
+    if (r.log[i].ap.name == "turn" && r.log[i].ap.component == stuck) {
+      EXPECT_EQ(r.log[i + 1].ap.name, "disengage");
+      EXPECT_EQ(r.log[i + 1].ap.tau.cmd, ToolCmd::kOpen);
+      EXPECT_FALSE(moves(r.log[i + 1].ap.hm.control));
+    }
+  }
+  EXPECT_EQ(world.objects[stuck].status, ObjectStatus::kInPlace);
+  EXPECT_NE(world.robot.held_object, std::optional<std::size_t>(stuck));
+}
+
 TEST(Interpreter, StuckScrewIsRetriedWithMoreTorqueThenReplannedAround) {
   // screw_2 needs more torque than the screwdriver has: one retry with 1.25× more torque
   // (2.4 → 3.0 N·m, the tool's limit); more cannot help, so it is given up and the planner is
