@@ -515,7 +515,9 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
   if (relocalizer_ && result.outcome != skills::ApOutcome::kSuccess) {
     if (result.signal == Signal::kFeaturesLost && ap.kind == ApKind::kFinePos &&
         ap.hm.vsc_component) {
-      result.X_WC_observed = relocalizer_(*ap.hm.vsc_component);
+      // The component worked on, unless it is in the gripper: then the one it goes onto.
+      const bool own = ap.component && !result.held_object;
+      result.X_WC_observed = relocalizer_(own ? *ap.component : *ap.hm.vsc_component);
     } else if (result.signal == Signal::kGraspLost && ap.component && !result.held_object) {
       // A dropped part is looked for once it has come to rest (standing still: t_n).
       constexpr double kSettleTime = 1.0;  // s

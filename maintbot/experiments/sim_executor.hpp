@@ -59,8 +59,9 @@ class SimExecutor final : public skills::Executor {
   [[nodiscard]] double first_spike_t() const { return wrench_filter_.first_spike_t(); }
 
   // Re-perception after a failure that leaves the belief about a component wrong (issue 9): a
-  // fine positioning that lost its features re-localizes its servo target, a lost grasp the part
-  // that fell; the pose comes back in ApResult::X_WC_observed (and so into the journal).
+  // fine positioning that lost its features re-localizes its component (its servo target when
+  // the component is held), a lost grasp the part that fell; the pose comes back in
+  // ApResult::X_WC_observed (and so into the journal).
   using Relocalizer = std::function<std::optional<Pose>(std::size_t component)>;
   void set_relocalizer(Relocalizer relocalizer) { relocalizer_ = std::move(relocalizer); }
 

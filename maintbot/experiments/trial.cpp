@@ -276,6 +276,10 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
   record.perception = trial_world.perception;
   record.perception.components.clear();
   const double perception_motion_s = record.perception.motion_time_s;
+  // What perception got wrong about each component it found (its pose against the truth): a
+  // re-localization after a failure repeats that error on the component's pose of the moment.
+  std::vector<std::optional<std::pair<Vector3, Rotation>>> perception_error(
+      prior.components().size());
   // Against the simulator's ground truth.
   for (const perception::Observation& o : observations) {
     ComponentPerception c;
@@ -284,6 +288,15 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
     c.in_world = truth.find_component(o.name).has_value();
     if (c.in_world) {
       const Pose X_true = robot.component_pose(robot.component_index(o.name));
+      if (o.status == perception::ComponentStatus::kPresent ||
+          o.status == perception::ComponentStatus::kDisplaced) {
+        // A cylinder's turn about its axis is not observed: only its position error counts.
+        const bool cylinder = prior.component(o.component).shape.type == model::ShapeType::kCylinder;
+        perception_error[o.component] = std::make_pair(
+            Vector3(o.X_WC.translation() - X_true.translation()),
+            cylinder ? Rotation(Rotation::Identity())
+                     : Rotation(X_true.linear().transpose() * o.X_WC.linear()));
+      }
       std::tie(c.position_error, c.angle_error) =
           component_error(prior.component(o.component).shape, o.X_WC, X_true);
       const bool found = o.status == perception::ComponentStatus::kPresent ||
@@ -390,12 +403,19 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
   monitor_limits.joints = profile.controller.joints;
   sim::FaultInjectingRobot monitored(robot, faults.sim, faults.timed, monitor_limits);
   SimExecutor live(prior, monitored, profile, X_KT);
-  // Re-localization after a lost servo or grasp: the noise model's stand-in for perception (the
-  // true pose with the trial's localization noise), seeded by the moment so a replay agrees.
+  // Re-localization after a lost servo or grasp: a stand-in for looking again, as accurate as
+  // this trial's perception was for the component (its survey error repeated on the pose of the
+  // moment); a component perception never found gets the noise model's draw, seeded by the
+  // moment so a replay agrees.
   live.set_relocalizer([&](std::size_t c) -> std::optional<Pose> {
     const std::string& name = prior.component(c).name;
     if (!truth.find_component(name)) return std::nullopt;
     Pose X = robot.component_pose(robot.component_index(name));
+    if (perception_error[c]) {
+      X.translation() += perception_error[c]->first;
+      X.linear() = X.linear() * perception_error[c]->second;
+      return X;
+    }
     std::mt19937_64 rng(options.seed * 1000003ULL +
                         static_cast<std::uint64_t>(std::llround(robot.time_s() * 1000.0)) + c);
     std::normal_distribution<double> normal(0.0, 1.0);

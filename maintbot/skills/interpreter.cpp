@@ -337,9 +337,12 @@ class Session {
         world_.objects[*ap.component].X_WC = o.X_WC * X_TC;
         world_.objects[*ap.component].source = PoseSource::kVerified;
       }
-    } else if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component && r.X_WC_observed) {
-      // The servo failed and the executor re-localized its target (issue 9: the fall-back to
-      // position control goes on this pose); a component in place on it moves with it.
+    } else if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component && r.X_WC_observed &&
+               robot.held_object) {
+      // The servo failed with the component in the gripper: the executor re-localized the
+      // servo target it goes onto (issue 9: the fall-back to position control goes on this
+      // pose); a component in place on it moves with it. (Not held: the observation is the
+      // component's own, below.)
       ObjectState& o = world_.objects[*ap.hm.vsc_component];
       o.X_WC = *r.X_WC_observed;
       o.source = PoseSource::kPerceived;

@@ -233,9 +233,9 @@ TEST(Interpreter, FailedFinePositioningIsRetriedAfterReLocalization) {
   EXPECT_EQ(count(r, "getTool"), 1);  // the retry re-enters at the move, not at the tool
 }
 
-// Issue 9: a finePos that lost its features and comes back with a re-localized target (the
-// executor looked again) is not servoed again: the retry approaches the re-localized pose under
-// position control only.
+// Issue 9: a finePos that lost its features and comes back with the component re-localized
+// (the executor looked again) is not servoed again: the retry approaches the re-localized pose
+// under position control only.
 TEST(Interpreter, LostServoWithARelocalizedTargetFallsBackToPositionControl) {
   const model::Assembly a = load("valve");
   const Interpreter interpreter(a, home_parameters());
@@ -252,7 +252,7 @@ TEST(Interpreter, LostServoWithARelocalizedTargetFallsBackToPositionControl) {
     fail.outcome = ApOutcome::kFailed;
     fail.signal = ApResult::Signal::kFeaturesLost;
     fail.detail = "fewer than three markers visible";
-    fail.X_WC_observed = translated(a.X_WC(*ap.hm.vsc_component), shift);
+    fail.X_WC_observed = translated(a.X_WC(*ap.component), shift);  // the screw, looked at again
     return fail;
   });
   const Plan plan{PlanSense::kDisassembly,
@@ -265,8 +265,8 @@ TEST(Interpreter, LostServoWithARelocalizedTargetFallsBackToPositionControl) {
             "visual servoing lost: re-localized, fall back to position control");
   EXPECT_EQ(count(r, "finePos"), 1);  // never servoed again
   ASSERT_TRUE(servoed.has_value());
-  // The retry's pre-pose moved with the re-localized block (the screw in it moves along); the
-  // third roughPos is the way to the storage.
+  // The retry's pre-pose moved with the re-localized screw; the third roughPos is the way to the
+  // storage.
   ASSERT_EQ(rough_goals.size(), 3u);
   EXPECT_NEAR((rough_goals[1].translation() - rough_goals[0].translation() - shift).norm(), 0.0,
               1e-9);
