@@ -50,6 +50,21 @@ void AdmittanceController::reset_axis(int axis, double velocity) noexcept {
   velocity_rate_(axis) = 0.0;
 }
 
+void AdmittanceController::rotate_frame(const Eigen::Matrix3d& R_new_old,
+                                        const std::array<bool, 6>& active) noexcept {
+  for (Vector6* state : {&velocity_, &velocity_rate_}) {
+    Vector6 masked = Vector6::Zero();
+    for (int i = 0; i < 6; ++i) {
+      if (active[static_cast<std::size_t>(i)]) masked(i) = (*state)(i);
+    }
+    const Eigen::Vector3d linear = R_new_old * masked.head<3>();
+    const Eigen::Vector3d angular = R_new_old * masked.tail<3>();
+    for (int i = 0; i < 6; ++i) {
+      if (active[static_cast<std::size_t>(i)]) (*state)(i) = i < 3 ? linear(i) : angular(i - 3);
+    }
+  }
+}
+
 Twist AdmittanceController::update(const Wrench& wrench_error_K) noexcept {
   Twist mean = Twist::Zero();
   for (int i = 0; i < 6; ++i) {

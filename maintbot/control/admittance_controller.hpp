@@ -45,6 +45,12 @@ class AdmittanceController {
   void reset(const Twist& V_K) noexcept;
   void reset_axis(int axis, double velocity) noexcept;
 
+  // The task frame turned by R_new_old (old axes expressed in the new ones) since the last
+  // period: the velocity state of the `active` axes is a physical twist and is re-expressed in the
+  // new axes (the other axes' state takes no part). Without it a frame turning about its z carries
+  // the x-y state along with it, and a compliant turn spirals off its axis.
+  void rotate_frame(const Eigen::Matrix3d& R_new_old, const std::array<bool, 6>& active) noexcept;
+
   // One period of eq. (15) with the wrench error F_des − F_act (task frame K) held constant over
   // it. Returns the mean commanded velocity over the period, per axis.
   [[nodiscard]] Twist update(const Wrench& wrench_error_K) noexcept;

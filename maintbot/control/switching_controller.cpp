@@ -106,8 +106,10 @@ ControlStatus SwitchingController::update(const ControllerInput& in,
   bool any_force = false;
   bool any_visual = false;
   AxisMask position_axes{};
+  AxisMask force_axes{};
   for (std::size_t i = 0; i < 6; ++i) {
     position_axes[i] = move_.axes[i] == AxisControl::kPosition;
+    force_axes[i] = move_.axes[i] == AxisControl::kForce;
     any_position = any_position || position_axes[i];
     any_force = any_force || move_.axes[i] == AxisControl::kForce;
     any_visual = any_visual || move_.axes[i] == AxisControl::kVisual;
@@ -144,7 +146,11 @@ ControlStatus SwitchingController::update(const ControllerInput& in,
     // Stateful laws continue from the last command.
     position_.reset(V_K_previous);
     admittance_.reset(V_K_previous);
+  } else if (any_force) {
+    // The admittance state is a twist in K; K may have turned since the last period.
+    admittance_.rotate_frame(X_WK.linear().transpose() * R_WK_last_, force_axes);
   }
+  R_WK_last_ = X_WK.linear();
 
   Twist V_position = Twist::Zero();
   if (any_position) {

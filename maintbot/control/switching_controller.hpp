@@ -121,6 +121,7 @@ class SwitchingController {
   bool move_pending_ = false;
   bool restart_ = true;                     // re-initialise every axis at the next update
   Twist last_V_WT_ = Twist::Zero();         // last command sent, in W about T's origin
+  Eigen::Matrix3d R_WK_last_ = Eigen::Matrix3d::Identity();  // K's axes at the last update
   Vector6 blend_offset_ = Vector6::Zero();  // per-axis offset at the switch, fading out
   double blend_remaining_ = 0.0;            // s
 };

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <numbers>
 #include <random>
 
 #include "maintbot/core/error.hpp"
@@ -265,6 +266,23 @@ TEST(TransformWrench, ConservesPowerWithTwistAdjoint) {
     const Twist V_A = twist_adjoint(X_AB) * V_B;
     EXPECT_NEAR(transform_wrench(X_AB, F_A).dot(V_B), F_A.dot(V_A), 1e-12);
   }
+}
+
+TEST(Admittance, FrameTurnReexpressesTheStateOfTheForceAxesOnly) {
+  AdmittanceController a;
+  a.configure(AdmittanceParams{}, 0.02);
+  Wrench e = Wrench::Zero();
+  e << 5.0, 0.0, 3.0, 0.0, 0.0, 0.0;
+  for (int i = 0; i < 50; ++i) (void)a.update(e);
+  const Vector6 before = a.velocity();
+  ASSERT_GT(before[0], 1e-3);
+  // K turned +90° about z: the old x axis is the new −y.
+  const Eigen::Matrix3d R_new_old =
+      Eigen::AngleAxisd(-std::numbers::pi / 2.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  a.rotate_frame(R_new_old, {true, true, false, true, true, false});
+  EXPECT_NEAR(a.velocity()[0], 0.0, 1e-12);
+  EXPECT_NEAR(a.velocity()[1], -before[0], 1e-12);
+  EXPECT_DOUBLE_EQ(a.velocity()[2], before[2]);  // z is not a force axis here: left alone
 }
 
 }  // namespace
