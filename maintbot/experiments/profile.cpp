@@ -22,6 +22,10 @@ ExecutionProfile make_profile(std::string_view name) {
     // IBVS at k = 0.125 1/s closes a 1 px band from a few millimetres of localization error in
     // ln(e0/e)/k ≈ 25-35 s: the 30 s default would cut it off.
     p.skills.timeout_fine = 60.0;
+    // Held axes: about a damper (0.05 mm/s per N, 2.5 ms lag) so the loop through a 2e4–3e5 N/m
+    // chain and the 20 ms period stays damped; the paper's m, d, c ring there.
+    p.held_admittance = {Vector6::Constant(0.05), Vector6::Constant(50.0),
+                         Vector6::Constant(20000.0)};
   } else if (name == "fast") {
     // The same laws at 1 kHz; a stiffer admittance (faster approach at the same forces) and a
     // higher visual-servoing gain, which the 20 Hz camera and the 1 kHz loop keep stable.
@@ -42,6 +46,11 @@ ExecutionProfile make_profile(std::string_view name) {
     c.safety.max_wrench_age = 0.01;
     p.screwdriver_speed = 12.0;
     p.skills.turn_rate = 12.0;
+    // Held axes: about a damper (0.2 mm/s per N, 4 ms lag); with the 80 rad/s joint velocity
+    // loop and the F/T filter the loop through a 2e4–3e5 N/m chain keeps its poles left of
+    // −4 1/s, where m = 1, d = 60, c = 200 grows (docs/control.md).
+    p.held_admittance = {Vector6::Constant(0.02), Vector6::Constant(20.0),
+                         Vector6::Constant(5000.0)};
   } else {
     throw InputError({}, "unknown profile '" + std::string(name) + "' (expected paper or fast)",
                      std::string(name));
@@ -50,10 +59,12 @@ ExecutionProfile make_profile(std::string_view name) {
   // (τ = F·L, ω = v/L, so m, d, c shrink by L²): a 1 N·m moment turns the wrist as fast as 10 N
   // moves it.
   constexpr double kLever2 = 0.1 * 0.1;
-  for (int axis = 3; axis < 6; ++axis) {
-    c.admittance.mass[axis] = kLever2 * c.admittance.mass[0];
-    c.admittance.damping[axis] = kLever2 * c.admittance.damping[0];
-    c.admittance.stiffness[axis] = kLever2 * c.admittance.stiffness[0];
+  for (control::AdmittanceParams* law : {&c.admittance, &p.held_admittance}) {
+    for (int axis = 3; axis < 6; ++axis) {
+      law->mass[axis] = kLever2 * law->mass[0];
+      law->damping[axis] = kLever2 * law->damping[0];
+      law->stiffness[axis] = kLever2 * law->stiffness[0];
+    }
   }
   c.period = p.control_period;
   return p;

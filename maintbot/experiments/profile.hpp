@@ -15,6 +15,10 @@ struct ExecutionProfile {
   std::string name;
   double control_period = 0.02;  // s, the main controller
   control::SwitchingControllerParams controller;
+  // The admittance on the axes a skill primitive marks held (skills::HybridMove::held): the TCP
+  // is part of a stiff closed chain there (weld, thread, bore; 2e4–3e5 N/m in the cell), and the
+  // free-space law (controller.admittance) would ring against it through the velocity loop's lag.
+  control::AdmittanceParams held_admittance;
   skills::SkillParameters skills;
   double safe_height = 0.20;        // m above the table for transfers between places
   double via_tolerance = 0.004;     // m at intermediate points of a rough move

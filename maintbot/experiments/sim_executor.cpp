@@ -189,6 +189,26 @@ bool SimExecutor::issue_tool(const SkillPrimitive& ap, std::string& detail) {
   return true;
 }
 
+Pose SimExecutor::within_wrist_range(const Pose& X_WT0, const Pose& X_WG) const {
+  constexpr double kMargin = 0.1;  // rad kept from the last joint's limits
+  const robot::Kinematics& kin = robot_.kinematics();
+  const robot::JointLimits& limits = kin.limits();
+  const Eigen::Index last = joints_.q.size() - 1;
+  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+  robot::Matrix6X J(6, joints_.q.size());
+  kin.jacobian(joints_.q, X_LT, J);
+  // How far the TCP turns about its own z per radian of the last joint (±1 when they align).
+  const double gain = J.block<3, 1>(3, last).dot(X_WT0.linear().col(2));
+  if (std::abs(gain) < 0.9) return X_WG;  // the last joint does not turn the tool axis
+  const Eigen::Matrix3d R = X_WT0.linear().transpose() * X_WG.linear();
+  const double wanted = std::atan2(R(1, 0), R(0, 0));
+  const double q_end = std::clamp(joints_.q(last) + wanted / gain, limits.lower(last) + kMargin,
+                                  limits.upper(last) - kMargin);
+  Pose X = rotated_about_own_z(X_WT0, gain * (q_end - joints_.q(last)));
+  X.translation() = X_WG.translation();
+  return X;
+}
+
 std::optional<robot::VectorX> SimExecutor::solve_ik(const Pose& X_WG) const {
   // Two seeds: where the arm is, and its start-up configuration; the solution deeper inside the
   // joint limits wins.
@@ -325,6 +345,13 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
   if (ap.hm.speed > 0.0) {
     params.position.max_linear_velocity = std::min(params.position.max_linear_velocity, ap.hm.speed);
   }
+  for (std::size_t axis = 0; axis < 6; ++axis) {
+    if (!ap.hm.held[axis]) continue;
+    const auto i = static_cast<Eigen::Index>(axis);
+    params.admittance.mass[i] = profile_.held_admittance.mass[i];
+    params.admittance.damping[i] = profile_.held_admittance.damping[i];
+    params.admittance.stiffness[i] = profile_.held_admittance.stiffness[i];
+  }
   params.X_TS = Pose::Identity();  // the wrench is handed over in T (see run_move)
   params.X_TL = Pose::Identity();
   // Force/torque tare before a contact move, unless the previous AP ended in contact: then its
@@ -423,11 +450,17 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
     const bool wrist_stroke = ap.tau.cmd == ToolCmd::kTurnOut || ap.tau.cmd == ToolCmd::kTurnIn;
     if (signal == Signal::kNone) {
       if (wrist_stroke) {
-        // Gripper turning stroke: the wrist turns to the AP's goal; the thread follows.
+        // Gripper turning stroke: the wrist turns to the AP's goal, or as far as its last joint
+        // goes; the thread follows.
+        hm.X_WG = within_wrist_range(X_WT0, hm.X_WG);
         const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, 0.002, 0.01};
         signal = run_move(ap, hm, {reached}, false, {}, deadline, false, result.times, detail);
         turned_ += std::abs(ap.tau.value) > 0 ? rotation_angle(X_WT0, robot_.tcp_pose()) : 0.0;
       } else {
+        if (ap.name == "rotate_back") {
+          // The wrist turns back for the next stroke as far as its range allows.
+          hm.X_WG = within_wrist_range(X_WT0, hm.X_WG);
+        }
         if (ap.name == "approach") {
           // Come in along the tool axis: first across it at the current height.
           const Vector3 up = -hm.X_WG.linear().col(2);

@@ -103,6 +103,9 @@ class SimExecutor final : public skills::Executor {
   [[nodiscard]] double choose_tool_symmetry(const Pose& X_WG) const;
   // Joint configuration at X_WG by damped least squares from the current one; nullopt when the
   // pose is out of reach within the limits.
+  // A wrist turn from X_WT0 towards X_WG (the same pose turned about its own z) cut to what the
+  // last joint's range allows, with a margin: a gripper turning stroke or its way back.
+  [[nodiscard]] Pose within_wrist_range(const Pose& X_WT0, const Pose& X_WG) const;
   [[nodiscard]] std::optional<robot::VectorX> solve_ik(const Pose& X_WG) const;
   [[nodiscard]] std::optional<robot::VectorX> solve_ik_from(const Pose& X_WG,
                                                             robot::VectorX q) const;

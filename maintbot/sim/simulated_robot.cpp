@@ -92,6 +92,12 @@ struct SimulatedRobot::Impl {
     double pitch = 0.0;
     double friction = 0.0;
     bool engaged = true;
+    // Where the thread caught: the part's offsets from the axis (tx, ty, rx, ry) and its turn.
+    // The locks hold those offsets at the catch and draw them to zero over the first turn in, as
+    // the flanks centre a part that met its thread slightly off (a lock snapping to zero would
+    // throw the part, and whatever holds it, by its whole offset in one step).
+    std::array<double, 4> catch_offset{};
+    double catch_rz = 0.0;
   };
   struct Component {
     int body = -1;
@@ -599,7 +605,17 @@ struct SimulatedRobot::Impl {
                  std::abs(data->qpos[t.ry_qpos]) < kThreadAngleTolerance) {
         // Back on its hole axis at the thread start: the thread catches where it is.
         m->eq_data[mjNEQDATA * t.eq_thread] = tz - t.c1 * data->qpos[t.rz_qpos];
+        t.catch_offset = {data->qpos[t.tx_qpos], data->qpos[t.ty_qpos], data->qpos[t.rx_qpos],
+                          data->qpos[t.ry_qpos]};
+        t.catch_rz = data->qpos[t.rz_qpos];
         set_thread(t, true);
+      }
+      if (t.engaged) {
+        const double turned_in = std::abs(data->qpos[t.rz_qpos] - t.catch_rz);
+        const double left = std::max(0.0, 1.0 - turned_in / (2.0 * std::numbers::pi));
+        for (std::size_t k = 0; k < 4; ++k) {
+          m->eq_data[mjNEQDATA * t.eq_locks[k]] = left * t.catch_offset[k];
+        }
       }
       // A screw on the bit changes how the bit holds it when its thread lets go or catches.
       if (t.engaged != was_engaged && on_bit(c)) {
@@ -1013,7 +1029,7 @@ bool SimulatedRobot::retained(int component) const {
 // --- snapshot and restore ----------------------------------------------------------------------
 namespace {
 
-constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 2";
+constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 3";
 
 // Appends fields to a byte string; SnapshotReader reads them back in the same order.
 class SnapshotWriter {
@@ -1208,6 +1224,8 @@ void transfer_state(Archive& ar, S& s) {
     if (c.thread) {
       ar.value(c.thread->engaged);
       ar.value(c.thread->friction);
+      for (auto& offset : c.thread->catch_offset) ar.value(offset);
+      ar.value(c.thread->catch_rz);
     }
     ar.value(c.retained);
     ar.value(c.retention_armed);

@@ -93,7 +93,17 @@ constexpr int kX = 0, kY = 1, kZ = 2, kRx = 3, kRy = 4;
 // remote-centre-compliance wrist: a part in a bore, a cap on its thread or a bit in a screw head
 // centres and aligns itself instead of binding.
 void comply_across_axis(SkillPrimitive& ap) {
-  for (const int axis : {kX, kY, kRx, kRy}) ap.hm.control[static_cast<std::size_t>(axis)] = ControlMode::kFtc;
+  for (const int axis : {kX, kY, kRx, kRy}) {
+    ap.hm.control[static_cast<std::size_t>(axis)] = ControlMode::kFtc;
+    ap.hm.held[static_cast<std::size_t>(axis)] = true;
+  }
+}
+
+// The gripper turns a part on its thread: the TCP is held along the axis too (the screwdriver's
+// spring-loaded bit is not: it follows the screw on its spring).
+void follow_thread(SkillPrimitive& ap) {
+  comply_across_axis(ap);
+  ap.hm.held[static_cast<std::size_t>(kZ)] = true;
 }
 
 AxisModes force_along_z() {
@@ -644,32 +654,41 @@ class Session {
   bool turn_strokes(const PlanStep& step, std::size_t tool, ToolCmd cmd, std::size_t c,
                     const std::string& rule, std::optional<StepFailure>& failure) {
     const double sign = cmd == ToolCmd::kTurnOut ? 1.0 : -1.0;
+    const double total_angle =
+        step.pitch > 0.0 ? 2.0 * std::numbers::pi * step.travel / step.pitch : 0.0;
+    double turned = 0.0;  // as measured: a robot may stop a stroke where its wrist ends
     for (int stroke_index = 0; stroke_index < p_.max_strokes; ++stroke_index) {
-      const double total_angle =
-          step.pitch > 0.0 ? 2.0 * std::numbers::pi * step.travel / step.pitch : 0.0;
-      const double remaining = std::max(0.0, total_angle - stroke_index * p_.turn_stroke);
+      const double remaining = std::max(0.0, total_angle - turned);
       const double angle = std::min(p_.turn_stroke, remaining);
       const Vector3 out = sense_ == PlanSense::kDisassembly ? Vector3(step.direction_W)
                                                             : Vector3(-step.direction_W);
       const double rise = sign * angle / (2.0 * std::numbers::pi) * step.pitch;
+      // A right-hand thread comes out turning positively about its out direction; the wrist
+      // turns about its own z, which points into the part when it grips from outside.
+      const double wrist_angle =
+          world_.robot.X_WT.linear().col(2).dot(out) >= 0.0 ? sign * angle : -sign * angle;
       SkillPrimitive turn = base(ApKind::kProcess, "turn", rule, c);
       turn.hm.frame = TaskFrame::kTool;
       turn.hm.control = force_along_z();
-      comply_across_axis(turn);  // the part turns about its own axis, not the TCP's
+      follow_thread(turn);  // the part turns about its own axis, not the TCP's
       turn.hm.F_des[kZ] = p_.follow_force;
-      turn.hm.X_WG = rotated_about_own_z(translated(world_.robot.X_WT, out * rise), sign * angle);
+      turn.hm.X_WG = rotated_about_own_z(translated(world_.robot.X_WT, out * rise), wrist_angle);
       turn.tau = {tool, cmd, sign * p_.turn_stroke, false, 0.0};
       turn.lambda.success = {tool_done()};
       turn.lambda.failure = {tool_fault()};
       turn.lambda.timeout = p_.timeout_contact;
+      const Pose X_before = world_.robot.X_WT;
       if (!exec(turn, Phase::kProcess, failure)) return false;
       if (result_.log.back().result.process_done) return true;
+      turned += rotation_angle(X_before, world_.robot.X_WT);
       // Regrip: open, turn the wrist back, close again.
       if (!exec(tool_only("open", tool, ToolCmd::kOpen, c, rule), Phase::kProcess, failure)) {
         return false;
       }
-      SkillPrimitive back = stroke("rotate_back",
-                                   rotated_about_own_z(world_.robot.X_WT, -sign * angle), c, rule);
+      // A full stroke back (the robot stops where its wrist ends), so the next one is full too.
+      const double back_angle = wrist_angle < 0.0 ? p_.turn_stroke : -p_.turn_stroke;
+      SkillPrimitive back =
+          stroke("rotate_back", rotated_about_own_z(world_.robot.X_WT, back_angle), c, rule);
       back.hm.frame = TaskFrame::kTool;
       if (!exec(back, Phase::kProcess, failure)) return false;
       if (!exec(tool_only("grasp", tool, ToolCmd::kClose, c, rule), Phase::kProcess, failure)) {

@@ -51,6 +51,10 @@ struct HybridMove {
   std::vector<Eigen::Vector2d> features_des;
   std::optional<std::size_t> vsc_component;  // whose markers are servoed
   double speed = 0.0;                        // m/s cap for pos motion (0: the executor's default)
+  // ftc axes along which the TCP is held by a rigid constraint (a grasped part in its thread or
+  // bore, a bit in a screw head): the executor runs them with its in-contact admittance, which
+  // stays stable against a stiff environment where the free-space law would ring.
+  std::array<bool, 6> held{};
 };
 
 struct ToolCommand {

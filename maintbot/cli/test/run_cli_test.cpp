@@ -8,12 +8,24 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+
+#include <unistd.h>
 
 #include "maintbot/cli/commands.hpp"
 #include "maintbot/report/report.hpp"
 
 namespace maintbot::cli {
 namespace {
+
+// Every component of the trial's final state is back within the trial's tolerance, and 2 mm.
+void expect_all_back(const nlohmann::json& trial) {
+  ASSERT_FALSE(trial["final_state"].empty());
+  for (const auto& c : trial["final_state"]) {
+    EXPECT_TRUE(c["within_tolerance"].get<bool>()) << c.dump();
+    EXPECT_LT(c["position_error"].get<double>(), 0.002) << c.dump();
+  }
+}
 
 TEST(RunCli, OneTrialWritesAReportWhoseModeTimesAddUp) {
   const auto dir = std::filesystem::temp_directory_path() / "maintbot_run_cli_test";
@@ -41,11 +53,30 @@ TEST(RunCli, OneTrialWritesAReportWhoseModeTimesAddUp) {
   EXPECT_NEAR(sum, t["t_exe"].get<double>(), 1e-3);
   EXPECT_GT(t["t_exe"].get<double>(), 0.0);
   EXPECT_EQ(code == kSuccess, t["success"].get<bool>());
-  ASSERT_FALSE(t["final_state"].empty());
-  for (const auto& c : t["final_state"]) {
-    EXPECT_TRUE(c["within_tolerance"].get<bool>()) << c.dump();
-    EXPECT_LT(c["position_error"].get<double>(), 0.002) << c.dump();
-  }
+  expect_all_back(t);
+}
+
+TEST(RunCli, TheCapIsUnscrewedInWristStrokesStoredAndScrewedBackOn) {
+  // Two turns of a 3 mm thread: the gripper turns the cap in strokes cut to the wrist's ±120°,
+  // compliant across the thread and along it, and the cap that meets its thread slightly
+  // tilted is drawn onto the axis as it is screwed in.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("maintbot_run_cli_cap_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::ostringstream out, err;
+  const int code = run_cli({"run", "cooling_lubricant", "--trials", "1", "--seed", "1", "--out",
+                            dir.string()},
+                           out, err);
+  EXPECT_EQ(code, kSuccess) << err.str();
+  std::ifstream in(dir / "report.json");
+  const nlohmann::json file = nlohmann::json::parse(in);
+  const auto& t = file["scenarios"]["cooling_lubricant"]["trials"][0];
+  EXPECT_TRUE(t["success"].get<bool>()) << t["reason"];
+  expect_all_back(t);
+  // Most of the time is the transfers; the turning is force-controlled and under a minute.
+  EXPECT_GT(t["t_ftc"].get<double>(), 10.0);
+  EXPECT_LT(t["t_ftc"].get<double>(), 60.0);
+  if (!HasFailure()) std::filesystem::remove_all(dir);
 }
 
 TEST(RunCli, UnknownProfileIsBadInput) {

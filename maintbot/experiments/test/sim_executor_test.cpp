@@ -3,6 +3,10 @@
 #include "maintbot/experiments/sim_executor.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <mujoco/mujoco.h>
 
 #include "maintbot/model/loader.hpp"
@@ -111,6 +115,54 @@ TEST(Profiles, PaperProfileUsesThePapersRatesAndGains) {
   const ExecutionProfile fast = make_profile("fast");
   EXPECT_DOUBLE_EQ(fast.control_period, 0.001);  // 1 kHz
   EXPECT_THROW((void)make_profile("slow"), InputError);
+}
+
+// Peak and final force of eq. (15) on one axis pressing to F_des = 5 N against a spring k, with
+// the lags of the simulated cell between command and force: the joint velocity loop (first order,
+// 80 rad/s, SimConfig::velocity_bandwidth) and the F/T sensor's 150 Hz low-pass.
+struct SpringResponse {
+  double peak = 0.0;
+  double final = 0.0;
+};
+SpringResponse press_against_spring(const control::AdmittanceParams& params, double period,
+                                    double k) {
+  control::AdmittanceController admittance;
+  admittance.configure(params, period);
+  constexpr double kFDes = 5.0, kBandwidth = 80.0, kSensorCutoff = 150.0, kDt = 1e-5;
+  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * kSensorCutoff * kDt);
+  double x = 0.0, v = 0.0, sensed = 0.0, command = 0.0, next_update = 0.0;
+  SpringResponse r;
+  for (double t = 0.0; t < 6.0; t += kDt) {
+    if (t >= next_update) {
+      Wrench error = Wrench::Zero();
+      error[0] = kFDes - sensed;
+      command = admittance.update(error)[0];
+      next_update += period;
+    }
+    v += kDt * kBandwidth * (command - v);
+    x += kDt * v;
+    sensed += alpha * (k * x - sensed);
+    r.peak = std::max(r.peak, std::abs(k * x));
+  }
+  r.final = k * x;
+  return r;
+}
+
+TEST(Profiles, HeldAxesStaySettledAgainstAStiffChainWhereTheFreeSpaceLawRings) {
+  // A part held in a thread or a bore closes a chain of 2e4–3e5 N/m through the arm. Both
+  // profiles' held-axis laws settle on F_des there; the fast profile's free-space law
+  // (m = 1, d = 60, c = 200) grows (closed-loop poles in the right half plane from 2e4 N/m on).
+  // The paper profile's held law is slow on the softest chain (a pole near −1/s at 2e4 N/m).
+  for (const char* name : {"fast", "paper"}) {
+    const ExecutionProfile p = make_profile(name);
+    for (const double k : {2e4, 1e5, 3e5}) {
+      const SpringResponse held = press_against_spring(p.held_admittance, p.control_period, k);
+      EXPECT_NEAR(held.final, 5.0, 0.1) << name << " k " << k;
+      EXPECT_LT(held.peak, 7.5) << name << " k " << k;
+    }
+  }
+  const ExecutionProfile fast = make_profile("fast");
+  EXPECT_GT(press_against_spring(fast.controller.admittance, fast.control_period, 1e5).peak, 50.0);
 }
 
 }  // namespace
