@@ -1,5 +1,7 @@
 #include "maintbot/experiments/sim_executor.hpp"
 
+#include <Eigen/SVD>
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -132,14 +134,33 @@ std::vector<Pose> SimExecutor::via_points(const Pose& X_WT, const Pose& X_WG) co
   if (horizontal > 0.03) {
     // Straight up out of where the tool is, across in joint space above everything, straight
     // down onto the goal.
-    Pose up = translated(X_WT, Vector3(0, 0, 0.10));
-    up.translation().z() = std::max(up.translation().z(), profile_.safe_height);
-    via.push_back(up);
-    Pose above = X_WG;
-    above.translation().z() = std::max(b.z() + 0.08, profile_.safe_height);
-    via.push_back(above);
+    via.push_back(reachable_above(X_WT, std::max(a.z() + 0.10, profile_.safe_height)));
+    via.push_back(reachable_above(X_WG, std::max(b.z() + 0.08, profile_.safe_height)));
   }
   via.push_back(X_WG);
+  return via;
+}
+
+Pose SimExecutor::reachable_above(const Pose& X, double z) const {
+  // Far out with a long tool the safe height can lie at the edge of the workspace: the elbow
+  // stretches and the vertical leg from there stalls in the singularity. Lower the via point
+  // until the arm reaches it with some dexterity left (never below 3 cm above X).
+  constexpr double kStep = 0.02;
+  constexpr double kMinSingularValue = 0.03;  // of the TCP Jacobian, m/rad or rad/rad
+  const robot::Kinematics& kin = robot_.kinematics();
+  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+  robot::Matrix6X J(6, kin.dof());
+  const double z_low = X.translation().z() + 0.03;
+  Pose via = X;
+  for (double height = z; height >= z_low - 1e-9; height -= kStep) {
+    via.translation().z() = height;
+    const std::optional<robot::VectorX> q = solve_ik(via);
+    if (!q) continue;
+    kin.jacobian(*q, X_LT, J);
+    const Eigen::JacobiSVD<Eigen::Matrix<double, 6, Eigen::Dynamic>> svd(J);
+    if (svd.singularValues().minCoeff() >= kMinSingularValue) return via;
+  }
+  via.translation().z() = z;
   return via;
 }
 

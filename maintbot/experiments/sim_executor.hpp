@@ -89,6 +89,8 @@ class SimExecutor final : public skills::Executor {
                                   skills::ModeTimes& times, std::string& detail);
   // Straight-line moves through via points above the table for transfers.
   std::vector<Pose> via_points(const Pose& X_WT, const Pose& X_WG) const;
+  // X raised to height z, or lower where the arm would reach z only near a singularity.
+  [[nodiscard]] Pose reachable_above(const Pose& X, double z) const;
 
   void read_state();
   [[nodiscard]] Pose tcp_pose() const;

@@ -499,11 +499,17 @@ CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) 
     if (c.X_WS && !c.is_base()) {
       const double support_z = (*c.X_WS * Vector3(0.0, 0.0, colliding_bottom_z(c))).z();
       if (support_z > 0.002) {
-        const double half = std::max(1.5 * c.shape.radius, 0.008);
+        // A post under the part's middle: half as wide as a box part (the fingers that take it
+        // by its sides reach past the post), a small square under a round one.
+        const double round = std::max(1.5 * c.shape.radius, 0.008);
+        const bool box = c.shape.type == model::ShapeType::kBox;
+        const double half_x = box ? 0.25 * c.shape.box_size.x() : round;
+        const double half_y = box ? 0.25 * c.shape.box_size.y() : round;
         world += fmt::format(
-            R"(<geom name="holder_{}" type="box" size="{:.9g} {:.9g} {:.9g}" pos="{:.9g} {:.9g} {:.9g}" class="cell" rgba="0.35 0.35 0.4 1"/>)",
-            c.name, half, half, 0.5 * support_z, c.X_WS->translation().x(),
-            c.X_WS->translation().y(), 0.5 * support_z);
+            R"(<geom name="holder_{}" type="box" size="{:.9g} {:.9g} {:.9g}" pos="{:.9g} {:.9g} {:.9g}" euler="0 0 {:.9g}" class="cell" rgba="0.35 0.35 0.4 1"/>)",
+            c.name, half_x, half_y, 0.5 * support_z, c.X_WS->translation().x(),
+            c.X_WS->translation().y(), 0.5 * support_z,
+            std::atan2(c.X_WS->linear()(1, 0), c.X_WS->linear()(0, 0)) * 180.0 / std::numbers::pi);
       }
     }
     layout.components.push_back(std::move(info));

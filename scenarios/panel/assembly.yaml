@@ -45,7 +45,8 @@ components:
       - {name: middle, pose: {xyz: [0, 0, 0.0], rpy_deg: [180, 0, 0]}}
     markers: [[0.09, 0.025, 0.003], [-0.09, 0.025, 0.003], [-0.09, -0.025, 0.003],
               [0.09, -0.025, 0.003]]
-    storage: {xyz: [0.45, -0.32, 0.003]}
+    # On a post 20 mm high: the fingers reach 15 mm below the TCP and take the plate by its sides.
+    storage: {xyz: [0.45, -0.32, 0.023]}
 
   - name: screw_1
     kind: screw
