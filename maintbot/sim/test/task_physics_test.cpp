@@ -192,6 +192,23 @@ TEST_F(PegInHole, JamsWhenTiltedByFourDegrees) {
   RecordProperty("depth_mm", std::to_string(depth * 1e3));
 }
 
+// A peg resting in its bore with nothing touching it keeps its turn about its axis. MuJoCo meets
+// the cylinder and the bore's floor in one wandering contact point; without torsional friction the
+// peg had turned 63 deg after 20 s with the arm at rest, and fine positioning, which servos on the
+// peg's markers, chased them (peg_in_hole seed 3 with planned transfers). The friction a flat end
+// face has holds it: the turn must stay below 0.5 deg (0.02 deg measured), the axis where it was.
+TEST(PegAtRest, DoesNotTurnInItsBore) {
+  SimulatedRobot robot(test::scenario_cell("peg_in_hole"));
+  const int peg = robot.component_index("peg");
+  const Pose X_WP0 = robot.component_pose(peg);
+  robot.run_for(20.0);
+  const Pose X_WP = robot.component_pose(peg);
+  const double turn_deg = rad_to_deg(Eigen::AngleAxisd(X_WP0.linear().transpose() * X_WP.linear()).angle());
+  EXPECT_LT(turn_deg, 0.5);
+  EXPECT_LT((X_WP.translation() - X_WP0.translation()).norm(), 1e-4);
+  RecordProperty("turn_deg", std::to_string(turn_deg));
+}
+
 // Hose retention: pulling the plug straight out, the F/T must see the pull rise past the 15 N
 // retention before the plug lets go; after that it comes out.
 TEST(Hose, NeedsAPullAboveItsRetention) {
