@@ -211,7 +211,7 @@ int print_program(const model::Assembly& assembly, const planning::TaskPlan& tas
 // How `run` perceives and moves (issue 8), and the world it runs in.
 struct RunChoices {
   std::string perception = "rendered";
-  std::string path_planner = "straight";
+  std::string path_planner = "rrt_connect";
   std::string variant = "none";
 };
 
@@ -376,7 +376,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                   "rendered (depth frames, voxel map, ICP; default) or noise_model (truth + noise)")
       ->check(CLI::IsMember({"rendered", "noise_model"}));
   run->add_option("--path-planner", choices.path_planner,
-                  "transfers: straight (default), rrt_connect or global_search (A*)")
+                  "transfers: rrt_connect (default, planned on the voxel map), global_search (A*) "
+                  "or straight (joint-space lines)")
       ->check(CLI::IsMember({"rrt_connect", "global_search", "straight"}));
   run->add_option("--variant", choices.variant,
                   "none, or missing_screw (a screw gone, the part it held turned 6 deg)")

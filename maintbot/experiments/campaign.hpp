@@ -20,7 +20,7 @@ struct CampaignOptions {
   int trials = 5;
   int workers = 0;  // 0: one per core
   PerceptionMode perception = PerceptionMode::kRendered;
-  TransferMethod transfers = TransferMethod::kStraight;
+  TransferMethod transfers = TransferMethod::kSampling;
   std::string variant;  // make_variant name
   std::string arm_mjcf;
   // Called after every finished trial with (done, total), from the worker threads (serialized).

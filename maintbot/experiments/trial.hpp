@@ -42,7 +42,7 @@ struct TrialOptions {
   double localization_angle_noise = 0.005;  // rad, σ of the perceived yaw (both kNoiseModel)
   // Transfers between places: planned on the voxel map (kRendered; known boxes only with the
   // noise model) or straight joint-space lines.
-  TransferMethod transfers = TransferMethod::kStraight;
+  TransferMethod transfers = TransferMethod::kSampling;
   std::string variant;  // experiments::make_variant name; empty: the world is the prior's
   // Boxes standing in the world that no model knows (the perceived map is all that sees them).
   std::vector<KnownBox> obstacles;
