@@ -12,12 +12,6 @@ namespace {
 
 using Signal = skills::ApResult::Signal;
 
-// A model shape's bounding box (a cylinder's along its z).
-Vector3 bounding_size(const model::Shape& s) {
-  return s.type == model::ShapeType::kBox ? s.box_size
-                                          : Vector3(2.0 * s.radius, 2.0 * s.radius, s.length);
-}
-
 }  // namespace
 
 bool SimExecutor::transfer_force_exceeded(control::SafetyFilter& safety, const robot::VectorX& q) {
@@ -45,8 +39,8 @@ std::vector<motion::LinkShape> SimExecutor::carried_shapes() const {
     motion::LinkShape part;
     part.link = kin.dof();
     part.kind = motion::ShapeKind::kBox;
-    part.box_size =
-        bounding_size(assembly_.component(*held).shape) + Vector3::Constant(2.0 * padding);
+    part.box_size = component_box(assembly_.component(*held), Pose::Identity()).size +
+                    Vector3::Constant(2.0 * padding);
     const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
     part.X_LS = X_LT * rotated_about_own_z(Pose::Identity(), -phi_) * world_->robot.X_TO;
     shapes.push_back(part);
@@ -60,10 +54,12 @@ std::vector<KnownBox> SimExecutor::known_boxes() const {
   for (std::size_t t = 0; t < assembly_.tools().size(); ++t) {
     if (mounted != t) boxes.push_back(parked_tool_box(assembly_.tools()[t], X_KT_[t]));
   }
-  if (world_ != nullptr) {
+  // Stored parts are in the map once sync_world() has seen them put down; without a map (the
+  // noise model perceives none) they are boxes too.
+  if (world_ != nullptr && !transfer_planner_->has_map()) {
     for (std::size_t i = 0; i < world_->objects.size(); ++i) {
       if (world_->objects[i].status != skills::ObjectStatus::kStored) continue;
-      boxes.push_back({world_->objects[i].X_WC, bounding_size(assembly_.component(i).shape)});
+      boxes.push_back(component_box(assembly_.component(i), world_->objects[i].X_WC));
     }
   }
   return boxes;
@@ -73,6 +69,7 @@ Signal SimExecutor::run_transfer(const robot::VectorX& q_goal, double deadline,
                                  skills::ModeTimes& times, std::string& detail) {
   if (!transfer_planner_) return run_joint_move(q_goal, deadline, times, detail);
   read_state();
+  if (world_ != nullptr) (void)transfer_planner_->sync_world(assembly_, *world_);
   const std::vector<KnownBox> boxes = known_boxes();
   const motion::PathResult r = transfer_planner_->plan(joints_.q, q_goal, carried_shapes(), boxes);
   if (!r.success) {

@@ -51,7 +51,29 @@ perception::Aabb bounds_of(const KnownBox& box, double margin) {
   return {box.X_WB.translation() - half, box.X_WB.translation() + half};
 }
 
+KnownBox component_box(const model::Component& component, const Pose& X_WC) {
+  const model::Shape& s = component.shape;
+  KnownBox b;
+  b.X_WB = X_WC;
+  b.size = s.type == model::ShapeType::kBox ? s.box_size
+                                            : Vector3(2.0 * s.radius, 2.0 * s.radius, s.length);
+  return b;
+}
+
 namespace {
+
+// Where a component stands in the cell, if it does (held ones ride on the arm, absent ones are
+// not there).
+std::optional<Pose> standing_pose(const skills::ObjectState& object) {
+  switch (object.status) {
+    case skills::ObjectStatus::kInPlace:
+    case skills::ObjectStatus::kStored:
+    case skills::ObjectStatus::kLoose: return object.X_WC;
+    case skills::ObjectStatus::kHeld:
+    case skills::ObjectStatus::kAbsent: return std::nullopt;
+  }
+  return std::nullopt;
+}
 
 motion::PathPlannerOptions with_method(motion::PathPlannerOptions o, TransferMethod m) {
   o.method = m == TransferMethod::kGlobalSearch ? motion::PathMethod::kGlobalSearch
@@ -62,16 +84,62 @@ motion::PathPlannerOptions with_method(motion::PathPlannerOptions o, TransferMet
 }  // namespace
 
 TransferPlanner::TransferPlanner(const robot::SerialChain& chain,
-                                 std::shared_ptr<const octomap::OcTree> map,
+                                 std::shared_ptr<perception::VoxelMap> map,
                                  TransferPlannerOptions options)
     : options_(std::move(options)),
       chain_(chain),
-      checker_(chain_, motion::lwa4p_link_shapes(options_.padding), map),
+      map_(std::move(map)),
+      // fcl::OcTree reads the octree at every check, so the map's changes reach the checker.
+      checker_(chain_, motion::lwa4p_link_shapes(options_.padding),
+               map_ ? map_->octree() : nullptr),
       // The A* grid is built from the map only when the global search is asked for.
-      planner_(checker_, options_.method == TransferMethod::kGlobalSearch ? map : nullptr,
+      planner_(checker_,
+               options_.method == TransferMethod::kGlobalSearch && map_ ? map_->octree() : nullptr,
                with_method(options_.path, options_.method)) {}
 
 TransferPlanner::~TransferPlanner() = default;
+
+std::size_t TransferPlanner::sync_world(const model::Assembly& assembly,
+                                        const skills::WorldState& world) {
+  const std::size_t n = std::min(assembly.components().size(), world.objects.size());
+  if (standing_.empty()) {
+    standing_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) standing_[i] = standing_pose(world.objects[i]);
+    return 0;
+  }
+  if (!map_) return 0;
+  // A voxel's worth of margin: surface voxels stick out of a box by up to half a voxel, and a
+  // plate thinner than a voxel still gets a layer.
+  const double margin = 0.5 * map_->resolution();
+  std::vector<perception::Aabb> left, arrived, keep;
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::optional<Pose> now = standing_pose(world.objects[i]);
+    const std::optional<Pose>& before = standing_[i];
+    const bool moved =
+        before.has_value() != now.has_value() ||
+        (before && now &&
+         (translation_distance(*before, *now) > margin || rotation_angle(*before, *now) > 0.1));
+    const model::Component& c = assembly.component(i);
+    if (!moved) {
+      if (now) keep.push_back(bounds_of(component_box(c, *now), margin));
+      continue;
+    }
+    if (before) left.push_back(bounds_of(component_box(c, *before), margin));
+    if (now) arrived.push_back(bounds_of(component_box(c, *now), margin));
+    spdlog::debug("transfer map: {} {}", c.name,
+                  before && now ? "moved" : before ? "left its place" : "put down");
+    standing_[i] = now;
+    ++changed;
+  }
+  if (changed == 0) return 0;
+  map_updates_ += changed;
+  keep.insert(keep.end(), arrived.begin(), arrived.end());
+  for (const perception::Aabb& area : left) map_->clear(area, keep);
+  for (const perception::Aabb& area : arrived) map_->fill(area);
+  if (options_.method == TransferMethod::kGlobalSearch) planner_.rebuild_grid(*map_->octree());
+  return changed;
+}
 
 motion::PathResult TransferPlanner::plan(const robot::VectorX& q_start,
                                          const robot::VectorX& q_goal,

@@ -3,14 +3,17 @@
 // link shapes (motion::PathPlanner: RRT-Connect + simplification, or the A* global search), and
 // followed on the robot along their time parameterization.
 //
-// One planner serves a whole trial: the voxel map is fixed after perception, what changes between
-// queries is what the arm carries (the mounted tool, a held part) and the objects the run has
-// moved to places the map never saw (parked tools, stored parts), given per query as known boxes.
+// One planner serves a whole trial. The voxel map of the survey follows the world the run makes:
+// before a query, every component that has left its place since the last query has its voxels
+// cleared and every one put down somewhere has them filled (sync_world). What the arm carries
+// (the mounted tool, a held part) is attached to it per query, and the parked tools, whose rack
+// slots are cleared from the map, come as known boxes.
 #pragma once
 
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -19,6 +22,7 @@
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/motion/path_planner.hpp"
 #include "maintbot/robot/robot_interface.hpp"
+#include "maintbot/skills/world_state.hpp"
 
 namespace maintbot::experiments {
 
@@ -41,6 +45,8 @@ struct KnownBox {
 [[nodiscard]] KnownBox parked_tool_box(const model::Tool& tool, const Pose& X_KT);
 // The axis-aligned bounds of a box, grown by margin (m).
 [[nodiscard]] perception::Aabb bounds_of(const KnownBox& box, double margin);
+// A component's bounding box at X_WC (a cylinder's along its z).
+[[nodiscard]] KnownBox component_box(const model::Component& component, const Pose& X_WC);
 
 // One path query, for the report.
 struct PathQuery {
@@ -70,8 +76,8 @@ struct TransferPlannerOptions {
 
 class TransferPlanner {
  public:
-  // `map` may be null (known boxes only). The chain is copied.
-  TransferPlanner(const robot::SerialChain& chain, std::shared_ptr<const octomap::OcTree> map,
+  // `map` may be null (known boxes only); sync_world() changes it. The chain is copied.
+  TransferPlanner(const robot::SerialChain& chain, std::shared_ptr<perception::VoxelMap> map,
                   TransferPlannerOptions options);
   ~TransferPlanner();
   TransferPlanner(const TransferPlanner&) = delete;
@@ -82,6 +88,15 @@ class TransferPlanner {
   [[nodiscard]] motion::PathResult plan(const robot::VectorX& q_start, const robot::VectorX& q_goal,
                                         std::vector<motion::LinkShape> attached,
                                         std::span<const KnownBox> boxes);
+  // Brings the map up to the world state: the first call takes `world` as the world the map
+  // shows (the one perceived); later ones clear the voxels of every component that has left its
+  // place (held, gone) or moved since, keeping those of the components still standing, and fill
+  // those of every component now standing somewhere new (stored, put back, dropped). Returns
+  // how many components changed the map.
+  std::size_t sync_world(const model::Assembly& assembly, const skills::WorldState& world);
+  [[nodiscard]] bool has_map() const { return map_ != nullptr; }
+  [[nodiscard]] std::size_t map_updates() const { return map_updates_; }
+  [[nodiscard]] const motion::CollisionChecker& checker() const { return checker_; }
   [[nodiscard]] const std::vector<PathQuery>& queries() const { return queries_; }
   // A resumed trial's queries before it was interrupted (from the journal).
   void restore_queries(std::vector<PathQuery> queries) { queries_ = std::move(queries); }
@@ -91,6 +106,11 @@ class TransferPlanner {
  private:
   TransferPlannerOptions options_;
   robot::SerialChain chain_;
+  std::shared_ptr<perception::VoxelMap> map_;
+  // Per component, where the map has it standing (nullopt: nowhere); empty before the first
+  // sync_world().
+  std::vector<std::optional<Pose>> standing_;
+  std::size_t map_updates_ = 0;
   motion::CollisionChecker checker_;
   motion::PathPlanner planner_;
   std::vector<PathQuery> queries_;

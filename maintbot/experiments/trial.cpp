@@ -376,8 +376,9 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
         std::min(1.0, profile.controller.position.max_angular_velocity) /
         chain.limits().velocity.maxCoeff();
     transfer_options.path.seed = options.seed;
-    transfers =
-        std::make_shared<TransferPlanner>(chain, map ? map->octree() : nullptr, transfer_options);
+    transfers = std::make_shared<TransferPlanner>(chain, map, transfer_options);
+    // The map shows the world perception saw; the run's changes reach it before each query.
+    (void)transfers->sync_world(prior, world);
     live.set_transfer_planner(transfers);
   }
   ResumingExecutor executor(live, robot, transfers.get(), resume, journal);

@@ -129,7 +129,10 @@ PathPlanner::PathPlanner(const CollisionChecker& checker,
     throw InputError({}, "path planner options must be positive");
   }
   configure_ompl_once(options_.seed);
-  if (!map) return;
+  if (map) rebuild_grid(*map);
+}
+
+void PathPlanner::rebuild_grid(const octomap::OcTree& map) {
   grid_ = std::make_unique<Grid>();
   Grid& g = *grid_;
   g.origin = options_.workspace.lower;
@@ -142,8 +145,8 @@ PathPlanner::PathPlanner(const CollisionChecker& checker,
   g.blocked.assign(static_cast<std::size_t>(g.size.prod()), false);
   const double r = options_.clearance;
   const int reach = static_cast<int>(std::ceil(r / g.cell)) + 1;
-  for (auto it = map->begin_leafs(), end = map->end_leafs(); it != end; ++it) {
-    if (!map->isNodeOccupied(*it)) continue;
+  for (auto it = map.begin_leafs(), end = map.end_leafs(); it != end; ++it) {
+    if (!map.isNodeOccupied(*it)) continue;
     const Vector3 p(it.getX(), it.getY(), it.getZ());
     const Eigen::Vector3i c = g.cell_of(p);
     for (int dz = -reach; dz <= reach; ++dz) {

@@ -66,6 +66,8 @@ class PathPlanner {
                                 PathMethod method) const;
 
   [[nodiscard]] const PathPlannerOptions& options() const { return options_; }
+  // Builds the global search's grid afresh from `map` (after the map has changed).
+  void rebuild_grid(const octomap::OcTree& map);
 
  private:
   struct Grid;

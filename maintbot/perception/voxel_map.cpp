@@ -73,6 +73,25 @@ void VoxelMap::clear(const Aabb& area) {
                [&](const octomap::OcTreeKey& key) { tree_->setNodeValue(key, free_log_odds); });
 }
 
+void VoxelMap::clear(const Aabb& area, std::span<const Aabb> keep) {
+  const float free_log_odds = tree_->getClampingThresMinLog();
+  for_each_key(*tree_, area, [&](const octomap::OcTreeKey& key) {
+    const octomap::point3d c = tree_->keyToCoord(key);
+    const Vector3 p(c.x(), c.y(), c.z());
+    for (const Aabb& k : keep) {
+      if (k.contains(p)) return;
+    }
+    tree_->setNodeValue(key, free_log_odds);
+  });
+}
+
+void VoxelMap::fill(const Aabb& area) {
+  const float occupied_log_odds = tree_->getClampingThresMaxLog();
+  for_each_key(*tree_, area, [&](const octomap::OcTreeKey& key) {
+    tree_->setNodeValue(key, occupied_log_odds);
+  });
+}
+
 VoxelState VoxelMap::state(const Vector3& p_W) const {
   const octomap::OcTreeNode* node = tree_->search(to_octomap(p_W));
   if (node == nullptr) return VoxelState::kUnknown;

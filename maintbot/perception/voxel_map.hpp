@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <span>
 
 #include "maintbot/core/pose.hpp"
 #include "maintbot/perception/point_cloud.hpp"
@@ -54,6 +55,11 @@ class VoxelMap {
   // Marks every voxel whose centre lies in `area` free: for volumes the caller models exactly
   // (a tool rack slot whose tool comes and goes), so stale observations of them do not block.
   void clear(const Aabb& area);
+  // The same, leaving the voxels inside any of `keep` as they are: the volume a component left,
+  // without the neighbours it touched.
+  void clear(const Aabb& area, std::span<const Aabb> keep);
+  // Marks every voxel of `area` occupied: a component put where no ray has seen it yet.
+  void fill(const Aabb& area);
 
   [[nodiscard]] VoxelState state(const Vector3& p_W) const;
   // Counts the leaf voxels whose centres lie in `area`.

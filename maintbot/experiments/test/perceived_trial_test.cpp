@@ -211,7 +211,7 @@ TransferRun run_transfers(const model::Assembly& a, const std::optional<KnownBox
     }
     TransferPlannerOptions options;
     options.path.velocity_scale = 0.5;
-    planner = std::make_shared<TransferPlanner>(chain, seen.map->octree(), options);
+    planner = std::make_shared<TransferPlanner>(chain, seen.map, options);
   }
   SimExecutor executor(a, robot, make_profile("fast"), X_KT);
   executor.set_transfer_planner(planner);
