@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <random>
 #include <tuple>
@@ -14,6 +15,7 @@
 #include "maintbot/experiments/sim_executor.hpp"
 #include "maintbot/experiments/survey.hpp"
 #include "maintbot/experiments/variant.hpp"
+#include "maintbot/perception/fusion.hpp"
 #include "maintbot/planning/task_planner.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
@@ -211,6 +213,20 @@ TrialWorld draw_trial_world(const model::Assembly& prior, const TrialOptions& op
   return world;
 }
 
+std::string contradicted_contacts(const model::Assembly& prior,
+                                  std::span<const perception::Observation> observations) {
+  const perception::FusedAssembly fused = perception::fuse(prior, observations);
+  if (fused.broken.empty()) return {};
+  std::string text = "the observed poses contradict the model:";
+  for (const perception::BrokenContact& b : fused.broken) {
+    text += fmt::format(" contact '{}' ({} / {}) off by {:.1f} deg;", b.name,
+                        prior.component(b.component_a).name, prior.component(b.component_b).name,
+                        b.angle_rad * 180.0 / std::numbers::pi);
+  }
+  text.pop_back();
+  return text;
+}
+
 TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
                       TrialJournal* journal, const TrialResume* resume) {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -324,6 +340,16 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
       case perception::ComponentStatus::kUnobserved:
         break;  // the prior stands
     }
+  }
+
+  // A component seen where its contacts cannot hold (a screw tilted in its thread) is a world
+  // the relational model cannot describe: the trial ends there as a planning outcome that names
+  // it, rather than planning on contacts the observation contradicts.
+  if (std::string contradiction = contradicted_contacts(prior, observations);
+      !contradiction.empty()) {
+    record.failure_cause = "planning";
+    record.reason = "perception: " + std::move(contradiction);
+    return record;
   }
 
   // Plan. Perceived poses carry millimetres of error: axes that close are one line (the model's

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -133,6 +134,12 @@ class ResumeError : public ScenarioError {
  public:
   using ScenarioError::ScenarioError;
 };
+
+// What run_trial reports when the observations put a component where its contacts cannot hold
+// (perception::fuse's broken contacts, named with their components and angles): a planning
+// outcome, not an exception. Empty when nothing is contradicted.
+[[nodiscard]] std::string contradicted_contacts(
+    const model::Assembly& prior, std::span<const perception::Observation> observations);
 
 // Runs one trial; never throws for a task that fails (the record says why), only for bad input
 // (and what `journal` throws). With `resume`, the trial is rebuilt in the recorded world, the

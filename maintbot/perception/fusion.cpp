@@ -1,5 +1,8 @@
 #include "maintbot/perception/fusion.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "maintbot/core/error.hpp"
 
 namespace maintbot::perception {
@@ -32,10 +35,30 @@ FusedAssembly fuse(const model::Assembly& prior, std::span<const Observation> ob
     if (moved[i]) c.X_AC = X_AW * *moved[i];
     fused.data.components.push_back(std::move(c));
   }
-  for (const model::Contact& contact : in.contacts) {
+  for (std::size_t k = 0; k < in.contacts.size(); ++k) {
+    const model::Contact& contact = in.contacts[k];
     const auto a = fused.index_of[contact.component_a];
     const auto b = fused.index_of[contact.component_b];
     if (!a || !b) continue;
+    if (moved[contact.component_a] || moved[contact.component_b]) {
+      const model::Component& ca = fused.data.components[*a];
+      const model::Component& cb = fused.data.components[*b];
+      const Vector3 na = ca.X_AC.linear() * ca.features.at(contact.feature_a).n_C;
+      const Vector3 nb = cb.X_AC.linear() * cb.features.at(contact.feature_b).n_C;
+      // The tests of model::Assembly's validation, which the fused data must pass (with a
+      // hair of margin against rounding in the work piece's frame).
+      const double cosine = na.dot(nb);
+      const double cos_tol = std::cos(model::kModelAngleTolerance) + 1e-9;
+      const bool planar = contact.type == model::ContactType::kPlanar;
+      const bool axial = contact.type == model::ContactType::kConcentric ||
+                         contact.type == model::ContactType::kScrewed;
+      if ((planar && cosine > -cos_tol) || (axial && std::abs(cosine) < cos_tol)) {
+        const double c = std::clamp(cosine, -1.0, 1.0);
+        fused.broken.push_back({k, contact.name, contact.component_a, contact.component_b,
+                                std::acos(planar ? -c : std::abs(c))});
+        continue;
+      }
+    }
     model::Contact kept = contact;
     kept.component_a = *a;
     kept.component_b = *b;

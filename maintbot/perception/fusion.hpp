@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <optional>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -20,12 +21,27 @@
 
 namespace maintbot::perception {
 
+// A contact of the prior that cannot hold at the observed poses: its features are no longer
+// parallel (concentric, screwed) or opposite (planar) within the model's angle tolerance, as
+// with a screw seen tilted in its thread. It is left out of the fused model.
+struct BrokenContact {
+  std::size_t contact = 0;  // index into the prior's contacts
+  std::string name;
+  std::size_t component_a = 0;  // prior indices
+  std::size_t component_b = 0;
+  double angle_rad = 0.0;  // between the axes, or off opposite for planes
+};
+
 struct FusedAssembly {
   model::AssemblyData data;
   std::vector<std::optional<std::size_t>> index_of;  // prior component -> fused (none: dropped)
+  std::vector<BrokenContact> broken;                  // dropped because the poses contradict them
 };
 
-// Throws InputError when an observation names a component the prior does not have.
+// Displaced components keep their observed pose whatever it is; a contact it contradicts is
+// dropped and listed in `broken` (the caller decides what that means for the plan), so the fused
+// data is always a valid model. Throws InputError only when an observation names a component the
+// prior does not have.
 [[nodiscard]] FusedAssembly fuse(const model::Assembly& prior,
                                  std::span<const Observation> observations);
 

@@ -74,6 +74,36 @@ TEST(Variant, MissingScrewTurnsTheValveAboutTheOtherScrew) {
   EXPECT_THROW((void)missing_screw_variant(scenario("peg_in_hole")), InputError);
 }
 
+// A screw perceived tilted 5 degrees in its thread (beyond the model's 1-degree tolerance):
+// the trial's verdict names the three contacts the pose contradicts, with the angle, instead of
+// an exception out of fusion; the valve turned 6 degrees about z contradicts none.
+TEST(PerceivedTrial, ScrewSeenTiltedInItsThreadIsAPlanningOutcomeNamingItsContacts) {
+  const model::Assembly prior = scenario("valve");
+  perception::Observation o;
+  o.component = *prior.find_component("screw_1");
+  o.name = "screw_1";
+  o.status = perception::ComponentStatus::kDisplaced;
+  o.X_WC_prior = prior.X_WC(o.component);
+  o.X_WC = o.X_WC_prior;
+  o.X_WC.linear() = Eigen::AngleAxisd(5.0 * kDeg, Vector3::UnitX()).toRotationMatrix() *
+                    o.X_WC_prior.linear();
+  std::string verdict;
+  ASSERT_NO_THROW(verdict = contradicted_contacts(prior, std::vector{o}));
+  std::printf("%s\n", verdict.c_str());
+  for (const char* contact : {"'screw_1_thread' (screw_1 / manifold) off by 5.0 deg",
+                              "'screw_1_head' (screw_1 / valve) off by 5.0 deg",
+                              "'screw_1_bore' (screw_1 / valve) off by 5.0 deg"}) {
+    EXPECT_NE(verdict.find(contact), std::string::npos) << contact;
+  }
+  o.component = *prior.find_component("valve");
+  o.name = "valve";
+  o.X_WC_prior = prior.X_WC(o.component);
+  o.X_WC = o.X_WC_prior;
+  o.X_WC.linear() = Eigen::AngleAxisd(6.0 * kDeg, Vector3::UnitZ()).toRotationMatrix() *
+                    o.X_WC_prior.linear();
+  EXPECT_EQ(contradicted_contacts(prior, std::vector{o}), "");
+}
+
 // The valve with a screw missing and the block turned 6 degrees (beyond its 2-degree prior
 // uncertainty) on top of the randomized work-piece pose: perception must report the screw absent
 // (inlier test of its expected surface) and the block displaced, at its true pose within issue
