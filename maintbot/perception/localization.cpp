@@ -235,6 +235,9 @@ double Localizer::inlier_fraction(const SurfaceSamples& samples, const Pose& X_W
 
 namespace {
 
+// m out along a sample's normal to test whether a neighbour in contact covers it.
+constexpr double kCoveredProbe = 0.001;
+
 // The prior pose of c moved as its largest registered removable neighbour moved from its prior,
 // when that neighbour was found in place (within the prior's uncertainty: the work piece's own
 // offset, which c shares); a displaced neighbour says nothing about c, which may have stayed.
@@ -288,6 +291,20 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
     const auto attempt = [&](const Pose& X_WC_start, double gain) {
       // Samples buried in a registered neighbour (a screw's shank in its block) cannot be seen;
       // left in, the camera-facing ones pull the fit sideways onto that neighbour's edges.
+      // Nor can the faces a neighbour lies on: where the model puts the neighbours in contact
+      // (relative to this start), a sample that a millimetre out along its normal is inside one
+      // of them is covered (a face a side only touches along an edge stays). Left in, the
+      // panel's housing top under the plate matched the plate's top and lifted the housing by
+      // the plate's 6 mm.
+      // Registered neighbours (larger ones) hide what they bury, above; this is for the smaller
+      // ones that come later.
+      std::vector<PlacedShape> covering;
+      for (const std::size_t k : prior.contacts_of(c)) {
+        const std::size_t other = prior.contact(k).other(c);
+        if (found[other]) continue;
+        covering.push_back({prior.component(other).shape,
+                            X_WC_start * obs.X_WC_prior.inverse() * prior.X_WC(other)});
+      }
       SurfaceSamples samples;
       const SurfaceSamples all = samples_for(component.shape);
       for (std::size_t i = 0; i < all.points_C.size(); ++i) {
@@ -295,7 +312,11 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
         const bool hidden = std::any_of(registered.begin(), registered.end(), [&](const auto& r) {
           return buried(r.shape, r.X_WC.inverse() * p_W, options_.explained_distance);
         });
-        if (hidden) continue;
+        const Vector3 p_out_W = p_W + X_WC_start.linear() * (kCoveredProbe * all.normals_C[i]);
+        const bool covered = std::any_of(covering.begin(), covering.end(), [&](const auto& o) {
+          return buried(o.shape, o.X_WC.inverse() * p_out_W, 0.0);
+        });
+        if (hidden || covered) continue;
         samples.points_C.push_back(all.points_C[i]);
         samples.normals_C.push_back(all.normals_C[i]);
       }

@@ -100,6 +100,30 @@ TEST(Localization, PanelPlateWithinTwoMillimetresAndOneDegree) {
   EXPECT_EQ(obs[plate].status, ComponentStatus::kPresent);
 }
 
+// The panel's housing, a rail the plate covers but for 3 cm at each end: only those ends and
+// the sides are its own to see. With the whole work piece off by its stated uncertainty (3 mm,
+// 2 degrees) it must come out within 2 mm / 1 degree (the samples of its top under the plate
+// matched the plate's top and lifted it by the plate's 6 mm: 6.0-6.3 mm in the run).
+TEST(Localization, PanelHousingUnderItsPlateWithinTwoMillimetresAndOneDegree) {
+  const model::Assembly truth = test::scenario("panel");
+  const std::size_t housing = *truth.find_component("housing");
+  const Scene scene = render_scene(truth, truth.X_WC(housing).translation(), 51);
+  model::AssemblyData d = truth.data();
+  Pose X_off = Pose::Identity();
+  X_off.linear() = Eigen::AngleAxisd(2.0 * kDeg, Vector3::UnitZ()).toRotationMatrix();
+  X_off.translation() = Vector3(0.002, -0.002, 0.0015);
+  d.X_WA = d.X_WA * X_off;
+  const model::Assembly prior(d);
+  const std::vector<Observation> obs = Localizer().localize(prior, scene);
+  const Error e = error_of(obs[housing], truth);
+  const Vector3 dp = obs[housing].X_WC.translation() - truth.X_WC(housing).translation();
+  std::printf("housing: %.3f mm (z %.3f mm) %.3f deg, inliers %.2f\n", 1e3 * e.position_m,
+              1e3 * dp.z(), e.angle_rad / kDeg, obs[housing].inlier_fraction);
+  EXPECT_NE(obs[housing].status, ComponentStatus::kAbsent);
+  EXPECT_LT(e.position_m, kMaxPositionError);
+  EXPECT_LT(e.angle_rad, kMaxAngleError);
+}
+
 TEST(Localization, RemovedScrewIsAbsentAndDroppedByFusion) {
   const model::Assembly prior = test::scenario("valve");
   const model::Assembly scene_model = test::without(prior, "screw_1");
