@@ -68,9 +68,11 @@ std::optional<Pose> standing_pose(const skills::ObjectState& object) {
   switch (object.status) {
     case skills::ObjectStatus::kInPlace:
     case skills::ObjectStatus::kStored:
-    case skills::ObjectStatus::kLoose: return object.X_WC;
+    case skills::ObjectStatus::kLoose:
+      return object.X_WC;
     case skills::ObjectStatus::kHeld:
-    case skills::ObjectStatus::kAbsent: return std::nullopt;
+    case skills::ObjectStatus::kAbsent:
+      return std::nullopt;
   }
   return std::nullopt;
 }
@@ -127,8 +129,8 @@ std::size_t TransferPlanner::sync_world(const model::Assembly& assembly,
     }
     if (before) left.push_back(bounds_of(component_box(c, *before), margin));
     if (now) arrived.push_back(bounds_of(component_box(c, *now), margin));
-    spdlog::debug("transfer map: {} {}", c.name,
-                  before && now ? "moved" : before ? "left its place" : "put down");
+    const char* what = !now ? "left its place" : before ? "moved" : "put down";
+    spdlog::debug("transfer map: {} {}", c.name, what);
     standing_[i] = now;
     ++changed;
   }

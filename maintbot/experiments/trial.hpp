@@ -12,8 +12,8 @@
 
 #include "maintbot/core/error.hpp"
 #include "maintbot/experiments/metrics.hpp"
-#include "maintbot/experiments/transfer_planner.hpp"
 #include "maintbot/experiments/sim_executor.hpp"
+#include "maintbot/experiments/transfer_planner.hpp"
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/perception/localization.hpp"
 #include "maintbot/planning/plan.hpp"

@@ -35,7 +35,7 @@ struct BrokenContact {
 struct FusedAssembly {
   model::AssemblyData data;
   std::vector<std::optional<std::size_t>> index_of;  // prior component -> fused (none: dropped)
-  std::vector<BrokenContact> broken;                  // dropped because the poses contradict them
+  std::vector<BrokenContact> broken;                 // dropped because the poses contradict them
 };
 
 // Displaced components keep their observed pose whatever it is; a contact it contradicts is

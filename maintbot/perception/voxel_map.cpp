@@ -87,9 +87,8 @@ void VoxelMap::clear(const Aabb& area, std::span<const Aabb> keep) {
 
 void VoxelMap::fill(const Aabb& area) {
   const float occupied_log_odds = tree_->getClampingThresMaxLog();
-  for_each_key(*tree_, area, [&](const octomap::OcTreeKey& key) {
-    tree_->setNodeValue(key, occupied_log_odds);
-  });
+  for_each_key(*tree_, area,
+               [&](const octomap::OcTreeKey& key) { tree_->setNodeValue(key, occupied_log_odds); });
 }
 
 VoxelState VoxelMap::state(const Vector3& p_W) const {

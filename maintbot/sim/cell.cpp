@@ -298,12 +298,13 @@ std::string component_geoms(const Assembly& a, std::size_t i, const std::string&
     }
     return xml;
   }
-  if (c.shape.type == model::ShapeType::kCylinder) {
+  if (c.shape.type == model::ShapeType::kCylinder && !c.is_base() && !thread_of(a, i)) {
     // MuJoCo 2.2.2 meets a cylinder and a box in one contact point (libccd) that wanders round
-    // the rim; with condim 3 nothing resists a turn about the normal, and a peg resting in its
-    // bore spins up on its own (0.4 deg/s, then 10 deg/s after 20 s with the arm at rest; fine
-    // positioning then chases its turning markers). condim 4 adds the torsional friction a flat
-    // end face has on its seat: (2/3) mu r for a uniformly loaded disc of radius r.
+    // the rim; with condim 3 nothing resists a turn about the normal, and a free peg resting in
+    // its bore spins up on its own (0.4 deg/s, then 10 deg/s after 20 s with the arm at rest;
+    // fine positioning then chases its turning markers). condim 4 adds the torsional friction a
+    // flat end face has on its seat: (2/3) mu r for a uniformly loaded disc of radius r. (A
+    // threaded cap's turn is the thread's, a base does not move.)
     return shape_geom(body + "_geom", c.shape, -h, h, 0.0,
                       fmt::format(R"({} condim="4" friction="1 {:.6g} 0.0001")", cls,
                                   2.0 / 3.0 * c.shape.radius));

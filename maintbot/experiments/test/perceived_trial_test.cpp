@@ -85,8 +85,8 @@ TEST(PerceivedTrial, ScrewSeenTiltedInItsThreadIsAPlanningOutcomeNamingItsContac
   o.status = perception::ComponentStatus::kDisplaced;
   o.X_WC_prior = prior.X_WC(o.component);
   o.X_WC = o.X_WC_prior;
-  o.X_WC.linear() = Eigen::AngleAxisd(5.0 * kDeg, Vector3::UnitX()).toRotationMatrix() *
-                    o.X_WC_prior.linear();
+  o.X_WC.linear() =
+      Eigen::AngleAxisd(5.0 * kDeg, Vector3::UnitX()).toRotationMatrix() * o.X_WC_prior.linear();
   std::string verdict;
   ASSERT_NO_THROW(verdict = contradicted_contacts(prior, std::vector{o}));
   std::printf("%s\n", verdict.c_str());
@@ -99,8 +99,8 @@ TEST(PerceivedTrial, ScrewSeenTiltedInItsThreadIsAPlanningOutcomeNamingItsContac
   o.name = "valve";
   o.X_WC_prior = prior.X_WC(o.component);
   o.X_WC = o.X_WC_prior;
-  o.X_WC.linear() = Eigen::AngleAxisd(6.0 * kDeg, Vector3::UnitZ()).toRotationMatrix() *
-                    o.X_WC_prior.linear();
+  o.X_WC.linear() =
+      Eigen::AngleAxisd(6.0 * kDeg, Vector3::UnitZ()).toRotationMatrix() * o.X_WC_prior.linear();
   EXPECT_EQ(contradicted_contacts(prior, std::vector{o}), "");
 }
 

@@ -16,7 +16,8 @@ model::Assembly scenario(const std::string& name) {
                               "/assembly.yaml");
 }
 
-const robot::VectorX kHome = (robot::VectorX(6) << 0.0, -0.437, -0.993, 0.0, -1.712, 0.0).finished();
+const robot::VectorX kHome =
+    (robot::VectorX(6) << 0.0, -0.437, -0.993, 0.0, -1.712, 0.0).finished();
 
 // Damped least-squares IK of the flange to p, pointing down as at home with the arm's yaw towards
 // p, from the home posture turned that way.

@@ -203,7 +203,8 @@ TEST(PegAtRest, DoesNotTurnInItsBore) {
   const Pose X_WP0 = robot.component_pose(peg);
   robot.run_for(20.0);
   const Pose X_WP = robot.component_pose(peg);
-  const double turn_deg = rad_to_deg(Eigen::AngleAxisd(X_WP0.linear().transpose() * X_WP.linear()).angle());
+  const double turn_deg =
+      rad_to_deg(Eigen::AngleAxisd(X_WP0.linear().transpose() * X_WP.linear()).angle());
   EXPECT_LT(turn_deg, 0.5);
   EXPECT_LT((X_WP.translation() - X_WP0.translation()).norm(), 1e-4);
   RecordProperty("turn_deg", std::to_string(turn_deg));
