@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -43,7 +44,7 @@ struct TrialOptions {
   double localization_angle_noise = 0.005;  // rad, σ of the perceived yaw (both kNoiseModel)
   // Transfers between places: planned on the voxel map (kRendered; known boxes only with the
   // noise model) or straight joint-space lines.
-  TransferMethod transfers = TransferMethod::kStraight;
+  TransferMethod transfers = TransferMethod::kSampling;
   std::string variant;  // experiments::make_variant name; empty: the world is the prior's
   // Boxes standing in the world that no model knows (the perceived map is all that sees them).
   std::vector<KnownBox> obstacles;
@@ -140,6 +141,12 @@ class ResumeError : public ScenarioError {
  public:
   using ScenarioError::ScenarioError;
 };
+
+// What run_trial reports when the observations put a component where its contacts cannot hold
+// (perception::fuse's broken contacts, named with their components and angles): a planning
+// outcome, not an exception. Empty when nothing is contradicted.
+[[nodiscard]] std::string contradicted_contacts(
+    const model::Assembly& prior, std::span<const perception::Observation> observations);
 
 // Runs one trial; never throws for a task that fails (the record says why), only for bad input
 // (and what `journal` throws). With `resume`, the trial is rebuilt in the recorded world, the
