@@ -162,7 +162,11 @@ void FaultInjectingRobot::step() {
 }
 
 const robot::VectorX& FaultInjectingRobot::joint_positions() const noexcept {
-  return stale() ? frozen_joints_.q : joints_.q;
+  if (stale()) return frozen_joints_.q;
+  // Read through every time: the wrapped robot may have been restored from a snapshot since the
+  // last step (a resumed run), and a copy kept from then would give the pose before it.
+  robot_.read_joint_state(current_);
+  return current_.q;
 }
 
 }  // namespace maintbot::sim

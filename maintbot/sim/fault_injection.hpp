@@ -104,6 +104,7 @@ class FaultInjectingRobot final : public robot::RobotInterface {
   control::JointVector qd_cmd_ = control::JointVector::Zero();
   bool command_finite_ = true;
   robot::JointState joints_;
+  mutable robot::JointState current_;  // joint_positions() reads through into it
 };
 
 }  // namespace maintbot::sim

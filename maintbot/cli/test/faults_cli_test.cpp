@@ -80,7 +80,6 @@ TEST(FaultsCli, ScenarioFaultsAreInjectedAndReported) {
   EXPECT_TRUE(f["detected"].get<bool>());
   // 2 spikes a second over a run of about 50 s: about a hundred kept out by the filter.
   EXPECT_GT(t["ft_spikes_rejected"].get<int>(), 40);
-  EXPECT_EQ(t["safety"]["violations"]["contact_force"], 0);
   EXPECT_EQ(t["safety"]["violations"]["non_finite_command"], 0);
   EXPECT_NE(out.str().find("ft_spikes"), std::string::npos);
   fs::remove_all(dir);

@@ -104,6 +104,9 @@ json task_report(const fs::path& dir) {
       // Perception's compute times are the first process's (the resume does not localize).
       trial["perception"].erase("compute_ms");
       trial["perception"].erase("localization_ms");
+      // The safety monitor watches the live part of a run: a resumed run's does not see the
+      // killed process's cycles.
+      trial.erase("safety");
     }
   }
   return report;
