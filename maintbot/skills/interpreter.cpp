@@ -340,13 +340,7 @@ class Session {
       const Pose X_CPre = o.X_WC.inverse() * ap.hm.X_WG;
       o.X_WC = robot.X_WT * X_CPre.inverse();
       o.source = PoseSource::kVerified;
-      // Servoed on a partner: the component still in place sits where the CAD puts it on it.
-      if (ap.component && *ap.component != *ap.hm.vsc_component &&
-          world_.objects[*ap.component].status == ObjectStatus::kInPlace) {
-        const Pose X_TC = a_.X_WC(*ap.hm.vsc_component).inverse() * a_.X_WC(*ap.component);
-        world_.objects[*ap.component].X_WC = o.X_WC * X_TC;
-        world_.objects[*ap.component].source = PoseSource::kVerified;
-      }
+      move_with_servo_target(ap, PoseSource::kVerified);
     } else if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component && r.X_WC_observed &&
                robot.held_object) {
       // The servo failed with the component in the gripper: the executor re-localized the
@@ -356,16 +350,24 @@ class Session {
       ObjectState& o = world_.objects[*ap.hm.vsc_component];
       o.X_WC = *r.X_WC_observed;
       o.source = PoseSource::kPerceived;
-      if (ap.component && *ap.component != *ap.hm.vsc_component &&
-          world_.objects[*ap.component].status == ObjectStatus::kInPlace) {
-        const Pose X_TC = a_.X_WC(*ap.hm.vsc_component).inverse() * a_.X_WC(*ap.component);
-        world_.objects[*ap.component].X_WC = o.X_WC * X_TC;
-        world_.objects[*ap.component].source = PoseSource::kPerceived;
-      }
+      move_with_servo_target(ap, PoseSource::kPerceived);
     } else if (r.X_WC_observed && ap.component && !robot.held_object && !held_before) {
       world_.objects[*ap.component].X_WC = *r.X_WC_observed;
       world_.objects[*ap.component].source = PoseSource::kPerceived;
     }
+  }
+
+  // The finePos servoed on a partner of its component, whose pose was just updated: the
+  // component, if still in place, sits where the CAD puts it on that partner.
+  void move_with_servo_target(const SkillPrimitive& ap, PoseSource source) {
+    const std::size_t target = *ap.hm.vsc_component;
+    if (!ap.component || *ap.component == target ||
+        world_.objects[*ap.component].status != ObjectStatus::kInPlace) {
+      return;
+    }
+    const Pose X_TC = a_.X_WC(target).inverse() * a_.X_WC(*ap.component);
+    world_.objects[*ap.component].X_WC = world_.objects[target].X_WC * X_TC;
+    world_.objects[*ap.component].source = source;
   }
 
   // --- the general sequences ------------------------------------------------------------------
