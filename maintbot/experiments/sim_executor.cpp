@@ -163,7 +163,7 @@ Pose SimExecutor::reachable_above(const Pose& X, double z) const {
   constexpr double kStep = 0.02;
   constexpr double kMinSingularValue = 0.03;  // of the TCP Jacobian, m/rad or rad/rad
   const robot::Kinematics& kin = robot_.kinematics();
-  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+  const Pose X_LT = tcp_on_last_link();
   robot::Matrix6X J(6, kin.dof());
   const double z_low = X.translation().z() + 0.03;
   Pose via = X;
@@ -225,12 +225,17 @@ bool SimExecutor::issue_tool(const SkillPrimitive& ap, std::string& detail) {
   return true;
 }
 
+Pose SimExecutor::tcp_on_last_link() const {
+  return robot_.kinematics().frame_on_last_link(robot::ArmFrame::kFlange) *
+         robot_.tool_status().X_FT;
+}
+
 Pose SimExecutor::within_wrist_range(const Pose& X_WT0, const Pose& X_WG) const {
   constexpr double kMargin = 0.1;  // rad kept from the last joint's limits
   const robot::Kinematics& kin = robot_.kinematics();
   const robot::JointLimits& limits = kin.limits();
   const Eigen::Index last = joints_.q.size() - 1;
-  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+  const Pose X_LT = tcp_on_last_link();
   robot::Matrix6X J(6, joints_.q.size());
   kin.jacobian(joints_.q, X_LT, J);
   // How far the TCP turns about its own z per radian of the last joint (±1 when they align).
@@ -266,7 +271,7 @@ std::optional<robot::VectorX> SimExecutor::solve_ik(const Pose& X_WG) const {
 std::optional<robot::VectorX> SimExecutor::solve_ik_from(const Pose& X_WG,
                                                          robot::VectorX q) const {
   const robot::Kinematics& kin = robot_.kinematics();
-  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+  const Pose X_LT = tcp_on_last_link();
   const robot::JointLimits& limits = kin.limits();
   robot::Matrix6X J(6, kin.dof());
   // A transfer target needs no more than a millimetre: the Cartesian legs finish the approach.
@@ -332,7 +337,7 @@ Signal SimExecutor::run_joint_move(const robot::VectorX& q_goal, double deadline
   const control::SwitchingControllerParams& params = controller_.params();
   control::SafetyFilter safety;
   safety.configure(params.safety, params.joints, profile_.control_period);
-  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+  const Pose X_LT = tcp_on_last_link();
   // Synchronized: every joint arrives together, the slowest at the profile's joint speed.
   const double speed = std::min(1.0, params.position.max_angular_velocity);
   const double gain = 2.0 * params.position.gain_angular;
@@ -593,7 +598,7 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
   control::HybridMove active = hm;
   controller_.set_move(active);
   const robot::Kinematics& kin = robot_.kinematics();
-  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+  const Pose X_LT = tcp_on_last_link();
   const Pose X_LS = kin.frame_on_last_link(robot::ArmFrame::kForceTorque);
   const robot::CameraIntrinsics& K = robot_.camera_intrinsics();
   const bool vsc = std::any_of(hm.axes.begin(), hm.axes.end(),

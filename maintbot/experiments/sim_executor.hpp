@@ -126,6 +126,8 @@ class SimExecutor final : public skills::Executor {
   // pose is out of reach within the limits.
   // A wrist turn from X_WT0 towards X_WG (the same pose turned about its own z) cut to what the
   // last joint's range allows, with a margin: a gripper turning stroke or its way back.
+  // The mounted tool's TCP on the arm's last link (the flange without a tool).
+  [[nodiscard]] Pose tcp_on_last_link() const;
   [[nodiscard]] Pose within_wrist_range(const Pose& X_WT0, const Pose& X_WG) const;
   [[nodiscard]] std::optional<robot::VectorX> solve_ik(const Pose& X_WG) const;
   [[nodiscard]] std::optional<robot::VectorX> solve_ik_from(const Pose& X_WG,

@@ -16,8 +16,7 @@ using Signal = skills::ApResult::Signal;
 
 bool SimExecutor::transfer_force_exceeded(control::SafetyFilter& safety, const robot::VectorX& q) {
   const robot::Kinematics& kin = robot_.kinematics();
-  const Pose X_WT =
-      kin.forward(q, kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT);
+  const Pose X_WT = kin.forward(q, tcp_on_last_link());
   const Pose X_WS = kin.forward(q, robot::ArmFrame::kForceTorque);
   const Wrench F_T = -control::transform_wrench(X_WS.inverse() * X_WT, filtered_wrench());
   return safety.check_contact(controller_.wrench_bias().remove(F_T)) ==
@@ -41,7 +40,7 @@ std::vector<motion::LinkShape> SimExecutor::carried_shapes() const {
     part.kind = motion::ShapeKind::kBox;
     part.box_size = component_box(assembly_.component(*held), Pose::Identity()).size +
                     Vector3::Constant(2.0 * padding);
-    const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+    const Pose X_LT = tcp_on_last_link();
     part.X_LS = X_LT * rotated_about_own_z(Pose::Identity(), -phi_) * world_->robot.X_TO;
     shapes.push_back(part);
   }
@@ -86,7 +85,7 @@ Signal SimExecutor::run_timed_path(const motion::TimedPath& path, double deadlin
   control::SafetyFilter safety;
   safety.configure(params.safety, params.joints, profile_.control_period);
   const robot::Kinematics& kin = robot_.kinematics();
-  const Pose X_LT = kin.frame_on_last_link(robot::ArmFrame::kFlange) * robot_.tool_status().X_FT;
+  const Pose X_LT = tcp_on_last_link();
   PathTracking tracking;
   tracking.control_period = profile_.control_period;
   tracking.gain = 2.0 * params.position.gain_angular;
