@@ -111,7 +111,7 @@ ControlStatus SwitchingController::update(const ControllerInput& in,
     position_axes[i] = move_.axes[i] == AxisControl::kPosition;
     force_axes[i] = move_.axes[i] == AxisControl::kForce;
     any_position = any_position || position_axes[i];
-    any_force = any_force || move_.axes[i] == AxisControl::kForce;
+    any_force = any_force || force_axes[i];
     any_visual = any_visual || move_.axes[i] == AxisControl::kVisual;
   }
 
