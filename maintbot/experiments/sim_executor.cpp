@@ -494,14 +494,23 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
     }
     const bool turning = ap.tau.cmd == ToolCmd::kUnscrew || ap.tau.cmd == ToolCmd::kScrew;
     const bool wrist_stroke = ap.tau.cmd == ToolCmd::kTurnOut || ap.tau.cmd == ToolCmd::kTurnIn;
+    bool seated = false;
     if (signal == Signal::kNone) {
       if (wrist_stroke) {
         // Gripper turning stroke: the wrist turns to the AP's goal, or as far as its last joint
         // goes; the thread follows.
         hm.X_WG = within_wrist_range(X_WT0, hm.X_WG);
         const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, 0.002, 0.01};
-        signal = run_move(ap, hm, {reached}, false, {}, deadline, false, result.times, detail);
+        std::vector<Predicate> until{reached};
+        for (const Predicate& p : ap.lambda.success) {
+          if (p.kind == PredicateKind::kForceAbove) until.push_back(p);  // e.g. seated
+        }
+        signal = run_move(ap, hm, until, false, {}, deadline, false, result.times, detail);
         turned_ += std::abs(ap.tau.value) > 0 ? rotation_angle(X_WT0, robot_.tcp_pose()) : 0.0;
+        // Ended by a force condition short of its turn: the part met its seat.
+        const Pose X_WT = robot_.tcp_pose();
+        const double turn_left = std::abs(X_WT.linear().col(2).dot(pose_error(X_WT, hm.X_WG).tail<3>()));
+        seated = signal == Signal::kNone && until.size() > 1 && turn_left > reached.angle_tolerance;
       } else {
         if (ap.name == "rotate_back") {
           // The wrist turns back for the next stroke as far as its range allows.
@@ -536,6 +545,11 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
       }
     }
     if (signal == Signal::kNone && turning) result.process_done = true;
+    if (turning && signal != Signal::kNone &&
+        robot_.tool_status().activity == robot::ToolActivity::kBusy) {
+      // The turn ended without its tool (a time-out, a guard): the spindle stops with it.
+      (void)robot_.command_tool(robot::tool_command(robot::ToolAction::kStopTurn));
+    }
     if (wrist_stroke) {
       double thread_angle = 0.0;
       for (std::size_t k : assembly_.contacts_of(*ap.component)) {
@@ -544,7 +558,7 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
           thread_angle = 2.0 * std::numbers::pi * c.thread_length / c.pitch;
         }
       }
-      result.process_done = turned_ >= thread_angle - 0.05;
+      result.process_done = seated || turned_ >= thread_angle - 0.05;
       if (result.process_done) turned_ = 0.0;
     }
     in_contact_ = signal == Signal::kNone && force_axes && ap.kind != ApKind::kPutObj &&

@@ -92,6 +92,22 @@ std::string shape_geom(const std::string& name, const model::Shape& s, double z_
       half, center, extra);
 }
 
+// MuJoCo 2.2.2 meets a cylinder and a box in one contact point (libccd) that wanders round the
+// rim: parallel fingers closing on a standing cylinder touch it at opposite ends and tip it (a
+// hose taken from its storage place came up 46 degrees off its axis). A capsule on the axis, as
+// wide as the cylinder and ending a radius short of its end faces, shares the cylinder's side and
+// meets a box along a line (two points); the end faces stay the cylinder's. Empty when the
+// cylinder is too short for it.
+std::string side_spine(const std::string& name, double radius, double z_low, double z_high,
+                       const std::string& extra) {
+  const double half = 0.5 * (z_high - z_low) - radius;
+  if (half < 0.25 * radius) return "";
+  const double center = 0.5 * (z_low + z_high);
+  return fmt::format(
+      R"(<geom name="{}" type="capsule" size="{:.9g}" fromto="0 0 {:.9g} 0 0 {:.9g}" mass="0" {}/>)",
+      name, radius, center - half, center + half, extra);
+}
+
 // The plane feature of `c` whose outward normal is -z (a head's or shoulder's underside), as its
 // z in C; nullopt when there is none.
 std::optional<double> downward_plane_z(const Component& c) {
@@ -278,6 +294,16 @@ double colliding_bottom_z(const Component& c) {
   return -half_height(c.shape);
 }
 
+// The contact attributes of a free cylinder. MuJoCo 2.2.2's cylinder-box point wanders round the
+// rim, and with condim 3 nothing resists a turn about the normal: a free peg resting in its bore
+// spins up on its own (0.4 deg/s, then 10 deg/s after 20 s with the arm at rest; fine positioning
+// then chases its turning markers). condim 4 adds the torsional friction a flat end face has on
+// its seat: (2/3) mu r for a uniformly loaded disc of radius r.
+std::string free_cylinder_class(const Component& c) {
+  return fmt::format(R"(class="cell" condim="4" friction="1 {:.6g} 0.0001")",
+                     2.0 / 3.0 * c.shape.radius);
+}
+
 std::string component_geoms(const Assembly& a, std::size_t i, const std::string& body) {
   const Component& c = a.component(i);
   const double h = half_height(c.shape);
@@ -291,7 +317,14 @@ std::string component_geoms(const Assembly& a, std::size_t i, const std::string&
     for (const model::Feature& f : c.features) {
       if (f.type == FeatureType::kAxis && f.radius > 0.0) inner_radius = f.radius;
     }
-    xml += shape_geom(body + "_outer", c.shape, split, h, 0.0, cls);
+    if (c.kind == ComponentKind::kHose && c.shape.type == model::ShapeType::kCylinder) {
+      // A free round sleeve: held by fingers and stood in storage as a peg is (below).
+      const std::string round = free_cylinder_class(c);
+      xml += shape_geom(body + "_outer", c.shape, split, h, 0.0, round);
+      xml += side_spine(body + "_side", c.shape.radius, split, h, round);
+    } else {
+      xml += shape_geom(body + "_outer", c.shape, split, h, 0.0, cls);
+    }
     if (split > -h) {
       xml += shape_geom(body + "_inner", c.shape, -h, split, inner_radius,
                         std::string(kNoCollision) + R"( rgba="0.6 0.6 0.55 1")");
@@ -299,15 +332,10 @@ std::string component_geoms(const Assembly& a, std::size_t i, const std::string&
     return xml;
   }
   if (c.shape.type == model::ShapeType::kCylinder && !c.is_base() && !thread_of(a, i)) {
-    // MuJoCo 2.2.2 meets a cylinder and a box in one contact point (libccd) that wanders round
-    // the rim; with condim 3 nothing resists a turn about the normal, and a free peg resting in
-    // its bore spins up on its own (0.4 deg/s, then 10 deg/s after 20 s with the arm at rest;
-    // fine positioning then chases its turning markers). condim 4 adds the torsional friction a
-    // flat end face has on its seat: (2/3) mu r for a uniformly loaded disc of radius r. (A
-    // threaded cap's turn is the thread's, a base does not move.)
-    return shape_geom(body + "_geom", c.shape, -h, h, 0.0,
-                      fmt::format(R"({} condim="4" friction="1 {:.6g} 0.0001")", cls,
-                                  2.0 / 3.0 * c.shape.radius));
+    // (A threaded cap's turn is the thread's, a base does not move.)
+    const std::string round = free_cylinder_class(c);
+    return shape_geom(body + "_geom", c.shape, -h, h, 0.0, round) +
+           side_spine(body + "_side", c.shape.radius, -h, h, round);
   }
   return shape_geom(body + "_geom", c.shape, -h, h, 0.0, cls);
 }
@@ -472,9 +500,18 @@ CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) 
                              body, names[k], axes[k], kThreadSlideArmature, range);
       }
       for (int k = 0; k < 3; ++k) {
-        world += fmt::format(R"(<joint name="{}_r{}" type="hinge" axis="{}" armature="{}" {}/>)",
+        // The turn gets the seat too. A driver's torque acts on the turn: through the lead it
+        // would press on the slide's limit with kilonewtons, and the thread's coupling gives way
+        // first (a screw turned on at full speed past its seat). Met by a stop of its own, the
+        // turn stalls the clutch. The stop gives like a seal (10 ms), so a wrist turning a part
+        // onto it feels the torque rise over a few periods rather than in one.
+        const std::string range =
+            k == 2 ? fmt::format(R"( range="0 {:.9g}" solreflimit="0.01 1")",
+                                 (thread->length + 0.05) * two_pi / thread->pitch)
+                   : "";
+        world += fmt::format(R"(<joint name="{}_r{}" type="hinge" axis="{}" armature="{}" {}{}/>)",
                              body, names[k], axes[k], kThreadHingeArmature,
-                             R"(solreffriction="0.002 1" solimpfriction="0.99 0.999 0.001")");
+                             R"(solreffriction="0.002 1" solimpfriction="0.99 0.999 0.001")", range);
       }
       world += inertial(c, 0.0) + component_geoms(a, i, body);
       world +=

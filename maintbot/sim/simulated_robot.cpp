@@ -39,6 +39,11 @@ constexpr double kFingerSettleTime = 0.05;    // s
 constexpr double kThreadLateralTolerance = 0.0005;  // m
 constexpr double kThreadAngleTolerance = 0.035;     // rad, 2 degrees
 constexpr double kThreadReengageFraction = 0.3;     // of a pitch below the thread start
+// A screw brought back on the bit rests on its hole's entry; the entry's chamfer centres it onto
+// the thread within this of the axis.
+constexpr double kEntryLateralTolerance = 0.0015;  // m
+// A screw that ran out on the bit is clear of its thread once lifted this far past the run-out.
+constexpr double kRunOutClearance = 0.005;  // m
 // Retention (push-in fittings): re-seat within these of the seated pose, after backing out by
 // kRetentionRearm first.
 constexpr double kRetentionLateralTolerance = 0.0005;
@@ -84,6 +89,7 @@ struct SimulatedRobot::Impl {
     int tz_qpos = -1, rz_qpos = -1;
     int tx_qpos = -1, ty_qpos = -1, rx_qpos = -1, ry_qpos = -1;
     int tz_joint = -1;
+    int rz_joint = -1;
     int rz_dof = -1;
     int eq_thread = -1;
     std::array<int, 4> eq_locks{};
@@ -92,6 +98,9 @@ struct SimulatedRobot::Impl {
     double pitch = 0.0;
     double friction = 0.0;
     bool engaged = true;
+    // Ran out of the thread on the bit and not yet lifted clear (the bit's push would otherwise
+    // press it back into its first turn).
+    bool ran_out = false;
     // Where the thread caught: the part's offsets from the axis (tx, ty, rx, ry) and its turn.
     // The locks hold those offsets at the catch and draw them to zero over the first turn in, as
     // the flanks centre a part that met its thread slightly off (a lock snapping to zero would
@@ -240,7 +249,8 @@ struct SimulatedRobot::Impl {
         t.ry_qpos = qadr("ry");
         t.rz_qpos = qadr("rz");
         t.tz_joint = require_id(m, mjOBJ_JOINT, body + "_tz");
-        t.rz_dof = m->jnt_dofadr[require_id(m, mjOBJ_JOINT, body + "_rz")];
+        t.rz_joint = require_id(m, mjOBJ_JOINT, body + "_rz");
+        t.rz_dof = m->jnt_dofadr[t.rz_joint];
         t.eq_thread = require_id(m, mjOBJ_EQUALITY, body + "_thread");
         const char* locks[4] = {"tx", "ty", "rx", "ry"};
         for (int k = 0; k < 4; ++k) {
@@ -525,7 +535,14 @@ struct SimulatedRobot::Impl {
       m->eq_active[tool.eq_spin[i]] = 1;
     } else {
       if (tool.eq_spin[i] >= 0) m->eq_active[tool.eq_spin[i]] = 0;
-      const Pose X_12 = relative_pose(tool.bit_body, c.body);
+      // The bit in the head's recess centres the screw on its own axis: the weld keeps how far
+      // the screw sits along the bit and how it is turned, not how it was off the axis.
+      Pose X_12 = relative_pose(tool.bit_body, c.body);
+      const Vector3 z_screw = X_12.linear().col(2);
+      const Vector3 z_bit(0.0, 0.0, z_screw.z() < 0.0 ? -1.0 : 1.0);
+      X_12.linear() = Eigen::Quaterniond::FromTwoVectors(z_screw, z_bit).toRotationMatrix() *
+                      X_12.linear();
+      X_12.translation().head<2>().setZero();
       set_weld(tool.eq_bit[i], true, &X_12);
     }
   }
@@ -582,10 +599,12 @@ struct SimulatedRobot::Impl {
            &components[static_cast<std::size_t>(held)] == &c;
   }
 
-  // A screw on the bit catches its thread only while the bit turns it in (otherwise the bit's
-  // push would press a screw that just ran out back into its first turn).
+  // A screw on the bit catches its thread unless the bit is loosening it or it has just run out
+  // and is still in the entry: the bit's push would press such a screw back into its first turn.
   [[nodiscard]] bool kept_out_by_bit(const Component& c) const noexcept {
-    return on_bit(c) && !(turning && turn_direction == robot::TurnDirection::kTighten);
+    if (!on_bit(c)) return false;
+    const bool loosening = turning && turn_direction == robot::TurnDirection::kLoosen;
+    return loosening || c.thread->ran_out;
   }
 
   void update_threads() noexcept {
@@ -595,16 +614,25 @@ struct SimulatedRobot::Impl {
       Thread& t = *c.thread;
       const double tz = data->qpos[t.tz_qpos];
       const bool was_engaged = t.engaged;
+      if (!on_bit(c) || tz >= t.length + kRunOutClearance) t.ran_out = false;
+      // A screw on the bit rests on the entry, and its chamfer centres it; a free part must be
+      // put on the axis.
+      const double lateral = on_bit(c) ? kEntryLateralTolerance : kThreadLateralTolerance;
       if (t.engaged && tz >= t.length) {
         set_thread(t, false);  // run out of the thread: a free body from here on
+        t.ran_out = on_bit(c);
       } else if (!t.engaged && !kept_out_by_bit(c) && tz >= 0.0 &&
                  tz <= t.length - kThreadReengageFraction * t.pitch &&
-                 std::abs(data->qpos[t.tx_qpos]) < kThreadLateralTolerance &&
-                 std::abs(data->qpos[t.ty_qpos]) < kThreadLateralTolerance &&
+                 std::hypot(data->qpos[t.tx_qpos], data->qpos[t.ty_qpos]) < lateral &&
                  std::abs(data->qpos[t.rx_qpos]) < kThreadAngleTolerance &&
                  std::abs(data->qpos[t.ry_qpos]) < kThreadAngleTolerance) {
-        // Back on its hole axis at the thread start: the thread catches where it is.
-        m->eq_data[mjNEQDATA * t.eq_thread] = tz - t.c1 * data->qpos[t.rz_qpos];
+        // Back on its hole axis at the thread start: the thread catches where it is, and the
+        // turn's seat stop moves to the turn at which this start reaches the seat.
+        const double start = tz - t.c1 * data->qpos[t.rz_qpos];
+        m->eq_data[mjNEQDATA * t.eq_thread] = start;
+        const double span = m->jnt_range[2 * t.rz_joint + 1] - m->jnt_range[2 * t.rz_joint];
+        m->jnt_range[2 * t.rz_joint] = -start / t.c1;
+        m->jnt_range[2 * t.rz_joint + 1] = -start / t.c1 + span;
         t.catch_offset = {data->qpos[t.tx_qpos], data->qpos[t.ty_qpos], data->qpos[t.rx_qpos],
                           data->qpos[t.ry_qpos]};
         t.catch_rz = data->qpos[t.rz_qpos];
@@ -630,6 +658,7 @@ struct SimulatedRobot::Impl {
     m->eq_active[t.eq_thread] = engaged ? 1 : 0;
     for (const int eq : t.eq_locks) m->eq_active[eq] = engaged ? 1 : 0;
     m->jnt_limited[t.tz_joint] = engaged ? 1 : 0;
+    m->jnt_limited[t.rz_joint] = engaged ? 1 : 0;
     m->dof_frictionloss[t.rz_dof] = engaged ? t.friction : 0.0;
   }
 
@@ -1041,7 +1070,7 @@ bool SimulatedRobot::retained(int component) const {
 // --- snapshot and restore ----------------------------------------------------------------------
 namespace {
 
-constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 3";
+constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 4";
 
 // Appends fields to a byte string; SnapshotReader reads them back in the same order.
 class SnapshotWriter {
@@ -1180,6 +1209,7 @@ void transfer_state(Archive& ar, S& s) {
   ar.array(s.model->eq_active, m->neq);
   ar.array(s.model->eq_data, mjNEQDATA * m->neq);
   ar.array(s.model->jnt_limited, m->njnt);
+  ar.array(s.model->jnt_range, 2 * m->njnt);
   ar.array(s.model->dof_frictionloss, m->nv);
   // Arm, cascade and sensors.
   ar.vector(s.q);
@@ -1235,6 +1265,7 @@ void transfer_state(Archive& ar, S& s) {
     if (threaded != c.thread.has_value()) throw ScenarioError("simulator snapshot of another cell");
     if (c.thread) {
       ar.value(c.thread->engaged);
+      ar.value(c.thread->ran_out);
       ar.value(c.thread->friction);
       for (auto& offset : c.thread->catch_offset) ar.value(offset);
       ar.value(c.thread->catch_rz);

@@ -4,7 +4,7 @@
 //
 // Model and data: the compiled cell (mjModel) is copied per instance and only the run-time
 // switches MuJoCo 2.2.2 keeps on the model are written after construction: eq_active / eq_data
-// (tool mount, grasp, bit and retention welds, thread equalities), jnt_limited of a thread's seat
+// (tool mount, grasp, bit and retention welds, thread equalities), jnt_limited and jnt_range of a thread's seat
 // and dof_frictionloss of a thread (fault injection). Everything else that changes per cycle lives
 // in mjData and in preallocated members.
 #pragma once
@@ -66,7 +66,7 @@ struct SimConfig {
 // Everything that evolves in a SimulatedRobot, serialized: MuJoCo's state (time, qpos, qvel, act,
 // ctrl, applied forces, the solver's warm start, and the state before the last step, from which
 // the kinematic quantities read between steps are recomputed), the model switches written at run
-// time (eq_active, eq_data, jnt_limited, dof_frictionloss), the tool, thread, weld and retention
+// time (eq_active, eq_data, jnt_limited, jnt_range, dof_frictionloss), the tool, thread, weld and retention
 // logic, the joint cascade, the last sensor readings and the random generators. The fault
 // configuration is not in it: it is an input the robot is built with. Opaque outside `sim`.
 struct SimSnapshot {

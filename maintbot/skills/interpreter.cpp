@@ -87,7 +87,7 @@ using planning::PlanSense;
 using planning::PlanStep;
 
 
-constexpr int kX = 0, kY = 1, kZ = 2, kRx = 3, kRy = 4;
+constexpr int kX = 0, kY = 1, kZ = 2, kRx = 3, kRy = 4, kRz = 5;
 
 // Compliant across the tool axis, in translation and tilt (zero force and torque there), like a
 // remote-centre-compliance wrist: a part in a bore, a cap on its thread or a bit in a screw head
@@ -722,6 +722,10 @@ class Session {
       turn.hm.X_WG = rotated_about_own_z(translated(world_.robot.X_WT, out * rise), wrist_angle);
       turn.tau = {tool, cmd, sign * p_.turn_stroke, false, 0.0};
       turn.lambda.success = {tool_done()};
+      // Turning in, the part is seated where the turn meets its seat: the torque about the axis
+      // rises past the thread's running friction (the turned angle alone overshoots when the
+      // thread caught lower than its start).
+      if (cmd == ToolCmd::kTurnIn) turn.lambda.success.push_back(force_above(kRz, p_.seat_torque));
       turn.lambda.failure = {tool_fault()};
       turn.lambda.timeout = p_.timeout_contact;
       const Pose X_before = world_.robot.X_WT;

@@ -40,6 +40,8 @@ struct SkillParameters {
   double screw_torque_fraction = 0.8;  // first try at this fraction of the tool's max torque
   double torque_boost = 1.25;          // per retry, bounded by the tool's max torque
   double turn_stroke = 3.0;            // rad per gripper turning stroke (< π; wrist ±120°)
+  double seat_torque = 1.5;            // N·m about the axis: a part turned in by the gripper is
+                                       // seated (above running friction, below the wrench guard)
   double turn_rate = 2.0 * 3.14159265358979;  // rad/s of the screwdriver spindle
   int max_retries = 2;                 // per manipulation primitive
   int max_strokes = 24;                // gripper turning strokes per twist

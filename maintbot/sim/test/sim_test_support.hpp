@@ -3,6 +3,7 @@
 // the control module are the real thing; these are just enough to drive the cell in a test.
 #pragma once
 
+#include <algorithm>
 #include <string>
 
 #include "maintbot/model/loader.hpp"
@@ -19,6 +20,22 @@ inline model::Assembly scenario(const std::string& name) {
 
 inline CellDescription scenario_cell(const std::string& name) {
   return build_cell(scenario(name), default_arm_mjcf_path());
+}
+
+// The scenario's cell with one component (and its contacts) taken out first, as a plan would
+// have removed it: e.g. the valve's hose, which stands in the way of the screwdriver's housing.
+inline CellDescription scenario_cell_without(const std::string& name, const std::string& removed) {
+  model::AssemblyData data = scenario(name).data();
+  const auto it = std::find_if(data.components.begin(), data.components.end(),
+                               [&](const model::Component& c) { return c.name == removed; });
+  const auto index = static_cast<std::size_t>(it - data.components.begin());
+  data.components.erase(it);
+  std::erase_if(data.contacts, [&](const model::Contact& c) { return c.involves(index); });
+  for (model::Contact& c : data.contacts) {
+    if (c.component_a > index) --c.component_a;
+    if (c.component_b > index) --c.component_b;
+  }
+  return build_cell(model::Assembly(std::move(data)), default_arm_mjcf_path());
 }
 
 // Damped least-squares IK of the TCP (flange * X_FT) to X_WG from q_seed; returns the solution.

@@ -30,11 +30,13 @@ void put_bit_on_head(SimulatedRobot& robot, int screw, double press, const Vecto
             2e-3);
 }
 
+// The valve cell without its hose: the screwdriver housing (25 mm to each side of the bit, 35 mm
+// above its tip) reaches over the hose top by a millimetre; the plan takes the hose out first.
 SimulatedRobot valve_with_screwdriver(SimFaults faults = {}) {
   SimConfig config;
   config.initial_tool = "screwdriver";
   config.faults = std::move(faults);
-  return SimulatedRobot(test::scenario_cell("valve"), config);
+  return SimulatedRobot(test::scenario_cell_without("valve", "hose"), config);
 }
 
 // The thread couples rotation and advance: turning the screw out must lift it by one pitch a turn
