@@ -493,7 +493,39 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
   };
   const skills::ApObserver dis_observer = observer_for(TrialStage::kDisassembly);
   const skills::ApObserver as_observer = observer_for(TrialStage::kAssembly);
-  const skills::Interpreter interpreter(prior, profile.skills);
+  // Assembly puts each part back where it was found: the interpreter places a part relative to
+  // its partner as its model has them, so a displaced one must be at its observed pose there,
+  // and what sits in it (a hose in its port, a screw in its bore, found present) moves with it
+  // (fused without dropping anything, the indices stay the prior's; contacts the displacement
+  // breaks, as with a missing screw's bore, leave the model).
+  std::vector<perception::Observation> as_found;
+  const auto move_in_model = [&](std::size_t c, const Pose& X_WC) {
+    perception::Observation o;
+    o.component = c;
+    o.status = perception::ComponentStatus::kDisplaced;
+    o.X_WC = X_WC;
+    as_found.push_back(o);
+  };
+  const auto observed_apart = [&](std::size_t c) {
+    return std::count(seen.absent.begin(), seen.absent.end(), c) > 0 ||
+           std::any_of(seen.displaced.begin(), seen.displaced.end(),
+                       [&](const auto& d) { return d.component == c; });
+  };
+  for (const auto& [c, X_WC] : seen.displaced) {
+    move_in_model(c, X_WC);
+    const Pose X_delta = X_WC * prior.X_WC(c).inverse();
+    for (const std::size_t k : prior.contacts_of(c)) {
+      const model::Contact& contact = prior.contact(k);
+      const std::size_t rider = contact.other(c);
+      const bool axial = contact.type == model::ContactType::kConcentric ||
+                         contact.type == model::ContactType::kScrewed;
+      if (axial && !prior.component(rider).is_base() && !observed_apart(rider)) {
+        move_in_model(rider, X_delta * prior.X_WC(rider));
+      }
+    }
+  }
+  const model::Assembly found_model(perception::fuse(prior, as_found).data);
+  const skills::Interpreter interpreter(found_model, profile.skills);
   const skills::Replanner replanner = [&](const skills::WorldState& w,
                                           const std::vector<std::size_t>& unremovable)
       -> std::optional<planning::Plan> {

@@ -238,6 +238,31 @@ namespace {
 // m out along a sample's normal to test whether a neighbour in contact covers it.
 constexpr double kCoveredProbe = 0.001;
 
+// Whether component c at X_WC sinks more than `max_sink` into a registered neighbour it rests on
+// (a planar contact: c's face must stay on or above the neighbour's). A screw head is a few
+// millimetres of surface above a flat plate: where the screw is missing, ICP slid the head down
+// into the plate until its top lay on the plate's, within the depth tolerance, and called it
+// present.
+bool sinks_into_support(const model::Assembly& prior, std::size_t c, const Pose& X_WC,
+                        std::span<const std::optional<Pose>> found, double max_sink) {
+  for (const std::size_t k : prior.contacts_of(c)) {
+    const model::Contact& contact = prior.contact(k);
+    if (contact.type != model::ContactType::kPlanar) continue;
+    const std::size_t other = contact.other(c);
+    if (!found[other]) continue;
+    const bool c_is_a = contact.component_a == c;
+    const model::Feature& own =
+        prior.component(c).features[c_is_a ? contact.feature_a : contact.feature_b];
+    const model::Feature& support =
+        prior.component(other).features[c_is_a ? contact.feature_b : contact.feature_a];
+    const Vector3 p_W = X_WC * own.p_CF;
+    const Vector3 q_W = *found[other] * support.p_CF;
+    const Vector3 n_W = found[other]->linear() * support.n_C;  // out of the support
+    if ((q_W - p_W).dot(n_W) > max_sink) return true;
+  }
+  return false;
+}
+
 // The prior pose of c moved as its largest registered removable neighbour moved from its prior,
 // when that neighbour was found in place (within the prior's uncertainty: the work piece's own
 // offset, which c shares); a displaced neighbour says nothing about c, which may have stayed.
@@ -341,7 +366,8 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
                                          : 0.0;
       a.most_expected = std::max(expected_start, expected_fit);
       // A pose that expects fewer than min_expected samples is no evidence either way.
-      const bool take_fit = expected_fit >= options_.min_expected && at_fit >= at_start + gain;
+      const bool take_fit = expected_fit >= options_.min_expected && at_fit >= at_start + gain &&
+                            !sinks_into_support(prior, c, a.fit.X_WC, found, options_.max_sink);
       a.X_WC = take_fit ? a.fit.X_WC : X_WC_start;
       a.inliers = take_fit ? at_fit : at_start;
       a.expected = take_fit ? expected_fit : expected_start;
@@ -352,11 +378,21 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
     // few points let ICP slide and tilt it by millimetres at no cost in fit quality, so from
     // that seeded start its own fit must explain clearly more (seeded_fit_gain); the start
     // that explains more of the surface wins (the seed, when the neighbour carried it along).
+    // The seed is the better guess where its own view is no worse, or too thin to tell either
+    // way: a valve screw's head seen past the block's top leaves a handful of samples, and the
+    // prior start kept instead was 1.4 mm off, beyond the bit's reach. Its evidence of
+    // presence is then the prior start's.
     Attempt best = attempt(obs.X_WC_prior, 0.0);
     const Pose X_WC_seed = start_pose(prior, c, found);
     if (!X_WC_seed.isApprox(obs.X_WC_prior)) {
       Attempt seeded = attempt(X_WC_seed, options_.seeded_fit_gain);
-      if (seeded.expected >= options_.min_expected && seeded.inliers >= best.inliers) {
+      const bool thin = seeded.expected < options_.min_expected;
+      if (thin || seeded.inliers >= best.inliers) {
+        if (thin) {
+          seeded.inliers = best.inliers;
+          seeded.expected = best.expected;
+        }
+        seeded.most_expected = std::max(seeded.most_expected, best.most_expected);
         best = std::move(seeded);
       }
     }

@@ -72,6 +72,9 @@ struct LocalizerOptions {
   double seeded_fit_gain = 0.1;
   std::size_t min_expected = 8;       // fewer expected samples: unobserved
   double displaced_distance = 0.008;  // m; the model's uncertainty is 3 mm per axis
+  // m a fit may sink a component into a registered neighbour it rests on (planar contact); a
+  // deeper fit is refused (it slid onto that neighbour's surface).
+  double max_sink = 0.001;
   double displaced_angle = 0.07;      // rad (4 degrees); the model's is 2 degrees
   DepthToCloudOptions cloud;
 };

@@ -79,6 +79,50 @@ TEST(RunCli, TheCapIsUnscrewedInWristStrokesStoredAndScrewedBackOn) {
   if (!HasFailure()) std::filesystem::remove_all(dir);
 }
 
+// One fast trial of a scenario (and variant) that must take everything out and put it back.
+nlohmann::json run_one_trial(const std::string& scenario, const std::string& variant,
+                             const std::string& seed) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("maintbot_run_cli_" + scenario + "_" + variant + "_" +
+                    std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::ostringstream out, err;
+  const int code = run_cli({"run", scenario, "--trials", "1", "--seed", seed, "--variant", variant,
+                            "--out", dir.string()},
+                           out, err);
+  EXPECT_EQ(code, kSuccess) << err.str();
+  std::ifstream in(dir / "report.json");
+  const nlohmann::json file = nlohmann::json::parse(in);
+  std::filesystem::remove_all(dir);
+  return file["scenarios"][scenario]["trials"][0];
+}
+
+// Two screws out and into storage, the plate off onto its post; then the plate back, and each
+// screw taken from storage on the bit, caught at its hole's entry and turned in to its seat.
+TEST(RunCli, ThePanelsScrewsComeOutAndGoBackFromStorage) {
+  const nlohmann::json t = run_one_trial("panel", "none", "1");
+  EXPECT_TRUE(t["success"].get<bool>()) << t["reason"];
+  expect_all_back(t);
+}
+
+// The hose pulled from its push-in port and stood in storage, the two screws, the block; then
+// all of it back, the hose taken upright from storage and pushed in until its retention clicks.
+TEST(RunCli, TheValveIsExchangedAndItsHosePluggedBackIn) {
+  const nlohmann::json t = run_one_trial("valve", "none", "1");
+  EXPECT_TRUE(t["success"].get<bool>()) << t["reason"];
+  expect_all_back(t);
+}
+
+// Issue 8's variant: screw_1 gone and the block turned 6 degrees about screw_2. Perception finds
+// the screw absent and the block displaced; the plan leaves the screw out; the block and its hose
+// go back where they were found, not where the CAD prior has them.
+TEST(RunCli, AValveWithAScrewMissingAndTheBlockTurnedIsDoneAsFound) {
+  const nlohmann::json t = run_one_trial("valve", "missing_screw", "1");
+  EXPECT_TRUE(t["success"].get<bool>()) << t["reason"];
+  EXPECT_EQ(t["plan"], nlohmann::json({"hose", "screw_2", "valve"}));
+  expect_all_back(t);
+}
+
 TEST(RunCli, UnknownProfileIsBadInput) {
   std::ostringstream out, err;
   EXPECT_EQ(run_cli({"run", "valve", "--profile", "slow"}, out, err), kBadInput);

@@ -150,6 +150,43 @@ TEST(PerceivedTrial, RandomizedValveIsLocalizedWithinTwoMillimetresAndOneDegree)
   EXPECT_GT(r.perception.motion_time_s, 0.0);  // the arm really moved to its views
 }
 
+// The screwdriver's bit engages a head within 1 mm of its axis (sim): a valve screw's head, seen
+// past the block's top, leaves a handful of samples at the pose the block's registration implies,
+// and the prior start kept instead was 1.4 mm off for this seed (the bit then spun beside the
+// head through every retry). Every screw must be within the bit's reach.
+TEST(PerceivedTrial, ValveScrewsAreLocalizedWithinTheBitsReach) {
+  TrialOptions options;
+  options.arm_mjcf = arm();
+  options.seed = 3002;
+  options.execute = false;
+  const TrialRecord r = run_trial(scenario("valve"), options);
+  print_perception(r);
+  ASSERT_TRUE(r.success) << r.reason;
+  for (const char* screw : {"screw_1", "screw_2"}) {
+    EXPECT_EQ(perceived(r, screw).status, "present") << screw;
+    EXPECT_LT(perceived(r, screw).position_error, 0.001) << screw;
+  }
+}
+
+// The panel without screw_1 and its plate turned 6 degrees about screw_2: at screw_1's place the
+// camera sees the plate's top 4 mm below where the head's top would be. ICP slid the head 1.6 mm
+// down into the plate, where its top lay within the depth tolerance of the plate's, and called it
+// present (an interlocked plan followed); a fit may not sink a part into the one it rests on.
+TEST(PerceivedTrial, MissingPanelScrewIsAbsentNotFoundSunkInThePlate) {
+  TrialOptions options;
+  options.arm_mjcf = arm();
+  options.seed = 3;
+  options.variant = std::string(kMissingScrewVariant);
+  options.execute = false;
+  const TrialRecord r = run_trial(scenario("panel"), options);
+  print_perception(r);
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(perceived(r, "screw_1").status, "absent");
+  EXPECT_EQ(perceived(r, "plate").status, "displaced");
+  EXPECT_EQ(perceived(r, "screw_2").status, "present");
+  EXPECT_EQ(std::count(r.plan.begin(), r.plan.end(), "screw_1"), 0);
+}
+
 // The noise model stays available and reports the variant from the ground truth.
 TEST(PerceivedTrial, NoiseModelKnowsTheVariantFromTheTruth) {
   TrialOptions options;

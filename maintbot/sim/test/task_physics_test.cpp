@@ -136,6 +136,65 @@ TEST(Screw, RunsOutOfTheThreadAndComesAwayOnTheBit) {
   EXPECT_EQ(robot.tool_status().held_component, screw);
 }
 
+// Screwing back in: a screw that came out on the bit and is brought back 1 mm off its hole's
+// axis rests on the entry and catches its thread there (the chamfer centres it within 1.5 mm);
+// turned in, it is drawn onto the axis and stops on its seat, where the clutch stalls: tightening,
+// that is the tool's success. Before, it fell through the entry uncaught, and once caught it
+// turned on past its seat at full speed.
+TEST(Screw, BroughtBackOnTheBitCatchesAtTheEntryAndStopsOnItsSeat) {
+  SimulatedRobot robot = valve_with_screwdriver();
+  const int screw = robot.component_index("screw_1");
+  const Pose X_seated = robot.component_pose(screw);
+  put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
+  robot::ToolCommand out = robot::tool_command(ToolAction::kTurn);
+  out.speed_rad_s = 20.0;
+  out.torque_limit_nm = 3.0;
+  ASSERT_EQ(robot.command_tool(out), robot::CommandResult::kAccepted);
+  const double pitch = 0.0007;
+  const double follow = pitch * out.speed_rad_s / kTwoPi;
+  for (int i = 0; i < 8000 && robot.thread_engaged(screw); ++i) {
+    test::command_tcp_twist(robot, (Twist() << 0, 0, follow, 0, 0, 0).finished());
+    robot.step();
+  }
+  ASSERT_FALSE(robot.thread_engaged(screw));
+  ASSERT_EQ(robot.command_tool(robot::tool_command(ToolAction::kStopTurn)),
+            robot::CommandResult::kAccepted);
+  // Up 10 mm clear of the entry, 1 mm across, and down until the thread has it.
+  const auto move = [&](const Vector3& v, int steps) {
+    for (int i = 0; i < steps; ++i) {
+      test::command_tcp_twist(robot, (Twist() << v, 0, 0, 0).finished());
+      robot.step();
+    }
+  };
+  move(Vector3(0, 0, 0.02), 500);
+  move(Vector3(0.002, 0, 0), 500);
+  ASSERT_FALSE(robot.thread_engaged(screw));
+  const Vector3 off = robot.component_pose(screw).translation() - X_seated.translation();
+  EXPECT_NEAR(off.x(), 0.001, 3e-4);
+  for (int i = 0; i < 3000 && !robot.thread_engaged(screw); ++i) move(Vector3(0, 0, -0.01), 1);
+  ASSERT_TRUE(robot.thread_engaged(screw));
+  EXPECT_EQ(robot.tool_status().held_component, screw);
+  // Caught at the entry, not at the seat: most of the thread is still to go.
+  EXPECT_GT(robot.thread_travel_m(screw), 0.006);
+  robot::ToolCommand in = robot::tool_command(ToolAction::kTurn);
+  in.direction = robot::TurnDirection::kTighten;
+  in.speed_rad_s = 20.0;
+  in.torque_limit_nm = 2.4;
+  ASSERT_EQ(robot.command_tool(in), robot::CommandResult::kAccepted);
+  for (int i = 0; i < 12000 && robot.tool_status().activity == robot::ToolActivity::kBusy; ++i) {
+    test::command_tcp_twist(robot, (Twist() << 0, 0, -follow, 0, 0, 0).finished());
+    robot.step();
+  }
+  (void)robot.command_joint_velocity(robot::VectorX::Zero(6));
+  EXPECT_EQ(robot.tool_status().activity, robot::ToolActivity::kDone) << robot.tool_status().message;
+  EXPECT_TRUE(robot.tool_status().bit_stalled);
+  EXPECT_TRUE(robot.thread_engaged(screw));
+  // On its seat (the 8 mm thread turned all the way in, not past it) and on its axis.
+  const Vector3 d = robot.component_pose(screw).translation() - X_seated.translation();
+  EXPECT_NEAR(d.z(), 0.0, 2e-4);
+  EXPECT_LT(d.head<2>().norm(), 1e-4);
+}
+
 // Peg in hole (0.4 mm diametral clearance, 40 mm deep): grasp the peg, pull it out, then a
 // force-guarded descent (stop at 15 N of contact force) inserts it to the hole bottom within
 // 1 mm; tilted by 4 degrees the same descent jams near the entry: with clearance c and tilt theta
