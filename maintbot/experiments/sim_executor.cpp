@@ -530,6 +530,18 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
             controller_.set_move(hm);
           }
         }
+        if ((ap.kind == ApKind::kPutObj || ap.kind == ApKind::kGetObj) && force_axes &&
+            signal == Signal::kNone) {
+          // A storage place is a known fixture: position-controlled down to place_clearance
+          // above it, so that only the last stretch is the slow force-guarded contact.
+          control::HybridMove near = hm;
+          near.axes.fill(control::AxisControl::kPosition);
+          near.X_WG.translation() -= profile_.skills.place_clearance * hm.X_WG.linear().col(2);
+          const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, profile_.via_tolerance,
+                                  0.05};
+          signal = run_move(ap, near, {reached}, false, {}, deadline, false, result.times, detail);
+          controller_.set_move(hm);
+        }
         const bool wait_tool = tool_only || turning || !tool_success.empty();
         if (signal == Signal::kNone) signal = run_move(ap, hm, success, ap.lambda.all_of, ap.lambda.failure, deadline,
                           wait_tool && success.empty(), result.times, detail);
@@ -571,9 +583,9 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
                                            : skills::ApOutcome::kFailed;
   {
     const Vector3 p = robot_.tcp_pose().translation();
-    spdlog::debug("{:>8.2f} s {:<10} {:<8} tcp ({:.3f}, {:.3f}, {:.3f}) phi {:.2f} {}", now(),
-                  ap.name, signal == Signal::kNone ? "ok" : "FAILED", p.x(), p.y(), p.z(), phi_,
-                  detail);
+    spdlog::debug("{:>8.2f} s {:<10} {:<8} tcp ({:.3f}, {:.3f}, {:.3f}) phi {:.2f} idle {:.2f} s {}",
+                  now(), ap.name, signal == Signal::kNone ? "ok" : "FAILED", p.x(), p.y(), p.z(),
+                  phi_, result.times.idle, detail);
   }
   result.signal = signal;
   result.detail = detail;

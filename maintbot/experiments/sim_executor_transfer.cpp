@@ -76,7 +76,11 @@ Signal SimExecutor::run_transfer(const robot::VectorX& q_goal, double deadline,
     spdlog::warn("transfer: no planned path ({}); moving in a straight joint line", r.reason);
     return run_joint_move(q_goal, deadline, times, detail);
   }
-  return run_timed_path(r.path, deadline, times, detail);
+  const double t0 = now();
+  const Signal signal = run_timed_path(r.path, deadline, times, detail);
+  spdlog::debug("transfer: {} waypoints, timed {:.2f} s, tracked in {:.2f} s", r.path.waypoints().size(),
+                r.path.duration(), now() - t0);
+  return signal;
 }
 
 Signal SimExecutor::run_timed_path(const motion::TimedPath& path, double deadline,

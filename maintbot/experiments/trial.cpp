@@ -539,8 +539,13 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
     if (again.disassembly.steps.empty()) return std::nullopt;
     return again.disassembly;
   };
-  const skills::RunResult dis =
-      interpreter.run(plan.disassembly, executor, world, replanner, 0.0, dis_observer);
+  // The assembly starts with the part taken off last, with the tool that took it off: it stays
+  // on the flange between the two.
+  const std::optional<model::ToolKind> last_tool =
+      plan.disassembly.steps.empty() ? std::nullopt
+                                     : std::optional(plan.disassembly.steps.back().tool);
+  const skills::RunResult dis = interpreter.run(plan.disassembly, executor, world, replanner, 0.0,
+                                                dis_observer, last_tool);
   add_events(prior, dis, 0.0, record);
   // Assembly: the inverse of what was taken apart.
   planning::Plan removed{planning::PlanSense::kDisassembly, {}};

@@ -140,19 +140,22 @@ struct StepFailure {
 class Session {
  public:
   Session(const Interpreter& interpreter, const model::Assembly& assembly, Executor& executor,
-          WorldState& world, double t0, const ApObserver& observer)
+          WorldState& world, double t0, const ApObserver& observer,
+          std::optional<model::ToolKind> then_tool)
       : in_(interpreter),
         a_(assembly),
         p_(interpreter.parameters()),
         executor_(executor),
         world_(world),
         t_(t0),
-        observer_(observer) {}
+        observer_(observer),
+        then_tool_(then_tool) {}
 
   RunResult run(const planning::Plan& initial, const Replanner& replanner) {
     planning::Plan plan = initial;
     std::size_t i = 0;
     bool all_done = true;
+    std::vector<std::size_t> left_out;  // assembly: components that stay out
     while (i < plan.steps.size()) {
       const PlanStep& step = plan.steps[i];
       const PlanStep* next = i + 1 < plan.steps.size() ? &plan.steps[i + 1] : nullptr;
@@ -180,7 +183,17 @@ class Session {
           continue;
         }
       }
-      ++i;  // assembly: the component stays out, the rest goes on
+      // Assembly: the component stays out. Still in the gripper, it goes back to its storage
+      // place first (a robot that carried it on would fetch the next tool with it in hand); if
+      // that fails too, the run stops. What goes onto it stays out with it.
+      if (!leave_out(c)) break;
+      left_out.push_back(c);
+      ++i;
+      while (i < plan.steps.size() && rests_on(plan.steps[i].component, left_out)) {
+        result_.failures.push_back(left_out_record(plan.steps[i].component, c));
+        left_out.push_back(plan.steps[i].component);
+        ++i;
+      }
     }
     result_.success = all_done && result_.unremovable.empty();
     if (!result_.success && result_.reason.empty()) {
@@ -195,6 +208,42 @@ class Session {
   }
 
  private:
+  // Assembly gave up on `c`: a part still held goes back to its storage place. False when the
+  // robot cannot let go of it there.
+  bool leave_out(std::size_t c) {
+    if (!holding(c)) return true;
+    const std::optional<std::size_t> tool = world_.robot.mounted_tool;
+    std::optional<StepFailure> failure;
+    if (tool && put(c, *tool, failure)) {
+      if (!result_.failures.empty()) result_.failures.back().recovery += "; put back in storage";
+      return true;
+    }
+    result_.reason = fmt::format("'{}' could not be assembled nor put back in storage",
+                                 a_.component(c).name);
+    return false;
+  }
+
+  // Whether `c` touches a component that stays out (it would be assembled onto nothing).
+  [[nodiscard]] bool rests_on(std::size_t c, const std::vector<std::size_t>& out) const {
+    for (const std::size_t k : a_.contacts_of(c)) {
+      const std::size_t other = a_.contact(k).other(c);
+      if (std::find(out.begin(), out.end(), other) != out.end()) return true;
+    }
+    return false;
+  }
+
+  FailureRecord left_out_record(std::size_t c, std::size_t because) const {
+    FailureRecord rec;
+    rec.ap_index = result_.log.empty() ? 0 : result_.log.size() - 1;
+    rec.component = c;
+    rec.cause = FailureCause::kPlanning;
+    rec.signal = ApResult::Signal::kGoalNotReached;
+    rec.detail = fmt::format("goes onto '{}', which stays out", a_.component(because).name);
+    rec.recovery = "left out";
+    rec.t = t_;
+    return rec;
+  }
+
   // --- helpers on the state -------------------------------------------------------------------
   [[nodiscard]] std::optional<std::size_t> tool_index(model::ToolKind kind) const {
     return a_.find_tool(kind);
@@ -327,6 +376,9 @@ class Session {
                  : ap.kind == ApKind::kPutObj ? ObjectStatus::kStored
                                               : ObjectStatus::kInPlace;
       o.source = o.status == ObjectStatus::kStored ? PoseSource::kPredefined : PoseSource::kPerceived;
+      if (o.status == ObjectStatus::kStored && a_.component(*held_before).X_WS) {
+        o.X_WC = rest_on_support(o.X_WC, *a_.component(*held_before).X_WS);
+      }
       if (o.status == ObjectStatus::kInPlace && sense_ == PlanSense::kAssembly) {
         o.source = PoseSource::kVerified;
       }
@@ -517,9 +569,12 @@ class Session {
         return false;
       }
     }
+    // After the last step, the tool the following work starts with counts as the next one.
+    const std::optional<model::ToolKind> kind_next =
+        next ? std::optional(next->tool) : then_tool_;
     const std::optional<std::size_t> tool_next =
-        next ? tool_index(next->tool) : std::optional<std::size_t>();
-    if (rule_put_tool(world_.robot.mounted_tool, tool_next, next == nullptr) &&
+        kind_next ? tool_index(*kind_next) : std::optional<std::size_t>();
+    if (rule_put_tool(world_.robot.mounted_tool, tool_next, !kind_next) &&
         !world_.robot.held_object &&
         !exec(tool_change(false, *world_.robot.mounted_tool,
                           next ? "(10) tool_{i+1} != tool_i" : "(10) MP_{i+1} = {}"),
@@ -782,6 +837,7 @@ class Session {
   WorldState& world_;
   double t_;
   const ApObserver& observer_;
+  std::optional<model::ToolKind> then_tool_;  // the tool the work after this plan starts with
   RunResult result_;
   PlanSense sense_ = PlanSense::kDisassembly;
   std::size_t mp_index_ = 0;
@@ -797,12 +853,13 @@ Interpreter::Interpreter(const model::Assembly& assembly, SkillParameters parame
 
 RunResult Interpreter::run(const planning::Plan& plan, Executor& executor, WorldState& world,
                            const Replanner& replanner, double t0,
-                           const ApObserver& observer) const {
+                           const ApObserver& observer,
+                           std::optional<model::ToolKind> then_tool) const {
   if (world.objects.size() != assembly_.components().size()) {
     throw ScenarioError(fmt::format("world state has {} objects, the assembly {} components",
                                     world.objects.size(), assembly_.components().size()));
   }
-  Session session(*this, assembly_, executor, world, t0, observer);
+  Session session(*this, assembly_, executor, world, t0, observer, then_tool);
   return session.run(plan, replanner);
 }
 

@@ -32,6 +32,8 @@ struct SkillParameters {
   double follow_force = 3.0;        // N, keeping the bit on a screw that moves
   double insert_force = 10.0;       // N, F_des for insertion (paper: 10, 20, 30 N)
   double place_force = 5.0;         // N, contact detection when putting down
+  double place_clearance = 0.01;    // m above a storage place where a put or a screw's pick
+                                    // leaves position control for the force-guarded contact
   double pull_guard_force = 40.0;   // N, pulling stops with a failure above this
   double contact_speed = 0.03;      // m/s, cap for position-controlled strokes in contact (pull)
   double position_tolerance = 0.0005;  // m, rule (11) and pose_reached
@@ -127,10 +129,13 @@ class Interpreter {
 
   // Executes `plan` on `executor`, updating `world`. Log times continue from `t0`. The run is a
   // function of the executor's results: given the same results it decides the same primitives,
-  // which is how a journaled run is replayed up to where it was interrupted.
+  // which is how a journaled run is replayed up to where it was interrupted. `then_tool`: the
+  // tool the work after this plan starts with; rule (10) keeps it on the flange at the end
+  // instead of putting it away (a disassembly followed by its inverse assembly).
   [[nodiscard]] RunResult run(const planning::Plan& plan, Executor& executor, WorldState& world,
                               const Replanner& replanner = {}, double t0 = 0.0,
-                              const ApObserver& observer = {}) const;
+                              const ApObserver& observer = {},
+                              std::optional<model::ToolKind> then_tool = {}) const;
 
   [[nodiscard]] const SkillParameters& parameters() const { return parameters_; }
 

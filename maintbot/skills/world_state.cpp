@@ -13,4 +13,13 @@ WorldState WorldState::nominal(const model::Assembly& assembly, const Pose& X_WT
   return w;
 }
 
+Pose rest_on_support(const Pose& X_released, const Pose& X_WS) {
+  const Vector3 n = X_WS.linear().col(2);
+  Pose X = X_released;
+  X.linear() =
+      Eigen::Quaterniond::FromTwoVectors(X.linear().col(2), n).toRotationMatrix() * X.linear();
+  X.translation() += n * n.dot(X_WS.translation() - X.translation());
+  return X;
+}
+
 }  // namespace maintbot::skills

@@ -48,4 +48,11 @@ struct WorldState {
   [[nodiscard]] static WorldState nominal(const model::Assembly& assembly, const Pose& X_WT_home);
 };
 
+// Where a part let go on a support at X_WS (its storage place) comes to rest: its axis and
+// height are the support's, where it was let go across (x, y and the turn about the axis stay).
+// The pose it was let go at keeps the tilt the wrist gave it while gripping: a plate taken 1.7
+// degrees off its housing was let go with one edge 4 mm high, fell flat, and was then taken 4 mm
+// low from that belief.
+[[nodiscard]] Pose rest_on_support(const Pose& X_released, const Pose& X_WS);
+
 }  // namespace maintbot::skills

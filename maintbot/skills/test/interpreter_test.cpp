@@ -233,6 +233,77 @@ TEST(Interpreter, FailedFinePositioningIsRetriedAfterReLocalization) {
   EXPECT_EQ(count(r, "getTool"), 1);  // the retry re-enters at the move, not at the tool
 }
 
+// A disassembly followed by its inverse assembly: the tool the assembly starts with (the one
+// that took the last part off) stays on the flange, rule (10) with the next work's tool; without
+// it the last step puts the tool away, as the paper's rule has it for the end of a plan.
+TEST(Interpreter, TheToolTheNextWorkStartsWithStaysOnTheFlange) {
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, home_parameters());
+  const Plan plan = valve_disassembly(a);
+  for (const bool handed_on : {false, true}) {
+    NominalExecutor executor(a);
+    WorldState world = WorldState::nominal(a, home());
+    const RunResult r =
+        interpreter.run(plan, executor, world, {}, 0.0, {},
+                        handed_on ? std::optional(model::ToolKind::kGripper) : std::nullopt);
+    ASSERT_TRUE(r.success) << r.reason;
+    EXPECT_EQ(names(r).back() == "putTool", !handed_on);
+    EXPECT_EQ(count(r, "putTool"), handed_on ? 1 : 2);  // the screwdriver, and the gripper?
+    EXPECT_EQ(world.robot.mounted_tool.has_value(), handed_on);
+  }
+}
+
+// A part put down on its storage place rests there: its belief takes the place's height and
+// axis, not the tilt the wrist had when it let go (3 degrees here, 4 mm high), and keeps where
+// across it was let go and how it was turned about the axis.
+TEST(WorldState, APartLetGoOnItsStoragePlaceRestsFlatOnIt) {
+  const Pose X_WS = pose_from_xyz_rpy(Vector3(0.45, -0.3, 0.04), Vector3(0, 0, 0.3));
+  Pose X = X_WS;
+  X.translation() += Vector3(0.002, -0.001, 0.004);
+  X.linear() = Eigen::AngleAxisd(0.0524, Vector3::UnitX()).toRotationMatrix() *
+               Eigen::AngleAxisd(0.2, Vector3::UnitZ()).toRotationMatrix() * X_WS.linear();
+  const Pose R = rest_on_support(X, X_WS);
+  EXPECT_NEAR(R.linear().col(2).dot(X_WS.linear().col(2)), 1.0, 1e-12);
+  EXPECT_NEAR(R.translation().z(), 0.04, 1e-12);
+  EXPECT_NEAR(R.translation().x(), 0.452, 1e-12);
+  EXPECT_NEAR(R.translation().y(), -0.301, 1e-12);
+  // The turn about the axis: 0.3 + 0.2 rad, within the tilt's small cross-coupling.
+  const Vector3 x_axis = R.linear().col(0);
+  EXPECT_NEAR(std::atan2(x_axis.y(), x_axis.x()), 0.5, 2e-3);
+}
+
+// Assembly gives up on a part it still holds: it goes back to its storage place before the
+// next tool is fetched, and what goes onto it (the screws through the block) stays out too.
+TEST(Interpreter, APartThatCannotGoBackIsStoredAgainAndWhatGoesOntoItStaysOut) {
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, home_parameters());
+  NominalExecutor executor(a);
+  executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
+    if (ap.kind != ApKind::kProcess || ap.name != "place") return std::nullopt;
+    ApResult jammed;
+    jammed.outcome = ApOutcome::kFailed;
+    jammed.signal = ApResult::Signal::kForceLimit;
+    jammed.detail = "contact wrench above the limit";
+    return jammed;
+  });
+  WorldState world = WorldState::nominal(a, home());
+  for (std::size_t c = 0; c < a.components().size(); ++c) {
+    if (!a.component(c).is_base()) world.objects[c].status = ObjectStatus::kStored;
+    if (a.component(c).X_WS) world.objects[c].X_WC = *a.component(c).X_WS;
+  }
+  const RunResult r = interpreter.run(planning::inverse(valve_disassembly(a)), executor, world);
+  EXPECT_FALSE(r.success);
+  const std::size_t valve = *a.find_component("valve");
+  EXPECT_EQ(world.objects[valve].status, ObjectStatus::kStored);
+  EXPECT_FALSE(world.robot.held_object.has_value());
+  EXPECT_EQ(count(r, "getTool"), 1);  // never the screwdriver with the block in hand
+  for (const char* screw : {"screw_1", "screw_2"}) {
+    EXPECT_EQ(world.objects[*a.find_component(screw)].status, ObjectStatus::kStored) << screw;
+  }
+  ASSERT_FALSE(r.failures.empty());
+  EXPECT_EQ(r.failures.back().recovery, "left out");
+}
+
 // Issue 9: a finePos that lost its features and comes back with the component re-localized
 // (the executor looked again) is not servoed again: the retry approaches the re-localized pose
 // under position control only.
