@@ -238,6 +238,32 @@ namespace {
 // m out along a sample's normal to test whether a neighbour in contact covers it.
 constexpr double kCoveredProbe = 0.001;
 
+// Whether component c at X_WC tilts its axis more than `max_tilt` off the axis of a registered
+// neighbour it sits in (a screwed or concentric contact): a screw's head is a few millimetres of
+// surface, and ICP tilted a present panel screw 12-17 degrees in its thread at no cost in fit,
+// a pose its thread cannot have (the trial then ended on the contradicted contacts).
+bool tilts_off_axis(const model::Assembly& prior, std::size_t c, const Pose& X_WC,
+                    std::span<const std::optional<Pose>> found, double max_tilt) {
+  for (const std::size_t k : prior.contacts_of(c)) {
+    const model::Contact& contact = prior.contact(k);
+    if (contact.type != model::ContactType::kScrewed &&
+        contact.type != model::ContactType::kConcentric) {
+      continue;
+    }
+    const std::size_t other = contact.other(c);
+    if (!found[other]) continue;
+    const bool c_is_a = contact.component_a == c;
+    const model::Feature& own =
+        prior.component(c).features[c_is_a ? contact.feature_a : contact.feature_b];
+    const model::Feature& host =
+        prior.component(other).features[c_is_a ? contact.feature_b : contact.feature_a];
+    const Vector3 a_W = X_WC.linear() * own.n_C;
+    const Vector3 b_W = found[other]->linear() * host.n_C;
+    if (std::acos(std::min(1.0, std::abs(a_W.dot(b_W)))) > max_tilt) return true;
+  }
+  return false;
+}
+
 // Whether component c at X_WC sinks more than `max_sink` into a registered neighbour it rests on
 // (a planar contact: c's face must stay on or above the neighbour's). A screw head is a few
 // millimetres of surface above a flat plate: where the screw is missing, ICP slid the head down
@@ -367,7 +393,8 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
       a.most_expected = std::max(expected_start, expected_fit);
       // A pose that expects fewer than min_expected samples is no evidence either way.
       const bool take_fit = expected_fit >= options_.min_expected && at_fit >= at_start + gain &&
-                            !sinks_into_support(prior, c, a.fit.X_WC, found, options_.max_sink);
+                            !sinks_into_support(prior, c, a.fit.X_WC, found, options_.max_sink) &&
+                            !tilts_off_axis(prior, c, a.fit.X_WC, found, options_.max_axis_tilt);
       a.X_WC = take_fit ? a.fit.X_WC : X_WC_start;
       a.inliers = take_fit ? at_fit : at_start;
       a.expected = take_fit ? expected_fit : expected_start;

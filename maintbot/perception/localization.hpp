@@ -75,6 +75,9 @@ struct LocalizerOptions {
   // m a fit may sink a component into a registered neighbour it rests on (planar contact); a
   // deeper fit is refused (it slid onto that neighbour's surface).
   double max_sink = 0.001;
+  // rad a fit may tilt a component's axis off a registered neighbour's it sits in (screwed or
+  // concentric contact); a larger tilt is refused (a pose the thread or bore cannot hold).
+  double max_axis_tilt = 0.07;
   double displaced_angle = 0.07;      // rad (4 degrees); the model's is 2 degrees
   DepthToCloudOptions cloud;
 };

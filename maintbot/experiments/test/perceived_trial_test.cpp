@@ -187,6 +187,24 @@ TEST(PerceivedTrial, MissingPanelScrewIsAbsentNotFoundSunkInThePlate) {
   EXPECT_EQ(std::count(r.plan.begin(), r.plan.end(), "screw_1"), 0);
 }
 
+// A present panel screw: ICP tilted its head 11.9 degrees in its thread at no cost in fit (seed
+// 1016), and the trial ended on the contacts that pose contradicts. A fit may not tilt a part's
+// axis more than 4 degrees off the registered neighbour's it sits in.
+TEST(PerceivedTrial, APanelScrewIsNotSeenTiltedInItsThread) {
+  TrialOptions options;
+  options.arm_mjcf = arm();
+  options.seed = 1016;
+  options.execute = false;
+  const TrialRecord r = run_trial(scenario("panel"), options);
+  print_perception(r);
+  ASSERT_TRUE(r.success) << r.reason;
+  for (const char* screw : {"screw_1", "screw_2"}) {
+    EXPECT_EQ(perceived(r, screw).status, "present") << screw;
+    EXPECT_LT(perceived(r, screw).angle_error, kMaxAngleError) << screw;
+    EXPECT_LT(perceived(r, screw).position_error, 0.001) << screw;
+  }
+}
+
 // The noise model stays available and reports the variant from the ground truth.
 TEST(PerceivedTrial, NoiseModelKnowsTheVariantFromTheTruth) {
   TrialOptions options;
