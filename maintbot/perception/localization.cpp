@@ -238,30 +238,42 @@ namespace {
 // m out along a sample's normal to test whether a neighbour in contact covers it.
 constexpr double kCoveredProbe = 0.001;
 
+// Whether `test(own feature, the neighbour's feature, the neighbour's registered pose)` holds for
+// a contact of c with a registered neighbour, of one of the kinds `axial` picks (screwed and
+// concentric, or planar).
+template <class Test>
+bool any_registered_contact(const model::Assembly& prior, std::size_t c,
+                            std::span<const std::optional<Pose>> found, bool axial, Test test) {
+  for (const std::size_t k : prior.contacts_of(c)) {
+    const model::Contact& contact = prior.contact(k);
+    const bool is_axial = contact.type == model::ContactType::kScrewed ||
+                          contact.type == model::ContactType::kConcentric;
+    if (is_axial != axial || (!axial && contact.type != model::ContactType::kPlanar)) continue;
+    const std::size_t other = contact.other(c);
+    if (!found[other]) continue;
+    const bool c_is_a = contact.component_a == c;
+    const model::Feature& own =
+        prior.component(c).features[c_is_a ? contact.feature_a : contact.feature_b];
+    const model::Feature& theirs =
+        prior.component(other).features[c_is_a ? contact.feature_b : contact.feature_a];
+    if (test(own, theirs, *found[other])) return true;
+  }
+  return false;
+}
+
 // Whether component c at X_WC tilts its axis more than `max_tilt` off the axis of a registered
 // neighbour it sits in (a screwed or concentric contact): a screw's head is a few millimetres of
 // surface, and ICP tilted a present panel screw 12-17 degrees in its thread at no cost in fit,
 // a pose its thread cannot have (the trial then ended on the contradicted contacts).
 bool tilts_off_axis(const model::Assembly& prior, std::size_t c, const Pose& X_WC,
                     std::span<const std::optional<Pose>> found, double max_tilt) {
-  for (const std::size_t k : prior.contacts_of(c)) {
-    const model::Contact& contact = prior.contact(k);
-    if (contact.type != model::ContactType::kScrewed &&
-        contact.type != model::ContactType::kConcentric) {
-      continue;
-    }
-    const std::size_t other = contact.other(c);
-    if (!found[other]) continue;
-    const bool c_is_a = contact.component_a == c;
-    const model::Feature& own =
-        prior.component(c).features[c_is_a ? contact.feature_a : contact.feature_b];
-    const model::Feature& host =
-        prior.component(other).features[c_is_a ? contact.feature_b : contact.feature_a];
-    const Vector3 a_W = X_WC.linear() * own.n_C;
-    const Vector3 b_W = found[other]->linear() * host.n_C;
-    if (std::acos(std::min(1.0, std::abs(a_W.dot(b_W)))) > max_tilt) return true;
-  }
-  return false;
+  return any_registered_contact(
+      prior, c, found, true,
+      [&](const model::Feature& own, const model::Feature& host, const Pose& X_WH) {
+        const Vector3 a_W = X_WC.linear() * own.n_C;
+        const Vector3 b_W = X_WH.linear() * host.n_C;
+        return std::acos(std::min(1.0, std::abs(a_W.dot(b_W)))) > max_tilt;
+      });
 }
 
 // Whether component c at X_WC sinks more than `max_sink` into a registered neighbour it rests on
@@ -271,22 +283,12 @@ bool tilts_off_axis(const model::Assembly& prior, std::size_t c, const Pose& X_W
 // present.
 bool sinks_into_support(const model::Assembly& prior, std::size_t c, const Pose& X_WC,
                         std::span<const std::optional<Pose>> found, double max_sink) {
-  for (const std::size_t k : prior.contacts_of(c)) {
-    const model::Contact& contact = prior.contact(k);
-    if (contact.type != model::ContactType::kPlanar) continue;
-    const std::size_t other = contact.other(c);
-    if (!found[other]) continue;
-    const bool c_is_a = contact.component_a == c;
-    const model::Feature& own =
-        prior.component(c).features[c_is_a ? contact.feature_a : contact.feature_b];
-    const model::Feature& support =
-        prior.component(other).features[c_is_a ? contact.feature_b : contact.feature_a];
-    const Vector3 p_W = X_WC * own.p_CF;
-    const Vector3 q_W = *found[other] * support.p_CF;
-    const Vector3 n_W = found[other]->linear() * support.n_C;  // out of the support
-    if ((q_W - p_W).dot(n_W) > max_sink) return true;
-  }
-  return false;
+  return any_registered_contact(
+      prior, c, found, false,
+      [&](const model::Feature& own, const model::Feature& support, const Pose& X_WS) {
+        const Vector3 n_W = X_WS.linear() * support.n_C;  // out of the support
+        return (X_WS * support.p_CF - X_WC * own.p_CF).dot(n_W) > max_sink;
+      });
 }
 
 // The prior pose of c moved as its largest registered removable neighbour moved from its prior,
