@@ -509,7 +509,8 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
         turned_ += std::abs(ap.tau.value) > 0 ? rotation_angle(X_WT0, robot_.tcp_pose()) : 0.0;
         // Ended by a force condition short of its turn: the part met its seat.
         const Pose X_WT = robot_.tcp_pose();
-        const double turn_left = std::abs(X_WT.linear().col(2).dot(pose_error(X_WT, hm.X_WG).tail<3>()));
+        const double turn_left =
+            std::abs(X_WT.linear().col(2).dot(pose_error(X_WT, hm.X_WG).tail<3>()));
         seated = signal == Signal::kNone && until.size() > 1 && turn_left > reached.angle_tolerance;
       } else {
         if (ap.name == "rotate_back") {
@@ -583,9 +584,10 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
                                            : skills::ApOutcome::kFailed;
   {
     const Vector3 p = robot_.tcp_pose().translation();
-    spdlog::debug("{:>8.2f} s {:<10} {:<8} tcp ({:.3f}, {:.3f}, {:.3f}) phi {:.2f} idle {:.2f} s {}",
-                  now(), ap.name, signal == Signal::kNone ? "ok" : "FAILED", p.x(), p.y(), p.z(),
-                  phi_, result.times.idle, detail);
+    spdlog::debug(
+        "{:>8.2f} s {:<10} {:<8} tcp ({:.3f}, {:.3f}, {:.3f}) phi {:.2f} idle {:.2f} s {}", now(),
+        ap.name, signal == Signal::kNone ? "ok" : "FAILED", p.x(), p.y(), p.z(), phi_,
+        result.times.idle, detail);
   }
   result.signal = signal;
   result.detail = detail;

@@ -78,8 +78,8 @@ Signal SimExecutor::run_transfer(const robot::VectorX& q_goal, double deadline,
   }
   const double t0 = now();
   const Signal signal = run_timed_path(r.path, deadline, times, detail);
-  spdlog::debug("transfer: {} waypoints, timed {:.2f} s, tracked in {:.2f} s", r.path.waypoints().size(),
-                r.path.duration(), now() - t0);
+  spdlog::debug("transfer: {} waypoints, timed {:.2f} s, tracked in {:.2f} s",
+                r.path.waypoints().size(), r.path.duration(), now() - t0);
   return signal;
 }
 

@@ -544,8 +544,8 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
   const std::optional<model::ToolKind> last_tool =
       plan.disassembly.steps.empty() ? std::nullopt
                                      : std::optional(plan.disassembly.steps.back().tool);
-  const skills::RunResult dis = interpreter.run(plan.disassembly, executor, world, replanner, 0.0,
-                                                dis_observer, last_tool);
+  const skills::RunResult dis =
+      interpreter.run(plan.disassembly, executor, world, replanner, 0.0, dis_observer, last_tool);
   add_events(prior, dis, 0.0, record);
   // Assembly: the inverse of what was taken apart.
   planning::Plan removed{planning::PlanSense::kDisassembly, {}};

@@ -509,9 +509,10 @@ CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) 
             k == 2 ? fmt::format(R"( range="0 {:.9g}" solreflimit="0.01 1")",
                                  (thread->length + 0.05) * two_pi / thread->pitch)
                    : "";
-        world += fmt::format(R"(<joint name="{}_r{}" type="hinge" axis="{}" armature="{}" {}{}/>)",
-                             body, names[k], axes[k], kThreadHingeArmature,
-                             R"(solreffriction="0.002 1" solimpfriction="0.99 0.999 0.001")", range);
+        world +=
+            fmt::format(R"(<joint name="{}_r{}" type="hinge" axis="{}" armature="{}" {}{}/>)", body,
+                        names[k], axes[k], kThreadHingeArmature,
+                        R"(solreffriction="0.002 1" solimpfriction="0.99 0.999 0.001")", range);
       }
       world += inertial(c, 0.0) + component_geoms(a, i, body);
       world +=

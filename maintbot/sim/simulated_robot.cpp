@@ -540,8 +540,8 @@ struct SimulatedRobot::Impl {
       Pose X_12 = relative_pose(tool.bit_body, c.body);
       const Vector3 z_screw = X_12.linear().col(2);
       const Vector3 z_bit(0.0, 0.0, z_screw.z() < 0.0 ? -1.0 : 1.0);
-      X_12.linear() = Eigen::Quaterniond::FromTwoVectors(z_screw, z_bit).toRotationMatrix() *
-                      X_12.linear();
+      X_12.linear() =
+          Eigen::Quaterniond::FromTwoVectors(z_screw, z_bit).toRotationMatrix() * X_12.linear();
       X_12.translation().head<2>().setZero();
       set_weld(tool.eq_bit[i], true, &X_12);
     }

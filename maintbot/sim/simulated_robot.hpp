@@ -4,9 +4,9 @@
 //
 // Model and data: the compiled cell (mjModel) is copied per instance and only the run-time
 // switches MuJoCo 2.2.2 keeps on the model are written after construction: eq_active / eq_data
-// (tool mount, grasp, bit and retention welds, thread equalities), jnt_limited and jnt_range of a thread's seat
-// and dof_frictionloss of a thread (fault injection). Everything else that changes per cycle lives
-// in mjData and in preallocated members.
+// (tool mount, grasp, bit and retention welds, thread equalities), jnt_limited and jnt_range of a
+// thread's seat and dof_frictionloss of a thread (fault injection). Everything else that changes
+// per cycle lives in mjData and in preallocated members.
 #pragma once
 
 #include <cstdint>
@@ -66,8 +66,8 @@ struct SimConfig {
 // Everything that evolves in a SimulatedRobot, serialized: MuJoCo's state (time, qpos, qvel, act,
 // ctrl, applied forces, the solver's warm start, and the state before the last step, from which
 // the kinematic quantities read between steps are recomputed), the model switches written at run
-// time (eq_active, eq_data, jnt_limited, jnt_range, dof_frictionloss), the tool, thread, weld and retention
-// logic, the joint cascade, the last sensor readings and the random generators. The fault
+// time (eq_active, eq_data, jnt_limited, jnt_range, dof_frictionloss), the tool, thread, weld and
+// retention logic, the joint cascade, the last sensor readings and the random generators. The fault
 // configuration is not in it: it is an input the robot is built with. Opaque outside `sim`.
 struct SimSnapshot {
   std::string bytes;

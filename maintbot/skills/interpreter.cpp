@@ -86,7 +86,6 @@ using planning::Mp;
 using planning::PlanSense;
 using planning::PlanStep;
 
-
 constexpr int kX = 0, kY = 1, kZ = 2, kRx = 3, kRy = 4, kRz = 5;
 
 // Compliant across the tool axis, in translation and tilt (zero force and torque there), like a
@@ -218,8 +217,8 @@ class Session {
       if (!result_.failures.empty()) result_.failures.back().recovery += "; put back in storage";
       return true;
     }
-    result_.reason = fmt::format("'{}' could not be assembled nor put back in storage",
-                                 a_.component(c).name);
+    result_.reason =
+        fmt::format("'{}' could not be assembled nor put back in storage", a_.component(c).name);
     return false;
   }
 
@@ -570,14 +569,13 @@ class Session {
       }
     }
     // After the last step, the tool the following work starts with counts as the next one.
-    const std::optional<model::ToolKind> kind_next =
-        next ? std::optional(next->tool) : then_tool_;
+    const std::optional<model::ToolKind> kind_next = next ? std::optional(next->tool) : then_tool_;
     const std::optional<std::size_t> tool_next =
         kind_next ? tool_index(*kind_next) : std::optional<std::size_t>();
     if (rule_put_tool(world_.robot.mounted_tool, tool_next, !kind_next) &&
         !world_.robot.held_object &&
         !exec(tool_change(false, *world_.robot.mounted_tool,
-                          next ? "(10) tool_{i+1} != tool_i" : "(10) MP_{i+1} = {}"),
+                          kind_next ? "(10) tool_{i+1} != tool_i" : "(10) MP_{i+1} = {}"),
               Phase::kPutTool, failure)) {
       return false;
     }
@@ -852,8 +850,7 @@ Interpreter::Interpreter(const model::Assembly& assembly, SkillParameters parame
     : assembly_(assembly), parameters_(std::move(parameters)) {}
 
 RunResult Interpreter::run(const planning::Plan& plan, Executor& executor, WorldState& world,
-                           const Replanner& replanner, double t0,
-                           const ApObserver& observer,
+                           const Replanner& replanner, double t0, const ApObserver& observer,
                            std::optional<model::ToolKind> then_tool) const {
   if (world.objects.size() != assembly_.components().size()) {
     throw ScenarioError(fmt::format("world state has {} objects, the assembly {} components",

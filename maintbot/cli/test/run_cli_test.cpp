@@ -82,9 +82,9 @@ TEST(RunCli, TheCapIsUnscrewedInWristStrokesStoredAndScrewedBackOn) {
 // One fast trial of a scenario (and variant) that must take everything out and put it back.
 nlohmann::json run_one_trial(const std::string& scenario, const std::string& variant,
                              const std::string& seed) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("maintbot_run_cli_" + scenario + "_" + variant + "_" +
-                    std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() /
+      ("maintbot_run_cli_" + scenario + "_" + variant + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::ostringstream out, err;
   const int code = run_cli({"run", scenario, "--trials", "1", "--seed", seed, "--variant", variant,

@@ -186,7 +186,8 @@ TEST(Screw, BroughtBackOnTheBitCatchesAtTheEntryAndStopsOnItsSeat) {
     robot.step();
   }
   (void)robot.command_joint_velocity(robot::VectorX::Zero(6));
-  EXPECT_EQ(robot.tool_status().activity, robot::ToolActivity::kDone) << robot.tool_status().message;
+  EXPECT_EQ(robot.tool_status().activity, robot::ToolActivity::kDone)
+      << robot.tool_status().message;
   EXPECT_TRUE(robot.tool_status().bit_stalled);
   EXPECT_TRUE(robot.thread_engaged(screw));
   // On its seat (the 8 mm thread turned all the way in, not past it) and on its axis.
