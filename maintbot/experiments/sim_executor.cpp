@@ -331,6 +331,12 @@ Signal SimExecutor::follow(const SkillPrimitive& ap, control::HybridMove hm,
   return signal;
 }
 
+Signal SimExecutor::run_via_leg(const SkillPrimitive& ap, const control::HybridMove& hm,
+                                double deadline, skills::ModeTimes& times, std::string& detail) {
+  const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, profile_.via_tolerance, 0.05};
+  return run_move(ap, hm, {reached}, false, {}, deadline, false, times, detail);
+}
+
 Signal SimExecutor::run_joint_move(const robot::VectorX& q_goal, double deadline,
                                   skills::ModeTimes& times, std::string& detail) {
   const robot::Kinematics& kin = robot_.kinematics();
@@ -458,8 +464,7 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
     if (signal == Signal::kNone && ap.kind == ApKind::kPutTool) {
       // Leave the parked tool upwards.
       hm.X_WG = translated(robot_.tcp_pose(), Vector3(0, 0, 0.08));
-      const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, profile_.via_tolerance, 0.05};
-      signal = run_move(ap, hm, {reached}, false, {}, deadline, false, result.times, detail);
+      signal = run_via_leg(ap, hm, deadline, result.times, detail);
     }
   } else if (transfer) {
     const std::vector<Pose> path = via_points(X_WT0, hm.X_WG);
@@ -525,9 +530,7 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
           if ((p_via - X_WT0.translation()).norm() > profile_.via_tolerance) {
             control::HybridMove via = hm;
             via.X_WG.translation() = p_via;
-            const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, profile_.via_tolerance,
-                                    0.05};
-            signal = run_move(ap, via, {reached}, false, {}, deadline, false, result.times, detail);
+            signal = run_via_leg(ap, via, deadline, result.times, detail);
             controller_.set_move(hm);
           }
         }
@@ -538,9 +541,7 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
           control::HybridMove near = hm;
           near.axes.fill(control::AxisControl::kPosition);
           near.X_WG.translation() -= profile_.skills.place_clearance * hm.X_WG.linear().col(2);
-          const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, profile_.via_tolerance,
-                                  0.05};
-          signal = run_move(ap, near, {reached}, false, {}, deadline, false, result.times, detail);
+          signal = run_via_leg(ap, near, deadline, result.times, detail);
           controller_.set_move(hm);
         }
         const bool wait_tool = tool_only || turning || !tool_success.empty();

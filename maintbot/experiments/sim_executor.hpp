@@ -94,6 +94,10 @@ class SimExecutor final : public skills::Executor {
                                     const std::vector<skills::Predicate>& failure, double deadline,
                                     bool wait_for_tool, skills::ModeTimes& times,
                                     std::string& detail);
+  // A leg to an intermediate pose: `hm` until its goal is within the profile's via tolerance.
+  skills::ApResult::Signal run_via_leg(const skills::SkillPrimitive& ap,
+                                       const control::HybridMove& hm, double deadline,
+                                       skills::ModeTimes& times, std::string& detail);
   // Follows a path of TCP poses: transfers (long horizontal legs) in joint space, the rest as
   // Cartesian position moves.
   skills::ApResult::Signal follow(const skills::SkillPrimitive& ap, control::HybridMove hm,

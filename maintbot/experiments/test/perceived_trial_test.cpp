@@ -41,6 +41,17 @@ const ComponentPerception& perceived(const TrialRecord& r, const std::string& na
   return *it;
 }
 
+// Perceives and plans one trial of `name` (rendered perception), without executing it.
+TrialRecord perceive_and_plan(const std::string& name, std::uint64_t seed,
+                              std::string variant = "") {
+  TrialOptions options;
+  options.arm_mjcf = arm();
+  options.seed = seed;
+  options.variant = std::move(variant);
+  options.execute = false;
+  return run_trial(scenario(name), options);
+}
+
 void print_perception(const TrialRecord& r) {
   std::printf("perception: %d frames, coverage %.2f, %.2f s of motion, %.0f ms (ICP %.0f ms)\n",
               r.perception.frames, r.perception.coverage, r.perception.motion_time_s,
@@ -109,13 +120,7 @@ TEST(PerceivedTrial, ScrewSeenTiltedInItsThreadIsAPlanningOutcomeNamingItsContac
 // (inlier test of its expected surface) and the block displaced, at its true pose within issue
 // 8's 2 mm / 1 degree, and the plan must leave the screw out.
 TEST(PerceivedTrial, MissingScrewIsLeftOutOfThePlanAndTheTurnedValveIsFound) {
-  const model::Assembly prior = scenario("valve");
-  TrialOptions options;
-  options.arm_mjcf = arm();
-  options.seed = 5;
-  options.variant = std::string(kMissingScrewVariant);
-  options.execute = false;
-  const TrialRecord r = run_trial(prior, options);
+  const TrialRecord r = perceive_and_plan("valve", 5, std::string(kMissingScrewVariant));
   print_perception(r);
   std::string plan;
   for (const std::string& c : r.plan) plan += " " + c;
@@ -136,11 +141,7 @@ TEST(PerceivedTrial, MissingScrewIsLeftOutOfThePlanAndTheTurnedValveIsFound) {
 
 // The nominal valve at a randomized pose: every removable component found where it is.
 TEST(PerceivedTrial, RandomizedValveIsLocalizedWithinTwoMillimetresAndOneDegree) {
-  TrialOptions options;
-  options.arm_mjcf = arm();
-  options.seed = 2;
-  options.execute = false;
-  const TrialRecord r = run_trial(scenario("valve"), options);
+  const TrialRecord r = perceive_and_plan("valve", 2);
   print_perception(r);
   ASSERT_TRUE(r.success) << r.reason;
   EXPECT_EQ(r.plan.size(), 4u);  // both screws, the hose, the valve
@@ -155,11 +156,7 @@ TEST(PerceivedTrial, RandomizedValveIsLocalizedWithinTwoMillimetresAndOneDegree)
 // and the prior start kept instead was 1.4 mm off for this seed (the bit then spun beside the
 // head through every retry). Every screw must be within the bit's reach.
 TEST(PerceivedTrial, ValveScrewsAreLocalizedWithinTheBitsReach) {
-  TrialOptions options;
-  options.arm_mjcf = arm();
-  options.seed = 3002;
-  options.execute = false;
-  const TrialRecord r = run_trial(scenario("valve"), options);
+  const TrialRecord r = perceive_and_plan("valve", 3002);
   print_perception(r);
   ASSERT_TRUE(r.success) << r.reason;
   for (const char* screw : {"screw_1", "screw_2"}) {
@@ -173,12 +170,7 @@ TEST(PerceivedTrial, ValveScrewsAreLocalizedWithinTheBitsReach) {
 // down into the plate, where its top lay within the depth tolerance of the plate's, and called it
 // present (an interlocked plan followed); a fit may not sink a part into the one it rests on.
 TEST(PerceivedTrial, MissingPanelScrewIsAbsentNotFoundSunkInThePlate) {
-  TrialOptions options;
-  options.arm_mjcf = arm();
-  options.seed = 3;
-  options.variant = std::string(kMissingScrewVariant);
-  options.execute = false;
-  const TrialRecord r = run_trial(scenario("panel"), options);
+  const TrialRecord r = perceive_and_plan("panel", 3, std::string(kMissingScrewVariant));
   print_perception(r);
   ASSERT_TRUE(r.success) << r.reason;
   EXPECT_EQ(perceived(r, "screw_1").status, "absent");
@@ -191,11 +183,7 @@ TEST(PerceivedTrial, MissingPanelScrewIsAbsentNotFoundSunkInThePlate) {
 // 1016), and the trial ended on the contacts that pose contradicts. A fit may not tilt a part's
 // axis more than 4 degrees off the registered neighbour's it sits in.
 TEST(PerceivedTrial, APanelScrewIsNotSeenTiltedInItsThread) {
-  TrialOptions options;
-  options.arm_mjcf = arm();
-  options.seed = 1016;
-  options.execute = false;
-  const TrialRecord r = run_trial(scenario("panel"), options);
+  const TrialRecord r = perceive_and_plan("panel", 1016);
   print_perception(r);
   ASSERT_TRUE(r.success) << r.reason;
   for (const char* screw : {"screw_1", "screw_2"}) {

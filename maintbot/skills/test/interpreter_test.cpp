@@ -59,6 +59,16 @@ SkillParameters home_parameters() {
   return p;
 }
 
+// What a scripted AP returns instead of its nominal result: it ended with `signal`.
+ApResult scripted_failure(ApResult::Signal signal, std::string detail = {},
+                          ApOutcome outcome = ApOutcome::kFailed) {
+  ApResult r;
+  r.outcome = outcome;
+  r.signal = signal;
+  r.detail = std::move(detail);
+  return r;
+}
+
 TEST(Interpreter, PaperFig5SingleTwistDecomposesIntoTheWalkedThroughSequence) {
   // Section V-D: twist(screwdriver, S) from an empty flange. (9) true → getTool; (14) false;
   // (11) and (12) true → rough and fine positioning; the screwing process; (11) to the storage;
@@ -214,10 +224,7 @@ TEST(Interpreter, FailedFinePositioningIsRetriedAfterReLocalization) {
   int fine_seen = 0;
   executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
     if (ap.kind != ApKind::kFinePos || fine_seen++ > 0) return std::nullopt;
-    ApResult fail;
-    fail.outcome = ApOutcome::kTimeout;
-    fail.signal = ApResult::Signal::kFeaturesLost;
-    fail.detail = "two of four markers occluded";
+    ApResult fail = scripted_failure(ApResult::Signal::kFeaturesLost, "two of four markers occluded", ApOutcome::kTimeout);
     fail.times.vsc = 5.0;
     return fail;
   });
@@ -280,11 +287,7 @@ TEST(Interpreter, APartThatCannotGoBackIsStoredAgainAndWhatGoesOntoItStaysOut) {
   NominalExecutor executor(a);
   executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
     if (ap.kind != ApKind::kProcess || ap.name != "place") return std::nullopt;
-    ApResult jammed;
-    jammed.outcome = ApOutcome::kFailed;
-    jammed.signal = ApResult::Signal::kForceLimit;
-    jammed.detail = "contact wrench above the limit";
-    return jammed;
+    return scripted_failure(ApResult::Signal::kForceLimit, "contact wrench above the limit");
   });
   WorldState world = WorldState::nominal(a, home());
   for (std::size_t c = 0; c < a.components().size(); ++c) {
@@ -319,10 +322,7 @@ TEST(Interpreter, LostServoWithARelocalizedTargetFallsBackToPositionControl) {
     if (ap.kind == ApKind::kRoughPos) rough_goals.push_back(ap.hm.X_WG);
     if (ap.kind != ApKind::kFinePos) return std::nullopt;
     servoed = ap.hm.vsc_component;
-    ApResult fail;
-    fail.outcome = ApOutcome::kFailed;
-    fail.signal = ApResult::Signal::kFeaturesLost;
-    fail.detail = "fewer than three markers visible";
+    ApResult fail = scripted_failure(ApResult::Signal::kFeaturesLost, "fewer than three markers visible");
     fail.X_WC_observed = translated(a.X_WC(*ap.component), shift);  // the screw, looked at again
     return fail;
   });
@@ -352,9 +352,7 @@ TEST(Interpreter, StalledBitLetsGoOfTheScrewBeforeTheArmMoves) {
   const std::size_t stuck = *a.find_component("screw_2");
   executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
     if (ap.name != "turn" || ap.component != stuck) return std::nullopt;
-    ApResult fail;
-    fail.outcome = ApOutcome::kFailed;
-    fail.signal = ApResult::Signal::kTorqueLimit;
+    ApResult fail = scripted_failure(ApResult::Signal::kTorqueLimit);
     fail.held_object = stuck;  // as the simulated bit: it holds the screw head it engaged
     return fail;
   });
@@ -385,11 +383,7 @@ TEST(Interpreter, StuckScrewIsRetriedWithMoreTorqueThenReplannedAround) {
   executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
     if (ap.name != "turn" || ap.component != stuck) return std::nullopt;
     torques.push_back(ap.tau.value);
-    ApResult fail;
-    fail.outcome = ApOutcome::kFailed;
-    fail.signal = ApResult::Signal::kTorqueLimit;
-    fail.detail = "screw did not turn";
-    return fail;
+    return scripted_failure(ApResult::Signal::kTorqueLimit, "screw did not turn");
   });
   WorldState world = WorldState::nominal(a, home());
   std::vector<std::size_t> asked_unremovable;
@@ -491,10 +485,7 @@ TEST(InterpreterObserver, ReplayingRecordedResultsDecidesTheSameRunWithRetriesAn
   NominalExecutor live(a);
   live.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
     if (ap.name != "turn" || ap.component != stuck) return std::nullopt;
-    ApResult fail;
-    fail.outcome = ApOutcome::kFailed;
-    fail.signal = ApResult::Signal::kTorqueLimit;
-    return fail;
+    return scripted_failure(ApResult::Signal::kTorqueLimit);
   });
   const Replanner replanner = [&](const WorldState&, const std::vector<std::size_t>&) {
     return std::optional<Plan>(Plan{
