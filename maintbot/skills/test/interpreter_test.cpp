@@ -224,7 +224,8 @@ TEST(Interpreter, FailedFinePositioningIsRetriedAfterReLocalization) {
   int fine_seen = 0;
   executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
     if (ap.kind != ApKind::kFinePos || fine_seen++ > 0) return std::nullopt;
-    ApResult fail = scripted_failure(ApResult::Signal::kFeaturesLost, "two of four markers occluded", ApOutcome::kTimeout);
+    ApResult fail = scripted_failure(ApResult::Signal::kFeaturesLost,
+                                     "two of four markers occluded", ApOutcome::kTimeout);
     fail.times.vsc = 5.0;
     return fail;
   });
@@ -322,7 +323,8 @@ TEST(Interpreter, LostServoWithARelocalizedTargetFallsBackToPositionControl) {
     if (ap.kind == ApKind::kRoughPos) rough_goals.push_back(ap.hm.X_WG);
     if (ap.kind != ApKind::kFinePos) return std::nullopt;
     servoed = ap.hm.vsc_component;
-    ApResult fail = scripted_failure(ApResult::Signal::kFeaturesLost, "fewer than three markers visible");
+    ApResult fail =
+        scripted_failure(ApResult::Signal::kFeaturesLost, "fewer than three markers visible");
     fail.X_WC_observed = translated(a.X_WC(*ap.component), shift);  // the screw, looked at again
     return fail;
   });
