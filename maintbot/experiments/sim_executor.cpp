@@ -510,7 +510,11 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
         for (const Predicate& p : ap.lambda.success) {
           if (p.kind == PredicateKind::kForceAbove) until.push_back(p);  // e.g. seated
         }
-        signal = run_move(ap, hm, until, false, {}, deadline, false, result.times, detail);
+        std::vector<Predicate> guard;  // the wrist's torque limit
+        for (const Predicate& p : ap.lambda.failure) {
+          if (p.kind == PredicateKind::kForceAbove) guard.push_back(p);
+        }
+        signal = run_move(ap, hm, until, false, guard, deadline, false, result.times, detail);
         turned_ += std::abs(ap.tau.value) > 0 ? rotation_angle(X_WT0, robot_.tcp_pose()) : 0.0;
         // Ended by a force condition short of its turn: the part met its seat.
         const Pose X_WT = robot_.tcp_pose();
@@ -603,9 +607,9 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
   if (relocalizer_ && result.outcome != skills::ApOutcome::kSuccess) {
     if (result.signal == Signal::kFeaturesLost && ap.kind == ApKind::kFinePos &&
         ap.hm.vsc_component) {
-      // The component worked on, unless it is in the gripper: then the one it goes onto.
-      const bool own = ap.component && !result.held_object;
-      result.X_WC_observed = relocalizer_(own ? *ap.component : *ap.hm.vsc_component);
+      // The component whose markers were lost (the widest-spread of the component worked on and
+      // the partners it sits in or goes onto): its pose fixes theirs best.
+      result.X_WC_observed = relocalizer_(*ap.hm.vsc_component);
     } else if (result.signal == Signal::kGraspLost && ap.component && !result.held_object) {
       // A dropped part is looked for once it has come to rest (standing still: t_n).
       constexpr double kSettleTime = 1.0;  // s
@@ -618,6 +622,11 @@ ApResult SimExecutor::execute(const SkillPrimitive& ap, const skills::WorldState
     }
   }
   return result;
+}
+
+std::optional<Pose> SimExecutor::look_again(std::size_t component,
+                                            const skills::WorldState& /*world*/) {
+  return relocalizer_ ? relocalizer_(component) : std::nullopt;
 }
 
 Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove& hm,
@@ -794,6 +803,11 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
       if (p.kind == PredicateKind::kTravelled) {
         detail = "no contact within the expected travel";
         return Signal::kContactNotFound;
+      }
+      if (p.kind == PredicateKind::kForceAbove && p.axis >= 3) {
+        detail = fmt::format("torque {:.2f} N·m about {} above the limit {:.2f} N·m",
+                             out.F_K[p.axis], "xyz"[p.axis - 3], p.threshold);
+        return Signal::kTorqueLimit;
       }
       if (p.kind == PredicateKind::kToolFault || p.kind == PredicateKind::kForceAbove) {
         detail = tool.message.empty() ? "force guard" : tool.message;

@@ -63,6 +63,9 @@ class SimExecutor final : public skills::Executor {
   // the component is held), a lost grasp the part that fell; the pose comes back in
   // ApResult::X_WC_observed (and so into the journal).
   using Relocalizer = std::function<std::optional<Pose>(std::size_t component)>;
+  // The relocalizer's view of the component (see set_relocalizer).
+  [[nodiscard]] std::optional<Pose> look_again(std::size_t component,
+                                               const skills::WorldState& world) override;
   void set_relocalizer(Relocalizer relocalizer) { relocalizer_ = std::move(relocalizer); }
 
   // Transfers on planned paths through `planner` (null: straight joint-space lines). Shared,

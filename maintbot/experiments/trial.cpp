@@ -149,6 +149,13 @@ class ResumingExecutor final : public skills::Executor {
     return live_.execute(ap, world);
   }
 
+  // Not journaled (a gross survey error comes from an injected fault, and faulted runs are not
+  // journaled): while replaying, the interpreter falls back on its own correction.
+  std::optional<Pose> look_again(std::size_t component, const skills::WorldState& world) override {
+    if (resume_ && next_ < resume_->done.size()) return std::nullopt;
+    return live_.look_again(component, world);
+  }
+
   // Once every journaled primitive is replayed: the cell and the executor as they were after the
   // last one. Also called when the trial ends, for a journal that ended with its last primitive.
   void hand_over(const skills::WorldState& world) {

@@ -101,7 +101,7 @@ struct Tool {
   ToolKind kind = ToolKind::kGripper;
   Pose X_WR = Pose::Identity();  // pose of the tool in its rack slot (world)
   double mass = 0.0;             // kg
-  double max_torque = 0.0;       // N·m (screwdriver)
+  double max_torque = 0.0;       // N·m (screwdriver; a gripper's wrist turning a part, 0: none)
   double max_opening = 0.0;      // m (gripper)
   double grip_force = 0.0;       // N (gripper)
   SourceLocation where;

@@ -357,6 +357,10 @@ Tool read_tool(const Reader& r, const YAML::Node& node) {
   } else {
     t.max_opening = r.positive(r.require(node, "max_opening", ctx), ctx + ".max_opening");
     t.grip_force = r.positive(r.require(node, "grip_force_N", ctx), ctx + ".grip_force_N");
+    // Optional for a gripper: the torque the wrist may turn a gripped part with (a cap).
+    if (node["max_torque_Nm"]) {
+      t.max_torque = r.positive(node["max_torque_Nm"], ctx + ".max_torque_Nm");
+    }
   }
   return t;
 }

@@ -70,6 +70,13 @@ class Executor {
   virtual ~Executor() = default;
   // Runs `ap` until its stop condition. `world` is the interpreter's current belief.
   [[nodiscard]] virtual ApResult execute(const SkillPrimitive& ap, const WorldState& world) = 0;
+  // Looks at a component again where it stands (a fresh localization, no motion); nullopt when
+  // this executor cannot or the component is not seen. The interpreter asks when a component
+  // turned out far from where the survey put it: the survey's other poses are then in doubt.
+  [[nodiscard]] virtual std::optional<Pose> look_again(std::size_t /*component*/,
+                                                       const WorldState& /*world*/) {
+    return std::nullopt;
+  }
 };
 
 }  // namespace maintbot::skills

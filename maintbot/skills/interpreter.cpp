@@ -364,6 +364,13 @@ class Session {
       ObjectState& o = world_.objects[*r.held_object];
       if (r.X_WC_observed) o.X_WC = *r.X_WC_observed;
       robot.X_TO = robot.X_WT.inverse() * o.X_WC;
+      if (robot.mounted_tool &&
+          a_.tools()[*robot.mounted_tool].kind == model::ToolKind::kScrewdriver) {
+        // A screw on the bit sits in its recess, on the bit's axis, wherever it was believed
+        // (a belief 2 mm off was stored 2 mm off and the bit missed it there).
+        robot.X_TO.translation().x() = 0.0;
+        robot.X_TO.translation().y() = 0.0;
+      }
       o.status = ObjectStatus::kHeld;
     }
     if (held_before && held_before != r.held_object) {  // released
@@ -387,25 +394,64 @@ class Session {
     }
     if (ap.kind == ApKind::kFinePos && r.outcome == ApOutcome::kSuccess && ap.hm.vsc_component) {
       // The features match at the pre-pose: the servoed component sits where the TCP says.
-      ObjectState& o = world_.objects[*ap.hm.vsc_component];
+      const ObjectState& o = world_.objects[*ap.hm.vsc_component];
       const Pose X_CPre = o.X_WC.inverse() * ap.hm.X_WG;
-      o.X_WC = robot.X_WT * X_CPre.inverse();
-      o.source = PoseSource::kVerified;
-      move_with_servo_target(ap, PoseSource::kVerified);
-    } else if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component && r.X_WC_observed &&
-               robot.held_object) {
-      // The servo failed with the component in the gripper: the executor re-localized the
-      // servo target it goes onto (issue 9: the fall-back to position control goes on this
-      // pose); a component in place on it moves with it. (Not held: the observation is the
-      // component's own, below.)
-      ObjectState& o = world_.objects[*ap.hm.vsc_component];
-      o.X_WC = *r.X_WC_observed;
-      o.source = PoseSource::kPerceived;
+      servo_again_ = relocalized(*ap.hm.vsc_component, robot.X_WT * X_CPre.inverse(), true,
+                                 PoseSource::kVerified);
+      move_with_servo_target(ap, servo_again_ ? PoseSource::kPerceived : PoseSource::kVerified);
+    } else if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component && r.X_WC_observed) {
+      // The servo lost its markers and the executor re-localized the component they belong to
+      // (issue 9: the fall-back to position control goes on this pose); the component worked
+      // on, in place on it, moves with it.
+      relocalized(*ap.hm.vsc_component, *r.X_WC_observed, true, PoseSource::kPerceived);
       move_with_servo_target(ap, PoseSource::kPerceived);
     } else if (r.X_WC_observed && ap.component && !robot.held_object && !held_before) {
-      world_.objects[*ap.component].X_WC = *r.X_WC_observed;
-      world_.objects[*ap.component].source = PoseSource::kPerceived;
+      // Looked for after a grasp closed on nothing: the part may have been pushed.
+      relocalized(*ap.component, *r.X_WC_observed, false, PoseSource::kPerceived);
     }
+  }
+
+  // A component was looked at again (re-localized, or its markers matched by the servo). Found
+  // in place, untouched by the arm, far from where the survey put it, it is the survey that was
+  // off (a registration error is common to all it localized: the issue-9 localization fault
+  // moves every pose 60 mm), so every pose still the survey's takes the same correction; within
+  // the survey's noise only this component's belief changes. The correction is the work piece's
+  // on the table, across it and about the vertical: a servo that closed from that far may match
+  // its markers with the camera tilted a few degrees (4° and 7 mm off seen on the panel), which
+  // it would carry across the part; the next servo, from near, fixes the tilt. Each pose so
+  // corrected is looked at again where the executor can (a turn of a degree left in the
+  // correction put the valve's screws 1.2 mm off, beyond the bit's reach). Returns whether the
+  // survey was corrected.
+  bool relocalized(std::size_t component, const Pose& X_WC_observed, bool untouched,
+                   PoseSource source) {
+    ObjectState& o = world_.objects[component];
+    const bool from_survey =
+        untouched && o.source == PoseSource::kPerceived && o.status == ObjectStatus::kInPlace;
+    const bool gross = translation_distance(o.X_WC, X_WC_observed) > p_.survey_correction;
+    if (!from_survey || !gross) {
+      o.X_WC = X_WC_observed;
+      o.source = source;
+      return false;
+    }
+    const Eigen::Matrix3d R = X_WC_observed.linear() * o.X_WC.linear().transpose();
+    const double yaw = std::atan2(R(1, 0) - R(0, 1), R(0, 0) + R(1, 1));
+    Pose correction = Pose::Identity();
+    correction.linear() = Eigen::AngleAxisd(yaw, Vector3::UnitZ()).toRotationMatrix();
+    Vector3 shift = X_WC_observed.translation() - correction.linear() * o.X_WC.translation();
+    shift.z() = 0.0;
+    correction.translation() = shift;
+    for (std::size_t j = 0; j < world_.objects.size(); ++j) {
+      ObjectState& other = world_.objects[j];
+      if (other.status != ObjectStatus::kInPlace || other.source != PoseSource::kPerceived) {
+        continue;
+      }
+      // Looked at again where the correction says it stands; without a fresh look, corrected.
+      const Pose X_guess = correction * other.X_WC;
+      other.X_WC = X_guess;
+      const std::optional<Pose> seen = executor_.look_again(j, world_);
+      if (seen && translation_distance(*seen, X_guess) < p_.survey_correction) other.X_WC = *seen;
+    }
+    return true;
   }
 
   // The finePos servoed on a partner of its component, whose pose was just updated: the
@@ -448,27 +494,28 @@ class Session {
         retry = recover(step, *failure, entry, rec.recovery);
       }
       result_.failures.push_back(rec);
-      if (!let_go_of_stuck_screw(step, *failure)) return false;
+      if (!let_go_of_stuck_part(step, *failure)) return false;
       if (!retry) return false;
     }
     return false;
   }
 
-  // A bit that stalled in a screw head (or slipped in it) still holds the screw the thread holds:
-  // it lets go before the arm moves, else the next move drags the tool against the thread.
-  bool let_go_of_stuck_screw(const PlanStep& step, const StepFailure& f) {
+  // A bit that stalled in a screw head (or slipped in it), or fingers on a cap that would not
+  // turn, still hold the part the thread holds: they let go before the arm moves, else the next
+  // move drags the tool against the thread.
+  bool let_go_of_stuck_part(const PlanStep& step, const StepFailure& f) {
     using S = ApResult::Signal;
     if (f.result.signal != S::kTorqueLimit && f.result.signal != S::kCamOut) return true;
     const auto tool = world_.robot.mounted_tool;
-    if (!tool || a_.tools()[*tool].kind != model::ToolKind::kScrewdriver ||
-        !holding(step.component)) {
-      return true;
-    }
+    if (!tool || !holding(step.component) || step.mp != Mp::kTwist) return true;
+    const bool bit = a_.tools()[*tool].kind == model::ToolKind::kScrewdriver;
     std::optional<StepFailure> ignored;
-    const bool ok = exec(tool_only("disengage", *tool, ToolCmd::kOpen, step.component,
-                                   "recovery: let go of the screw"),
+    const bool ok = exec(tool_only(bit ? "disengage" : "open", *tool, ToolCmd::kOpen,
+                                   step.component, "recovery: let go of the part"),
                          Phase::kProcess, ignored);
-    if (ok && !result_.failures.empty()) result_.failures.back().recovery += "; bit disengaged";
+    if (ok && !result_.failures.empty()) {
+      result_.failures.back().recovery += bit ? "; bit disengaged" : "; gripper opened";
+    }
     return ok;
   }
 
@@ -605,12 +652,7 @@ class Session {
   // (5) move → [roughPos] [finePos] to the pre-pose of the work.
   bool approach(const PlanStep& step, std::optional<StepFailure>& failure) {
     const std::size_t c = step.component;
-    // In assembly the component comes down through any bore above its thread first.
-    const double extra = sense_ == PlanSense::kAssembly
-                             ? std::max(0.0, step.clear_travel - step.travel)
-                             : 0.0;
-    const Pose X_pre = translated(work_start(step),
-                                  -step_direction_into(step) * (p_.approach_distance + extra));
+    const Pose X_pre = pre_pose(step);
     const std::optional<std::size_t> target = in_.servo_target(c, sense_, world_);
     const bool fine =
         !position_fallback_ && target &&
@@ -621,18 +663,39 @@ class Session {
       return false;
     }
     if (!fine) return true;
-    const ObjectState& t = world_.objects[*target];
-    // eq. (8): TF = rgbd, all axes vsc, d = the desired image features, λ = f̂_g.
-    SkillPrimitive ap = base(ApKind::kFinePos, "finePos", "(12) p_g != p_vp", c);
-    ap.hm.frame = TaskFrame::kRgbd;
-    ap.hm.control = all_axes(ControlMode::kVsc);
-    ap.hm.X_WG = X_goal;
-    ap.hm.vsc_component = target;
-    ap.hm.features_des = in_.project_markers(
-        *target, t.X_WC, X_goal * in_.camera_in_tcp(world_.robot.mounted_tool));
-    ap.lambda.success = {{PredicateKind::kFeatureError, kZ, 0.0, p_.feature_tolerance, 0.0}};
-    ap.lambda.timeout = p_.timeout_fine;
-    return exec(ap, Phase::kMove, failure);
+    // A servo that closed from outside its basin corrected the survey (see relocalized()) and
+    // may have left the camera tilted where its markers look alike: once more from the
+    // corrected pre-pose, reached under position control, inside the basin.
+    for (int pass = 0; pass < 2; ++pass) {
+      servo_again_ = false;
+      const ObjectState& t = world_.objects[*target];
+      const Pose X_fine = pass == 0 ? X_goal : pre_pose(step);
+      if (pass > 0 && !exec(rough_pos(X_fine, c, "(11) p_g != p_robot"), Phase::kMove, failure)) {
+        return false;
+      }
+      // eq. (8): TF = rgbd, all axes vsc, d = the desired image features, λ = f̂_g.
+      SkillPrimitive ap = base(ApKind::kFinePos, "finePos", "(12) p_g != p_vp", c);
+      ap.hm.frame = TaskFrame::kRgbd;
+      ap.hm.control = all_axes(ControlMode::kVsc);
+      ap.hm.X_WG = X_fine;
+      ap.hm.vsc_component = target;
+      ap.hm.features_des = in_.project_markers(
+          *target, t.X_WC, X_fine * in_.camera_in_tcp(world_.robot.mounted_tool));
+      ap.lambda.success = {{PredicateKind::kFeatureError, kZ, 0.0, p_.feature_tolerance, 0.0}};
+      ap.lambda.timeout = p_.timeout_fine;
+      if (!exec(ap, Phase::kMove, failure)) return false;
+      if (!servo_again_) return true;
+    }
+    return true;
+  }
+
+  // The pre-pose of the work on the component's current belief. In assembly the component
+  // comes down through any bore above its thread first.
+  [[nodiscard]] Pose pre_pose(const PlanStep& step) const {
+    const double extra =
+        sense_ == PlanSense::kAssembly ? std::max(0.0, step.clear_travel - step.travel) : 0.0;
+    return translated(work_start(step),
+                      -step_direction_into(step) * (p_.approach_distance + extra));
   }
 
   // Unit world direction in which the TCP moves to do the work: into the part.
@@ -780,6 +843,13 @@ class Session {
       // thread caught lower than its start).
       if (cmd == ToolCmd::kTurnIn) turn.lambda.success.push_back(force_above(kRz, p_.seat_torque));
       turn.lambda.failure = {tool_fault()};
+      // Turning out, the wrist is held to the tool's torque as a screwdriver's clutch is: a
+      // thread that holds beyond it (seized) stops the stroke as a torque limit.
+      const double max_torque = a_.tools()[tool].max_torque;
+      if (cmd == ToolCmd::kTurnOut && max_torque > 0.0) {
+        turn.lambda.failure.push_back(
+            force_above(kRz, p_.screw_torque_fraction * max_torque * torque_scale_));
+      }
       turn.lambda.timeout = p_.timeout_contact;
       const Pose X_before = world_.robot.X_WT;
       if (!exec(turn, Phase::kProcess, failure)) return false;
@@ -842,6 +912,7 @@ class Session {
   int attempt_ = 0;
   double torque_scale_ = 1.0;
   bool position_fallback_ = false;  // this MP's servo failed: position control only
+  bool servo_again_ = false;        // the last servo corrected the survey from far off
 };
 
 }  // namespace

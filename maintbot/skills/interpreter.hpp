@@ -45,6 +45,10 @@ struct SkillParameters {
   double seat_torque = 1.5;            // N·m about the axis: a part turned in by the gripper is
                                        // seated (above running friction, below the wrench guard)
   double turn_rate = 2.0 * 3.14159265358979;  // rad/s of the screwdriver spindle
+  double survey_correction = 0.01;     // m: a component re-localized this far from its belief
+                                       // shows the survey's registration off, not the part
+                                       // moved (its noise is ~1 mm): every pose still the
+                                       // survey's takes the same correction
   int max_retries = 2;                 // per manipulation primitive
   int max_strokes = 24;                // gripper turning strokes per twist
   int max_replans = 4;

@@ -14,6 +14,10 @@ tools:
     mass: 0.80
     max_opening: 0.10
     grip_force_N: 60
+    # The wrist turns a gripped cap with at most this torque, below what the 60 N grip
+    # transmits on the 35 mm cap (2 pads × 60 N × 0.035 m × μ 1 = 4.2 N·m): a seized cap stops
+    # the stroke as a torque limit, as a screwdriver's clutch does.
+    max_torque_Nm: 3.0
   - name: screwdriver
     kind: screwdriver
     rack_pose: {xyz: [0.22, 0.42, 0.05], rpy_deg: [180, 0, -118]}

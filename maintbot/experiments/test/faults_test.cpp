@@ -196,6 +196,43 @@ TEST(FaultTrial, StuckScrewIsRetriedUpToTheToolMaximumThenPlannedAround) {
   EXPECT_EQ(stops, 2);
 }
 
+// The cap seized on the tank (1.5 × the wrist's 3 N·m): each turning stroke stops at the wrist's
+// torque limit, 2.4 N·m, then 3.0 N·m on the retry, the gripper lets go each time, and the cap
+// is named as what cannot come off; the strokes never press on into the wrench guard (they did,
+// 57–59 contact-force breaches a trial, before the stroke had a torque limit).
+TEST(FaultTrial, ASeizedCapStopsAtTheWristsTorqueLimitAndIsNamed) {
+  const TrialRecord r =
+      run_trial(scenario("cooling_lubricant"), faulted(FaultKind::kStuckScrew, 1));
+  const FaultRecord& f = only_fault(r);
+  EXPECT_EQ(f.target, "cap");
+  EXPECT_EQ(f.detected_by, "torque_limit");
+  EXPECT_NE(f.recovery.find("retry with torque limit 3.00 N·m"), std::string::npos) << f.recovery;
+  EXPECT_NE(f.recovery.find("gripper opened"), std::string::npos) << f.recovery;
+  EXPECT_EQ(f.outcome, "explained_failure") << f.explanation;
+  EXPECT_EQ(r.not_removed, (std::vector<std::string>{"cap"}));
+  const auto stops = std::count_if(r.events.begin(), r.events.end(), [](const FailureEvent& e) {
+    return e.component == "cap" && e.signal == "torque_limit";
+  });
+  EXPECT_EQ(stops, 2);
+  EXPECT_EQ(r.safety.violations(), 0) << r.safety.first_violation;
+  EXPECT_LT(r.safety.peak_contact_force, 40.0);
+}
+
+// Every perceived pose 60 mm and 10° off (rendered survey). The servo on the plate closes from
+// that far with the camera tilted (7 mm, 4° off); the interpreter takes the difference as the
+// survey's, corrects every surveyed pose, looks at each again, servoes once more from near, and
+// both screws, the plate and their way back go where the parts are: no stop fires.
+TEST(FaultTrial, ALocalizationErrorOutsideTheServosBasinIsCorrectedAcrossTheSurvey) {
+  TrialOptions o = faulted(FaultKind::kLocalizationError, 2);
+  o.perception = PerceptionMode::kRendered;
+  const TrialRecord r = run_trial(scenario("panel"), o);
+  const FaultRecord& f = only_fault(r);
+  EXPECT_EQ(f.outcome, "tolerated") << f.explanation;
+  EXPECT_TRUE(r.events.empty()) << r.events.front().signal;
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.safety.violations(), 0) << r.safety.first_violation;
+}
+
 // The monitor wrapped around the cell counts what the controller should never let through: a
 // joint velocity command above the 2 rad/s limit, a non-finite command and an arm that keeps
 // being commanded while its sensor data is stale.

@@ -195,30 +195,28 @@ TEST_P(MalformedInput, ReportsFileLineColumnAndCause) {
 
 INSTANTIATE_TEST_SUITE_P(
     Corpus, MalformedInput,
-    ::testing::Values("syntax_error", "unknown_key", "missing_field", "wrong_type",
-                      "duplicate_name", "missing_component", "missing_feature", "zero_normal",
-                      "nonfinite_axis", "negative_mass", "negative_pitch", "empty", "unknown_enum",
-                      "not_congruent", "missing_storage", "top_level_list",
-                      "wrong_feature_for_contact",
-                      // Every other loader and validation error message (issue 9, "Bad input").
-                      "box_size_not_positive", "camera_width_zero", "components_not_a_list",
-                      "concentric_not_parallel", "cylinder_without_radius", "direction_on_plane",
-                      "duplicate_contact", "duplicate_feature", "duplicate_tool",
-                      "empty_component_name", "empty_components", "gripper_without_force",
-                      "missing_components", "missing_name", "name_not_a_string",
-                      "negative_retention_force", "negative_uncertainty", "normal_on_axis",
-                      "pitch_on_planar", "point_contact_between_planes", "radius_on_plane",
-                      "ref_without_dot", "rpy_two_numbers", "screwdriver_without_torque",
-                      "self_contact", "too_few_markers", "unknown_tool_kind",
-                      "rpy_out_of_range", "huge_direction", "chamfer_without_radius",
-                      "chamfer_too_large"));
+    ::testing::Values(
+        "syntax_error", "unknown_key", "missing_field", "wrong_type", "duplicate_name",
+        "missing_component", "missing_feature", "zero_normal", "nonfinite_axis", "negative_mass",
+        "negative_pitch", "empty", "unknown_enum", "not_congruent", "missing_storage",
+        "top_level_list", "wrong_feature_for_contact",
+        // Every other loader and validation error message (issue 9, "Bad input").
+        "box_size_not_positive", "camera_width_zero", "components_not_a_list",
+        "concentric_not_parallel", "cylinder_without_radius", "direction_on_plane",
+        "duplicate_contact", "duplicate_feature", "duplicate_tool", "empty_component_name",
+        "empty_components", "gripper_without_force", "missing_components", "missing_name",
+        "name_not_a_string", "negative_retention_force", "negative_uncertainty", "normal_on_axis",
+        "pitch_on_planar", "point_contact_between_planes", "radius_on_plane", "ref_without_dot",
+        "rpy_two_numbers", "screwdriver_without_torque", "self_contact", "too_few_markers",
+        "unknown_tool_kind", "rpy_out_of_range", "huge_direction", "chamfer_without_radius",
+        "chamfer_too_large", "gripper_torque_not_positive"));
 
 TEST(MalformedInput, EveryCorpusFileIsInTheParameterList) {
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(MAINTBOT_TEST_DATA_DIR)) {
     if (entry.path().extension() == ".yaml") ++files;
   }
-  EXPECT_EQ(files, 48u) << "add new corpus files to INSTANTIATE_TEST_SUITE_P above";
+  EXPECT_EQ(files, 49u) << "add new corpus files to INSTANTIATE_TEST_SUITE_P above";
 }
 
 TEST(Loader, MissingFileIsAnInputErrorNamingIt) {

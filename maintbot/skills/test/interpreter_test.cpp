@@ -325,7 +325,8 @@ TEST(Interpreter, LostServoWithARelocalizedTargetFallsBackToPositionControl) {
     servoed = ap.hm.vsc_component;
     ApResult fail =
         scripted_failure(ApResult::Signal::kFeaturesLost, "fewer than three markers visible");
-    fail.X_WC_observed = translated(a.X_WC(*ap.component), shift);  // the screw, looked at again
+    // The component whose markers were lost (the block the screw sits in), looked at again.
+    fail.X_WC_observed = translated(a.X_WC(*ap.hm.vsc_component), shift);
     return fail;
   });
   const Plan plan{PlanSense::kDisassembly,
@@ -338,11 +339,57 @@ TEST(Interpreter, LostServoWithARelocalizedTargetFallsBackToPositionControl) {
             "visual servoing lost: re-localized, fall back to position control");
   EXPECT_EQ(count(r, "finePos"), 1);  // never servoed again
   ASSERT_TRUE(servoed.has_value());
-  // The retry's pre-pose moved with the re-localized screw; the third roughPos is the way to the
-  // storage.
+  // The retry's pre-pose moved with the re-localized block; the third roughPos is the way to
+  // the storage.
   ASSERT_EQ(rough_goals.size(), 3u);
   EXPECT_NEAR((rough_goals[1].translation() - rough_goals[0].translation() - shift).norm(), 0.0,
               1e-9);
+}
+
+// Issue 9's localization fault: every pose of the survey 60 mm off. The first screw's servo
+// loses its markers and the block is looked at again; so far from the survey's pose, the survey
+// was off, not the block: the second screw is approached where it is, without a servo that fails
+// again. A 3 mm difference is the survey's noise: it corrects the block and what sits in it, the
+// parts beside it (the hose) keep their surveyed poses.
+TEST(Interpreter, AComponentFoundFarFromItsSurveyedPoseCorrectsEveryPoseOfTheSurvey) {
+  const model::Assembly a = load("valve");
+  const Interpreter interpreter(a, home_parameters());
+  using model::ToolKind;
+  const std::size_t hose = *a.find_component("hose");
+  const std::size_t screw_2 = *a.find_component("screw_2");
+  // The second screw's pre-pose, the block's pose of the survey off by `error` in x (0: exact).
+  const auto second_screw_goal = [&](double error, WorldState& world) {
+    NominalExecutor executor(a);
+    world = WorldState::nominal(a, home());
+    for (skills::ObjectState& o : world.objects) {
+      o.X_WC = translated(o.X_WC, Vector3(error, 0.0, 0.0));
+      o.source = PoseSource::kPerceived;
+    }
+    int fine_seen = 0;
+    std::optional<Pose> goal;
+    executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
+      if (ap.kind == ApKind::kRoughPos && ap.component == screw_2 && !goal) goal = ap.hm.X_WG;
+      if (ap.kind != ApKind::kFinePos || fine_seen++ > 0) return std::nullopt;
+      ApResult fail = scripted_failure(ApResult::Signal::kFeaturesLost, "markers out of view");
+      fail.X_WC_observed = a.X_WC(*ap.hm.vsc_component);  // where the block truly is
+      return fail;
+    });
+    const Plan plan{PlanSense::kDisassembly,
+                    {step(a, Mp::kTwist, "screw_1", ToolKind::kScrewdriver, 0.008, 0.0007),
+                     step(a, Mp::kTwist, "screw_2", ToolKind::kScrewdriver, 0.008, 0.0007)}};
+    const RunResult r = interpreter.run(plan, executor, world);
+    EXPECT_TRUE(r.success) << r.reason;
+    EXPECT_EQ(count(r, "finePos"), 2);  // the second screw servos (the first fell back)
+    return goal.value_or(Pose::Identity());
+  };
+  WorldState world;
+  const Pose exact = second_screw_goal(0.0, world);
+  // 60 mm: the second screw is approached where it is, and the hose is believed where it is.
+  EXPECT_LT(translation_distance(second_screw_goal(0.06, world), exact), 1e-9);
+  EXPECT_LT(translation_distance(world.objects[hose].X_WC, a.X_WC(hose)), 1e-9);
+  // 3 mm: only the block (and the screw being worked on) changed belief.
+  EXPECT_NEAR(translation_distance(second_screw_goal(0.003, world), exact), 0.003, 1e-9);
+  EXPECT_NEAR(translation_distance(world.objects[hose].X_WC, a.X_WC(hose)), 0.003, 1e-9);
 }
 
 // Issue 9: a bit that stalled in the screw lets go of it (a tool command, no motion) before the
