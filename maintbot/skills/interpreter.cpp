@@ -494,21 +494,26 @@ class Session {
         retry = recover(step, *failure, entry, rec.recovery);
       }
       result_.failures.push_back(rec);
-      if (!let_go_of_stuck_part(step, *failure)) return false;
+      if (!let_go_before_moving(step, *failure)) return false;
       if (!retry) return false;
     }
     return false;
   }
 
-  // A bit that stalled in a screw head (or slipped in it), or fingers on a cap that would not
-  // turn, still hold the part the thread holds: they let go before the arm moves, else the next
-  // move drags the tool against the thread.
-  bool let_go_of_stuck_part(const PlanStep& step, const StepFailure& f) {
+  // Before the arm moves again after a failure: a bit that stalled in a screw head (or slipped in
+  // it), or fingers on a cap that would not turn, still hold the part the thread holds, and would
+  // drag the tool against the thread; fingers a part slipped out of (or that closed on nothing)
+  // are closed, and would come down onto the part they are to grip again (the cap: 81 N on its
+  // top, 24 mm above the grasp).
+  bool let_go_before_moving(const PlanStep& step, const StepFailure& f) {
     using S = ApResult::Signal;
-    if (f.result.signal != S::kTorqueLimit && f.result.signal != S::kCamOut) return true;
     const auto tool = world_.robot.mounted_tool;
-    if (!tool || !holding(step.component) || step.mp != Mp::kTwist) return true;
+    if (!tool) return true;
     const bool bit = a_.tools()[*tool].kind == model::ToolKind::kScrewdriver;
+    const bool stuck = (f.result.signal == S::kTorqueLimit || f.result.signal == S::kCamOut) &&
+                       holding(step.component) && step.mp == Mp::kTwist;
+    const bool emptied = f.result.signal == S::kGraspLost && !bit && !world_.robot.held_object;
+    if (!stuck && !emptied) return true;
     std::optional<StepFailure> ignored;
     const bool ok = exec(tool_only(bit ? "disengage" : "open", *tool, ToolCmd::kOpen,
                                    step.component, "recovery: let go of the part"),

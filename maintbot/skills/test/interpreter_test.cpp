@@ -392,6 +392,35 @@ TEST(Interpreter, AComponentFoundFarFromItsSurveyedPoseCorrectsEveryPoseOfTheSur
   EXPECT_NEAR(translation_distance(world.objects[hose].X_WC, a.X_WC(hose)), 0.003, 1e-9);
 }
 
+// Issue 9: the cap slips out of the fingers while they turn it. The fingers are closed on
+// nothing and would come down onto the cap's top: they open (no motion) before the arm moves,
+// and the re-grasp comes down open.
+TEST(Interpreter, FingersAPartSlippedOutOfOpenBeforeTheArmMoves) {
+  const model::Assembly a = load("cooling_lubricant");
+  const Interpreter interpreter(a, home_parameters());
+  NominalExecutor executor(a);
+  bool slipped = false;
+  executor.set_script([&](std::size_t, const SkillPrimitive& ap) -> std::optional<ApResult> {
+    if (ap.name != "turn" || slipped) return std::nullopt;
+    slipped = true;
+    return scripted_failure(ApResult::Signal::kGraspLost, "the held component slipped out");
+  });
+  WorldState world = WorldState::nominal(a, home());
+  const Plan plan{PlanSense::kDisassembly,
+                  {step(a, Mp::kTwist, "cap", model::ToolKind::kGripper, 0.006, 0.003)}};
+  const RunResult r = interpreter.run(plan, executor, world);
+  ASSERT_TRUE(r.success) << r.reason;
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_NE(r.failures[0].recovery.find("gripper opened"), std::string::npos)
+      << r.failures[0].recovery;
+  const std::size_t turn = r.failures[0].ap_index;
+  ASSERT_LT(turn + 2, r.log.size());
+  EXPECT_EQ(r.log[turn + 1].ap.name, "open");
+  EXPECT_EQ(r.log[turn + 1].ap.tau.cmd, ToolCmd::kOpen);
+  EXPECT_FALSE(moves(r.log[turn + 1].ap.hm.control));
+  EXPECT_TRUE(moves(r.log[turn + 2].ap.hm.control));  // the way back up to re-grasp
+}
+
 // Issue 9: a bit that stalled in the screw lets go of it (a tool command, no motion) before the
 // arm moves again, on every stall, the last one before the replan included.
 TEST(Interpreter, StalledBitLetsGoOfTheScrewBeforeTheArmMoves) {
