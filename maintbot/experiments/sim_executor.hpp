@@ -59,8 +59,8 @@ class SimExecutor final : public skills::Executor {
   [[nodiscard]] double first_spike_t() const { return wrench_filter_.first_spike_t(); }
 
   // Re-perception after a failure that leaves the belief about a component wrong (issue 9): a
-  // fine positioning that lost its features re-localizes its component (its servo target when
-  // the component is held), a lost grasp the part that fell; the pose comes back in
+  // fine positioning that lost its features re-localizes the component whose markers it lost
+  // (its servo target), a lost grasp the part that fell; the pose comes back in
   // ApResult::X_WC_observed (and so into the journal).
   using Relocalizer = std::function<std::optional<Pose>(std::size_t component)>;
   // The relocalizer's view of the component (see set_relocalizer).
