@@ -248,6 +248,11 @@ class Session {
     return a_.find_tool(kind);
   }
   [[nodiscard]] bool holding(std::size_t c) const { return world_.robot.held_object == c; }
+  // The torque limit of this try for a tool of `max_torque`: the first try's fraction of it,
+  // raised by each torque-limit retry (recover()).
+  [[nodiscard]] double torque_this_try(double max_torque) const {
+    return p_.screw_torque_fraction * max_torque * torque_scale_;
+  }
   [[nodiscard]] Pose work_grasp(std::size_t c) const {
     return world_.objects[c].X_WC * in_.grasp_frame(c);
   }
@@ -537,15 +542,13 @@ class Session {
       case S::kTorqueLimit: {
         const auto tool = tool_index(step.tool);
         const double max = tool ? a_.tools()[*tool].max_torque : 0.0;
-        const double current = p_.screw_torque_fraction * max * torque_scale_;
-        if (current >= max - 1e-9) {
+        if (torque_this_try(max) >= max - 1e-9) {
           what = fmt::format("gave up: already at the tool's torque limit {:.2f} N·m", max);
           return false;
         }
         torque_scale_ = std::min(torque_scale_ * p_.torque_boost, 1.0 / p_.screw_torque_fraction);
         entry = Phase::kMove;
-        what = fmt::format("retry with torque limit {:.2f} N·m",
-                           p_.screw_torque_fraction * max * torque_scale_);
+        what = fmt::format("retry with torque limit {:.2f} N·m", torque_this_try(max));
         return true;
       }
       case S::kGraspLost:
@@ -727,7 +730,7 @@ class Session {
     const Pose X_start = work_start(step);
     const std::string rule = fmt::format("(4) processObj {}", planning::to_string(step.mp));
     const auto run = [&](SkillPrimitive ap) { return exec(std::move(ap), Phase::kProcess, failure); };
-    const double torque = p_.screw_torque_fraction * a_.tools()[tool].max_torque * torque_scale_;
+    const double torque = torque_this_try(a_.tools()[tool].max_torque);
     const double turns = step.pitch > 0.0 ? step.travel / step.pitch : 0.0;
     // How far the component must move along its axis to be clear of every bore.
     const double clear = std::max(step.travel, step.clear_travel);
@@ -852,8 +855,7 @@ class Session {
       // thread that holds beyond it (seized) stops the stroke as a torque limit.
       const double max_torque = a_.tools()[tool].max_torque;
       if (cmd == ToolCmd::kTurnOut && max_torque > 0.0) {
-        turn.lambda.failure.push_back(
-            force_above(kRz, p_.screw_torque_fraction * max_torque * torque_scale_));
+        turn.lambda.failure.push_back(force_above(kRz, torque_this_try(max_torque)));
       }
       turn.lambda.timeout = p_.timeout_contact;
       const Pose X_before = world_.robot.X_WT;
