@@ -1,11 +1,14 @@
 #include "maintbot/experiments/campaign.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <random>
@@ -19,29 +22,38 @@
 namespace maintbot::experiments {
 namespace {
 
+// The CPU, and the cluster job when Slurm runs this process (a shard's output says where it ran).
 std::string machine_name() {
+  std::string name = fmt::format("{} cores", std::thread::hardware_concurrency());
   std::ifstream in("/proc/cpuinfo");
   std::string line;
   while (std::getline(in, line)) {
     if (line.rfind("model name", 0) == 0) {
       const auto colon = line.find(':');
-      return fmt::format("{} ({} cores)", line.substr(colon + 2), std::thread::hardware_concurrency());
+      name = fmt::format("{} ({} cores)", line.substr(colon + 2), std::thread::hardware_concurrency());
+      break;
     }
   }
-  return fmt::format("{} cores", std::thread::hardware_concurrency());
+  if (const char* job = std::getenv("SLURM_JOB_ID")) {
+    const char* node = std::getenv("SLURMD_NODENAME");
+    name += fmt::format(", Slurm job {} on {}", job, node != nullptr ? node : "?");
+  }
+  return name;
 }
 
 // The campaign's frame and the figures' experiments around its scenarios' metrics.
 CampaignResult campaign_result(std::vector<ScenarioMetrics> scenarios,
-                               const CampaignOptions& options) {
+                               const CampaignOptions& options, bool with_figures) {
   CampaignResult result;
   result.profile = options.profile;
   result.seed = options.seed;
   result.trials_per_scenario = options.trials;
   result.machine = machine_name();
   result.scenarios = std::move(scenarios);
-  result.admittance = admittance_experiment(options.profile);
-  result.ibvs = ibvs_experiment(options.profile, options.seed);
+  if (with_figures) {
+    result.admittance = admittance_experiment(options.profile);
+    result.ibvs = ibvs_experiment(options.profile, options.seed);
+  }
   return result;
 }
 
@@ -49,7 +61,27 @@ CampaignResult campaign_result(std::vector<ScenarioMetrics> scenarios,
 
 CampaignResult campaign_of_trials(const std::string& scenario, std::vector<TrialRecord> trials,
                                   const CampaignOptions& options) {
-  return campaign_result({aggregate(scenario, std::move(trials))}, options);
+  return campaign_result({aggregate(scenario, std::move(trials))}, options, true);
+}
+
+std::string campaign_signature(const std::vector<model::Assembly>& scenarios,
+                               const CampaignOptions& options) {
+  std::vector<std::string> names;
+  for (const model::Assembly& s : scenarios) names.push_back(s.name());
+  std::vector<std::string> classes;
+  for (const auto& k : options.fault_classes) {
+    classes.emplace_back(k ? std::string(to_string(*k)) : std::string("none"));
+  }
+  std::vector<std::string> scenario_faults;
+  for (const auto& f : options.scenario_faults) scenario_faults.push_back(fault_label(f));
+  return fmt::format(
+      "scenarios={} profile={} seed={} trials={} perception={} transfers={} variant={} "
+      "faults={} scenario_faults={} arm={}",
+      fmt::join(names, ","), options.profile, options.seed, options.trials,
+      to_string(options.perception), to_string(options.transfers),
+      options.variant.empty() ? "none" : options.variant, fmt::join(classes, ","),
+      fmt::join(scenario_faults, ","),
+      std::filesystem::path(options.arm_mjcf).filename().string());
 }
 
 CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
@@ -76,19 +108,34 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
       }
     }
   }
-  const int groups = static_cast<int>(scenarios.size() * classes.size());
-  const int total = groups * options.trials;
+  // Jobs in group-major order (scenario, then fault class), then trial index; the shard takes
+  // every count-th of them, so each shard gets a share of every group.
+  std::vector<TrialGroup> groups;
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    for (std::size_t k = 0; k < classes.size(); ++k) {
+      groups.push_back({scenarios[s].name(), fault_label(faults_of(s, k))});
+    }
+  }
+  const int all_jobs = static_cast<int>(groups.size()) * options.trials;
+  std::vector<int> jobs;
+  for (int job = 0; job < all_jobs; ++job) {
+    if (options.shard.holds(job)) jobs.push_back(job);
+  }
+  const int total = static_cast<int>(jobs.size());
   std::vector<TrialRecord> records(static_cast<std::size_t>(total));
   std::atomic<int> next{0};
   std::mutex progress_mutex;
   int done = 0;
+  int successes = 0;
   // A trial that throws (bad input, a journal that cannot be written) stops the campaign; the
   // first such error is rethrown once the workers have stopped.
   std::exception_ptr error;
   const auto work = [&] {
-    for (int job = next++; job < total; job = next++) {
+    for (int n = next++; n < total; n = next++) {
+      const int job = jobs[static_cast<std::size_t>(n)];
+      const std::size_t group = static_cast<std::size_t>(job / options.trials);
+      bool reused = false;
       try {
-        const std::size_t group = static_cast<std::size_t>(job / options.trials);
         const std::size_t s = group / classes.size();
         const std::size_t k = group % classes.size();
         TrialOptions t;
@@ -100,9 +147,16 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
         t.perception = options.perception;
         t.transfers = options.transfers;
         t.variant = options.variant;
-        const std::unique_ptr<TrialJournal> journal =
-            options.journal ? options.journal(s, t) : nullptr;
-        records[static_cast<std::size_t>(job)] = run_trial(scenarios[s], t, journal.get());
+        std::optional<TrialRecord> earlier =
+            options.completed ? options.completed(groups[group], t) : std::nullopt;
+        if (earlier) {
+          reused = true;
+          records[static_cast<std::size_t>(n)] = std::move(*earlier);
+        } else {
+          const std::unique_ptr<TrialJournal> journal =
+              options.journal ? options.journal(s, t) : nullptr;
+          records[static_cast<std::size_t>(n)] = run_trial(scenarios[s], t, journal.get());
+        }
       } catch (...) {
         const std::lock_guard lock(progress_mutex);
         if (!error) error = std::current_exception();
@@ -111,7 +165,20 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
       }
       const std::lock_guard lock(progress_mutex);
       ++done;
-      if (options.progress) options.progress(done, total);
+      const TrialRecord& record = records[static_cast<std::size_t>(n)];
+      if (record.success) ++successes;
+      if (options.on_trial) {
+        try {
+          options.on_trial({groups[group], record, reused, done, total, successes,
+                            std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                          start)
+                                .count()});
+        } catch (...) {
+          if (!error) error = std::current_exception();
+          next = total;
+          return;
+        }
+      }
     }
   };
   const int workers = std::max(1, options.workers > 0 ? options.workers
@@ -120,15 +187,22 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
   for (int w = 0; w < std::min(workers, std::max(total, 1)); ++w) threads.emplace_back(work);
   for (std::thread& t : threads) t.join();
   if (error) std::rethrow_exception(error);
+  // The groups this run holds trials of, each with its trials in index order.
   std::vector<ScenarioMetrics> metrics;
-  for (std::size_t g = 0; g < static_cast<std::size_t>(groups); ++g) {
-    std::vector<TrialRecord> trials(records.begin() + static_cast<long>(g) * options.trials,
-                                    records.begin() + static_cast<long>(g + 1) * options.trials);
-    const std::size_t s = g / classes.size();
-    metrics.push_back(aggregate(scenarios[s].name(), std::move(trials)));
-    metrics.back().fault = fault_label(faults_of(s, g % classes.size()));
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    std::vector<TrialRecord> trials;
+    for (int n = 0; n < total; ++n) {
+      if (static_cast<std::size_t>(jobs[static_cast<std::size_t>(n)] / options.trials) == g) {
+        trials.push_back(std::move(records[static_cast<std::size_t>(n)]));
+      }
+    }
+    if (trials.empty()) continue;
+    metrics.push_back(aggregate(groups[g].scenario, std::move(trials)));
+    metrics.back().fault = groups[g].fault;
   }
-  CampaignResult result = campaign_result(std::move(metrics), options);
+  const bool whole = options.shard.count == 1;
+  CampaignResult result = campaign_result(std::move(metrics), options, options.shard.index == 0);
+  if (!whole) result.shard = ShardInfo{options.shard, groups, campaign_signature(scenarios, options)};
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -15,6 +15,17 @@
 
 namespace maintbot::experiments {
 
+// One finished trial of a campaign, for progress displays and checkpoints.
+struct TrialDone {
+  const TrialGroup& group;
+  const TrialRecord& record;
+  bool reused = false;  // found by CampaignOptions::completed, not run now
+  int done = 0;         // trials finished so far in this run (or shard), this one included
+  int total = 0;        // trials of this run (or shard)
+  int successes = 0;    // of `done`
+  double elapsed_s = 0.0;  // wall time since the campaign started
+};
+
 struct CampaignOptions {
   std::string profile = "fast";
   std::uint64_t seed = 1;
@@ -30,14 +41,28 @@ struct CampaignOptions {
   // every trial of that scenario.
   std::vector<std::vector<FaultSpec>> scenario_faults;
   std::string arm_mjcf;
-  // Called after every finished trial with (done, total), from the worker threads (serialized).
-  std::function<void(int, int)> progress;
+  // Run only this slice of the trials (issue 23); the default 0/1 is the whole campaign.
+  Shard shard;
+  // Called after every finished trial (also one found by `completed`), from the worker threads
+  // but never two at once.
+  std::function<void(const TrialDone&)> on_trial;
+  // Gives a trial's record when it finished in an earlier run of this campaign (a resumed
+  // shard); it is then not run again. Null or nullopt: run it. Called from the worker threads.
+  std::function<std::optional<TrialRecord>(const TrialGroup& group, const TrialOptions& trial)>
+      completed;
   // Gives a trial its journal (the scenario's index, the trial's options), or null for none.
   // Called from the worker threads; a journal serves one trial.
   std::function<std::unique_ptr<TrialJournal>(std::size_t scenario, const TrialOptions& trial)>
       journal;
 };
 
+// Everything that decides a campaign's trials besides its scenarios' models, in one canonical
+// line: shards of one campaign carry the same signature.
+[[nodiscard]] std::string campaign_signature(const std::vector<model::Assembly>& scenarios,
+                                             const CampaignOptions& options);
+
+// Runs the campaign's trials (only the shard's, when options.shard is not 0/1), in parallel.
+// A shard's result carries its ShardInfo; the figures are measured by shard 0 only.
 [[nodiscard]] CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
                                           const CampaignOptions& options);
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,29 @@ struct IbvsRun {
   double final_error = 0.0;                  // m, Cartesian distance to the goal at the end
 };
 
+// A slice of a campaign (issue 23): the trials whose position in the campaign's job order
+// (group-major, then trial index) is congruent to `index` modulo `count`.
+struct Shard {
+  int index = 0;  // from 0
+  int count = 1;
+  [[nodiscard]] bool holds(int job) const { return job % count == index; }
+};
+
+// The trials of one scenario under one fault class (a row of Table II or of the fault campaign).
+struct TrialGroup {
+  std::string scenario;
+  std::string fault = "none";
+  bool operator==(const TrialGroup&) const = default;
+};
+
+// What a shard's result carries so that a merge can check that its shards are of one campaign
+// and that every trial is there.
+struct ShardInfo {
+  Shard shard;
+  std::vector<TrialGroup> groups;  // every group of the campaign, in its order
+  std::string campaign;            // the campaign's options, canonical (campaign_signature)
+};
+
 struct CampaignResult {
   std::string profile;
   std::uint64_t seed = 0;
@@ -41,6 +65,9 @@ struct CampaignResult {
   std::vector<ScenarioMetrics> scenarios;
   std::vector<AdmittanceResponse> admittance;
   std::vector<IbvsRun> ibvs;
+  // Set on one shard's result; its `scenarios` then hold only the groups it ran trials of, and
+  // only those trials. The figures above are measured by shard 0 alone.
+  std::optional<ShardInfo> shard;
 };
 
 }  // namespace maintbot::experiments

@@ -400,21 +400,39 @@ json to_json(const CampaignResult& c) {
   for (const auto& r : c.ibvs) {
     json path = json::array();
     for (const Vector3& p : r.path) path.push_back({p.x(), p.y(), p.z()});
+    json features = json::array();
+    for (const auto& sample : r.features) {
+      json points = json::array();
+      for (const Eigen::Vector2d& uv : sample) points.push_back({uv.x(), uv.y()});
+      features.push_back(std::move(points));
+    }
     ibvs.push_back({{"pose", r.pose},
                     {"start_offset", {r.start_offset.x(), r.start_offset.y(), r.start_offset.z()}},
                     {"final_error", r.final_error},
                     {"t", r.t},
                     {"error_px", r.error_px},
-                    {"path", path}});
+                    {"path", path},
+                    {"features", features}});
   }
-  return {{"profile", c.profile},
-          {"seed", c.seed},
-          {"trials_per_scenario", c.trials_per_scenario},
-          {"wall_time_s", c.wall_time_s},
-          {"machine", c.machine},
-          {"scenarios", scenarios},
-          {"fault_campaign", fault_campaign},
-          {"figures", {{"admittance", admittance}, {"ibvs", ibvs}}}};
+  json report = {{"profile", c.profile},
+                 {"seed", c.seed},
+                 {"trials_per_scenario", c.trials_per_scenario},
+                 {"wall_time_s", c.wall_time_s},
+                 {"machine", c.machine},
+                 {"scenarios", scenarios},
+                 {"fault_campaign", fault_campaign},
+                 {"figures", {{"admittance", admittance}, {"ibvs", ibvs}}}};
+  if (c.shard) {
+    json groups = json::array();
+    for (const auto& g : c.shard->groups) {
+      groups.push_back({{"scenario", g.scenario}, {"fault", g.fault}});
+    }
+    report["shard"] = {{"index", c.shard->shard.index},
+                       {"count", c.shard->shard.count},
+                       {"campaign", c.shard->campaign},
+                       {"groups", groups}};
+  }
+  return report;
 }
 
 std::string to_html(const CampaignResult& c) {
@@ -422,6 +440,12 @@ std::string to_html(const CampaignResult& c) {
                   "<style>";
   h += kStyle;
   h += "</style></head><body>\n<h1>maintbot — disassembly and assembly on the simulated cell</h1>\n";
+  if (c.shard) {
+    h += fmt::format(
+        "<p class=note>This is shard <b>{}/{}</b> of a campaign: it holds only that slice of the "
+        "trials (<code>maintbot merge</code> puts the shards together).</p>\n",
+        c.shard->shard.index, c.shard->shard.count);
+  }
   h += fmt::format(
       "<p class=note>profile <b>{}</b>, seed {}, {} trial(s) per scenario, simulated on {} in "
       "{:.1f} s wall time. Each trial randomizes the work piece pose, localization and sensor "

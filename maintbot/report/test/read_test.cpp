@@ -1,0 +1,186 @@
+// report.json read back (issue 23): a campaign written, read and written again is the same
+// document to the byte, and what is not a report is refused naming the file and the field.
+#include "maintbot/report/read.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "maintbot/core/error.hpp"
+#include "maintbot/report/report.hpp"
+
+namespace maintbot::report {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+// A trial with every field set to a value of its own, so that a field lost or swapped on the way
+// back shows in the document.
+experiments::TrialRecord full_trial(int index, bool success) {
+  experiments::TrialRecord t;
+  t.index = index;
+  t.seed = 1000u + static_cast<unsigned>(index);
+  t.success = success;
+  t.failure_cause = success ? "" : "sense_and_control";
+  t.reason = success ? "" : "finePos: features lost";
+  t.times = {37.7 + index, 0.2, 5.1, 0.3 + 1e-17};
+  t.t_exe = t.times.total();
+  t.mp_count = 4;
+  t.ap_count = 31 + index;
+  t.planning_time_ms = 0.47;
+  t.wall_time_s = 11.25;
+  t.variant = index == 1 ? "screw_1 missing" : "";
+  t.plan = {"peg", "cover"};
+  t.perception = {"rendered", 7, 0.83, 8.1, 2345.6, 812.5, 4.2e-4, 1.3e-3, {}};
+  t.perception.components.push_back({"peg", "present", true, 4.2e-4, 1.3e-3});
+  t.perception.components.push_back({"cover", "absent", false, 0.0, 0.0});
+  t.paths = {"rrt_connect", 3, 1, 150.25, {16.5, 45.0, 88.75}};
+  t.events.push_back({"peg", "sense_and_control", "features_lost", "no marker", "fall back", 12.5});
+  t.final_state.push_back({"peg", 3.1e-4, 2.0e-3, true});
+  t.final_state.push_back({"cover", 4.1e-3, 0.2, false});
+  experiments::FaultRecord f;
+  f.fault = "frame_drops";
+  f.expected_class = "sense_and_control";
+  f.target = "peg";
+  f.injected = "camera frames dropped for 1.0 s";
+  f.t_injected = 10.0;
+  f.detected = true;
+  f.detected_by = "features_lost";
+  f.t_detected = 11.0;
+  f.cause = "sense_and_control";
+  f.recovery = "re-localized";
+  f.outcome = "recovered";
+  f.explanation = "";
+  t.faults.push_back(f);
+  t.safety.cycles = 43'300;
+  t.safety.contact_force = 2;
+  t.safety.joint_position = 0;
+  t.safety.joint_velocity = 1;
+  t.safety.non_finite_command = 0;
+  t.safety.stale_not_stopped = 3;
+  t.safety.peak_contact_force = 34.5;
+  t.safety.max_velocity_ratio = 0.62;
+  t.safety.min_position_margin = std::numeric_limits<double>::quiet_NaN();  // written as null
+  t.safety.stale_episodes = 1;
+  t.safety.longest_stop_s = 0.25;
+  t.safety.first_violation = "contact force 81 N at 12.0 s";
+  t.ft_spikes_rejected = 17;
+  t.not_removed = {"screw_2: torque limit"};
+  return t;
+}
+
+experiments::CampaignResult full_campaign() {
+  experiments::CampaignResult c;
+  c.profile = "paper";
+  c.seed = 3;
+  c.trials_per_scenario = 2;
+  c.wall_time_s = 12.5;
+  c.machine = "test machine";
+  // Group order that is not alphabetical: only the shard block keeps it.
+  c.scenarios.push_back(experiments::aggregate("valve", {full_trial(0, true), full_trial(1, false)}));
+  c.scenarios.push_back(experiments::aggregate("peg_in_hole", {full_trial(0, true)}));
+  c.scenarios.push_back(experiments::aggregate("peg_in_hole", {full_trial(1, false)}));
+  c.scenarios.back().fault = "grasp_slip";
+  experiments::AdmittanceResponse a;
+  a.F_des = 20.0;
+  a.t = {0.0, 0.001};
+  a.force = {0.0, 19.999999999999996};
+  a.command = {0.1, 1.0 / 3.0};
+  a.settled_force = 19.99;
+  c.admittance.push_back(a);
+  experiments::IbvsRun r;
+  r.pose = 4;
+  r.start_offset = Vector3(0.0288675, 0.0288675, -0.0288675);
+  r.t = {0.0, 0.05};
+  r.path = {Vector3(0.1, 0.2, 0.3), Vector3(0.01, 0.02, 1.0 / 7.0)};
+  r.features = {{{160.5, 120.25}, {10.0, 20.0}}, {{161.0, 119.0}, {11.0, 21.0}}};
+  r.error_px = {2.5, 0.7};
+  r.final_error = 6.6e-4;
+  c.ibvs.push_back(r);
+  c.shard = experiments::ShardInfo{{1, 3},
+                                   {{"valve", "none"}, {"peg_in_hole", "none"},
+                                    {"peg_in_hole", "grasp_slip"}},
+                                   "scenarios=valve,peg_in_hole trials=2"};
+  return c;
+}
+
+TEST(ReadReport, ACampaignWrittenAndReadBackIsTheSameDocument) {
+  // As on disk: the NaN is written as null.
+  const json written = json::parse(to_json(full_campaign()).dump());
+  ASSERT_EQ(check_shape(written), "");
+  const experiments::CampaignResult read = campaign_from_json(written, "report.json");
+  const json again = json::parse(to_json(read).dump());
+  EXPECT_EQ(again.dump(), written.dump()) << json::diff(again, written).dump(1);
+  // The campaign's group order comes back from the shard block, not from the sorted keys.
+  ASSERT_EQ(read.scenarios.size(), 3u);
+  EXPECT_EQ(read.scenarios[0].name, "valve");
+  EXPECT_EQ(read.scenarios[2].fault, "grasp_slip");
+  EXPECT_TRUE(std::isnan(read.scenarios[0].trials[0].safety.min_position_margin));
+  // The HTML drawn from what was read is the HTML drawn from the original.
+  EXPECT_EQ(to_html(read), to_html(full_campaign()));
+}
+
+TEST(ReadReport, ATrialRoundTripsToTheBit) {
+  const experiments::TrialRecord t = full_trial(1, false);
+  const experiments::TrialRecord back = trial_from_json(to_json(t));
+  EXPECT_EQ(back.times.idle, t.times.idle);  // 0.3 + 1e-17 is not 0.3: exact, not near
+  EXPECT_EQ(back.seed, 1001u);
+  EXPECT_EQ(to_json(back).dump(), to_json(t).dump());
+}
+
+TEST(ReadReport, WhatIsMissingOrOfTheWrongTypeIsNamedWithItsPath) {
+  json j = to_json(full_campaign());
+  j["scenarios"]["valve"]["trials"][1]["safety"]["violations"].erase("joint_velocity");
+  try {
+    (void)campaign_from_json(j, "shard-1/report.json");
+    FAIL() << "a trial without safety.violations.joint_velocity was read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("shard-1/report.json"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("scenarios.valve.trials[1].safety.violations.joint_velocity is missing"));
+  }
+  j = to_json(full_campaign());
+  j["scenarios"]["peg_in_hole"]["trials"][0]["success"] = "yes";
+  EXPECT_THROW((void)campaign_from_json(j), InputError);
+  j = to_json(full_campaign());
+  j["shard"]["index"] = 3;  // of 3 shards: 0..2
+  EXPECT_THROW((void)campaign_from_json(j), InputError);
+}
+
+TEST(ReadReport, AFileThatIsNotAReportIsRefusedNamingIt) {
+  const auto dir = std::filesystem::temp_directory_path() / "maintbot_read_report_test";
+  std::filesystem::create_directories(dir);
+  EXPECT_THROW((void)read_report(dir / "nothing_here"), InputError);
+  std::ofstream(dir / "report.json") << "{\"profile\": \"fast\", ";
+  try {
+    (void)read_report(dir);
+    FAIL() << "half a JSON document was read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr((dir / "report.json").string()));
+    EXPECT_THAT(e.what(), HasSubstr("is not JSON"));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReadReport, WithoutWallTimesRemovesOnlyTheMachinesMeasurements) {
+  const json stripped = without_wall_times(to_json(full_campaign()));
+  EXPECT_FALSE(stripped.contains("wall_time_s"));
+  EXPECT_FALSE(stripped.contains("machine"));
+  const json& trial = stripped["scenarios"]["valve"]["trials"][0];
+  EXPECT_FALSE(trial.contains("wall_time_s"));
+  EXPECT_FALSE(trial.contains("planning_time_ms"));
+  EXPECT_FALSE(trial["perception"].contains("compute_ms"));
+  EXPECT_FALSE(trial["paths"].contains("query_ms"));
+  // Simulated times and outcomes stay.
+  EXPECT_DOUBLE_EQ(trial["t_exe"].get<double>(), full_trial(0, true).t_exe);
+  EXPECT_DOUBLE_EQ(trial["perception"]["motion_time_s"].get<double>(), 8.1);
+  EXPECT_EQ(trial["paths"]["queries"], 3);
+}
+
+}  // namespace
+}  // namespace maintbot::report
