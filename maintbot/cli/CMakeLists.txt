@@ -1,5 +1,5 @@
 # The command-line tool: the only place that catches every error and maps it to an exit code.
-add_library(maintbot_cli_lib STATIC commands.cpp)
+add_library(maintbot_cli_lib STATIC commands.cpp run_command.cpp merge_command.cpp progress.cpp trial_store.cpp)
 add_library(maintbot::cli ALIAS maintbot_cli_lib)
 target_include_directories(maintbot_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(maintbot_cli_lib PUBLIC maintbot::model maintbot::planning maintbot::skills maintbot::experiments maintbot::report maintbot::journal nlohmann_json::nlohmann_json
@@ -24,4 +24,19 @@ if(MAINTBOT_BUILD_TESTS)
   add_dependencies(maintbot_cli_test maintbot)
   gtest_discover_tests(maintbot_cli_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        DISCOVERY_TIMEOUT 120 PROPERTIES LABELS cli)
+endif()
+
+if(MAINTBOT_BUILD_TESTS)
+  # Issue 23: the Slurm campaign on a single-node cluster the test starts and stops; alone, since
+  # the cluster's ports and the CPUs are the machine's.
+  add_executable(maintbot_cluster_test test/cluster/slurm_campaign_test.cpp)
+  target_link_libraries(maintbot_cluster_test PRIVATE maintbot::cli GTest::gtest_main GTest::gmock)
+  target_compile_definitions(maintbot_cluster_test PRIVATE
+    MAINTBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MAINTBOT_EXE="$<TARGET_FILE:maintbot>")
+  maintbot_project_options(maintbot_cluster_test)
+  add_dependencies(maintbot_cluster_test maintbot)
+  gtest_discover_tests(maintbot_cluster_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 120
+                       PROPERTIES LABELS cluster RESOURCE_LOCK slurm TIMEOUT 600)
 endif()

@@ -2,26 +2,19 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
-#include <unistd.h>
-
-#include <chrono>
-#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "maintbot/cli/internal.hpp"
 #include "maintbot/core/error.hpp"
 #include "maintbot/core/log.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/model/summary.hpp"
 #include "maintbot/planning/task_planner.hpp"
-#include "maintbot/experiments/campaign.hpp"
-#include "maintbot/journal/journal.hpp"
-#include "maintbot/report/report.hpp"
 #include "maintbot/skills/dry_run.hpp"
 #include "maintbot/skills/interpreter.hpp"
 
@@ -39,12 +32,8 @@ std::vector<fs::path> scenario_search_dirs() {
   return dirs;
 }
 
-fs::path resolve_scenario(const std::string& argument) {
-  return fs::absolute(model::resolve_scenario(argument, scenario_search_dirs()));
-}
-
 model::Assembly load_scenario(const std::string& argument) {
-  return model::load_assembly(resolve_scenario(argument));
+  return model::load_assembly(internal::resolve_scenario(argument));
 }
 
 nlohmann::json vec_json(const Vector3& v) { return {v.x(), v.y(), v.z()}; }
@@ -208,168 +197,15 @@ int print_program(const model::Assembly& assembly, const planning::TaskPlan& tas
   return kSuccess;
 }
 
-// How `run` perceives and moves (issue 8), and the world it runs in.
-struct RunChoices {
-  std::string perception = "rendered";
-  std::string path_planner = "rrt_connect";
-  std::string variant = "none";
-  std::string faults;  // --faults: empty, none, all or a list of fault classes
-};
-
-// Shape-checks, writes and prints a campaign's report; the exit code says whether every trial
-// succeeded.
-int report_campaign(const experiments::CampaignResult& campaign, const std::string& out_dir,
-                    bool json, std::ostream& out, std::ostream& err) {
-  const nlohmann::json document = report::to_json(campaign);
-  if (const std::string shape = report::check_shape(document); !shape.empty()) {
-    err << "maintbot: internal error: the report does not have its documented shape: " << shape
-        << "\n";
-    return kTaskFailed;
-  }
-  report::write_report(campaign, out_dir);
-  bool all_succeeded = true;
-  for (const experiments::ScenarioMetrics& m : campaign.scenarios) {
-    all_succeeded = all_succeeded && m.success_rate >= 1.0;
-  }
-  if (json) {
-    out << document.dump(2) << "\n";
-  } else {
-    out << fmt::format("{:<18} {:>9} {:>8} {:>8} {:>8} {:>8} {:>5} {:>5}\n", "scenario", "t_exe[s]",
-                       "t_path", "t_vsc", "t_ftc", "t_n", "|MP|", "S");
-    for (const experiments::ScenarioMetrics& m : campaign.scenarios) {
-      out << fmt::format("{:<18} {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>5} {:>5.2f}\n",
-                         m.name, m.t_exe.mean, m.t_path.mean, m.t_vsc.mean, m.t_ftc.mean,
-                         m.t_n.mean, m.mp_count, m.success_rate);
-    }
-    const std::vector<experiments::FaultSummary> faults =
-        experiments::summarize_faults(campaign.scenarios);
-    if (!faults.empty()) {
-      out << fmt::format("\n{:<18} {:<19} {:>6} {:>5} {:>9} {:>8} {:>9} {:>9} {:>9} {:>6} {:>9}\n",
-                         "scenario", "fault", "trials", "S", "S(none)", "handled", "recovered",
-                         "explained", "tolerated", "failed", "violations");
-      for (const experiments::FaultSummary& f : faults) {
-        out << fmt::format(
-            "{:<18} {:<19} {:>6} {:>5.2f} {:>9} {:>8.2f} {:>9} {:>9} {:>9} {:>6} {:>9}\n",
-            f.scenario, f.fault, f.trials, f.success_rate,
-            f.baseline_success_rate < 0 ? std::string("-")
-                                        : fmt::format("{:.2f}", f.baseline_success_rate),
-            f.handled_rate(), f.recovered, f.explained_failures, f.tolerated, f.failed,
-            f.safety_violations);
-      }
-    }
-    out << fmt::format("report: {}/report.html ({:.1f} s wall time)\n", out_dir,
-                       campaign.wall_time_s);
-  }
-  return all_succeeded ? kSuccess : kTaskFailed;
-}
-
-// `--journal PATH`: a run of one trial writes its journal to PATH, unless PATH is a directory; a
-// run of several trials (or into a directory) writes PATH/<scenario>-<trial index>.sqlite. No
-// journal is overwritten: an existing one is refused before anything runs.
-std::vector<std::vector<fs::path>> journal_paths(const std::string& path,
-                                                 const std::vector<model::Assembly>& scenarios,
-                                                 int trials) {
-  std::vector<std::vector<fs::path>> paths(scenarios.size());
-  if (path.empty()) return paths;
-  const bool single = scenarios.size() == 1 && trials == 1 && !fs::is_directory(path);
-  for (std::size_t s = 0; s < scenarios.size(); ++s) {
-    for (int k = 0; k < trials; ++k) {
-      const fs::path file =
-          single ? fs::path(path)
-                 : fs::path(path) / fmt::format("{}-{}.sqlite", scenarios[s].name(), k);
-      if (fs::exists(file)) {
-        throw journal::JournalError(
-            file, "exists already; resume it with 'maintbot resume' or remove it");
-      }
-      paths[s].push_back(file);
-    }
-  }
-  return paths;
-}
-
-int run_campaign_command(const std::string& target, int trials, std::uint64_t seed,
-                         const std::string& profile, const std::string& out_dir,
-                         const std::string& journal_path, bool json, const RunChoices& choices,
-                         std::ostream& out, std::ostream& err) {
-  std::vector<fs::path> files;
-  if (target == "all") {
-    for (const char* name : {"peg_in_hole", "panel", "cooling_lubricant", "valve"}) {
-      files.push_back(resolve_scenario(name));
-    }
-  } else {
-    files.push_back(resolve_scenario(target));
-  }
-  std::vector<model::Assembly> scenarios;
-  for (const fs::path& file : files) scenarios.push_back(model::load_assembly(file));
-  experiments::CampaignOptions options;
-  // Faults (issue 9): the classes of --faults, each in its own trials, and the scenario's own.
-  if (!choices.faults.empty()) {
-    options.fault_classes = experiments::parse_fault_classes(choices.faults);
-  }
-  bool any_faults = false;
-  for (std::size_t s = 0; s < scenarios.size(); ++s) {
-    options.scenario_faults.push_back(experiments::load_scenario_faults(files[s], scenarios[s]));
-    any_faults = any_faults || !options.scenario_faults.back().empty();
-  }
-  for (const auto& k : options.fault_classes) any_faults = any_faults || k.has_value();
-  if (any_faults && !journal_path.empty()) {
-    throw InputError({},
-                     "--journal: a run with injected faults cannot be journaled (the fault "
-                     "injector's state is not in the journal, so it could not resume)");
-  }
-  options.profile = profile;
-  options.seed = seed;
-  options.trials = trials;
-  options.perception = experiments::parse_perception_mode(choices.perception);
-  options.transfers = experiments::parse_transfer_method(choices.path_planner);
-  options.variant = choices.variant == "none" ? "" : choices.variant;
-  options.arm_mjcf = (fs::path(MAINTBOT_SOURCE_DIR) / "robots" / "lwa4p" / "lwa4p.xml").string();
-  if (isatty(STDERR_FILENO)) {
-    options.progress = [&err](int done, int total) {
-      constexpr int kWidth = 40;
-      const int filled = kWidth * done / std::max(total, 1);
-      err << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
-          << std::string(static_cast<std::size_t>(kWidth - filled), ' ') << "] " << done << "/"
-          << total << " trials" << (done == total ? "\n" : "") << std::flush;
-    };
-  }
-  const std::vector<std::vector<fs::path>> journals =
-      journal_paths(journal_path, scenarios, trials);
-  if (!journal_path.empty()) {
-    options.journal = [&](std::size_t s, const experiments::TrialOptions& t) {
-      return journal::Journal::create(journals[s][static_cast<std::size_t>(t.index)],
-                                      {files[s], seed, trials}, scenarios[s]);
-    };
-  }
-  const experiments::CampaignResult campaign = experiments::run_campaign(scenarios, options);
-  return report_campaign(campaign, out_dir, json, out, err);
-}
-
-// `maintbot resume`: rebuilds the journaled trial, replays its completed primitives, restores the
-// cell and the executor, runs the rest and reports as `run` would have.
-int resume_command(const std::string& path, const std::string& out_dir, bool json,
-                   std::ostream& out, std::ostream& err) {
-  const auto start = std::chrono::steady_clock::now();
-  const journal::ResumePoint point = journal::Journal::read(path);
-  const model::Assembly prior = model::load_assembly(point.context.scenario);
-  const std::unique_ptr<journal::Journal> journal = journal::Journal::resume(path, point, prior);
-  spdlog::info("resuming '{}' (seed {}) after {} completed primitives{}", prior.name(),
-               point.options.seed, point.resume.done.size(),
-               point.interrupted.empty() ? "" : "; interrupted in " + point.interrupted);
-  experiments::TrialRecord record =
-      experiments::run_trial(prior, point.options, journal.get(), &point.resume);
-  experiments::CampaignOptions options;
-  options.profile = point.options.profile;
-  options.seed = point.context.campaign_seed;
-  options.trials = 1;
-  experiments::CampaignResult campaign =
-      experiments::campaign_of_trials(prior.name(), {std::move(record)}, options);
-  campaign.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return report_campaign(campaign, out_dir, json, out, err);
-}
-
 }  // namespace
+
+namespace internal {
+
+fs::path resolve_scenario(const std::string& argument) {
+  return fs::absolute(model::resolve_scenario(argument, scenario_search_dirs()));
+}
+
+}  // namespace internal
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CLI::App app{"maintbot: autonomous disassembly and assembly for maintenance with a robot arm",
@@ -391,37 +227,51 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   CLI::App* plan = app.add_subcommand("plan", "disassembly and assembly plans, sdof and timing");
   CLI::App* run = app.add_subcommand(
       "run", "disassemble and reassemble on the simulated cell, measure Table II, write a report");
-  std::string run_target;
-  int trials = 5;
-  std::uint64_t seed = 1;
-  std::string profile = "fast";
+  internal::RunRequest request;
   std::string out_dir = "out";
-  run->add_option("scenario", run_target, "a scenario folder or name, or 'all'")->required();
-  run->add_option("--trials", trials, "trials per scenario")->check(CLI::Range(1, 1000));
-  run->add_option("--seed", seed, "seed of the first trial");
-  run->add_option("--profile", profile, "paper (50 Hz, the paper's gains) or fast (1 kHz)")
+  run->add_option("scenario", request.target, "a scenario folder or name, or 'all'")->required();
+  run->add_option("--trials", request.trials, "trials per scenario")->check(CLI::Range(1, 1000));
+  run->add_option("--seed", request.seed, "seed of the first trial");
+  run->add_option("--profile", request.profile,
+                  "paper (50 Hz, the paper's gains) or fast (1 kHz)")
       ->check(CLI::IsMember({"paper", "fast"}));
   run->add_option("--out", out_dir, "folder for report.json and report.html");
   run->add_flag("--json", json, "print the report JSON on stdout");
-  RunChoices choices;
-  run->add_option("--perception", choices.perception,
+  run->add_option("--perception", request.perception,
                   "rendered (depth frames, voxel map, ICP; default) or noise_model (truth + noise)")
       ->check(CLI::IsMember({"rendered", "noise_model"}));
-  run->add_option("--path-planner", choices.path_planner,
+  run->add_option("--path-planner", request.path_planner,
                   "transfers: rrt_connect (default, planned on the voxel map), global_search (A*) "
                   "or straight (joint-space lines)")
       ->check(CLI::IsMember({"rrt_connect", "global_search", "straight"}));
-  run->add_option("--variant", choices.variant,
+  run->add_option("--variant", request.variant,
                   "none, or missing_screw (a screw gone, the part it held turned 6 deg)")
       ->check(CLI::IsMember({"none", "missing_screw"}));
-  std::string journal_path;
-  run->add_option("--faults", choices.faults,
+  run->add_option("--faults", request.faults,
                   "fault classes to inject, each in its own trials: all, none, or a list of "
                   "stuck_screw, cam_out, grasp_slip, ft_spikes, frame_drops, localization_error, "
                   "missing_part, stale_sensor (none = the fault-free baseline)");
-  run->add_option("--journal", journal_path,
+  run->add_option("--journal", request.journal_path,
                   "execution journal (SQLite): the file for one trial, else a folder with "
                   "<scenario>-<trial>.sqlite per trial");
+  run->add_option("--shard", request.shard,
+                  "run only the i-th of N disjoint slices of the trials (i from 0); 'maintbot "
+                  "merge' puts the shards' outputs together");
+  run->add_flag("--resume", request.resume,
+                "keep the trials an earlier run of this campaign (or shard) into the same --out "
+                "finished, continue its unfinished journals (with --journal), run the rest");
+  run->add_option("--progress", request.progress,
+                  "auto (a bar on a terminal, else a line per trial), bar, lines, json (a JSON "
+                  "object per trial) or none; always on stderr")
+      ->check(CLI::IsMember({"auto", "bar", "lines", "json", "none"}));
+  CLI::App* merge = app.add_subcommand(
+      "merge", "merge the outputs of a campaign's shards into one report");
+  std::vector<std::string> merge_dirs;
+  merge->add_option("shards", merge_dirs, "the shards' output folders (or report.json files)")
+      ->required();
+  merge->add_option("--out", out_dir, "folder for the merged report.json and report.html")
+      ->required();
+  merge->add_flag("--json", json, "print the merged report JSON on stdout");
   CLI::App* resume = app.add_subcommand(
       "resume", "continue a journaled run after its process was stopped, and report it");
   std::string resume_path;
@@ -467,10 +317,12 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       return print_program(assembly, task_plan, json, out, err);
     }
     if (run->parsed()) {
-      return run_campaign_command(run_target, trials, seed, profile, out_dir, journal_path, json,
-                                  choices, out, err);
+      request.out_dir = out_dir;
+      request.json = json;
+      return internal::run_command(request, out, err);
     }
-    if (resume->parsed()) return resume_command(resume_path, out_dir, json, out, err);
+    if (resume->parsed()) return internal::resume_command(resume_path, out_dir, json, out, err);
+    if (merge->parsed()) return internal::merge_command(merge_dirs, out_dir, json, out, err);
     if (plan->parsed()) {
       const model::Assembly assembly = load_scenario(file);
       const planning::TaskPlan task_plan = planning::TaskPlanner().plan(assembly);

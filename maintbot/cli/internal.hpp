@@ -1,0 +1,53 @@
+// What the subcommands of the command line share (commands.cpp parses and dispatches; each
+// subcommand that runs or reports a campaign has a file of its own).
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "maintbot/experiments/campaign_result.hpp"
+#include "maintbot/model/assembly.hpp"
+
+namespace maintbot::cli::internal {
+
+// A scenario named by its folder ("valve", looked up in ./scenarios, $MAINTBOT_SCENARIOS and the
+// source tree) or given as a path; throws InputError when there is none.
+[[nodiscard]] std::filesystem::path resolve_scenario(const std::string& argument);
+
+// Shape-checks, writes (DIR/report.json, DIR/report.html) and prints a campaign's report; the
+// exit code says whether every trial succeeded.
+[[nodiscard]] int report_campaign(const experiments::CampaignResult& campaign,
+                                  const std::string& out_dir, bool json, std::ostream& out,
+                                  std::ostream& err);
+
+// `maintbot run`.
+struct RunRequest {
+  std::string target;  // a scenario, or "all"
+  int trials = 5;
+  std::uint64_t seed = 1;
+  std::string profile = "fast";
+  std::string out_dir = "out";
+  std::string journal_path;
+  bool json = false;
+  std::string perception = "rendered";
+  std::string path_planner = "rrt_connect";
+  std::string variant = "none";
+  std::string faults;    // --faults: empty, none, all or a list of fault classes
+  std::string shard;     // --shard i/N; empty: the whole campaign
+  bool resume = false;   // --resume: keep the trials an earlier run of this campaign finished
+  std::string progress = "auto";
+};
+[[nodiscard]] int run_command(const RunRequest& request, std::ostream& out, std::ostream& err);
+
+// `maintbot resume <journal>`.
+[[nodiscard]] int resume_command(const std::string& path, const std::string& out_dir, bool json,
+                                 std::ostream& out, std::ostream& err);
+
+// `maintbot merge DIR... --out DIR`.
+[[nodiscard]] int merge_command(const std::vector<std::string>& shard_dirs,
+                                const std::string& out_dir, bool json, std::ostream& out,
+                                std::ostream& err);
+
+}  // namespace maintbot::cli::internal

@@ -1,0 +1,177 @@
+// `maintbot run` and `maintbot resume`: a campaign (or one resumed trial) on the simulated cell,
+// reported as report.json and report.html.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "maintbot/cli/commands.hpp"
+#include "maintbot/cli/internal.hpp"
+#include "maintbot/cli/progress.hpp"
+#include "maintbot/cli/trial_store.hpp"
+#include "maintbot/core/error.hpp"
+#include "maintbot/experiments/campaign.hpp"
+#include "maintbot/experiments/shard.hpp"
+#include "maintbot/journal/journal.hpp"
+#include "maintbot/model/loader.hpp"
+#include "maintbot/report/read.hpp"
+#include "maintbot/report/report.hpp"
+
+namespace maintbot::cli::internal {
+namespace {
+
+namespace fs = std::filesystem;
+
+// `--journal PATH`: a run of one trial writes its journal to PATH, unless PATH is a directory; a
+// run of several trials (or into a directory) writes PATH/<scenario>-<trial index>.sqlite. No
+// journal is overwritten: an existing one is refused before anything runs, unless the run
+// resumes (then it is continued, or read when it finished).
+std::vector<std::vector<fs::path>> journal_paths(const std::string& path,
+                                                 const std::vector<model::Assembly>& scenarios,
+                                                 int trials, bool resume) {
+  std::vector<std::vector<fs::path>> paths(scenarios.size());
+  if (path.empty()) return paths;
+  const bool single = scenarios.size() == 1 && trials == 1 && !fs::is_directory(path);
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    for (int k = 0; k < trials; ++k) {
+      const fs::path file =
+          single ? fs::path(path)
+                 : fs::path(path) / fmt::format("{}-{}.sqlite", scenarios[s].name(), k);
+      if (!resume && fs::exists(file)) {
+        throw journal::JournalError(
+            file, "exists already; resume it with 'maintbot resume' (or 'maintbot run ... "
+                  "--resume'), or remove it");
+      }
+      paths[s].push_back(file);
+    }
+  }
+  return paths;
+}
+
+// A trial's journal left by an earlier run of a resumed campaign: its record when it finished,
+// else the trial continued from where the journal stops. nullopt: run the trial anew (no
+// journal, or one killed before its run header).
+std::optional<experiments::TrialRecord> continue_journal(const fs::path& file,
+                                                         const model::Assembly& prior) {
+  if (!fs::exists(file)) return std::nullopt;
+  const journal::JournalProgress progress = journal::read_progress(file);
+  if (progress.finished) {
+    return report::trial_from_json(nlohmann::json::parse(progress.result), file.string());
+  }
+  if (!progress.started) {
+    fs::remove(file);
+    return std::nullopt;
+  }
+  const journal::ResumePoint point = journal::Journal::read(file);
+  const std::unique_ptr<journal::Journal> journal = journal::Journal::resume(file, point, prior);
+  spdlog::info("continuing the journaled trial {} after {} completed primitives", file.string(),
+               point.resume.done.size());
+  return experiments::run_trial(prior, point.options, journal.get(), &point.resume);
+}
+
+}  // namespace
+
+int run_command(const RunRequest& request, std::ostream& out, std::ostream& err) {
+  std::vector<fs::path> files;
+  if (request.target == "all") {
+    for (const char* name : {"peg_in_hole", "panel", "cooling_lubricant", "valve"}) {
+      files.push_back(resolve_scenario(name));
+    }
+  } else {
+    files.push_back(resolve_scenario(request.target));
+  }
+  std::vector<model::Assembly> scenarios;
+  for (const fs::path& file : files) scenarios.push_back(model::load_assembly(file));
+  experiments::CampaignOptions options;
+  // Faults (issue 9): the classes of --faults, each in its own trials, and the scenario's own.
+  if (!request.faults.empty()) {
+    options.fault_classes = experiments::parse_fault_classes(request.faults);
+  }
+  bool any_faults = false;
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    options.scenario_faults.push_back(experiments::load_scenario_faults(files[s], scenarios[s]));
+    any_faults = any_faults || !options.scenario_faults.back().empty();
+  }
+  for (const auto& k : options.fault_classes) any_faults = any_faults || k.has_value();
+  if (any_faults && !request.journal_path.empty()) {
+    throw InputError({},
+                     "--journal: a run with injected faults cannot be journaled (the fault "
+                     "injector's state is not in the journal, so it could not resume)");
+  }
+  options.profile = request.profile;
+  options.seed = request.seed;
+  options.trials = request.trials;
+  options.perception = experiments::parse_perception_mode(request.perception);
+  options.transfers = experiments::parse_transfer_method(request.path_planner);
+  options.variant = request.variant == "none" ? "" : request.variant;
+  options.arm_mjcf = (fs::path(MAINTBOT_SOURCE_DIR) / "robots" / "lwa4p" / "lwa4p.xml").string();
+  if (!request.shard.empty()) options.shard = experiments::parse_shard(request.shard);
+  const ProgressMode progress =
+      parse_progress_mode(request.progress, isatty(STDERR_FILENO) == 1);
+  const std::vector<std::vector<fs::path>> journals =
+      journal_paths(request.journal_path, scenarios, request.trials, request.resume);
+  const TrialStore store(request.out_dir, experiments::campaign_signature(scenarios, options),
+                         options.shard, request.resume);
+  const auto print = progress_printer(progress, err);
+  options.on_trial = [&store, print](const experiments::TrialDone& done) {
+    if (!done.reused) store.save(done.group, done.record);
+    if (print) print(done);
+  };
+  const auto scenario_of = [&](const experiments::TrialGroup& group) {
+    for (std::size_t s = 0; s < scenarios.size(); ++s) {
+      if (scenarios[s].name() == group.scenario) return s;
+    }
+    throw std::logic_error("a trial group of no scenario");
+  };
+  if (request.resume) {
+    options.completed = [&](const experiments::TrialGroup& group,
+                            const experiments::TrialOptions& t)
+        -> std::optional<experiments::TrialRecord> {
+      if (std::optional<experiments::TrialRecord> record = store.find(group, t)) return record;
+      if (request.journal_path.empty()) return std::nullopt;
+      const std::size_t s = scenario_of(group);
+      std::optional<experiments::TrialRecord> record =
+          continue_journal(journals[s][static_cast<std::size_t>(t.index)], scenarios[s]);
+      if (record) store.save(group, *record);
+      return record;
+    };
+  }
+  if (!request.journal_path.empty()) {
+    options.journal = [&](std::size_t s, const experiments::TrialOptions& t) {
+      return journal::Journal::create(journals[s][static_cast<std::size_t>(t.index)],
+                                      {files[s], request.seed, request.trials}, scenarios[s]);
+    };
+  }
+  const experiments::CampaignResult campaign = experiments::run_campaign(scenarios, options);
+  return report_campaign(campaign, request.out_dir, request.json, out, err);
+}
+
+// `maintbot resume`: rebuilds the journaled trial, replays its completed primitives, restores the
+// cell and the executor, runs the rest and reports as `run` would have.
+int resume_command(const std::string& path, const std::string& out_dir, bool json,
+                   std::ostream& out, std::ostream& err) {
+  const auto start = std::chrono::steady_clock::now();
+  const journal::ResumePoint point = journal::Journal::read(path);
+  const model::Assembly prior = model::load_assembly(point.context.scenario);
+  const std::unique_ptr<journal::Journal> journal = journal::Journal::resume(path, point, prior);
+  spdlog::info("resuming '{}' (seed {}) after {} completed primitives{}", prior.name(),
+               point.options.seed, point.resume.done.size(),
+               point.interrupted.empty() ? "" : "; interrupted in " + point.interrupted);
+  experiments::TrialRecord record =
+      experiments::run_trial(prior, point.options, journal.get(), &point.resume);
+  experiments::CampaignOptions options;
+  options.profile = point.options.profile;
+  options.seed = point.context.campaign_seed;
+  options.trials = 1;
+  experiments::CampaignResult campaign =
+      experiments::campaign_of_trials(prior.name(), {std::move(record)}, options);
+  campaign.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report_campaign(campaign, out_dir, json, out, err);
+}
+
+}  // namespace maintbot::cli::internal
