@@ -24,7 +24,7 @@ build: configure
 test: build
 	@ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) --timeout 900
 
-# The main job. Until the end-to-end run exists it validates and plans the four scenarios.
+# The main job: validate, plan and decompose the four scenarios, then the campaign in the cell (scripts/run-main).
 run: build
 	@scripts/run-main $(MAINTBOT) $(RUN_OUT) $(SCENARIOS)
 

@@ -31,6 +31,7 @@
 
 #include "maintbot/cli/commands.hpp"
 #include "maintbot/journal/journal.hpp"
+#include "maintbot/report/read.hpp"
 
 namespace maintbot::cli {
 namespace {
@@ -92,22 +93,11 @@ std::string read_file(const fs::path& path) {
 
 // report.json without what measures the process rather than the task.
 json task_report(const fs::path& dir) {
-  json report = json::parse(read_file(dir / "report.json"));
-  report.erase("wall_time_s");
+  json report = report::without_wall_times(json::parse(read_file(dir / "report.json")));
   for (auto& [name, scenario] : report["scenarios"].items()) {
-    for (json& trial : scenario["trials"]) {
-      trial.erase("wall_time_s");
-      trial.erase("planning_time_ms");
-      // The live queries' planning times (those before the kill are the killed process's).
-      trial["paths"].erase("t_plan_ms");
-      trial["paths"].erase("query_ms");
-      // Perception's compute times are the first process's (the resume does not localize).
-      trial["perception"].erase("compute_ms");
-      trial["perception"].erase("localization_ms");
-      // The safety monitor watches the live part of a run: a resumed run's does not see the
-      // killed process's cycles.
-      trial.erase("safety");
-    }
+    // The safety monitor watches the live part of a run: a resumed run's does not see the
+    // killed process's cycles.
+    for (json& trial : scenario["trials"]) trial.erase("safety");
   }
   return report;
 }
@@ -200,6 +190,50 @@ TEST(ResumeCli, RunKilledAtRandomPointsAndResumedEndsAsTheUninterruptedRun) {
     EXPECT_TRUE(resumed.world == reference.world) << "the interpreter's final world state";
   }
   if (!::testing::Test::HasFailure()) fs::remove_all(dir);  // kept for a look when it failed
+}
+
+// Issue 23: a journaled campaign (two trials, both workers busy) killed half-way through its
+// first trial and run again with --resume continues each trial from its journal, or takes the
+// record of one that finished, and reports what the uninterrupted campaign reported.
+TEST(ResumeCli, ACampaignKilledMidTrialAndRunAgainWithResumeEndsAsTheUninterruptedOne) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("maintbot_resume_campaign_test." + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "ref_journals");
+  fs::create_directories(dir / "journals");
+  const std::vector<std::string> run{"run",          "peg_in_hole", "--trials",     "2",
+                                     "--seed",       "3",           "--perception", "noise_model",
+                                     "--path-planner", "straight",  "--progress",   "lines"};
+  const auto with = [](std::vector<std::string> a, const std::vector<std::string>& more) {
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  const int ref_code = wait_for(spawn(with(run, {"--journal", dir / "ref_journals", "--out",
+                                                 dir / "ref"}),
+                                      dir / "ref.out", dir / "ref.err"));
+  ASSERT_TRUE(ref_code == kSuccess || ref_code == kTaskFailed) << read_file(dir / "ref.err");
+  const journal::JournalProgress first =
+      journal::read_progress(dir / "ref_journals" / "peg_in_hole-0.sqlite");
+  ASSERT_TRUE(first.finished);
+  const int half = first.primitives_ended;  // of its 2 × ended events: the middle of trial 0
+
+  const fs::path out = dir / "out";
+  const int killed_at =
+      kill_at(spawn(with(run, {"--journal", dir / "journals", "--out", out}), dir / "run.out",
+                    dir / "run.err"),
+              dir / "journals" / "peg_in_hole-0.sqlite", half);
+  ASSERT_GE(killed_at, half) << "the campaign finished before its kill point";
+  EXPECT_FALSE(fs::exists(out / "trials" / "peg_in_hole.none.0.json"));
+
+  const int code = wait_for(spawn(with(run, {"--journal", dir / "journals", "--out", out,
+                                             "--resume"}),
+                                  dir / "resume.out", dir / "resume.err"));
+  ASSERT_EQ(code, ref_code) << read_file(dir / "resume.err");
+  const json ref = task_report(dir / "ref");
+  const json resumed = task_report(out);
+  EXPECT_TRUE(resumed == ref) << json::diff(ref, resumed).dump().substr(0, 2000);
+  EXPECT_TRUE(journal::read_progress(dir / "journals" / "peg_in_hole-0.sqlite").finished);
+  if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 
 TEST(ResumeCli, BadJournalsExitTwoNamingTheFile) {

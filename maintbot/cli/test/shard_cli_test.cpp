@@ -5,6 +5,7 @@
 // the wall-clock measurements (report::without_wall_times).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -45,7 +46,9 @@ std::vector<std::string> with(std::vector<std::string> args,
 class ShardCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = fs::temp_directory_path() / "maintbot_shard_cli_test";
+    // One folder per process: ctest runs each test of the suite in a process of its own, two
+    // at a time.
+    root_ = fs::temp_directory_path() / ("maintbot_shard_cli_test." + std::to_string(::getpid()));
     fs::remove_all(root_);
     whole_ = test::run(with(campaign_args(root_ / "whole"), {"--progress", "json"}));
     shard_[0] = test::run(with(campaign_args(root_ / "shard-0"), {"--shard", "0/2"}));
