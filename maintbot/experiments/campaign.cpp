@@ -35,8 +35,13 @@ std::string machine_name() {
     }
   }
   if (const char* job = std::getenv("SLURM_JOB_ID")) {
+    const char* array = std::getenv("SLURM_ARRAY_JOB_ID");
+    const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
     const char* node = std::getenv("SLURMD_NODENAME");
-    name += fmt::format(", Slurm job {} on {}", job, node != nullptr ? node : "?");
+    name += array != nullptr && task != nullptr
+                ? fmt::format(", Slurm job {}_{} (id {})", array, task, job)
+                : fmt::format(", Slurm job {}", job);
+    name += fmt::format(" on {}", node != nullptr ? node : "?");
   }
   return name;
 }

@@ -124,7 +124,8 @@ TEST(SlurmCampaign, ATwoShardJobArrayMergedEqualsTheOneProcessRun) {
   // Each shard ran as its own Slurm job and says so, in its report and beside it.
   for (const char* shard : {"shard-0", "shard-1"}) {
     const json s = json::parse(read_text(root / "out" / shard / "report.json"));
-    EXPECT_THAT(s["machine"].get<std::string>(), ::testing::HasSubstr("Slurm job"));
+    EXPECT_THAT(s["machine"].get<std::string>(),
+                ::testing::HasSubstr("Slurm job " + array_job + "_" + (shard + 6) + " (id "));
     EXPECT_THAT(read_text(root / "out" / shard / "slurm-job.txt"),
                 ::testing::HasSubstr("Slurm job " + array_job + "_"));
   }
