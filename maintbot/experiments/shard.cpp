@@ -87,6 +87,10 @@ CampaignResult merge_shards(std::vector<ShardOutput> shards) {
     }
   }
   const int trials = head.trials_per_scenario;
+  if (trials < 1) {
+    throw InputError({shards.front().origin, 0, 0},
+                     fmt::format("{} trials per scenario: not a campaign", trials));
+  }
   // Every group's trials by index, from whichever shard ran them.
   std::vector<std::vector<std::optional<TrialRecord>>> found(
       first.groups.size(), std::vector<std::optional<TrialRecord>>(static_cast<std::size_t>(trials)));

@@ -235,6 +235,7 @@ experiments::CampaignResult campaign_from_json(const json& report, const std::st
   c.profile = r.string("profile");
   c.seed = r.integer<std::uint64_t>("seed");
   c.trials_per_scenario = r.integer<int>("trials_per_scenario");
+  if (c.trials_per_scenario < 1) throw r.error("trials_per_scenario", "is not at least 1");
   c.wall_time_s = r.number("wall_time_s");
   c.machine = r.string("machine");
   read_figures(r.object("figures"), c);
