@@ -1,11 +1,13 @@
 // `maintbot merge`, and the report that run, resume and merge all print and write.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
 #include "maintbot/cli/commands.hpp"
 #include "maintbot/cli/internal.hpp"
+#include "maintbot/core/error.hpp"
 #include "maintbot/experiments/metrics.hpp"
 #include "maintbot/experiments/shard.hpp"
 #include "maintbot/report/read.hpp"
@@ -65,6 +67,23 @@ int merge_command(const std::vector<std::string>& shard_dirs, const std::string&
   std::vector<experiments::ShardOutput> shards;
   for (const std::string& dir : shard_dirs) shards.push_back({dir, report::read_report(dir)});
   const experiments::CampaignResult merged = experiments::merge_shards(std::move(shards));
+  // The shards' replays go beside the merged report (a shard that recorded none has none).
+  for (const std::string& dir : shard_dirs) {
+    const std::filesystem::path replays = std::filesystem::path(dir) / "replay";
+    if (!std::filesystem::is_directory(replays)) continue;
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(out_dir) / "replay", ec);
+    for (const auto& file : std::filesystem::directory_iterator(replays)) {
+      if (file.path().extension() != ".js") continue;
+      std::filesystem::copy_file(file.path(),
+                                 std::filesystem::path(out_dir) / "replay" / file.path().filename(),
+                                 std::filesystem::copy_options::overwrite_existing, ec);
+      if (ec) {
+        throw InputError({file.path().string(), 0, 0},
+                         "cannot copy the replay beside the merged report: " + ec.message());
+      }
+    }
+  }
   return report_campaign(merged, out_dir, json, out, err);
 }
 

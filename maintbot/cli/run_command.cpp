@@ -19,6 +19,7 @@
 #include "maintbot/journal/journal.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/report/read.hpp"
+#include "maintbot/report/replay.hpp"
 #include "maintbot/report/report.hpp"
 
 namespace maintbot::cli::internal {
@@ -117,8 +118,13 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
   const TrialStore store(request.out_dir, experiments::campaign_signature(scenarios, options),
                          options.shard, request.resume);
   const auto print = progress_printer(progress, err);
-  options.on_trial = [&store, print](const experiments::TrialDone& done) {
-    if (!done.reused) store.save(done.group, done.record);
+  options.record_replays = true;
+  const fs::path out_dir = request.out_dir;
+  options.on_trial = [&store, print, out_dir](const experiments::TrialDone& done) {
+    if (!done.reused) {
+      store.save(done.group, done.record);
+      report::write_replay(out_dir, done.record, done.group);
+    }
     if (print) print(done);
   };
   const auto scenario_of = [&](const experiments::TrialGroup& group) {

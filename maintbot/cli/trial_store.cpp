@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/experiments/shard.hpp"
 #include "maintbot/report/read.hpp"
 #include "maintbot/report/report.hpp"
 
@@ -80,7 +81,7 @@ TrialStore::TrialStore(const fs::path& out_dir, const std::string& signature,
 }
 
 fs::path TrialStore::file(const experiments::TrialGroup& group, int index) const {
-  return folder_ / fmt::format("{}.{}.{}.json", group.scenario, group.fault, index);
+  return folder_ / (experiments::trial_file_stem(group, index) + ".json");
 }
 
 std::optional<experiments::TrialRecord> TrialStore::find(

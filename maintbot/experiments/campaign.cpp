@@ -152,6 +152,7 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
         t.perception = options.perception;
         t.transfers = options.transfers;
         t.variant = options.variant;
+        t.record_replay = options.record_replays;
         std::optional<TrialRecord> earlier =
             options.completed ? options.completed(groups[group], t) : std::nullopt;
         if (earlier) {
@@ -184,6 +185,7 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
           return;
         }
       }
+      records[static_cast<std::size_t>(n)].replay.reset();
     }
   };
   const int workers = std::max(1, options.workers > 0 ? options.workers

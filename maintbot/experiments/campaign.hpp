@@ -43,6 +43,10 @@ struct CampaignOptions {
   std::string arm_mjcf;
   // Run only this slice of the trials (issue 23); the default 0/1 is the whole campaign.
   Shard shard;
+  // Record every trial for its replay (issue 22). The replay reaches on_trial with its record
+  // and is dropped from the campaign's result after it (a campaign of hundreds of trials would
+  // otherwise hold gigabytes of recordings): on_trial writes it out.
+  bool record_replays = false;
   // Called after every finished trial (also one found by `completed`), from the worker threads
   // but never two at once.
   std::function<void(const TrialDone&)> on_trial;

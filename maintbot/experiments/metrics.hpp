@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,8 @@ struct SafetyRecord {
   }
 };
 
+struct TrialReplay;  // trial_replay.hpp
+
 struct TrialRecord {
   int index = 0;
   std::uint64_t seed = 0;
@@ -129,6 +132,9 @@ struct TrialRecord {
   SafetyRecord safety;
   std::int64_t ft_spikes_rejected = 0;   // samples the F/T spike filter kept out
   std::vector<std::string> not_removed;  // disassembly: components left in place, and why
+  // What the replay viewer and the video show (issue 22), when the trial was recorded; not part
+  // of report.json (report::write_replay writes it beside the report).
+  std::shared_ptr<const TrialReplay> replay;
 };
 
 struct ScenarioMetrics {

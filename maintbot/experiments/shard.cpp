@@ -54,6 +54,10 @@ std::string trial_name(const TrialGroup& group, int index) {
                                : fmt::format("{}/{}#{}", group.scenario, group.fault, index);
 }
 
+std::string trial_file_stem(const TrialGroup& group, int index) {
+  return fmt::format("{}.{}.{}", group.scenario, group.fault, index);
+}
+
 CampaignResult merge_shards(std::vector<ShardOutput> shards) {
   if (shards.empty()) throw InputError({}, "merge: no shard outputs given");
   const ShardInfo first = shard_info_of(shards.front().campaign);

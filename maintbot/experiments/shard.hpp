@@ -18,6 +18,9 @@ namespace maintbot::experiments {
 
 // "peg_in_hole#3" or "valve/grasp_slip#0": how a merge names a trial.
 [[nodiscard]] std::string trial_name(const TrialGroup& group, int index);
+// "peg_in_hole.none.3": the name of a trial's files beside its report (its record in trials/,
+// its replay in replay/).
+[[nodiscard]] std::string trial_file_stem(const TrialGroup& group, int index);
 
 // A shard's campaign and where it was read from (a folder), for the merge's error messages.
 struct ShardOutput {

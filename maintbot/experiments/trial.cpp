@@ -15,6 +15,7 @@
 #include "maintbot/experiments/profile.hpp"
 #include "maintbot/experiments/sim_executor.hpp"
 #include "maintbot/experiments/survey.hpp"
+#include "maintbot/experiments/trial_replay.hpp"
 #include "maintbot/experiments/variant.hpp"
 #include "maintbot/perception/fusion.hpp"
 #include "maintbot/planning/task_planner.hpp"
@@ -244,8 +245,22 @@ std::string contradicted_contacts(const model::Assembly& prior,
   return text;
 }
 
-TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
-                      TrialJournal* journal, const TrialResume* resume) {
+namespace {
+
+// Hands the robot's recording to the replay when the trial ends, however it ends.
+struct KeepRecording {
+  sim::SimulatedRobot& robot;
+  const sim::CellDescription& cell;
+  TrialReplay* replay;
+  ~KeepRecording() {
+    if (replay == nullptr) return;
+    replay->recording = robot.take_recording();
+    replay->recording.cell = std::make_shared<const sim::MjcfSource>(cell.mjcf);
+  }
+};
+
+TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& options,
+                           TrialJournal* journal, const TrialResume* resume, TrialReplay* replay) {
   const auto wall_start = std::chrono::steady_clock::now();
   TrialRecord record;
   record.index = options.index;
@@ -265,6 +280,8 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
   config.faults.force_torque.torque_noise_nm = 0.1 * options.ft_noise;
   config.faults.camera.pixel_noise_px = options.pixel_noise;
   sim::SimulatedRobot robot(cell, config);
+  if (replay != nullptr) robot.start_recording();
+  const KeepRecording keep_recording{robot, cell, replay};
   const robot::SerialChain chain = sim::load_arm_kinematics(options.arm_mjcf);
   ExecutionProfile profile = make_profile(options.profile);
 
@@ -421,6 +438,12 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
   // switch on now, the timed ones come through the injecting robot, which also runs the safety
   // monitor in every simulated step (with or without faults).
   const double t_exec0 = robot.time_s();
+  if (replay != nullptr) {
+    replay->t_execution_start = t_exec0;
+    if (t_exec0 > 0.0) {
+      replay->timeline.push_back({0.0, t_exec0, "survey", "survey", "", "", "path", "", "success"});
+    }
+  }
   internal::FaultSetup faults =
       internal::setup_faults(prior, plan.disassembly, options.faults, config.faults, t_exec0,
                              options.seed, record.variant);
@@ -483,7 +506,7 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
   // the world update and with the checkpoint of the cell and the executor.
   const std::size_t replayed = resume ? resume->done.size() : 0;
   std::size_t ended = 0;
-  const auto observer_for = [&](TrialStage stage) {
+  const auto journaling_observer = [&](TrialStage stage) {
     skills::ApObserver observer;
     if (journal == nullptr) return observer;
     observer.started = [&, stage](const skills::ApStart& start) {
@@ -497,6 +520,12 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
            transfers ? transfers->queries() : std::vector<PathQuery>{}});
     };
     return observer;
+  };
+  const auto observer_for = [&](TrialStage stage) {
+    skills::ApObserver observer = journaling_observer(stage);
+    if (replay == nullptr) return observer;
+    return timeline_observer(prior, robot, std::string(to_string(stage)), *replay,
+                             std::move(observer));
   };
   const skills::ApObserver dis_observer = observer_for(TrialStage::kDisassembly);
   const skills::ApObserver as_observer = observer_for(TrialStage::kAssembly);
@@ -666,6 +695,21 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (journal) journal->finished(record);
+  return record;
+}
+
+}  // namespace
+
+TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
+                      TrialJournal* journal, const TrialResume* resume) {
+  if (!options.record_replay) return run_trial_into(prior, options, journal, resume, nullptr);
+  auto replay = std::make_shared<TrialReplay>();
+  TrialRecord record = run_trial_into(prior, options, journal, resume, replay.get());
+  for (const FailureEvent& e : record.events) {
+    replay->events.push_back({replay->t_execution_start + e.t, e.component, e.cause, e.signal,
+                              e.detail, e.recovery});
+  }
+  record.replay = std::move(replay);
   return record;
 }
 

@@ -55,6 +55,9 @@ struct TrialOptions {
   // Injected faults (issue 9, experiments/faults.hpp); missing_part makes the variant
   // "missing_part" unless another variant is set. Not journaled: a faulted trial cannot resume.
   std::vector<FaultSpec> faults;
+  // Record the trial for its replay (issue 22): every body's pose at 30 Hz of simulated time and
+  // the timeline of primitives, in TrialRecord::replay.
+  bool record_replay = false;
 };
 
 // The variant a trial runs in: options.variant, or missing_part when that fault is injected.

@@ -116,7 +116,7 @@ experiments::SimExecutor::CarriedState executor_from_json(const json& j) {
 
 // Every field of TrialOptions is journaled: a resume rebuilds the trial from them. A field added
 // to the struct changes its size and stops the build here until it is added below.
-static_assert(sizeof(experiments::TrialOptions) == 248,
+static_assert(sizeof(experiments::TrialOptions) == 256,
               "TrialOptions changed: journal the new field in options_to_json/options_from_json");
 
 json options_to_json(const experiments::TrialOptions& o) {
@@ -146,7 +146,8 @@ json options_to_json(const experiments::TrialOptions& o) {
           {"position_tolerance", o.position_tolerance},
           {"angle_tolerance", o.angle_tolerance},
           {"randomize", o.randomize},
-          {"faults", faults}};
+          {"faults", faults},
+          {"record_replay", o.record_replay}};
 }
 
 experiments::TrialOptions options_from_json(const json& j) {
@@ -172,6 +173,8 @@ experiments::TrialOptions options_from_json(const json& j) {
     o.obstacles.push_back(box);
   }
   o.execute = j.at("execute").get<bool>();
+  // Journals written before replays existed did not record.
+  o.record_replay = j.value("record_replay", false);
   o.position_tolerance = j.at("position_tolerance").get<double>();
   o.angle_tolerance = j.at("angle_tolerance").get<double>();
   o.randomize = j.at("randomize").get<bool>();

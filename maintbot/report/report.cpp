@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/experiments/shard.hpp"
+#include "maintbot/report/replay.hpp"
 #include "maintbot/report/svg.hpp"
 
 namespace maintbot::report {
@@ -228,10 +230,12 @@ std::string trials_table(const ScenarioMetrics& m) {
                             e.signal, esc(e.detail), esc(e.recovery));
     }
     h += fmt::format(
-        "<tr><td>{}</td><td>{}</td><td class={}>{}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}"
+        "<tr><td><a href=\"#replay={}\" title=\"replay this trial\">{} ▶</a></td><td>{}</td>"
+        "<td class={}>{}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}"
         "</td><td>{:.1f}</td><td>{:.1f}</td><td>{}</td><td>{:.2f}</td><td>{}</td><td>{}</td>"
         "<td class=l>{}</td><td class=l>{}</td><td class=l>{}</td></tr>\n",
-        t.index, t.seed, t.success ? "ok" : "bad", t.success ? "success" : esc(t.reason), t.t_exe,
+        esc(experiments::trial_file_stem({m.name, m.fault}, t.index)), t.index, t.seed,
+        t.success ? "ok" : "bad", t.success ? "success" : esc(t.reason), t.t_exe,
         t.times.path, t.times.vsc, t.times.ftc, t.times.idle, t.ap_count, worst * 1e3,
         fmt::format("{} {}, {:.0f}, {:.2f} / {:.2f}", esc(t.perception.method), t.perception.frames,
                     t.perception.compute_ms, 1e3 * t.perception.max_position_error,
@@ -459,9 +463,10 @@ std::string to_html(const CampaignResult& c) {
        admittance_charts(c);
   h += "<h2>Image-based visual servoing from four start poses (paper Fig. 8)</h2>\n" +
        ibvs_charts(c);
-  h += "<h2>Trials</h2>\n";
+  h += "<h2>Trials</h2>\n<p class=note>A trial's number opens its 3D replay (replay/ beside this "
+       "page; drag to orbit, scroll to zoom).</p>\n<div id=\"maintbot-replay\" hidden></div>\n";
   for (const ScenarioMetrics& m : c.scenarios) h += trials_table(m);
-  return h + "</body></html>\n";
+  return h + "<script src=\"viewer.js\"></script>\n</body></html>\n";
 }
 
 void write_report(const CampaignResult& campaign, const std::filesystem::path& dir) {
@@ -475,6 +480,7 @@ void write_report(const CampaignResult& campaign, const std::filesystem::path& d
   };
   write(dir / "report.json", to_json(campaign).dump(2) + "\n");
   write(dir / "report.html", to_html(campaign));
+  write(dir / "viewer.js", std::string(viewer_script()));
 }
 
 std::string check_shape(const json& r) {

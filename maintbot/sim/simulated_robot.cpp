@@ -12,6 +12,7 @@
 #include "maintbot/core/error.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/rgbd_renderer.hpp"
+#include "maintbot/sim/replay_recorder.hpp"
 
 namespace maintbot::sim {
 namespace {
@@ -142,6 +143,7 @@ struct SimulatedRobot::Impl {
   CellLayout layout;
   ModelPtr model;
   DataPtr data;
+  std::unique_ptr<ReplayRecorder> recorder;  // replays (issue 22); null unless recording
   std::unique_ptr<robot::SerialChain> chain;
   SimConfig config;
   double dt = 1e-3;
@@ -1018,6 +1020,16 @@ void SimulatedRobot::step() {
   s.update_threads();
   s.update_retention();
   s.update_camera();
+  if (s.recorder) s.recorder->sample(s.model.get(), s.data.get());
+}
+
+void SimulatedRobot::start_recording(double rate_hz) {
+  impl_->recorder = std::make_unique<ReplayRecorder>(impl_->model.get(), rate_hz);
+  impl_->recorder->sample(impl_->model.get(), impl_->data.get());
+}
+
+Recording SimulatedRobot::take_recording() {
+  return impl_->recorder ? impl_->recorder->take() : Recording{};
 }
 
 double SimulatedRobot::contact_force_n() const noexcept {

@@ -20,10 +20,12 @@
 #include "maintbot/sim/cell.hpp"
 #include "maintbot/sim/joint_cascade.hpp"
 #include "maintbot/sim/mujoco_support.hpp"
+#include "maintbot/sim/recording.hpp"
 
 namespace maintbot::sim {
 
 class RgbdRenderer;
+class ReplayRecorder;
 
 struct ForceTorqueFaults {
   double force_noise_n = 0.0;      // standard deviation per axis
@@ -114,6 +116,10 @@ class SimulatedRobot final : public robot::RobotInterface {
   // Throws ScenarioError for a snapshot of another cell or format; the robot is then unchanged.
   [[nodiscard]] SimSnapshot snapshot() const;
   void restore(const SimSnapshot& snapshot);
+  // Replays (issue 22): from now on, every body's pose at `rate_hz` of simulated time, after each
+  // step. take_recording() hands over what was recorded (empty when not recording).
+  void start_recording(double rate_hz = 30.0);
+  [[nodiscard]] Recording take_recording();
   [[nodiscard]] const mjModel* model() const noexcept;
   [[nodiscard]] const mjData* data() const noexcept;
 
