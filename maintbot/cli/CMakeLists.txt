@@ -40,3 +40,16 @@ if(MAINTBOT_BUILD_TESTS)
                        DISCOVERY_TIMEOUT 120
                        PROPERTIES LABELS cluster RESOURCE_LOCK slurm TIMEOUT 600)
 endif()
+
+if(MAINTBOT_BUILD_TESTS)
+  # Issue 22: report.html's replay viewer in headless Chromium, judged from its pixels; alone,
+  # since Chromium starting takes both cores.
+  add_executable(maintbot_browser_test test/browser/replay_browser_test.cpp)
+  target_link_libraries(maintbot_browser_test PRIVATE maintbot::cli GTest::gtest_main GTest::gmock)
+  target_compile_definitions(maintbot_browser_test PRIVATE
+    MAINTBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  maintbot_project_options(maintbot_browser_test)
+  gtest_discover_tests(maintbot_browser_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 120
+                       PROPERTIES LABELS browser RESOURCE_LOCK chromium TIMEOUT 600)
+endif()

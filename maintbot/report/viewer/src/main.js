@@ -265,6 +265,7 @@ function open() {
   root.hidden = false;
   root.classList.toggle('solo', Boolean(params.solo || params.bare));
   root.classList.toggle('bare', Boolean(params.bare));
+  if (params.solo || params.bare) document.body.style.overflow = 'hidden';
   const show = () => {
     if (!viewer) viewer = new Viewer(root);
     viewer.show(window.MAINTBOT_REPLAYS[key], params);
