@@ -264,6 +264,12 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                   "auto (a bar on a terminal, else a line per trial), bar, lines, json (a JSON "
                   "object per trial) or none; always on stderr")
       ->check(CLI::IsMember({"auto", "bar", "lines", "json", "none"}));
+  run->add_option("--video", request.video_dir,
+                  "folder for an MP4 of each trial --video-trials chooses (720p, 30 fps)");
+  run->add_option("--video-trials", request.video_trials,
+                  "failed (default), all, or N: the first N trials of every scenario");
+  run->add_option("--video-speed", request.video_speed,
+                  "simulated seconds per second of video (default 1: real time)");
   CLI::App* merge = app.add_subcommand(
       "merge", "merge the outputs of a campaign's shards into one report");
   std::vector<std::string> merge_dirs;

@@ -38,6 +38,9 @@ struct RunRequest {
   std::string shard;     // --shard i/N; empty: the whole campaign
   bool resume = false;   // --resume: keep the trials an earlier run of this campaign finished
   std::string progress = "auto";
+  std::string video_dir;  // --video DIR: MP4s of the trials --video-trials chooses
+  std::string video_trials = "failed";
+  double video_speed = 1.0;
 };
 [[nodiscard]] int run_command(const RunRequest& request, std::ostream& out, std::ostream& err);
 

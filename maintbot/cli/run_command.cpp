@@ -13,6 +13,7 @@
 #include "maintbot/cli/internal.hpp"
 #include "maintbot/cli/progress.hpp"
 #include "maintbot/cli/trial_store.hpp"
+#include "maintbot/cli/video_output.hpp"
 #include "maintbot/core/error.hpp"
 #include "maintbot/experiments/campaign.hpp"
 #include "maintbot/experiments/shard.hpp"
@@ -111,6 +112,8 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
   options.variant = request.variant == "none" ? "" : request.variant;
   options.arm_mjcf = (fs::path(MAINTBOT_SOURCE_DIR) / "robots" / "lwa4p" / "lwa4p.xml").string();
   if (!request.shard.empty()) options.shard = experiments::parse_shard(request.shard);
+  const VideoRequest video{request.video_dir, request.video_trials, request.video_speed};
+  check_video_request(video);
   const ProgressMode progress =
       parse_progress_mode(request.progress, isatty(STDERR_FILENO) == 1);
   const std::vector<std::vector<fs::path>> journals =
@@ -120,10 +123,15 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
   const auto print = progress_printer(progress, err);
   options.record_replays = true;
   const fs::path out_dir = request.out_dir;
-  options.on_trial = [&store, print, out_dir](const experiments::TrialDone& done) {
+  options.on_trial = [&store, print, out_dir, video](const experiments::TrialDone& done) {
     if (!done.reused) {
       store.save(done.group, done.record);
       report::write_replay(out_dir, done.record, done.group);
+      if (wants_video(video, done.record)) {
+        const fs::path file = write_trial_video(video, done.group, done.record);
+        spdlog::info("video of {}: {}", experiments::trial_name(done.group, done.record.index),
+                     file.string());
+      }
     }
     if (print) print(done);
   };

@@ -1,8 +1,5 @@
 #include "maintbot/sim/rgbd_renderer.hpp"
 
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
-
 #include <numbers>
 #include <string>
 #include <vector>
@@ -25,9 +22,9 @@ Pose camera_pose_W(const mjData* d, int camera) {
 }  // namespace
 
 struct RgbdRenderer::Impl {
-  EGLDisplay display = EGL_NO_DISPLAY;
-  EGLSurface surface = EGL_NO_SURFACE;
-  EGLContext context = EGL_NO_CONTEXT;
+  explicit Impl(const robot::CameraIntrinsics& image)
+      : egl(image.width, image.height), intrinsics(image) {}
+  EglContext egl;
   robot::CameraIntrinsics intrinsics;
   mjvScene scene{};
   mjvCamera camera{};
@@ -37,58 +34,12 @@ struct RgbdRenderer::Impl {
   bool render_made = false;
   std::vector<unsigned char> rgb_flipped;
   std::vector<float> depth_flipped;
-
-  void make_current() const {
-    if (eglMakeCurrent(display, surface, surface, context) != EGL_TRUE) {
-      throw RenderError("eglMakeCurrent failed");
-    }
-  }
 };
 
-RgbdRenderer::RgbdRenderer(const mjModel* m, const robot::CameraIntrinsics& intrinsics)
-    : impl_(std::make_unique<Impl>()) {
+RgbdRenderer::RgbdRenderer(const mjModel* m, const robot::CameraIntrinsics& intrinsics) {
   install_mujoco_handlers();
+  impl_ = std::make_unique<Impl>(intrinsics);
   Impl& s = *impl_;
-  s.intrinsics = intrinsics;
-  const auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
-      eglGetProcAddress("eglGetPlatformDisplayEXT"));
-  if (get_platform_display != nullptr) {
-    s.display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-  }
-  if (s.display == EGL_NO_DISPLAY) s.display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
-  EGLint major = 0;
-  EGLint minor = 0;
-  if (s.display == EGL_NO_DISPLAY || eglInitialize(s.display, &major, &minor) != EGL_TRUE) {
-    throw RenderError("no EGL display (surfaceless Mesa platform)");
-  }
-  const EGLint config_attributes[] = {EGL_SURFACE_TYPE,
-                                      EGL_PBUFFER_BIT,
-                                      EGL_RED_SIZE,
-                                      8,
-                                      EGL_GREEN_SIZE,
-                                      8,
-                                      EGL_BLUE_SIZE,
-                                      8,
-                                      EGL_ALPHA_SIZE,
-                                      8,
-                                      EGL_DEPTH_SIZE,
-                                      24,
-                                      EGL_RENDERABLE_TYPE,
-                                      EGL_OPENGL_BIT,
-                                      EGL_NONE};
-  EGLConfig config = nullptr;
-  EGLint count = 0;
-  if (eglChooseConfig(s.display, config_attributes, &config, 1, &count) != EGL_TRUE || count < 1) {
-    throw RenderError("no EGL config with RGBA8, depth 24 and desktop OpenGL");
-  }
-  const EGLint pbuffer_attributes[] = {EGL_WIDTH, intrinsics.width, EGL_HEIGHT, intrinsics.height,
-                                       EGL_NONE};
-  s.surface = eglCreatePbufferSurface(s.display, config, pbuffer_attributes);
-  if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) throw RenderError("EGL cannot bind desktop OpenGL");
-  s.context = eglCreateContext(s.display, config, EGL_NO_CONTEXT, nullptr);
-  if (s.context == EGL_NO_CONTEXT) throw RenderError("EGL context creation failed");
-  s.make_current();
-
   mjv_defaultScene(&s.scene);
   mjv_defaultCamera(&s.camera);
   mjv_defaultOption(&s.option);
@@ -109,25 +60,18 @@ RgbdRenderer::RgbdRenderer(const mjModel* m, const robot::CameraIntrinsics& intr
 
 RgbdRenderer::~RgbdRenderer() {
   Impl& s = *impl_;
-  if (s.display != EGL_NO_DISPLAY && s.context != EGL_NO_CONTEXT) {
-    eglMakeCurrent(s.display, s.surface, s.surface, s.context);
+  try {
+    s.egl.make_current();
+  } catch (const RenderError&) {
+    return;  // the context is gone; nothing of MuJoCo's can be freed on it
   }
   if (s.render_made) mjr_freeContext(&s.render);
   if (s.scene_made) mjv_freeScene(&s.scene);
-  if (s.display != EGL_NO_DISPLAY) {
-    eglMakeCurrent(s.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    if (s.context != EGL_NO_CONTEXT) eglDestroyContext(s.display, s.context);
-    if (s.surface != EGL_NO_SURFACE) eglDestroySurface(s.display, s.surface);
-    // Not eglTerminate: the surfaceless display is one per process, shared by every renderer
-    // (a campaign's workers each have one); terminating it under another thread's renderer
-    // crashed libEGL_mesa (segfault in a refcount) and failed that thread's eglChooseConfig.
-    eglReleaseThread();
-  }
 }
 
 robot::RgbdImage RgbdRenderer::render(const mjModel* m, mjData* d, int camera) {
   Impl& s = *impl_;
-  s.make_current();
+  s.egl.make_current();
   s.camera.type = mjCAMERA_FIXED;
   s.camera.fixedcamid = camera;
   mjv_updateScene(m, d, &s.option, nullptr, &s.camera, mjCAT_ALL, &s.scene);

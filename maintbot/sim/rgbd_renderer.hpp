@@ -4,18 +4,12 @@
 #pragma once
 
 #include <memory>
-#include <stdexcept>
 
 #include "maintbot/robot/robot_interface.hpp"
+#include "maintbot/sim/egl_context.hpp"
 #include "maintbot/sim/mujoco_support.hpp"
 
 namespace maintbot::sim {
-
-// No EGL display, config or context could be created.
-class RenderError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 class RgbdRenderer {
  public:
