@@ -58,13 +58,22 @@ TEST(Report, ShapeCheckNamesWhatIsMissing) {
   EXPECT_THAT(check_shape(j), ::testing::HasSubstr("success_rate"));
 }
 
-TEST(Report, HtmlIsSelfContainedWithTableAndPlots) {
+TEST(Report, HtmlNeedsNothingButTheFilesBesideIt) {
   const std::string html = to_html(sample_campaign());
   EXPECT_THAT(html, ::testing::HasSubstr("Table II"));
   EXPECT_THAT(html, ::testing::HasSubstr("<svg"));
   EXPECT_THAT(html, ::testing::HasSubstr("544.4"));  // the paper's valve t_exe beside ours
-  EXPECT_THAT(html, ::testing::Not(::testing::HasSubstr("<script")));
-  EXPECT_THAT(html, ::testing::Not(::testing::HasSubstr("http://cdn")));
+  // One script, the viewer beside the page (issue 22); nothing from a network.
+  EXPECT_THAT(html, ::testing::HasSubstr("<script src=\"viewer.js\"></script>"));
+  std::size_t scripts = 0;
+  for (auto at = html.find("<script"); at != std::string::npos; at = html.find("<script", at + 1))
+    ++scripts;
+  EXPECT_EQ(scripts, 1u);
+  for (const char* remote : {"src=\"http", "href=\"http", "src=\"//", "url(http"}) {
+    EXPECT_THAT(html, ::testing::Not(::testing::HasSubstr(remote)));
+  }
+  // Each trial's number opens its replay.
+  EXPECT_THAT(html, ::testing::HasSubstr("href=\"#replay=valve.none.1\""));
 }
 
 TEST(Report, WritesBothFiles) {
@@ -73,6 +82,13 @@ TEST(Report, WritesBothFiles) {
   write_report(sample_campaign(), dir);
   EXPECT_TRUE(std::filesystem::exists(dir / "report.json"));
   EXPECT_TRUE(std::filesystem::exists(dir / "report.html"));
+  // The bundled viewer: three.js and the viewer's own code, in one classic script.
+  std::ifstream viewer(dir / "viewer.js");
+  const std::string js{std::istreambuf_iterator<char>(viewer), std::istreambuf_iterator<char>()};
+  EXPECT_GT(js.size(), 100'000u);
+  EXPECT_THAT(js, ::testing::HasSubstr("MAINTBOT_REPLAYS"));
+  EXPECT_THAT(js, ::testing::HasSubstr("WebGLRenderer"));
+  EXPECT_THAT(js, ::testing::Not(::testing::HasSubstr("import ")));
   std::ifstream in(dir / "report.json");
   EXPECT_EQ(check_shape(nlohmann::json::parse(in)), "");
 }
