@@ -150,7 +150,10 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
       const std::size_t s = scenario_of(group);
       std::optional<experiments::TrialRecord> record =
           continue_journal(journals[s][static_cast<std::size_t>(t.index)], scenarios[s]);
-      if (record) store.save(group, *record);
+      if (record) {
+        store.save(group, *record);
+        report::write_replay(request.out_dir, *record, group);  // from where it was continued
+      }
       return record;
     };
   }
