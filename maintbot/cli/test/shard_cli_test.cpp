@@ -25,10 +25,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using nlohmann::json;
 
-json read_json(const fs::path& file) {
-  std::ifstream in(file);
-  return json::parse(in);
-}
+json read_json(const fs::path& file) { return json::parse(test::read_text(file)); }
 
 std::vector<std::string> campaign_args(const fs::path& out) {
   return {"run",          "peg_in_hole", "--trials",      "2",        "--seed",

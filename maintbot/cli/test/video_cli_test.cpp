@@ -21,12 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using test::read_text;
 
 TEST(VideoCli, AChosenTrialGetsA720pClipWithAFrameEveryStepOfItsRecording) {
   if (std::system("command -v ffprobe > /dev/null 2>&1") != 0) {

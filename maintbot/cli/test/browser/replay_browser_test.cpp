@@ -33,12 +33,7 @@ bool on_path(const std::string& tool) {
   return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using test::read_text;
 
 // A screenshot of `url` as RGB bytes (kWidth × kHeight × 3), empty when Chromium or the PNG
 // decoder failed; what they printed goes to `log`.
