@@ -1,4 +1,3 @@
 add_executable(example_sim_tool_change sim_tool_change.cpp)
 target_link_libraries(example_sim_tool_change PRIVATE maintbot::sim)
-target_compile_definitions(example_sim_tool_change PRIVATE MAINTBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 maintbot_project_options(example_sim_tool_change)

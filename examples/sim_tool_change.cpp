@@ -8,6 +8,7 @@
 #include <numbers>
 #include <string>
 
+#include "maintbot/core/data_dir.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
@@ -63,8 +64,8 @@ Pose down_at(const Vector3& p) {
 }  // namespace
 
 int main() {
-  const auto assembly = maintbot::model::load_assembly(std::string(MAINTBOT_SOURCE_DIR) +
-                                                       "/scenarios/valve/assembly.yaml");
+  const auto assembly =
+      maintbot::model::load_assembly(maintbot::data_dir() / "scenarios" / "valve" / "assembly.yaml");
   sim::SimulatedRobot arm(sim::build_cell(assembly, sim::default_arm_mjcf_path()));
 
   // Tool change: flange face onto the screwdriver's coupling, couple, lift out of the rack.

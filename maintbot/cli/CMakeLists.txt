@@ -5,7 +5,6 @@ add_library(maintbot::cli ALIAS maintbot_cli_lib)
 target_include_directories(maintbot_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(maintbot_cli_lib PUBLIC maintbot::model maintbot::planning maintbot::skills maintbot::experiments maintbot::report maintbot::journal maintbot::video nlohmann_json::nlohmann_json
                                        PRIVATE CLI11::CLI11 fmt::fmt spdlog::spdlog)
-target_compile_definitions(maintbot_cli_lib PRIVATE MAINTBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 maintbot_project_options(maintbot_cli_lib)
 
 add_executable(maintbot main.cpp)

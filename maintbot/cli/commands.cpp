@@ -10,6 +10,7 @@
 #include <ostream>
 
 #include "maintbot/cli/internal.hpp"
+#include "maintbot/core/data_dir.hpp"
 #include "maintbot/core/error.hpp"
 #include "maintbot/core/log.hpp"
 #include "maintbot/model/loader.hpp"
@@ -23,12 +24,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Where a bare scenario name ("valve") is looked up: ./scenarios, $MAINTBOT_SCENARIOS, and the
-// source tree this binary was built from.
+// Where a bare scenario name ("valve") is looked up: ./scenarios, $MAINTBOT_SCENARIOS, and
+// maintbot's own scenarios (core/data_dir.hpp).
 std::vector<fs::path> scenario_search_dirs() {
   std::vector<fs::path> dirs{fs::current_path() / "scenarios"};
   if (const char* env = std::getenv("MAINTBOT_SCENARIOS")) dirs.emplace_back(env);
-  dirs.emplace_back(fs::path(MAINTBOT_SOURCE_DIR) / "scenarios");
+  dirs.emplace_back(data_dir() / "scenarios");
   return dirs;
 }
 

@@ -14,6 +14,7 @@
 #include "maintbot/cli/progress.hpp"
 #include "maintbot/cli/trial_store.hpp"
 #include "maintbot/cli/video_output.hpp"
+#include "maintbot/core/data_dir.hpp"
 #include "maintbot/core/error.hpp"
 #include "maintbot/experiments/campaign.hpp"
 #include "maintbot/experiments/shard.hpp"
@@ -110,7 +111,7 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
   options.perception = experiments::parse_perception_mode(request.perception);
   options.transfers = experiments::parse_transfer_method(request.path_planner);
   options.variant = request.variant == "none" ? "" : request.variant;
-  options.arm_mjcf = (fs::path(MAINTBOT_SOURCE_DIR) / "robots" / "lwa4p" / "lwa4p.xml").string();
+  options.arm_mjcf = default_arm_file().string();
   if (!request.shard.empty()) options.shard = experiments::parse_shard(request.shard);
   const VideoRequest video{request.video_dir, request.video_trials, request.video_speed};
   check_video_request(video);

@@ -6,5 +6,4 @@ maintbot_module(sim
           egl_context.cpp rgbd_renderer.cpp video_renderer.cpp fault_injection.cpp replay_recorder.cpp
   DEPS maintbot::robot maintbot::model maintbot::control mujoco::mujoco
   PRIVATE_DEPS OpenGL::EGL fmt::fmt spdlog::spdlog)
-target_compile_definitions(maintbot_sim PRIVATE MAINTBOT_REPO_DIR="${PROJECT_SOURCE_DIR}")
 maintbot_module_tests(sim)

@@ -4,11 +4,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "maintbot/core/data_dir.hpp"
 #include "maintbot/core/error.hpp"
-
-#ifndef MAINTBOT_REPO_DIR
-#error "MAINTBOT_REPO_DIR must name the repository root (set in maintbot/sim/CMakeLists.txt)"
-#endif
 
 namespace maintbot::sim {
 namespace {
@@ -90,8 +87,6 @@ robot::SerialChain load_arm_kinematics(const std::string& mjcf_path) {
   return arm_chain_from_model(m.get(), kLwa4pVelocityLimit);
 }
 
-std::string default_arm_mjcf_path() {
-  return std::string(MAINTBOT_REPO_DIR) + "/robots/lwa4p/lwa4p.xml";
-}
+std::string default_arm_mjcf_path() { return default_arm_file().string(); }
 
 }  // namespace maintbot::sim

@@ -28,7 +28,7 @@ inline constexpr const char* kWristCamera = "wrist_camera";
 // Compiles an arm MJCF file and reads its chain (2.0 rad/s velocity limit of the LWA4p).
 [[nodiscard]] robot::SerialChain load_arm_kinematics(const std::string& mjcf_path);
 
-// The LWA4p arm file of this repository.
+// The LWA4p arm file among maintbot's data (core/data_dir.hpp).
 [[nodiscard]] std::string default_arm_mjcf_path();
 
 inline constexpr double kLwa4pVelocityLimit = 2.0;  // rad/s, all joints (DESIGN.md)
