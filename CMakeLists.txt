@@ -22,6 +22,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
+include(GNUInstallDirs)
 include(cmake/MaintbotModule.cmake)
 
 if(MAINTBOT_BUILD_TESTS)
@@ -46,4 +47,40 @@ endif()
 if(MAINTBOT_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
+endif()
+
+# The installed package (issue 16): libraries, headers, the CLI, scenarios and robots under the
+# prefix; find_package(maintbot CONFIG) gives the exported targets maintbot::core ...
+# maintbot::journal. examples/consumer is a project outside this build that uses them.
+include(CMakePackageConfigHelpers)
+set(MAINTBOT_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/maintbot)
+install(DIRECTORY maintbot/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/maintbot
+        FILES_MATCHING PATTERN "*.hpp"
+        PATTERN "test" EXCLUDE PATTERN "viewer" EXCLUDE PATTERN "cli" EXCLUDE
+        PATTERN "video" EXCLUDE)
+install(DIRECTORY scenarios robots DESTINATION ${MAINTBOT_DATA_INSTALL_DIR})
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(EXPORT maintbotTargets NAMESPACE maintbot::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/maintbot)
+configure_package_config_file(cmake/maintbotConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/maintbotConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/maintbot
+  PATH_VARS MAINTBOT_DATA_INSTALL_DIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/maintbotConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/maintbotConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/maintbotConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/maintbot)
+
+if(MAINTBOT_BUILD_TESTS)
+  # The installed package as a user gets it: installed into a fresh prefix, the consumer project
+  # configured against it with find_package, built and run (cmake/TestConsumer.cmake).
+  add_test(NAME PackageConsumer.InstalledPackageBuildsAndRunsTheConsumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                   -DCONSUMER_DIR=${PROJECT_SOURCE_DIR}/examples/consumer
+                   -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test
+                   -P ${PROJECT_SOURCE_DIR}/cmake/TestConsumer.cmake)
+  set_tests_properties(PackageConsumer.InstalledPackageBuildsAndRunsTheConsumer PROPERTIES
+    LABELS package TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "roughPos on the consumer's robot: success")
 endif()

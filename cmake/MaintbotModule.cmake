@@ -11,17 +11,23 @@ function(maintbot_project_options target)
   endif()
 endfunction()
 
-# maintbot_module(<name> SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
+# maintbot_module(<name> SOURCES ... [DEPS ...] [PRIVATE_DEPS ...] [NO_EXPORT])
 # Creates maintbot_<name> with the alias maintbot::<name>; the repository root is the include root
-# ("maintbot/<module>/<file>.hpp").
+# ("maintbot/<module>/<file>.hpp"). Unless NO_EXPORT, `cmake --install` puts the library in the
+# package's export set, where find_package(maintbot CONFIG) gives it as maintbot::<name>.
 function(maintbot_module name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "NO_EXPORT" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   set(target maintbot_${name})
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(maintbot::${name} ALIAS ${target})
-  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
   maintbot_project_options(${target})
+  if(NOT ARG_NO_EXPORT)
+    install(TARGETS ${target} EXPORT maintbotTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  endif()
 endfunction()
 
 # maintbot_module_tests(<name> [DEPS ...]): one test binary per module from test/*_test.cpp.

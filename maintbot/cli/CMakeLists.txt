@@ -10,6 +10,7 @@ maintbot_project_options(maintbot_cli_lib)
 add_executable(maintbot main.cpp)
 target_link_libraries(maintbot PRIVATE maintbot::cli)
 maintbot_project_options(maintbot)
+install(TARGETS maintbot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(MAINTBOT_BUILD_TESTS)
   # End-to-end checks of the command line contract (exit codes, stdout/stderr separation).

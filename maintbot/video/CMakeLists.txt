@@ -4,5 +4,6 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavuti
 maintbot_module(video
   SOURCES mp4_writer.cpp
   DEPS maintbot::sim
-  PRIVATE_DEPS PkgConfig::LIBAV)
+  PRIVATE_DEPS PkgConfig::LIBAV
+  NO_EXPORT)
 maintbot_module_tests(video)
