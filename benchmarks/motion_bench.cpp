@@ -6,6 +6,7 @@
 #include "maintbot/model/loader.hpp"
 #include "maintbot/motion/path_planner.hpp"
 #include "maintbot/perception/shape_surface.hpp"
+#include "maintbot/robot/inverse_kinematics.hpp"
 
 namespace {
 
@@ -44,14 +45,10 @@ robot::VectorX tool_ik(const robot::SerialChain& kin, const Pose& X_LT, const Ve
   X_WT.linear() = Eigen::AngleAxisd(yaw, Vector3::UnitZ()).toRotationMatrix() * X_WT.linear();
   X_WT.translation() = p;
   q[0] = yaw;
-  robot::Matrix6X J(6, 6);
-  for (int it = 0; it < 500; ++it) {
-    const Vector6 e = pose_error(kin.forward(q, X_LT), X_WT);
-    kin.jacobian(q, X_LT, J);
-    q += J.transpose() * (J * J.transpose() + 1e-4 * Matrix6::Identity()).ldlt().solve(e);
-    q = q.cwiseMax(kin.limits().lower).cwiseMin(kin.limits().upper);
-  }
-  return q;
+  return robot::solve_ik(
+             kin, X_LT, q, [&](const Pose& X) { return pose_error(X, X_WT); },
+             [](const Vector6&) { return false; }, {.max_iterations = 500})
+      .q;
 }
 
 // The valve cell's surfaces (table, assembly, the tools in the rack, and a 10 x 10 x 32 cm box

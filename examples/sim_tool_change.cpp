@@ -10,6 +10,7 @@
 
 #include "maintbot/core/data_dir.hpp"
 #include "maintbot/model/loader.hpp"
+#include "maintbot/robot/inverse_kinematics.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
 #include "maintbot/sim/simulated_robot.hpp"
@@ -24,15 +25,11 @@ namespace sim = maintbot::sim;
 robot::VectorX solve_ik(const robot::Kinematics& kin, const Pose& X_LT, const Pose& X_WG,
                         robot::VectorX q) {
   q[0] = std::atan2(X_WG.translation().y(), X_WG.translation().x());
-  robot::Matrix6X J(6, kin.dof());
-  for (int it = 0; it < 200; ++it) {
-    const maintbot::Vector6 e = maintbot::pose_error(kin.forward(q, X_LT), X_WG);
-    if (e.norm() < 1e-10) break;
-    kin.jacobian(q, X_LT, J);
-    q += J.transpose() * (J * J.transpose() + 1e-6 * maintbot::Matrix6::Identity()).ldlt().solve(e);
-    q = q.cwiseMax(kin.limits().lower).cwiseMin(kin.limits().upper);
-  }
-  return q;
+  return robot::solve_ik(
+             kin, X_LT, q, [&](const Pose& X) { return maintbot::pose_error(X, X_WG); },
+             [](const maintbot::Vector6& e) { return e.norm() < 1e-10; },
+             {.max_iterations = 200, .damping_squared = 1e-6})
+      .q;
 }
 
 void move_tcp(sim::SimulatedRobot& arm, const Pose& X_WG, double seconds) {

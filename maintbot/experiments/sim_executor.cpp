@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "maintbot/control/admittance_controller.hpp"
+#include "maintbot/robot/inverse_kinematics.hpp"
 
 namespace maintbot::experiments {
 namespace {
@@ -270,22 +271,15 @@ std::optional<robot::VectorX> SimExecutor::solve_ik(const Pose& X_WG) const {
 
 std::optional<robot::VectorX> SimExecutor::solve_ik_from(const Pose& X_WG,
                                                          robot::VectorX q) const {
-  const robot::Kinematics& kin = robot_.kinematics();
-  const Pose X_LT = tcp_on_last_link();
-  const robot::JointLimits& limits = kin.limits();
-  robot::Matrix6X J(6, kin.dof());
   // A transfer target needs no more than a millimetre: the Cartesian legs finish the approach.
-  for (int iteration = 0; iteration < 300; ++iteration) {
-    const Vector6 e = pose_error(kin.forward(q, X_LT), X_WG);
-    if (e.head<3>().norm() < 1e-3 && e.tail<3>().norm() < 1e-2) return q;
-    kin.jacobian(q, X_LT, J);
-    const Matrix6 JJt = J * J.transpose() + 1e-4 * Matrix6::Identity();
-    robot::VectorX dq = J.transpose() * JJt.ldlt().solve(e);
-    const double step = dq.cwiseAbs().maxCoeff();
-    if (step > 0.3) dq *= 0.3 / step;
-    q = (q + dq).cwiseMax(limits.lower).cwiseMin(limits.upper);
-  }
-  return std::nullopt;
+  constexpr robot::PoseTolerance kTransferTarget{1e-3, 1e-2};
+  robot::IkStep step;
+  step.max_iterations = 300;
+  step.max_step_rad = 0.3;
+  robot::IkResult ik = robot::solve_pose_ik(robot_.kinematics(), tcp_on_last_link(), X_WG,
+                                            std::move(q), kTransferTarget, step);
+  if (!ik.converged) return std::nullopt;
+  return std::move(ik.q);
 }
 
 double SimExecutor::choose_tool_symmetry(const Pose& X_WG) const {

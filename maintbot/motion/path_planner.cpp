@@ -15,6 +15,7 @@
 #include <queue>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/robot/inverse_kinematics.hpp"
 
 namespace maintbot::motion {
 
@@ -50,6 +51,10 @@ struct PathPlanner::Grid {
 };
 
 namespace {
+
+// Each waypoint of a tool-centre path starts from the one before, a few millimetres away: a few
+// steps reach it.
+constexpr robot::IkStep kPathStep{.max_iterations = 20};
 
 using Clock = std::chrono::steady_clock;
 
@@ -345,7 +350,6 @@ PathResult PathPlanner::plan_global(const robot::VectorX& q_start,
   const Eigen::Quaterniond r1(X_goal.linear());
   std::vector<robot::VectorX> joints{q_start};
   robot::VectorX q = q_start;
-  robot::Matrix6X J(6, chain.dof());
   double travelled = 0.0;
   for (std::size_t k = 1; k < cells.size(); ++k) {
     const Vector3 a = cells[k - 1];
@@ -358,14 +362,11 @@ PathResult PathPlanner::plan_global(const robot::VectorX& q_start,
       target.translation() = a + u * (b - a);
       const double w = total > 0.0 ? (travelled + u * len) / total : 1.0;
       target.linear() = r0.slerp(w, r1).toRotationMatrix();
-      for (int it = 0; it < 20; ++it) {
-        const Vector6 err = pose_error(chain.forward(q, options_.X_LT), target);
-        if (err.norm() < 1e-6) break;
-        chain.jacobian(q, options_.X_LT, J);
-        const Matrix6 JJt = J * J.transpose() + 1e-4 * Matrix6::Identity();
-        q += J.transpose() * JJt.ldlt().solve(err);
-        q = q.cwiseMax(chain.limits().lower).cwiseMin(chain.limits().upper);
-      }
+      q = robot::solve_ik(
+              chain, options_.X_LT, std::move(q),
+              [&target](const Pose& X_WT) { return pose_error(X_WT, target); },
+              [](const Vector6& error) { return error.norm() < 1e-6; }, kPathStep)
+              .q;
       joints.push_back(q);
     }
     travelled += len;

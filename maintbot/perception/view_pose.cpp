@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "maintbot/robot/inverse_kinematics.hpp"
+
 namespace maintbot::perception {
 
 Pose look_at(const Vector3& eye, const Vector3& target) {
@@ -23,20 +25,21 @@ std::optional<robot::VectorX> camera_ik(const robot::Kinematics& kinematics, con
                                         double position_tolerance, double axis_tolerance,
                                         double max_step_rad) {
   const Vector3 z_goal = X_WC.linear().col(2);
-  robot::Matrix6X J(6, kinematics.dof());
-  for (int it = 0; it < 500; ++it) {
-    const Pose X = kinematics.forward(q, X_LC);
+  // The camera's position and optical axis; the roll about the axis is free.
+  const auto error = [&](const Pose& X) {
     Vector6 e;
     e.head<3>() = X_WC.translation() - X.translation();
     e.tail<3>() = X.linear().col(2).cross(z_goal);
-    if (e.norm() < 1e-9) return q;
-    kinematics.jacobian(q, X_LC, J);
-    const Matrix6 JJt = J * J.transpose() + 1e-4 * Matrix6::Identity();
-    robot::VectorX dq = J.transpose() * JJt.ldlt().solve(e);
-    const double step = dq.cwiseAbs().maxCoeff();
-    if (step > max_step_rad) dq *= max_step_rad / step;
-    q = (q + dq).cwiseMax(kinematics.limits().lower).cwiseMin(kinematics.limits().upper);
-  }
+    return e;
+  };
+  robot::IkStep step;
+  step.max_iterations = 500;
+  step.max_step_rad = max_step_rad;
+  robot::IkResult ik = robot::solve_ik(
+      kinematics, X_LC, std::move(q), error, [](const Vector6& e) { return e.norm() < 1e-9; },
+      step);
+  if (ik.converged) return std::move(ik.q);
+  q = std::move(ik.q);
   const Pose X = kinematics.forward(q, X_LC);
   if ((X.translation() - X_WC.translation()).norm() < position_tolerance &&
       X.linear().col(2).dot(z_goal) > std::cos(axis_tolerance)) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "maintbot/model/loader.hpp"
+#include "maintbot/robot/inverse_kinematics.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 
 namespace maintbot::experiments {
@@ -29,14 +30,10 @@ robot::VectorX flange_down_at(const robot::Kinematics& kin, const Vector3& p) {
   X_WG.linear() = Eigen::AngleAxisd(yaw, Vector3::UnitZ()).toRotationMatrix() * X_WG.linear();
   X_WG.translation() = p;
   q[0] = yaw;
-  robot::Matrix6X J(6, kin.dof());
-  for (int it = 0; it < 500; ++it) {
-    const Vector6 e = pose_error(kin.forward(q, X_LF), X_WG);
-    if (e.norm() < 1e-10) break;
-    kin.jacobian(q, X_LF, J);
-    q += J.transpose() * (J * J.transpose() + 1e-4 * Matrix6::Identity()).ldlt().solve(e);
-    q = q.cwiseMax(kin.limits().lower).cwiseMin(kin.limits().upper);
-  }
+  q = robot::solve_ik(
+          kin, X_LF, q, [&](const Pose& X) { return pose_error(X, X_WG); },
+          [](const Vector6& e) { return e.norm() < 1e-10; }, {.max_iterations = 500})
+          .q;
   EXPECT_LT(pose_error(kin.forward(q, X_LF), X_WG).norm(), 1e-6) << p.transpose();
   return q;
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "maintbot/perception/test/perception_test_support.hpp"
+#include "maintbot/robot/inverse_kinematics.hpp"
 
 namespace maintbot::motion {
 namespace {
@@ -20,14 +21,10 @@ robot::VectorX tool_ik(const robot::Kinematics& kin, const Pose& X_LT, const Vec
   X_WT.linear() = Eigen::AngleAxisd(yaw, Vector3::UnitZ()).toRotationMatrix() * X_WT.linear();
   X_WT.translation() = p;
   q[0] = yaw;
-  robot::Matrix6X J(6, kin.dof());
-  for (int it = 0; it < 500; ++it) {
-    const Vector6 e = pose_error(kin.forward(q, X_LT), X_WT);
-    if (e.norm() < 1e-10) break;
-    kin.jacobian(q, X_LT, J);
-    q += J.transpose() * (J * J.transpose() + 1e-4 * Matrix6::Identity()).ldlt().solve(e);
-    q = q.cwiseMax(kin.limits().lower).cwiseMin(kin.limits().upper);
-  }
+  q = robot::solve_ik(
+          kin, X_LT, q, [&](const Pose& X) { return pose_error(X, X_WT); },
+          [](const Vector6& e) { return e.norm() < 1e-10; }, {.max_iterations = 500})
+          .q;
   EXPECT_LT(pose_error(kin.forward(q, X_LT), X_WT).norm(), 1e-6)
       << "IK to " << p.transpose() << " ended at q = " << q.transpose();
   return q;
