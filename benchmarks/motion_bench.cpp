@@ -6,7 +6,7 @@
 #include "maintbot/model/loader.hpp"
 #include "maintbot/motion/path_planner.hpp"
 #include "maintbot/perception/shape_surface.hpp"
-#include "maintbot/robot/inverse_kinematics.hpp"
+#include "maintbot/robot/test/facing_ik.hpp"
 
 namespace {
 
@@ -39,16 +39,7 @@ robot::SerialChain lwa4p() {
 }
 
 robot::VectorX tool_ik(const robot::SerialChain& kin, const Pose& X_LT, const Vector3& p) {
-  robot::VectorX q = (robot::VectorX(6) << 0.0, -0.437, -0.993, 0.0, -1.712, 0.0).finished();
-  const double yaw = std::atan2(p.y(), p.x());
-  Pose X_WT = kin.forward(q, X_LT);
-  X_WT.linear() = Eigen::AngleAxisd(yaw, Vector3::UnitZ()).toRotationMatrix() * X_WT.linear();
-  X_WT.translation() = p;
-  q[0] = yaw;
-  return robot::solve_ik(
-             kin, X_LT, q, [&](const Pose& X) { return pose_error(X, X_WT); },
-             [](const Vector6&) { return false; }, {.max_iterations = 500})
-      .q;
+  return robot::test::facing_ik(kin, X_LT, p).q;
 }
 
 // The valve cell's surfaces (table, assembly, the tools in the rack, and a 10 x 10 x 32 cm box

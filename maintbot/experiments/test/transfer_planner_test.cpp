@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "maintbot/model/loader.hpp"
-#include "maintbot/robot/inverse_kinematics.hpp"
+#include "maintbot/robot/test/facing_ik.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 
 namespace maintbot::experiments {
@@ -17,25 +17,12 @@ model::Assembly scenario(const std::string& name) {
                               "/assembly.yaml");
 }
 
-const robot::VectorX kHome =
-    (robot::VectorX(6) << 0.0, -0.437, -0.993, 0.0, -1.712, 0.0).finished();
-
-// Damped least-squares IK of the flange to p, pointing down as at home with the arm's yaw towards
-// p, from the home posture turned that way.
+// The flange pointing down as at home, the arm's yaw towards p.
 robot::VectorX flange_down_at(const robot::Kinematics& kin, const Vector3& p) {
   const Pose X_LF = kin.frame_on_last_link(robot::ArmFrame::kFlange);
-  robot::VectorX q = kHome;
-  const double yaw = std::atan2(p.y(), p.x());
-  Pose X_WG = kin.forward(q, X_LF);
-  X_WG.linear() = Eigen::AngleAxisd(yaw, Vector3::UnitZ()).toRotationMatrix() * X_WG.linear();
-  X_WG.translation() = p;
-  q[0] = yaw;
-  q = robot::solve_ik(
-          kin, X_LF, q, [&](const Pose& X) { return pose_error(X, X_WG); },
-          [](const Vector6& e) { return e.norm() < 1e-10; }, {.max_iterations = 500})
-          .q;
-  EXPECT_LT(pose_error(kin.forward(q, X_LF), X_WG).norm(), 1e-6) << p.transpose();
-  return q;
+  const robot::test::FacingIk ik = robot::test::facing_ik(kin, X_LF, p);
+  EXPECT_LT(pose_error(kin.forward(ik.q, X_LF), ik.X_WG).norm(), 1e-6) << p.transpose();
+  return ik.q;
 }
 
 // Valve cell: the map holds every component's box at its prior pose (a perfect survey; the
@@ -56,7 +43,7 @@ TEST(TransferMap, RemovedPartFreesItsSpaceAndAStoredOneBlocksItsPlace) {
   const Vector3 p_above_storage = X_WS.translation() + Vector3(0, 0, 0.035);
   const robot::VectorX q_valve = flange_down_at(chain, p_above_valve);
   const robot::VectorX q_storage = flange_down_at(chain, p_above_storage);
-  const robot::VectorX& q_home = kHome;
+  const robot::VectorX& q_home = robot::test::kLwa4pHome;
 
   skills::WorldState world = skills::WorldState::nominal(a, Pose::Identity());
   EXPECT_EQ(planner.sync_world(a, world), 0u);  // the world the map shows

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "maintbot/perception/test/perception_test_support.hpp"
-#include "maintbot/robot/inverse_kinematics.hpp"
+#include "maintbot/robot/test/facing_ik.hpp"
 
 namespace maintbot::motion {
 namespace {
@@ -15,19 +15,10 @@ namespace pt = perception::test;
 // Damped least-squares IK of the tool centre to p, pointing down as at home with the arm's yaw
 // towards p (the wrist roll of the home posture kept), from the home posture turned that way.
 robot::VectorX tool_ik(const robot::Kinematics& kin, const Pose& X_LT, const Vector3& p) {
-  robot::VectorX q = (robot::VectorX(6) << 0.0, -0.437, -0.993, 0.0, -1.712, 0.0).finished();
-  const double yaw = std::atan2(p.y(), p.x());
-  Pose X_WT = kin.forward(q, X_LT);
-  X_WT.linear() = Eigen::AngleAxisd(yaw, Vector3::UnitZ()).toRotationMatrix() * X_WT.linear();
-  X_WT.translation() = p;
-  q[0] = yaw;
-  q = robot::solve_ik(
-          kin, X_LT, q, [&](const Pose& X) { return pose_error(X, X_WT); },
-          [](const Vector6& e) { return e.norm() < 1e-10; }, {.max_iterations = 500})
-          .q;
-  EXPECT_LT(pose_error(kin.forward(q, X_LT), X_WT).norm(), 1e-6)
-      << "IK to " << p.transpose() << " ended at q = " << q.transpose();
-  return q;
+  const robot::test::FacingIk ik = robot::test::facing_ik(kin, X_LT, p);
+  EXPECT_LT(pose_error(kin.forward(ik.q, X_LT), ik.X_WG).norm(), 1e-6)
+      << "IK to " << p.transpose() << " ended at q = " << ik.q.transpose();
+  return ik.q;
 }
 
 struct Cell {
