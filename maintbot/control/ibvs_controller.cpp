@@ -11,10 +11,6 @@ namespace {
 constexpr std::string_view kComponent = "control.ibvs";
 }  // namespace
 
-Eigen::Vector2d normalize_pixel(const CameraIntrinsics& K, const Eigen::Vector2d& uv) noexcept {
-  return {(uv.x() - K.cx) / K.fx, (uv.y() - K.cy) / K.fy};
-}
-
 Eigen::Matrix<double, 2, 6> point_interaction_matrix(const Eigen::Vector2d& s,
                                                      double depth) noexcept {
   const double x = s.x();

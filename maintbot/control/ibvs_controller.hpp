@@ -37,17 +37,8 @@ struct FeatureSet {
   }
 };
 
-// Pinhole intrinsics in pixels.
-struct CameraIntrinsics {
-  double fx = 600.0;
-  double fy = 600.0;
-  double cx = 320.0;
-  double cy = 240.0;
-};
-
-// Normalized coordinates of a pixel (u, v): x = (u − cx)/fx, y = (v − cy)/fy.
-[[nodiscard]] Eigen::Vector2d normalize_pixel(const CameraIntrinsics& K,
-                                              const Eigen::Vector2d& uv) noexcept;
+// Features are in normalized image coordinates: core's camera model (core/camera.hpp)
+// normalizes pixels.
 
 // Interaction matrix L of a point with normalized coordinates s and depth Z: ṡ = L · V_C for the
 // camera twist V_C = [v; ω] expressed in C, the point fixed in the world (Chaumette & Hutchinson,

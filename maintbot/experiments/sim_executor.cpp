@@ -689,7 +689,7 @@ Signal SimExecutor::run_move(const SkillPrimitive& ap, const control::HybridMove
                                          : -1;
           if (c != servo_[k].component || p.marker != servo_[k].marker) continue;
           control::PointFeature f;
-          f.s = Eigen::Vector2d((p.uv.x() - K.cx) / K.fx, (p.uv.y() - K.cy) / K.fy);
+          f.s = normalize(K, p.uv);
           f.depth = p.depth_m;
           in.features.push_back(f);
           const control::PointFeature& d = servo_[k].desired;

@@ -214,9 +214,10 @@ void Assembly::validate() const {
     }
   }
 
-  const CameraIntrinsics& cam = data_.camera;
-  if (cam.width <= 0 || cam.height <= 0 || !(cam.fx > 0.0) || !(cam.fy > 0.0) ||
-      !(cam.rate_hz > 0.0) || !all_finite({cam.cx, cam.cy, cam.fx, cam.fy, cam.rate_hz})) {
+  const CameraIntrinsics& cam = data_.camera.intrinsics;
+  const double rate = data_.camera.rate_hz;
+  if (cam.width <= 0 || cam.height <= 0 || !(cam.fx > 0.0) || !(cam.fy > 0.0) || !(rate > 0.0) ||
+      !all_finite({cam.cx, cam.cy, cam.fx, cam.fy, rate})) {
     throw InputError(file, "camera: width, height, fx, fy and rate_hz must be positive");
   }
   const Uncertainty& u = data_.uncertainty;

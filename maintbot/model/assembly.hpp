@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "maintbot/core/camera.hpp"
 #include "maintbot/core/error.hpp"
 #include "maintbot/core/pose.hpp"
 
@@ -107,14 +108,10 @@ struct Tool {
   SourceLocation where;
 };
 
-// Pinhole intrinsics of the eye-in-hand camera.
-struct CameraIntrinsics {
-  int width = 320;
-  int height = 240;
-  double fx = 300.0;
-  double fy = 300.0;
-  double cx = 160.0;
-  double cy = 120.0;
+// The eye-in-hand camera a scenario describes: core's intrinsics (a 320x240 image with 300 px
+// focal length unless the file says otherwise) and its frame rate.
+struct Camera {
+  CameraIntrinsics intrinsics{300.0, 300.0, 160.0, 120.0, 320, 240};
   double rate_hz = 20.0;  // vision rate of the paper's section VI-B
 };
 
@@ -133,7 +130,7 @@ struct AssemblyData {
   std::vector<Component> components;
   std::vector<Contact> contacts;
   std::vector<Tool> tools;
-  CameraIntrinsics camera;
+  Camera camera;
   Uncertainty uncertainty;
   std::string source_file;  // empty for assemblies built in code
 };
@@ -150,7 +147,7 @@ class Assembly {
   [[nodiscard]] const std::vector<Component>& components() const { return data_.components; }
   [[nodiscard]] const std::vector<Contact>& contacts() const { return data_.contacts; }
   [[nodiscard]] const std::vector<Tool>& tools() const { return data_.tools; }
-  [[nodiscard]] const CameraIntrinsics& camera() const { return data_.camera; }
+  [[nodiscard]] const Camera& camera() const { return data_.camera; }
   [[nodiscard]] const Uncertainty& uncertainty() const { return data_.uncertainty; }
   [[nodiscard]] const std::string& source_file() const { return data_.source_file; }
   [[nodiscard]] const AssemblyData& data() const { return data_; }

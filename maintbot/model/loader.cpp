@@ -381,14 +381,14 @@ AssemblyData read_document(const Reader& r, const YAML::Node& root) {
   if (root["assembly_pose"]) data.X_WA = r.pose(root["assembly_pose"], "assembly_pose");
   if (const YAML::Node cam = root["camera"]) {
     r.check_keys(cam, {"width", "height", "fx", "fy", "cx", "cy", "rate_hz"}, "camera");
-    CameraIntrinsics& c = data.camera;
+    CameraIntrinsics& c = data.camera.intrinsics;
     if (cam["width"]) c.width = r.positive_int(cam["width"], "camera.width");
     if (cam["height"]) c.height = r.positive_int(cam["height"], "camera.height");
     if (cam["fx"]) c.fx = r.positive(cam["fx"], "camera.fx");
     if (cam["fy"]) c.fy = r.positive(cam["fy"], "camera.fy");
     if (cam["cx"]) c.cx = r.finite_number(cam["cx"], "camera.cx");
     if (cam["cy"]) c.cy = r.finite_number(cam["cy"], "camera.cy");
-    if (cam["rate_hz"]) c.rate_hz = r.positive(cam["rate_hz"], "camera.rate_hz");
+    if (cam["rate_hz"]) data.camera.rate_hz = r.positive(cam["rate_hz"], "camera.rate_hz");
   }
   if (const YAML::Node u = root["uncertainty"]) {
     r.check_keys(u, {"position_m", "rotation_deg"}, "uncertainty");

@@ -50,10 +50,10 @@ std::string summarize(const Assembly& assembly) {
     out += fmt::format("    {:<14} {:<11} rack at ({:.3f}, {:.3f}, {:.3f})  {}\n", t.name,
                        to_string(t.kind), pr.x(), pr.y(), pr.z(), extra);
   }
-  const CameraIntrinsics& cam = assembly.camera();
+  const CameraIntrinsics& cam = assembly.camera().intrinsics;
   out += fmt::format("  camera {}x{} px, f = ({:.0f}, {:.0f}) px, {:.0f} Hz; uncertainty ±{:.1f} mm, "
                      "±{:.1f}°\n",
-                     cam.width, cam.height, cam.fx, cam.fy, cam.rate_hz,
+                     cam.width, cam.height, cam.fx, cam.fy, assembly.camera().rate_hz,
                      assembly.uncertainty().position * 1e3,
                      rad_to_deg(assembly.uncertainty().rotation));
   return out;

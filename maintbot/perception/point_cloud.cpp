@@ -10,16 +10,17 @@ namespace {
 // coordinates (the renderer's convention: cx = width / 2 is the optical axis, between two
 // pixels); its ray goes through its centre. Taking u itself put every point half a pixel off
 // (0.7 mm at 0.3 m), the same way in every view.
-Vector3 back_project(const robot::CameraIntrinsics& K, double u, double v, double z) {
-  return {z * (u + 0.5 - K.cx) / K.fx, z * (v + 0.5 - K.cy) / K.fy, z};
+Vector3 back_project_pixel(const robot::CameraIntrinsics& K, double u, double v, double z) {
+  return back_project(K, Eigen::Vector2d(u + 0.5, v + 0.5), z);
 }
 
 }  // namespace
 
 bool project(const robot::CameraIntrinsics& K, const Vector3& p_C, int& u, int& v) {
   if (p_C.z() <= 1e-6) return false;
-  u = static_cast<int>(std::floor(K.fx * p_C.x() / p_C.z() + K.cx));
-  v = static_cast<int>(std::floor(K.fy * p_C.y() / p_C.z() + K.cy));
+  const Eigen::Vector2d uv = maintbot::project(K, p_C);
+  u = static_cast<int>(std::floor(uv.x()));
+  v = static_cast<int>(std::floor(uv.y()));
   return u >= 0 && v >= 0 && u < K.width && v < K.height;
 }
 
@@ -43,7 +44,7 @@ PointCloud depth_to_cloud(const robot::RgbdImage& image, const DepthToCloudOptio
     for (int u = 0; u < K.width; u += stride) {
       const double z = depth(u, v);
       if (!valid(z)) continue;
-      const Vector3 p_C = back_project(K, u, v, z);
+      const Vector3 p_C = back_project_pixel(K, u, v, z);
       Vector3 n_W = Vector3::Zero();
       const double zr = depth(u + b, v);
       const double zl = depth(u - b, v);
@@ -52,8 +53,8 @@ PointCloud depth_to_cloud(const robot::RgbdImage& image, const DepthToCloudOptio
       const double jump = options.normal_max_jump;
       if (valid(zr) && valid(zl) && valid(zd) && valid(zu) && std::abs(zr - z) < jump &&
           std::abs(zl - z) < jump && std::abs(zd - z) < jump && std::abs(zu - z) < jump) {
-        const Vector3 du = back_project(K, u + b, v, zr) - back_project(K, u - b, v, zl);
-        const Vector3 dv = back_project(K, u, v + b, zd) - back_project(K, u, v - b, zu);
+        const Vector3 du = back_project_pixel(K, u + b, v, zr) - back_project_pixel(K, u - b, v, zl);
+        const Vector3 dv = back_project_pixel(K, u, v + b, zd) - back_project_pixel(K, u, v - b, zu);
         Vector3 n_C = du.cross(dv);
         if (n_C.norm() > 1e-12) {
           n_C.normalize();

@@ -121,7 +121,7 @@ std::size_t VoxelMap::expected_unknown(const Pose& X_WC, const robot::CameraIntr
   for (int v = stride / 2; v < K.height; v += stride) {
     for (int u = stride / 2; u < K.width; u += stride) {
       const Vector3 d_W =
-          (X_WC.linear() * Vector3((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0)).normalized();
+          (X_WC.linear() * normalize(K, Eigen::Vector2d(u, v)).homogeneous()).normalized();
       double t0 = 0.0;
       double t1 = 0.0;
       if (!clip_ray(p_WO, d_W, area, t0, t1) || t0 > options_.max_range) continue;

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "maintbot/core/camera.hpp"
 #include "maintbot/core/pose.hpp"
 #include "maintbot/robot/kinematics.hpp"
 
@@ -27,15 +28,8 @@ struct JointState {
   VectorX tau;  // motor torques applied in the last cycle, N m
 };
 
-// Pinhole intrinsics in pixels; (u, v) = (fx x/z + cx, fy y/z + cy) in the camera frame C.
-struct CameraIntrinsics {
-  double fx = 0.0;
-  double fy = 0.0;
-  double cx = 0.0;
-  double cy = 0.0;
-  int width = 0;
-  int height = 0;
-};
+// The camera model is core's (core/camera.hpp).
+using CameraIntrinsics = maintbot::CameraIntrinsics;
 
 // One marker point of a component as the camera sees it.
 struct ImagePoint {

@@ -441,10 +441,6 @@ std::string table() {
          "\n";
 }
 
-robot::CameraIntrinsics intrinsics_of(const model::CameraIntrinsics& c) {
-  return {c.fx, c.fy, c.cx, c.cy, c.width, c.height};
-}
-
 // Looking straight down over x = 0.45 m with the wrist centre 0.47 m high (docs/sim.md).
 robot::VectorX home_configuration() {
   return (robot::VectorX(6) << 0.0, -0.437, -0.993, 0.0, -1.712, 0.0).finished();
@@ -456,7 +452,7 @@ CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) 
   CellDescription cell;
   CellLayout& layout = cell.layout;
   layout.name = a.name();
-  layout.camera = intrinsics_of(a.camera());
+  layout.camera = a.camera().intrinsics;
   layout.camera_rate_hz = a.camera().rate_hz;
   layout.q_home = home_configuration();
 

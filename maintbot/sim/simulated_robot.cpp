@@ -722,8 +722,8 @@ struct SimulatedRobot::Impl {
         const Vector3 p_WM = X_WB * markers[k];
         const Vector3 p_CM = X_CW * p_WM;
         if (p_CM.z() < 0.02) continue;
-        Eigen::Vector2d uv(K.fx * p_CM.x() / p_CM.z() + K.cx, K.fy * p_CM.y() / p_CM.z() + K.cy);
-        if (uv.x() < 0.0 || uv.y() < 0.0 || uv.x() >= K.width || uv.y() >= K.height) continue;
+        Eigen::Vector2d uv = project(K, p_CM);
+        if (!in_image(K, uv)) continue;
         // Occlusion: the first surface on the ray from the camera must be the marker's own.
         const Vector3 ray = p_WM - X_WC.translation();
         const double range = ray.norm();

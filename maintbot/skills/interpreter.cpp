@@ -1014,13 +1014,12 @@ const Pose& Interpreter::camera_in_tcp(std::optional<std::size_t> tool) const {
 
 std::vector<Eigen::Vector2d> Interpreter::project_markers(std::size_t component, const Pose& X_WC,
                                                           const Pose& X_WCam) const {
-  const model::CameraIntrinsics& cam = assembly_.camera();
+  const CameraIntrinsics& cam = assembly_.camera().intrinsics;
   std::vector<Eigen::Vector2d> out;
   const Pose X_CamC = X_WCam.inverse() * X_WC;
   for (const Vector3& m : assembly_.component(component).markers_C) {
     const Vector3 p = X_CamC * m;
-    const double z = std::max(p.z(), 1e-6);
-    out.emplace_back(cam.cx + cam.fx * p.x() / z, cam.cy + cam.fy * p.y() / z);
+    out.push_back(project(cam, Vector3(p.x(), p.y(), std::max(p.z(), 1e-6))));
   }
   return out;
 }

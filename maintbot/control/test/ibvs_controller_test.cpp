@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "maintbot/core/camera.hpp"
 #include "maintbot/core/error.hpp"
 
 namespace maintbot::control {
@@ -58,7 +59,7 @@ struct ServoResult {
 ServoResult servo(const Vector3& start_offset, double pixel_noise, double duration, unsigned seed) {
   const std::array<Vector3, 4> points{Vector3(-0.075, -0.075, 0.4), Vector3(0.075, -0.075, 0.4),
                                       Vector3(0.075, 0.075, 0.4), Vector3(-0.075, 0.075, 0.4)};
-  const CameraIntrinsics K;  // 600 px focal length, 640x480
+  const CameraIntrinsics K{600.0, 600.0, 320.0, 240.0, 640, 480};
   FeatureSet desired;
   for (const Vector3& p : points) desired.push_back(project(Pose::Identity(), p));
 
@@ -76,7 +77,7 @@ ServoResult servo(const Vector3& start_offset, double pixel_noise, double durati
       PointFeature f = project(X_WC, p);
       const Eigen::Vector2d uv(K.fx * f.s.x() + K.cx + noise(rng),
                                K.fy * f.s.y() + K.cy + noise(rng));
-      f.s = normalize_pixel(K, uv);
+      f.s = maintbot::normalize(K, uv);
       current.push_back(f);
     }
     Twist V_C;

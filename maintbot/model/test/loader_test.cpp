@@ -152,7 +152,7 @@ contacts:
   - {name: k, type: screwed, a: s.a, b: b.h, pitch: 1.0e308, thread_length: 1.0e308}
 )",
                                                "t.yaml");
-  EXPECT_EQ(a.camera().fx, 1.0e308);
+  EXPECT_EQ(a.camera().intrinsics.fx, 1.0e308);
   EXPECT_EQ(a.contacts().at(0).thread_length, 1.0e308);
 }
 
