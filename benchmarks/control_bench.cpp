@@ -25,11 +25,7 @@ std::vector<control::ControllerInput> make_inputs() {
   control::JointVector q;
   q << 0.3, 0.7, 0.2, 1.1, -0.4, 0.9;
   const Pose X_WT0 = arm.forward(q);
-  std::array<Vector3, 4> points;
-  for (int i = 0; i < 4; ++i) {
-    points[static_cast<std::size_t>(i)] =
-        X_WT0 * Vector3(i % 2 == 0 ? -0.07 : 0.07, i < 2 ? -0.07 : 0.07, 0.4);
-  }
+  const std::array<Vector3, 4> points = control::testing::marker_square(X_WT0);
   std::vector<control::ControllerInput> inputs(256);
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     control::ControllerInput& in = inputs[k];

@@ -33,6 +33,17 @@ inline Pose translation(double x, double y, double z) {
   return X;
 }
 
+// Four markers on a 0.14 m square 0.4 m in front of a TCP at X_WT (along its z): what the
+// controller tests and benchmarks servo on.
+inline std::array<Vector3, 4> marker_square(const Pose& X_WT) {
+  std::array<Vector3, 4> points;
+  for (int i = 0; i < 4; ++i) {
+    points[static_cast<std::size_t>(i)] =
+        X_WT * Vector3(i % 2 == 0 ? -0.07 : 0.07, i < 2 ? -0.07 : 0.07, 0.4);
+  }
+  return points;
+}
+
 class ArmKinematics {
  public:
   explicit ArmKinematics(double tool_length = 0.1) {

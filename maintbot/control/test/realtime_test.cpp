@@ -106,11 +106,7 @@ TEST(Realtime, SwitchingControllerUpdateNeverAllocates) {
   JointVector q;
   q << 0.3, 0.7, 0.2, 1.1, -0.4, 0.9;
   const Pose X_WT0 = arm.forward(q);
-  std::array<Vector3, 4> points;
-  for (int i = 0; i < 4; ++i) {
-    points[static_cast<std::size_t>(i)] =
-        X_WT0 * Vector3(i % 2 == 0 ? -0.07 : 0.07, i < 2 ? -0.07 : 0.07, 0.4);
-  }
+  const std::array<Vector3, 4> points = testing::marker_square(X_WT0);
   auto features_at = [&](const Pose& X_WC) {
     FeatureSet set;
     for (const Vector3& p : points) {
