@@ -3,6 +3,7 @@
 // Target (issue 8): under 50 ms median.
 #include <benchmark/benchmark.h>
 
+#include "maintbot/core/data_dir.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/motion/path_planner.hpp"
 #include "maintbot/perception/shape_surface.hpp"
@@ -46,7 +47,7 @@ robot::VectorX tool_ik(const robot::SerialChain& kin, const Pose& X_LT, const Ve
 // between rack and work piece) as one cloud seen from above.
 std::shared_ptr<perception::VoxelMap> valve_map() {
   const model::Assembly valve =
-      model::load_assembly(std::string(MAINTBOT_SOURCE_DIR) + "/scenarios/valve/assembly.yaml");
+      model::load_assembly(data_dir() / "scenarios/valve/assembly.yaml");
   perception::PointCloud cloud;
   cloud.p_WO = Vector3(0.3, 0.1, 0.9);
   auto add = [&](const model::Shape& shape, const Pose& X_WC) {

@@ -3,6 +3,7 @@
 
 #include <random>
 
+#include "maintbot/core/data_dir.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/perception/localization.hpp"
 #include "maintbot/perception/voxel_map.hpp"
@@ -43,7 +44,7 @@ BENCHMARK(BM_VoxelMapUpdatePerFrame)->Unit(benchmark::kMillisecond);
 
 void BM_IcpValveBlock(benchmark::State& state) {
   const model::Assembly valve =
-      model::load_assembly(std::string(MAINTBOT_SOURCE_DIR) + "/scenarios/valve/assembly.yaml");
+      model::load_assembly(data_dir() / "scenarios/valve/assembly.yaml");
   const std::size_t c = *valve.find_component("valve");
   const model::Shape& shape = valve.component(c).shape;
   const Pose X_true = valve.X_WC(c);

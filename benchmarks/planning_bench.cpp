@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "maintbot/core/data_dir.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/planning/disassembly_space.hpp"
 #include "maintbot/planning/generator.hpp"
@@ -19,8 +20,7 @@ using namespace maintbot;
 // The valve block under its two screws and the hose: seven contacts, the most any scenario
 // component has (the space is empty: fix).
 void BM_DisassemblySpace(benchmark::State& state) {
-  const model::Assembly valve = model::load_assembly(std::filesystem::path(MAINTBOT_SOURCE_DIR) /
-                                                     "scenarios/valve/assembly.yaml");
+  const model::Assembly valve = model::load_assembly(data_dir() / "scenarios/valve/assembly.yaml");
   std::vector<Pose> X_WC;
   for (std::size_t i = 0; i < valve.components().size(); ++i) X_WC.push_back(valve.X_WC(i));
   const planning::SphereSamples samples(static_cast<std::size_t>(state.range(0)),

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "maintbot/core/data_dir.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
@@ -13,8 +14,7 @@
 namespace {
 
 maintbot::sim::CellDescription valve_cell() {
-  const auto assembly = maintbot::model::load_assembly(std::string(MAINTBOT_SOURCE_DIR) +
-                                                       "/scenarios/valve/assembly.yaml");
+  const auto assembly = maintbot::model::load_assembly(maintbot::data_dir() / "scenarios/valve/assembly.yaml");
   return maintbot::sim::build_cell(assembly, maintbot::sim::default_arm_mjcf_path());
 }
 

@@ -181,6 +181,7 @@ int resume_command(const std::string& path, const std::string& out_dir, bool jso
                point.interrupted.empty() ? "" : "; interrupted in " + point.interrupted);
   experiments::TrialRecord record =
       experiments::run_trial(prior, point.options, journal.get(), &point.resume);
+  report::write_replay(out_dir, record, {prior.name(), experiments::fault_label(point.options.faults)});
   experiments::CampaignOptions options;
   options.profile = point.options.profile;
   options.seed = point.context.campaign_seed;
