@@ -235,7 +235,10 @@ experiments::CampaignResult campaign_from_json(const json& report, const std::st
   c.profile = r.string("profile");
   c.seed = r.integer<std::uint64_t>("seed");
   c.trials_per_scenario = r.integer<int>("trials_per_scenario");
-  if (c.trials_per_scenario < 1) throw r.error("trials_per_scenario", "is not at least 1");
+  // As `maintbot run --trials` allows: a merge sizes its table of trials by it.
+  if (c.trials_per_scenario < 1 || c.trials_per_scenario > 1000) {
+    throw r.error("trials_per_scenario", "is not between 1 and 1000");
+  }
   c.wall_time_s = r.number("wall_time_s");
   c.machine = r.string("machine");
   read_figures(r.object("figures"), c);

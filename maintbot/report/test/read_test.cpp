@@ -148,8 +148,10 @@ TEST(ReadReport, WhatIsMissingOrOfTheWrongTypeIsNamedWithItsPath) {
   j["scenarios"]["peg_in_hole"]["trials"][0]["success"] = "yes";
   EXPECT_THROW((void)campaign_from_json(j), InputError);
   j = to_json(full_campaign());
-  j["trials_per_scenario"] = -2;  // would size the merge's table
-  EXPECT_THROW((void)campaign_from_json(j), InputError);
+  for (const int trials : {-2, 0, 1001, 2000000000}) {  // would size the merge's table
+    j["trials_per_scenario"] = trials;
+    EXPECT_THROW((void)campaign_from_json(j), InputError) << trials;
+  }
   j = to_json(full_campaign());
   j["shard"]["index"] = 3;  // of 3 shards: 0..2
   EXPECT_THROW((void)campaign_from_json(j), InputError);
