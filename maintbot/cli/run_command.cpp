@@ -17,6 +17,7 @@
 #include "maintbot/core/data_dir.hpp"
 #include "maintbot/core/error.hpp"
 #include "maintbot/experiments/campaign.hpp"
+#include "maintbot/experiments/record_json.hpp"
 #include "maintbot/experiments/shard.hpp"
 #include "maintbot/journal/journal.hpp"
 #include "maintbot/model/loader.hpp"
@@ -46,8 +47,9 @@ std::vector<std::vector<fs::path>> journal_paths(const std::string& path,
                  : fs::path(path) / fmt::format("{}-{}.sqlite", scenarios[s].name(), k);
       if (!resume && fs::exists(file)) {
         throw journal::JournalError(
-            file, "exists already; resume it with 'maintbot resume' (or 'maintbot run ... "
-                  "--resume'), or remove it");
+            file,
+            "exists already; resume it with 'maintbot resume' (or 'maintbot run ... "
+            "--resume'), or remove it");
       }
       paths[s].push_back(file);
     }
@@ -63,7 +65,7 @@ std::optional<experiments::TrialRecord> continue_journal(const fs::path& file,
   if (!fs::exists(file)) return std::nullopt;
   const journal::JournalProgress progress = journal::read_progress(file);
   if (progress.finished) {
-    return report::trial_from_json(nlohmann::json::parse(progress.result), file.string());
+    return experiments::trial_from_json(nlohmann::json::parse(progress.result), file.string());
   }
   if (!progress.started) {
     fs::remove(file);
@@ -115,8 +117,7 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
   if (!request.shard.empty()) options.shard = experiments::parse_shard(request.shard);
   const VideoRequest video{request.video_dir, request.video_trials, request.video_speed};
   check_video_request(video);
-  const ProgressMode progress =
-      parse_progress_mode(request.progress, isatty(STDERR_FILENO) == 1);
+  const ProgressMode progress = parse_progress_mode(request.progress, isatty(STDERR_FILENO) == 1);
   const std::vector<std::vector<fs::path>> journals =
       journal_paths(request.journal_path, scenarios, request.trials, request.resume);
   const TrialStore store(request.out_dir, experiments::campaign_signature(scenarios, options),
@@ -143,9 +144,9 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
     throw std::logic_error("a trial group of no scenario");
   };
   if (request.resume) {
-    options.completed = [&](const experiments::TrialGroup& group,
-                            const experiments::TrialOptions& t)
-        -> std::optional<experiments::TrialRecord> {
+    options.completed =
+        [&](const experiments::TrialGroup& group,
+            const experiments::TrialOptions& t) -> std::optional<experiments::TrialRecord> {
       if (std::optional<experiments::TrialRecord> record = store.find(group, t)) return record;
       if (request.journal_path.empty()) return std::nullopt;
       const std::size_t s = scenario_of(group);
@@ -181,7 +182,8 @@ int resume_command(const std::string& path, const std::string& out_dir, bool jso
                point.interrupted.empty() ? "" : "; interrupted in " + point.interrupted);
   experiments::TrialRecord record =
       experiments::run_trial(prior, point.options, journal.get(), &point.resume);
-  report::write_replay(out_dir, record, {prior.name(), experiments::fault_label(point.options.faults)});
+  report::write_replay(out_dir, record,
+                       {prior.name(), experiments::fault_label(point.options.faults)});
   experiments::CampaignOptions options;
   options.profile = point.options.profile;
   options.seed = point.context.campaign_seed;

@@ -7,9 +7,8 @@
 #include <sstream>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/experiments/record_json.hpp"
 #include "maintbot/experiments/shard.hpp"
-#include "maintbot/report/read.hpp"
-#include "maintbot/report/report.hpp"
 
 namespace maintbot::cli {
 namespace {
@@ -58,7 +57,8 @@ TrialStore::TrialStore(const fs::path& out_dir, const std::string& signature,
           fmt::format("--resume: this folder holds the trials of another campaign or shard "
                       "(it says '{}', this run is '{}'); give another --out or run without "
                       "--resume",
-                      found.substr(found.find('\n') + 1), expected.substr(expected.find('\n') + 1)));
+                      found.substr(found.find('\n') + 1),
+                      expected.substr(expected.find('\n') + 1)));
     }
     return;
   }
@@ -74,8 +74,8 @@ TrialStore::TrialStore(const fs::path& out_dir, const std::string& signature,
   }
   fs::create_directories(folder_, ec);
   if (ec) {
-    throw InputError({folder_.string(), 0, 0}, "cannot create the trial records' folder: " +
-                                                   ec.message());
+    throw InputError({folder_.string(), 0, 0},
+                     "cannot create the trial records' folder: " + ec.message());
   }
   write_atomically(campaign, expected);
 }
@@ -94,7 +94,7 @@ std::optional<experiments::TrialRecord> TrialStore::find(
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError({path.string(), 0, 0}, fmt::format("is not a trial record: {}", e.what()));
   }
-  experiments::TrialRecord record = report::trial_from_json(document, path.string());
+  experiments::TrialRecord record = experiments::trial_from_json(document, path.string());
   if (record.index != trial.index || record.seed != trial.seed) {
     throw InputError({path.string(), 0, 0},
                      fmt::format("holds trial {} with seed {}, where trial {} with seed {} was "
@@ -106,7 +106,7 @@ std::optional<experiments::TrialRecord> TrialStore::find(
 
 void TrialStore::save(const experiments::TrialGroup& group,
                       const experiments::TrialRecord& record) const {
-  write_atomically(file(group, record.index), report::to_json(record).dump() + "\n");
+  write_atomically(file(group, record.index), experiments::trial_to_json(record).dump() + "\n");
 }
 
 }  // namespace maintbot::cli

@@ -4,5 +4,5 @@ find_package(SQLite3 REQUIRED)
 maintbot_module(journal
   SOURCES sqlite.cpp codec.cpp journal.cpp
   DEPS maintbot::experiments nlohmann_json::nlohmann_json
-  PRIVATE_DEPS maintbot::report SQLite::SQLite3 fmt::fmt)
+  PRIVATE_DEPS SQLite::SQLite3 fmt::fmt)
 maintbot_module_tests(journal DEPS maintbot::report maintbot::model SQLite::SQLite3)

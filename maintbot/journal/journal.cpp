@@ -1,7 +1,7 @@
 #include "maintbot/journal/journal.hpp"
 
-#include <fmt/chrono.h>
 #include <fcntl.h>
+#include <fmt/chrono.h>
 #include <fmt/format.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -11,9 +11,9 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "maintbot/experiments/record_json.hpp"
 #include "maintbot/journal/codec.hpp"
 #include "maintbot/journal/sqlite.hpp"
-#include "maintbot/report/report.hpp"
 
 namespace maintbot::journal {
 namespace {
@@ -259,10 +259,11 @@ ResumePoint Journal::read(const fs::path& path) {
                                              version, kSchemaVersion));
       }
     }
-    Statement run(db,
-                  "SELECT scenario, fingerprint, campaign_seed, trials_per_scenario, options, "
-                  "X_WA_true, X_WA_perceived, planning_time_ms, finished_at, success, observations, "
-                  "perception FROM run");
+    Statement run(
+        db,
+        "SELECT scenario, fingerprint, campaign_seed, trials_per_scenario, options, "
+        "X_WA_true, X_WA_perceived, planning_time_ms, finished_at, success, observations, "
+        "perception FROM run");
     if (!run.step()) {
       throw JournalError(path,
                          "no run header: the run was stopped before it started; run it again");
@@ -470,7 +471,7 @@ void Journal::finished(const experiments::TrialRecord& record) {
     Statement q(s.db, "UPDATE run SET finished_at = ?, success = ?, result = ? WHERE id = 1");
     q.bind(1, now_utc())
         .bind(2, record.success ? 1 : 0)
-        .bind(3, report::to_json(record).dump())
+        .bind(3, experiments::trial_to_json(record).dump())
         .run();
   });
 }

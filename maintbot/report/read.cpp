@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/experiments/record_json.hpp"
 
 namespace maintbot::report {
 namespace {
@@ -13,185 +14,8 @@ namespace {
 using experiments::TrialRecord;
 using nlohmann::json;
 
-// Reads the members of one JSON object, naming the path of what is missing or wrong.
-class Reader {
- public:
-  Reader(const json& j, std::string path, const std::string& origin)
-      : j_(j), path_(std::move(path)), origin_(origin) {
-    if (!j_.is_object()) throw error("", "is not an object");
-  }
-
-  [[nodiscard]] const json& at(const char* key) const {
-    if (!j_.contains(key)) throw error(key, "is missing");
-    return j_[key];
-  }
-  // A number; null is NaN (what nlohmann writes for a NaN or an infinity).
-  [[nodiscard]] double number(const char* key) const {
-    const json& v = at(key);
-    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
-    if (!v.is_number()) throw error(key, "is not a number");
-    return v.get<double>();
-  }
-  template <class Int>
-  [[nodiscard]] Int integer(const char* key) const {
-    const json& v = at(key);
-    if (!v.is_number_integer()) throw error(key, "is not an integer");
-    return v.get<Int>();
-  }
-  [[nodiscard]] bool boolean(const char* key) const {
-    const json& v = at(key);
-    if (!v.is_boolean()) throw error(key, "is not true or false");
-    return v.get<bool>();
-  }
-  [[nodiscard]] std::string string(const char* key) const {
-    const json& v = at(key);
-    if (!v.is_string()) throw error(key, "is not a string");
-    return v.get<std::string>();
-  }
-  [[nodiscard]] const json& array(const char* key) const {
-    const json& v = at(key);
-    if (!v.is_array()) throw error(key, "is not a list");
-    return v;
-  }
-  [[nodiscard]] std::vector<double> numbers(const char* key) const {
-    std::vector<double> out;
-    for (const json& v : array(key)) {
-      if (v.is_null()) {
-        out.push_back(std::numeric_limits<double>::quiet_NaN());
-      } else if (v.is_number()) {
-        out.push_back(v.get<double>());
-      } else {
-        throw error(key, "holds something that is not a number");
-      }
-    }
-    return out;
-  }
-  [[nodiscard]] std::vector<std::string> strings(const char* key) const {
-    std::vector<std::string> out;
-    for (const json& v : array(key)) {
-      if (!v.is_string()) throw error(key, "holds something that is not a string");
-      out.push_back(v.get<std::string>());
-    }
-    return out;
-  }
-  // The object at `key` (or at element `index` of the list at `key`).
-  [[nodiscard]] Reader object(const char* key) const { return {at(key), child(key), origin_}; }
-  [[nodiscard]] std::string child(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
-  [[nodiscard]] const std::string& origin() const { return origin_; }
-
-  [[nodiscard]] InputError error(const std::string& key, const std::string& what) const {
-    const std::string where = key.empty() ? (path_.empty() ? "the report" : path_) : child(key);
-    return InputError({origin_, 0, 0}, fmt::format("{} {}", where, what));
-  }
-
- private:
-  const json& j_;
-  std::string path_;
-  const std::string& origin_;
-};
-
-// Calls `read` with a Reader on every element of the list at `key`.
-template <class Read>
-void for_each_object(const Reader& r, const char* key, Read read) {
-  const json& list = r.array(key);
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    read(Reader(list[i], fmt::format("{}[{}]", r.child(key), i), r.origin()));
-  }
-}
-
-Vector3 vector3(const json& v, const Reader& r, const char* key) {
-  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
-      !v[2].is_number()) {
-    throw r.error(key, "holds something that is not [x, y, z]");
-  }
-  return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
-}
-
-TrialRecord read_trial(const Reader& r) {
-  TrialRecord t;
-  t.index = r.integer<int>("index");
-  t.seed = r.integer<std::uint64_t>("seed");
-  t.success = r.boolean("success");
-  t.failure_cause = r.string("failure_cause");
-  t.reason = r.string("reason");
-  t.t_exe = r.number("t_exe");
-  t.times.path = r.number("t_path");
-  t.times.vsc = r.number("t_vsc");
-  t.times.ftc = r.number("t_ftc");
-  t.times.idle = r.number("t_n");
-  t.mp_count = r.integer<int>("mp_count");
-  t.ap_count = r.integer<int>("ap_count");
-  t.planning_time_ms = r.number("planning_time_ms");
-  t.wall_time_s = r.number("wall_time_s");
-  t.variant = r.string("variant");
-  t.plan = r.strings("plan");
-  const Reader p = r.object("perception");
-  t.perception.method = p.string("method");
-  t.perception.frames = p.integer<int>("frames");
-  t.perception.coverage = p.number("coverage");
-  t.perception.motion_time_s = p.number("motion_time_s");
-  t.perception.compute_ms = p.number("compute_ms");
-  t.perception.localization_ms = p.number("localization_ms");
-  t.perception.max_position_error = p.number("max_position_error");
-  t.perception.max_angle_error = p.number("max_angle_error");
-  for_each_object(p, "components", [&](const Reader& c) {
-    t.perception.components.push_back({c.string("component"), c.string("status"),
-                                       c.boolean("in_world"), c.number("position_error"),
-                                       c.number("angle_error")});
-  });
-  const Reader paths = r.object("paths");
-  t.paths.method = paths.string("method");
-  t.paths.queries = paths.integer<int>("queries");
-  t.paths.failures = paths.integer<int>("failures");
-  t.paths.t_plan_ms = paths.number("t_plan_ms");
-  t.paths.query_ms = paths.numbers("query_ms");
-  for_each_object(r, "events", [&](const Reader& e) {
-    t.events.push_back({e.string("component"), e.string("cause"), e.string("signal"),
-                        e.string("detail"), e.string("recovery"), e.number("t")});
-  });
-  for_each_object(r, "final_state", [&](const Reader& c) {
-    t.final_state.push_back({c.string("component"), c.number("position_error"),
-                             c.number("angle_error"), c.boolean("within_tolerance")});
-  });
-  for_each_object(r, "faults", [&](const Reader& f) {
-    experiments::FaultRecord fault;
-    fault.fault = f.string("fault");
-    fault.expected_class = f.string("expected_class");
-    fault.target = f.string("target");
-    fault.injected = f.string("injected");
-    fault.t_injected = f.number("t_injected");
-    fault.detected = f.boolean("detected");
-    fault.detected_by = f.string("detected_by");
-    fault.t_detected = f.number("t_detected");
-    fault.cause = f.string("cause");
-    fault.recovery = f.string("recovery");
-    fault.outcome = f.string("outcome");
-    fault.explanation = f.string("explanation");
-    t.faults.push_back(std::move(fault));
-  });
-  const Reader s = r.object("safety");
-  t.safety.cycles = s.integer<std::int64_t>("cycles");
-  const Reader v = s.object("violations");
-  t.safety.contact_force = v.integer<std::int64_t>("contact_force");
-  t.safety.joint_position = v.integer<std::int64_t>("joint_position");
-  t.safety.joint_velocity = v.integer<std::int64_t>("joint_velocity");
-  t.safety.non_finite_command = v.integer<std::int64_t>("non_finite_command");
-  t.safety.stale_not_stopped = v.integer<std::int64_t>("stale_not_stopped");
-  t.safety.peak_contact_force = s.number("peak_contact_force");
-  t.safety.max_velocity_ratio = s.number("max_velocity_ratio");
-  t.safety.min_position_margin = s.number("min_position_margin");
-  t.safety.stale_episodes = s.integer<int>("stale_episodes");
-  t.safety.longest_stop_s = s.number("longest_stop_s");
-  t.safety.first_violation = s.string("first_violation");
-  t.ft_spikes_rejected = r.integer<std::int64_t>("ft_spikes_rejected");
-  t.not_removed = r.strings("not_removed");
-  return t;
-}
-
-void read_figures(const Reader& figures, experiments::CampaignResult& c) {
-  for_each_object(figures, "admittance", [&](const Reader& a) {
+void read_figures(const experiments::JsonReader& figures, experiments::CampaignResult& c) {
+  for_each_object(figures, "admittance", [&](const experiments::JsonReader& a) {
     experiments::AdmittanceResponse r;
     r.F_des = a.number("F_des");
     r.settled_force = a.number("settled_force");
@@ -200,7 +24,7 @@ void read_figures(const Reader& figures, experiments::CampaignResult& c) {
     r.command = a.numbers("command");
     c.admittance.push_back(std::move(r));
   });
-  for_each_object(figures, "ibvs", [&](const Reader& i) {
+  for_each_object(figures, "ibvs", [&](const experiments::JsonReader& i) {
     experiments::IbvsRun r;
     r.pose = i.integer<int>("pose");
     r.start_offset = vector3(i.at("start_offset"), i, "start_offset");
@@ -225,12 +49,8 @@ void read_figures(const Reader& figures, experiments::CampaignResult& c) {
 
 }  // namespace
 
-TrialRecord trial_from_json(const json& trial, const std::string& origin) {
-  return read_trial(Reader(trial, "trial", origin));
-}
-
 experiments::CampaignResult campaign_from_json(const json& report, const std::string& origin) {
-  const Reader r(report, "", origin);
+  const experiments::JsonReader r(report, "", origin);
   experiments::CampaignResult c;
   c.profile = r.string("profile");
   c.seed = r.integer<std::uint64_t>("seed");
@@ -246,7 +66,7 @@ experiments::CampaignResult campaign_from_json(const json& report, const std::st
   // so is the order in which it is read back.
   std::vector<experiments::TrialGroup> order;
   if (report.contains("shard")) {
-    const Reader s = r.object("shard");
+    const experiments::JsonReader s = r.object("shard");
     experiments::ShardInfo info;
     info.shard = {s.integer<int>("index"), s.integer<int>("count")};
     if (info.shard.count < 1 || info.shard.index < 0 || info.shard.index >= info.shard.count) {
@@ -254,7 +74,7 @@ experiments::CampaignResult campaign_from_json(const json& report, const std::st
                                          info.shard.count));
     }
     info.campaign = s.string("campaign");
-    for_each_object(s, "groups", [&](const Reader& g) {
+    for_each_object(s, "groups", [&](const experiments::JsonReader& g) {
       info.groups.push_back({g.string("scenario"), g.string("fault")});
     });
     order = info.groups;
@@ -264,7 +84,7 @@ experiments::CampaignResult campaign_from_json(const json& report, const std::st
   if (!scenarios.is_object()) throw r.error("scenarios", "is not an object");
   std::vector<experiments::ScenarioMetrics> read;
   for (const auto& [key, entry] : scenarios.items()) {
-    const Reader m(entry, "scenarios." + key, origin);
+    const experiments::JsonReader m(entry, "scenarios." + key, origin);
     const std::string fault = m.string("fault");
     const std::string suffix = "/" + fault;
     const bool faulted = fault != "none";
@@ -274,7 +94,9 @@ experiments::CampaignResult campaign_from_json(const json& report, const std::st
     }
     const std::string name = faulted ? key.substr(0, key.size() - suffix.size()) : key;
     std::vector<TrialRecord> trials;
-    for_each_object(m, "trials", [&](const Reader& t) { trials.push_back(read_trial(t)); });
+    for_each_object(m, "trials", [&](const experiments::JsonReader& t) {
+      trials.push_back(experiments::trial_from_json(t));
+    });
     read.push_back(experiments::aggregate(name, std::move(trials)));
     read.back().fault = fault;
   }

@@ -11,9 +11,8 @@
 
 namespace maintbot::report {
 
-// Throw InputError naming `origin` and the JSON path of what is missing or of the wrong type.
-[[nodiscard]] experiments::TrialRecord trial_from_json(const nlohmann::json& trial,
-                                                        const std::string& origin = {});
+// Throws InputError naming `origin` and the JSON path of what is missing or of the wrong type (the
+// trials through experiments/record_json.hpp).
 [[nodiscard]] experiments::CampaignResult campaign_from_json(const nlohmann::json& report,
                                                              const std::string& origin = {});
 

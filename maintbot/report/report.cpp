@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/experiments/record_json.hpp"
 #include "maintbot/experiments/shard.hpp"
 #include "maintbot/report/replay.hpp"
 #include "maintbot/report/svg.hpp"
@@ -24,10 +25,14 @@ json ms(const MeanStd& v) { return {{"mean", v.mean}, {"std", v.std}}; }
 std::string esc(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -42,7 +47,6 @@ th{background:#f3f3f3}td.l,th.l{text-align:left}
 .grid{display:flex;flex-wrap:wrap;gap:12px}
 .note{color:#555;font-size:13px}
 )";
-
 
 std::string table_ii(const CampaignResult& c) {
   std::string h =
@@ -151,8 +155,8 @@ std::string ibvs_charts(const CampaignResult& c) {
   ChartOptions image{fmt::format("u-v trajectory, pose {}", last.pose), "u [px]", "v [px]"};
   image.y_down = true;
   return "<div class=grid>" + line_chart(paths_xy, plane) + line_chart(paths_xz, side) +
-         line_chart(uv, image) +
-         line_chart(error, {"mean feature error", "t [s]", "px"}) + "</div>\n" +
+         line_chart(uv, image) + line_chart(error, {"mean feature error", "t [s]", "px"}) +
+         "</div>\n" +
          "<table><tr><th>pose</th><th>start offset [m]</th><th>final error [mm]</th></tr>" + rows +
          fmt::format("<tr><td>mean</td><td></td><td>{:.2f} (paper: 1.2)</td></tr></table>\n",
                      1e3 * sum / c.ibvs.size());
@@ -235,8 +239,8 @@ std::string trials_table(const ScenarioMetrics& m) {
         "</td><td>{:.1f}</td><td>{:.1f}</td><td>{}</td><td>{:.2f}</td><td>{}</td><td>{}</td>"
         "<td class=l>{}</td><td class=l>{}</td><td class=l>{}</td></tr>\n",
         esc(experiments::trial_file_stem({m.name, m.fault}, t.index)), t.index, t.seed,
-        t.success ? "ok" : "bad", t.success ? "success" : esc(t.reason), t.t_exe,
-        t.times.path, t.times.vsc, t.times.ftc, t.times.idle, t.ap_count, worst * 1e3,
+        t.success ? "ok" : "bad", t.success ? "success" : esc(t.reason), t.t_exe, t.times.path,
+        t.times.vsc, t.times.ftc, t.times.idle, t.ap_count, worst * 1e3,
         fmt::format("{} {}, {:.0f}, {:.2f} / {:.2f}", esc(t.perception.method), t.perception.frames,
                     t.perception.compute_ms, 1e3 * t.perception.max_position_error,
                     t.perception.max_angle_error * 180.0 / M_PI),
@@ -250,105 +254,11 @@ std::string trials_table(const ScenarioMetrics& m) {
 
 }  // namespace
 
-json to_json(const TrialRecord& t) {
-  json events = json::array();
-  for (const auto& e : t.events) {
-    events.push_back({{"component", e.component},
-                      {"cause", e.cause},
-                      {"signal", e.signal},
-                      {"detail", e.detail},
-                      {"recovery", e.recovery},
-                      {"t", e.t}});
-  }
-  json faults = json::array();
-  for (const auto& f : t.faults) {
-    faults.push_back({{"fault", f.fault},
-                      {"expected_class", f.expected_class},
-                      {"target", f.target},
-                      {"injected", f.injected},
-                      {"t_injected", f.t_injected},
-                      {"detected", f.detected},
-                      {"detected_by", f.detected_by},
-                      {"t_detected", f.t_detected},
-                      {"cause", f.cause},
-                      {"recovery", f.recovery},
-                      {"outcome", f.outcome},
-                      {"explanation", f.explanation}});
-  }
-  const auto& sr = t.safety;
-  const json safety = {{"cycles", sr.cycles},
-                       {"violations",
-                        {{"contact_force", sr.contact_force},
-                         {"joint_position", sr.joint_position},
-                         {"joint_velocity", sr.joint_velocity},
-                         {"non_finite_command", sr.non_finite_command},
-                         {"stale_not_stopped", sr.stale_not_stopped}}},
-                       {"peak_contact_force", sr.peak_contact_force},
-                       {"max_velocity_ratio", sr.max_velocity_ratio},
-                       {"min_position_margin", sr.min_position_margin},
-                       {"stale_episodes", sr.stale_episodes},
-                       {"longest_stop_s", sr.longest_stop_s},
-                       {"first_violation", sr.first_violation}};
-  json final_state = json::array();
-  for (const auto& c : t.final_state) {
-    final_state.push_back({{"component", c.component},
-                           {"position_error", c.position_error},
-                           {"angle_error", c.angle_error},
-                           {"within_tolerance", c.within_tolerance}});
-  }
-  json components = json::array();
-  for (const auto& c : t.perception.components) {
-    components.push_back({{"component", c.component},
-                          {"status", c.status},
-                          {"in_world", c.in_world},
-                          {"position_error", c.position_error},
-                          {"angle_error", c.angle_error}});
-  }
-  const json perception = {{"method", t.perception.method},
-                           {"frames", t.perception.frames},
-                           {"coverage", t.perception.coverage},
-                           {"motion_time_s", t.perception.motion_time_s},
-                           {"compute_ms", t.perception.compute_ms},
-                           {"localization_ms", t.perception.localization_ms},
-                           {"max_position_error", t.perception.max_position_error},
-                           {"max_angle_error", t.perception.max_angle_error},
-                           {"components", components}};
-  const json paths = {{"method", t.paths.method},
-                      {"queries", t.paths.queries},
-                      {"failures", t.paths.failures},
-                      {"t_plan_ms", t.paths.t_plan_ms},
-                      {"query_ms", t.paths.query_ms}};
-  return {{"index", t.index},
-          {"seed", t.seed},
-          {"success", t.success},
-          {"failure_cause", t.failure_cause},
-          {"reason", t.reason},
-          {"t_exe", t.t_exe},
-          {"t_path", t.times.path},
-          {"t_vsc", t.times.vsc},
-          {"t_ftc", t.times.ftc},
-          {"t_n", t.times.idle},
-          {"mp_count", t.mp_count},
-          {"ap_count", t.ap_count},
-          {"planning_time_ms", t.planning_time_ms},
-          {"wall_time_s", t.wall_time_s},
-          {"variant", t.variant},
-          {"plan", t.plan},
-          {"perception", perception},
-          {"paths", paths},
-          {"events", events},
-          {"final_state", final_state},
-          {"faults", faults},
-          {"safety", safety},
-          {"ft_spikes_rejected", t.ft_spikes_rejected},
-          {"not_removed", t.not_removed}};
-}
-
 json to_json(const CampaignResult& c) {
   json scenarios = json::object();
   for (const ScenarioMetrics& m : c.scenarios) {
     json trials = json::array();
-    for (const TrialRecord& t : m.trials) trials.push_back(to_json(t));
+    for (const TrialRecord& t : m.trials) trials.push_back(experiments::trial_to_json(t));
     json entry = {{"fault", m.fault},
                   {"t_exe", ms(m.t_exe)},
                   {"t_path", ms(m.t_path)},
@@ -363,10 +273,10 @@ json to_json(const CampaignResult& c) {
                     {"device", m.failures_device}}},
                   {"trials", trials}};
     if (const auto* p = experiments::paper_row(m.name)) {
-      entry["paper"] = {{"t_exe", p->t_exe},         {"t_path", p->t_path},
-                        {"t_vsc", p->t_vsc},         {"t_ftc", p->t_ftc},
-                        {"t_n", p->t_n},             {"sigma_exe", p->sigma_exe},
-                        {"mp_count", p->mp_count},   {"success_rate", p->success_rate}};
+      entry["paper"] = {{"t_exe", p->t_exe},       {"t_path", p->t_path},
+                        {"t_vsc", p->t_vsc},       {"t_ftc", p->t_ftc},
+                        {"t_n", p->t_n},           {"sigma_exe", p->sigma_exe},
+                        {"mp_count", p->mp_count}, {"success_rate", p->success_rate}};
     }
     scenarios[m.fault == "none" ? m.name : m.name + "/" + m.fault] = entry;
   }
@@ -440,10 +350,12 @@ json to_json(const CampaignResult& c) {
 }
 
 std::string to_html(const CampaignResult& c) {
-  std::string h = "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>maintbot report</title>"
-                  "<style>";
+  std::string h =
+      "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>maintbot report</title>"
+      "<style>";
   h += kStyle;
-  h += "</style></head><body>\n<h1>maintbot — disassembly and assembly on the simulated cell</h1>\n";
+  h +=
+      "</style></head><body>\n<h1>maintbot — disassembly and assembly on the simulated cell</h1>\n";
   if (c.shard) {
     h += fmt::format(
         "<p class=note>This is shard <b>{}/{}</b> of a campaign: it holds only that slice of the "
@@ -459,8 +371,8 @@ std::string to_html(const CampaignResult& c) {
   h += "<h2>Table II — ours beside the paper's</h2>\n" + table_ii(c);
   h += "<h2>Faults and recovery (issue 9)</h2>\n" + fault_table(c);
   h += "<h2>Execution time by control mode (paper Fig. 10)</h2>\n" + mode_charts(c);
-  h += "<h2>Admittance control, F_des ∈ {10, 20, 30} N (paper Fig. 7)</h2>\n" +
-       admittance_charts(c);
+  h +=
+      "<h2>Admittance control, F_des ∈ {10, 20, 30} N (paper Fig. 7)</h2>\n" + admittance_charts(c);
   h += "<h2>Image-based visual servoing from four start poses (paper Fig. 8)</h2>\n" +
        ibvs_charts(c);
   h += "<h2>Trials</h2>\n<p class=note>A trial's number opens its 3D replay (replay/ beside this "
@@ -472,7 +384,8 @@ std::string to_html(const CampaignResult& c) {
 void write_report(const CampaignResult& campaign, const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError({dir.string(), 0, 0}, "cannot create the output folder: " + ec.message());
+  if (ec)
+    throw InputError({dir.string(), 0, 0}, "cannot create the output folder: " + ec.message());
   const auto write = [&](const std::filesystem::path& file, const std::string& text) {
     std::ofstream out(file, std::ios::binary);
     out << text;

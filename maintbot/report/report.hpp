@@ -13,7 +13,6 @@
 namespace maintbot::report {
 
 [[nodiscard]] nlohmann::json to_json(const experiments::CampaignResult& campaign);
-[[nodiscard]] nlohmann::json to_json(const experiments::TrialRecord& trial);
 [[nodiscard]] std::string to_html(const experiments::CampaignResult& campaign);
 
 // Writes DIR/report.json and DIR/report.html (creating DIR); throws InputError naming the path

@@ -11,13 +11,14 @@
 #include <limits>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/experiments/record_json.hpp"
 #include "maintbot/report/report.hpp"
 
 namespace maintbot::report {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 // A trial with every field set to a value of its own, so that a field lost or swapped on the way
 // back shows in the document.
@@ -82,7 +83,8 @@ experiments::CampaignResult full_campaign() {
   c.wall_time_s = 12.5;
   c.machine = "test machine";
   // Group order that is not alphabetical: only the shard block keeps it.
-  c.scenarios.push_back(experiments::aggregate("valve", {full_trial(0, true), full_trial(1, false)}));
+  c.scenarios.push_back(
+      experiments::aggregate("valve", {full_trial(0, true), full_trial(1, false)}));
   c.scenarios.push_back(experiments::aggregate("peg_in_hole", {full_trial(0, true)}));
   c.scenarios.push_back(experiments::aggregate("peg_in_hole", {full_trial(1, false)}));
   c.scenarios.back().fault = "grasp_slip";
@@ -102,10 +104,10 @@ experiments::CampaignResult full_campaign() {
   r.error_px = {2.5, 0.7};
   r.final_error = 6.6e-4;
   c.ibvs.push_back(r);
-  c.shard = experiments::ShardInfo{{1, 3},
-                                   {{"valve", "none"}, {"peg_in_hole", "none"},
-                                    {"peg_in_hole", "grasp_slip"}},
-                                   "scenarios=valve,peg_in_hole trials=2"};
+  c.shard = experiments::ShardInfo{
+      {1, 3},
+      {{"valve", "none"}, {"peg_in_hole", "none"}, {"peg_in_hole", "grasp_slip"}},
+      "scenarios=valve,peg_in_hole trials=2"};
   return c;
 }
 
@@ -127,10 +129,10 @@ TEST(ReadReport, ACampaignWrittenAndReadBackIsTheSameDocument) {
 
 TEST(ReadReport, ATrialRoundTripsToTheBit) {
   const experiments::TrialRecord t = full_trial(1, false);
-  const experiments::TrialRecord back = trial_from_json(to_json(t));
+  const experiments::TrialRecord back = experiments::trial_from_json(experiments::trial_to_json(t));
   EXPECT_EQ(back.times.idle, t.times.idle);  // 0.3 + 1e-17 is not 0.3: exact, not near
   EXPECT_EQ(back.seed, 1001u);
-  EXPECT_EQ(to_json(back).dump(), to_json(t).dump());
+  EXPECT_EQ(experiments::trial_to_json(back).dump(), experiments::trial_to_json(t).dump());
 }
 
 TEST(ReadReport, WhatIsMissingOrOfTheWrongTypeIsNamedWithItsPath) {
