@@ -25,7 +25,9 @@ using namespace maintbot;
 class KinematicArm final : public robot::RobotInterface {
  public:
   KinematicArm(robot::SerialChain chain, std::vector<std::string> components, robot::VectorX q0)
-      : chain_(std::move(chain)), components_(std::move(components)), q_(std::move(q0)),
+      : chain_(std::move(chain)),
+        components_(std::move(components)),
+        q_(std::move(q0)),
         qd_(robot::VectorX::Zero(q_.size())) {}
 
   const robot::Kinematics& kinematics() const noexcept override { return chain_; }

@@ -34,9 +34,9 @@ struct RunRequest {
   std::string perception = "rendered";
   std::string path_planner = "rrt_connect";
   std::string variant = "none";
-  std::string faults;    // --faults: empty, none, all or a list of fault classes
-  std::string shard;     // --shard i/N; empty: the whole campaign
-  bool resume = false;   // --resume: keep the trials an earlier run of this campaign finished
+  std::string faults;   // --faults: empty, none, all or a list of fault classes
+  std::string shard;    // --shard i/N; empty: the whole campaign
+  bool resume = false;  // --resume: keep the trials an earlier run of this campaign finished
   std::string progress = "auto";
   std::string video_dir;  // --video DIR: MP4s of the trials --video-trials chooses
   std::string video_trials = "failed";

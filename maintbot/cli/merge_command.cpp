@@ -62,8 +62,8 @@ int report_campaign(const experiments::CampaignResult& campaign, const std::stri
   return all_succeeded ? kSuccess : kTaskFailed;
 }
 
-int merge_command(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
-                  bool json, std::ostream& out, std::ostream& err) {
+int merge_command(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool json,
+                  std::ostream& out, std::ostream& err) {
   std::vector<experiments::ShardOutput> shards;
   for (const std::string& dir : shard_dirs) shards.push_back({dir, report::read_report(dir)});
   const experiments::CampaignResult merged = experiments::merge_shards(std::move(shards));

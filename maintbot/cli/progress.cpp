@@ -33,8 +33,8 @@ ProgressMode parse_progress_mode(std::string_view name, bool err_is_tty) {
   if (name == "lines") return ProgressMode::kLines;
   if (name == "json") return ProgressMode::kJson;
   if (name == "none") return ProgressMode::kNone;
-  throw InputError({}, fmt::format("--progress '{}': expected auto, bar, lines, json or none",
-                                   name));
+  throw InputError({},
+                   fmt::format("--progress '{}': expected auto, bar, lines, json or none", name));
 }
 
 std::string format_duration(double seconds) {
@@ -45,7 +45,7 @@ std::string format_duration(double seconds) {
 }
 
 std::function<void(const experiments::TrialDone&)> progress_printer(ProgressMode mode,
-                                                                     std::ostream& err) {
+                                                                    std::ostream& err) {
   // The campaign calls its callback one trial at a time, so the count needs no lock.
   auto reused = std::make_shared<int>(0);
   switch (mode) {
@@ -69,10 +69,10 @@ std::function<void(const experiments::TrialDone&)> progress_printer(ProgressMode
         err << fmt::format(
                    "trial {}/{}: {} (seed {}) {}{}, t_exe {:.1f} s, {:.1f} s wall; S so far "
                    "{:.2f}, ETA {}\n",
-                   d.done, d.total, experiments::trial_name(d.group, d.record.index),
-                   d.record.seed, outcome(d.record), d.reused ? " (from the earlier run)" : "",
-                   d.record.t_exe, d.record.wall_time_s,
-                   static_cast<double>(d.successes) / d.done, format_duration(eta_s(d, *reused)))
+                   d.done, d.total, experiments::trial_name(d.group, d.record.index), d.record.seed,
+                   outcome(d.record), d.reused ? " (from the earlier run)" : "", d.record.t_exe,
+                   d.record.wall_time_s, static_cast<double>(d.successes) / d.done,
+                   format_duration(eta_s(d, *reused)))
             << std::flush;
       };
     case ProgressMode::kJson:

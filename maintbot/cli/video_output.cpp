@@ -65,15 +65,15 @@ std::string video_caption(const experiments::TrialReplay& replay, const std::str
 std::filesystem::path write_trial_video(const VideoRequest& request,
                                         const experiments::TrialGroup& group,
                                         const experiments::TrialRecord& trial) {
-  const std::filesystem::path file =
-      std::filesystem::path(request.dir) /
-      (experiments::trial_file_stem(group, trial.index) + ".mp4");
+  const std::filesystem::path file = std::filesystem::path(request.dir) /
+                                     (experiments::trial_file_stem(group, trial.index) + ".mp4");
   sim::VideoOptions options;
   options.speed = request.speed;
   video::Mp4Writer writer(file, options.width, options.height, options.fps);
   const std::string name = experiments::trial_name(group, trial.index);
-  (void)sim::render_video(trial.replay->recording, options,
-                          [&](double t) { return video_caption(*trial.replay, name, t); }, writer);
+  (void)sim::render_video(
+      trial.replay->recording, options,
+      [&](double t) { return video_caption(*trial.replay, name, t); }, writer);
   writer.finish();
   return file;
 }

@@ -66,17 +66,17 @@ CampaignResult merge_shards(std::vector<ShardOutput> shards) {
   for (const ShardOutput& s : shards) {
     const ShardInfo info = shard_info_of(s.campaign);
     const auto refuse = [&](const std::string& why) {
-      return InputError({s.origin, 0, 0},
-                        fmt::format("not a shard of the same campaign as '{}': {}",
-                                    shards.front().origin, why));
+      return InputError(
+          {s.origin, 0, 0},
+          fmt::format("not a shard of the same campaign as '{}': {}", shards.front().origin, why));
     };
     if (info.shard.count != first.shard.count) {
       throw refuse(fmt::format("it is shard {}/{}, the first is of {} shards", info.shard.index,
                                info.shard.count, first.shard.count));
     }
     if (info.campaign != first.campaign) {
-      throw refuse(fmt::format("its options are '{}', the first's '{}'", info.campaign,
-                               first.campaign));
+      throw refuse(
+          fmt::format("its options are '{}', the first's '{}'", info.campaign, first.campaign));
     }
     if (info.groups != first.groups) throw refuse("it has other scenarios or fault classes");
     if (s.campaign.profile != head.profile || s.campaign.seed != head.seed ||
@@ -97,7 +97,8 @@ CampaignResult merge_shards(std::vector<ShardOutput> shards) {
   }
   // Every group's trials by index, from whichever shard ran them.
   std::vector<std::vector<std::optional<TrialRecord>>> found(
-      first.groups.size(), std::vector<std::optional<TrialRecord>>(static_cast<std::size_t>(trials)));
+      first.groups.size(),
+      std::vector<std::optional<TrialRecord>>(static_cast<std::size_t>(trials)));
   std::set<std::string> machines;
   CampaignResult merged;
   merged.profile = head.profile;
@@ -111,12 +112,13 @@ CampaignResult merge_shards(std::vector<ShardOutput> shards) {
       merged.ibvs = std::move(s.campaign.ibvs);
     }
     for (ScenarioMetrics& m : s.campaign.scenarios) {
-      const auto g = std::find(first.groups.begin(), first.groups.end(),
-                               TrialGroup{m.name, m.fault});
+      const auto g =
+          std::find(first.groups.begin(), first.groups.end(), TrialGroup{m.name, m.fault});
       if (g == first.groups.end()) {
         throw InputError({s.origin, 0, 0},
                          fmt::format("trials of '{}' under '{}', which is not among the "
-                                     "campaign's groups", m.name, m.fault));
+                                     "campaign's groups",
+                                     m.name, m.fault));
       }
       auto& slots = found[static_cast<std::size_t>(g - first.groups.begin())];
       for (TrialRecord& t : m.trials) {
@@ -154,8 +156,7 @@ CampaignResult merge_shards(std::vector<ShardOutput> shards) {
       list += fmt::format(" and {} more", missing_count - missing.size());
     }
     throw InputError({}, fmt::format("merge: {} of {} trials are missing: {}", missing_count,
-                                     first.groups.size() * static_cast<std::size_t>(trials),
-                                     list));
+                                     first.groups.size() * static_cast<std::size_t>(trials), list));
   }
   for (std::size_t g = 0; g < first.groups.size(); ++g) {
     std::vector<TrialRecord> records;

@@ -21,8 +21,8 @@ struct TimelineEntry {
   std::string primitive;  // getTool, roughPos, finePos, engage, turn, ...
   std::string component;
   std::string tool;
-  std::string mode;  // path | vsc | ftc | idle: how its time counts (DESIGN.md, "Time per mode")
-  std::string axes;  // the per-axis modes, "(pos pos ftc pos pos pos)"
+  std::string mode;     // path | vsc | ftc | idle: how its time counts (DESIGN.md, "Time per mode")
+  std::string axes;     // the per-axis modes, "(pos pos ftc pos pos pos)"
   std::string outcome;  // success, or the signal it failed with
 };
 

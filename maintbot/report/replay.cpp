@@ -106,14 +106,14 @@ json replay_json(const experiments::TrialReplay& replay, const experiments::Tria
   for (const sim::RecordedBody& b : r.bodies) {
     json geoms = json::array();
     for (const sim::RecordedGeom& g : b.geoms) {
-      json geom = {{"shape", sim::to_string(g.shape)},
-                   {"size", g.size},
-                   {"pos", vec(g.p_BG)},
-                   {"quat", {g.q_BG.w(), g.q_BG.x(), g.q_BG.y(), g.q_BG.z()}},
-                   {"rgba", {std::round(g.rgba[0] * 1000.0) / 1000.0,
-                             std::round(g.rgba[1] * 1000.0) / 1000.0,
-                             std::round(g.rgba[2] * 1000.0) / 1000.0,
-                             std::round(g.rgba[3] * 1000.0) / 1000.0}}};
+      json geom = {
+          {"shape", sim::to_string(g.shape)},
+          {"size", g.size},
+          {"pos", vec(g.p_BG)},
+          {"quat", {g.q_BG.w(), g.q_BG.x(), g.q_BG.y(), g.q_BG.z()}},
+          {"rgba",
+           {std::round(g.rgba[0] * 1000.0) / 1000.0, std::round(g.rgba[1] * 1000.0) / 1000.0,
+            std::round(g.rgba[2] * 1000.0) / 1000.0, std::round(g.rgba[3] * 1000.0) / 1000.0}}};
       if (g.mesh >= 0) geom["mesh"] = g.mesh;
       geoms.push_back(std::move(geom));
     }
@@ -185,26 +185,27 @@ json replay_json(const experiments::TrialReplay& replay, const experiments::Tria
                            {"position_error", c.position_error},
                            {"within_tolerance", c.within_tolerance}});
   }
-  return {{"format", 1},
-          {"key", key},
-          {"title", title},
-          {"success", record.success},
-          {"reason", record.reason},
-          {"t_exe", record.t_exe},
-          {"rate_hz", r.rate_hz},
-          {"t_execution_start", replay.t_execution_start},
-          {"bodies", bodies},
-          {"meshes", meshes},
-          {"pose0", pose0},
-          {"frames",
-           {{"count", nf},
-            {"moving", moving},
-            {"quantum", {{"t", kTimeQuantum}, {"position", kPositionQuantum},
-                         {"quaternion", kQuaternionQuantum}}},
-            {"data", base64(stream.finish())}}},
-          {"timeline", timeline},
-          {"events", events},
-          {"final_state", final_state}};
+  return {
+      {"format", 1},
+      {"key", key},
+      {"title", title},
+      {"success", record.success},
+      {"reason", record.reason},
+      {"t_exe", record.t_exe},
+      {"rate_hz", r.rate_hz},
+      {"t_execution_start", replay.t_execution_start},
+      {"bodies", bodies},
+      {"meshes", meshes},
+      {"pose0", pose0},
+      {"frames",
+       {{"count", nf},
+        {"moving", moving},
+        {"quantum",
+         {{"t", kTimeQuantum}, {"position", kPositionQuantum}, {"quaternion", kQuaternionQuantum}}},
+        {"data", base64(stream.finish())}}},
+      {"timeline", timeline},
+      {"events", events},
+      {"final_state", final_state}};
 }
 
 void write_replay(const std::filesystem::path& dir, const experiments::TrialRecord& record,
@@ -259,7 +260,7 @@ DecodedFrames decode_frames(const json& replay) {
     std::vector<double> pose;
     for (std::size_t c = 0; c < channels; ++c) {
       sum[c] += values[f * channels + c];
-      const double quantum = c == 0 ? kTimeQuantum
+      const double quantum = c == 0            ? kTimeQuantum
                              : (c - 1) % 7 < 3 ? kPositionQuantum
                                                : kQuaternionQuantum;
       if (c == 0) {
@@ -274,7 +275,8 @@ DecodedFrames decode_frames(const json& replay) {
 }
 
 std::string_view viewer_script() {
-  return {maintbot_viewer_js, static_cast<std::size_t>(maintbot_viewer_js_end - maintbot_viewer_js)};
+  return {maintbot_viewer_js,
+          static_cast<std::size_t>(maintbot_viewer_js_end - maintbot_viewer_js)};
 }
 
 }  // namespace maintbot::report

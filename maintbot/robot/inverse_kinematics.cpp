@@ -30,7 +30,8 @@ IkResult solve_pose_ik(const Kinematics& kinematics, const Pose& X_LF, const Pos
   return solve_ik(
       kinematics, X_LF, std::move(q), [&X_WG](const Pose& X_WF) { return pose_error(X_WF, X_WG); },
       [&tolerance](const Vector6& e) {
-        return e.head<3>().norm() < tolerance.position_m && e.tail<3>().norm() < tolerance.angle_rad;
+        return e.head<3>().norm() < tolerance.position_m &&
+               e.tail<3>().norm() < tolerance.angle_rad;
       },
       step);
 }

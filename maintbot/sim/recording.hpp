@@ -52,8 +52,8 @@ struct Recording {
   double rate_hz = 30.0;
   std::vector<RecordedBody> bodies;
   std::vector<RecordedMesh> meshes;
-  std::vector<double> t;          // s of simulated time, one per frame
-  std::vector<BodyPose> poses;    // frame-major: poses[frame * bodies.size() + body]
+  std::vector<double> t;        // s of simulated time, one per frame
+  std::vector<BodyPose> poses;  // frame-major: poses[frame * bodies.size() + body]
   // The full position state per frame (MuJoCo qpos), so that a video can be rendered from the
   // recording by the simulator's own kinematics; not part of a replay file.
   std::vector<std::vector<double>> qpos;

@@ -24,14 +24,22 @@ std::string display_name(std::string_view name, BodyKind kind) {
 
 std::optional<GeomShape> shape_of(int type) {
   switch (type) {
-    case mjGEOM_PLANE: return GeomShape::kPlane;
-    case mjGEOM_SPHERE: return GeomShape::kSphere;
-    case mjGEOM_CAPSULE: return GeomShape::kCapsule;
-    case mjGEOM_ELLIPSOID: return GeomShape::kEllipsoid;
-    case mjGEOM_CYLINDER: return GeomShape::kCylinder;
-    case mjGEOM_BOX: return GeomShape::kBox;
-    case mjGEOM_MESH: return GeomShape::kMesh;
-    default: return std::nullopt;  // height fields are not drawn
+    case mjGEOM_PLANE:
+      return GeomShape::kPlane;
+    case mjGEOM_SPHERE:
+      return GeomShape::kSphere;
+    case mjGEOM_CAPSULE:
+      return GeomShape::kCapsule;
+    case mjGEOM_ELLIPSOID:
+      return GeomShape::kEllipsoid;
+    case mjGEOM_CYLINDER:
+      return GeomShape::kCylinder;
+    case mjGEOM_BOX:
+      return GeomShape::kBox;
+    case mjGEOM_MESH:
+      return GeomShape::kMesh;
+    default:
+      return std::nullopt;  // height fields are not drawn
   }
 }
 
@@ -39,23 +47,34 @@ std::optional<GeomShape> shape_of(int type) {
 
 const char* to_string(GeomShape shape) {
   switch (shape) {
-    case GeomShape::kPlane: return "plane";
-    case GeomShape::kSphere: return "sphere";
-    case GeomShape::kCapsule: return "capsule";
-    case GeomShape::kEllipsoid: return "ellipsoid";
-    case GeomShape::kCylinder: return "cylinder";
-    case GeomShape::kBox: return "box";
-    case GeomShape::kMesh: return "mesh";
+    case GeomShape::kPlane:
+      return "plane";
+    case GeomShape::kSphere:
+      return "sphere";
+    case GeomShape::kCapsule:
+      return "capsule";
+    case GeomShape::kEllipsoid:
+      return "ellipsoid";
+    case GeomShape::kCylinder:
+      return "cylinder";
+    case GeomShape::kBox:
+      return "box";
+    case GeomShape::kMesh:
+      return "mesh";
   }
   return "box";
 }
 
 const char* to_string(BodyKind kind) {
   switch (kind) {
-    case BodyKind::kCell: return "cell";
-    case BodyKind::kArm: return "arm";
-    case BodyKind::kTool: return "tool";
-    case BodyKind::kComponent: return "component";
+    case BodyKind::kCell:
+      return "cell";
+    case BodyKind::kArm:
+      return "arm";
+    case BodyKind::kTool:
+      return "tool";
+    case BodyKind::kComponent:
+      return "component";
   }
   return "cell";
 }

@@ -142,7 +142,8 @@ void Mp4Writer::finish() {
   s.finished = true;
   s.encode(nullptr);
   const int rc = av_write_trailer(s.format);
-  if (rc < 0) throw InputError({s.path.string(), 0, 0}, "cannot write the video: " + av_message(rc));
+  if (rc < 0)
+    throw InputError({s.path.string(), 0, 0}, "cannot write the video: " + av_message(rc));
 }
 
 }  // namespace maintbot::video

@@ -22,19 +22,17 @@ namespace maintbot::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 json read_json(const fs::path& file) { return json::parse(test::read_text(file)); }
 
 std::vector<std::string> campaign_args(const fs::path& out) {
-  return {"run",          "peg_in_hole", "--trials",      "2",        "--seed",
-          "1",            "--perception", "noise_model", "--path-planner", "straight",
-          "--out",        out.string()};
+  return {"run",          "peg_in_hole", "--trials",       "2",        "--seed", "1",
+          "--perception", "noise_model", "--path-planner", "straight", "--out",  out.string()};
 }
 
-std::vector<std::string> with(std::vector<std::string> args,
-                              const std::vector<std::string>& more) {
+std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
   args.insert(args.end(), more.begin(), more.end());
   return args;
 }
@@ -78,9 +76,9 @@ TEST_F(ShardCli, TwoShardsMergedEqualTheOneProcessRun) {
   EXPECT_EQ(s0["figures"]["ibvs"].size(), 4u);
   EXPECT_TRUE(s1["figures"]["ibvs"].empty());
 
-  const test::Result merged = test::run({"merge", (root_ / "shard-1").string(),
-                                         (root_ / "shard-0").string(), "--out",
-                                         (root_ / "merged").string(), "--json"});
+  const test::Result merged =
+      test::run({"merge", (root_ / "shard-1").string(), (root_ / "shard-0").string(), "--out",
+                 (root_ / "merged").string(), "--json"});
   EXPECT_EQ(merged.code, whole_.code) << merged.err;
   // --json: stdout is the one merged document, the same as the file written.
   const json printed = json::parse(merged.out);
@@ -118,10 +116,11 @@ TEST_F(ShardCli, ProgressIsOneJsonObjectOrOneLinePerTrialOnStderr) {
 }
 
 TEST_F(ShardCli, AMergeThatLacksAShardNamesTheMissingTrialsAndExitsTwo) {
-  const test::Result merged = test::run(
-      {"merge", (root_ / "shard-0").string(), "--out", (root_ / "short").string()});
+  const test::Result merged =
+      test::run({"merge", (root_ / "shard-0").string(), "--out", (root_ / "short").string()});
   EXPECT_EQ(merged.code, kBadInput);
-  EXPECT_THAT(merged.err, HasSubstr("1 of 2 trials are missing: peg_in_hole#1 (shard 1/2, not given)"));
+  EXPECT_THAT(merged.err,
+              HasSubstr("1 of 2 trials are missing: peg_in_hole#1 (shard 1/2, not given)"));
   EXPECT_FALSE(fs::exists(root_ / "short" / "report.json"));
   // A folder that holds no report.
   const test::Result none =

@@ -62,12 +62,12 @@ TEST(VideoCli, AChosenTrialGetsA720pClipWithAFrameEveryStepOfItsRecording) {
 }
 
 TEST(VideoCli, BadVideoOptionsAreBadInput) {
-  const test::Result trials = test::run({"run", "peg_in_hole", "--video", "/tmp/maintbot_v",
-                                         "--video-trials", "some"});
+  const test::Result trials =
+      test::run({"run", "peg_in_hole", "--video", "/tmp/maintbot_v", "--video-trials", "some"});
   EXPECT_EQ(trials.code, kBadInput);
   EXPECT_THAT(trials.err, ::testing::HasSubstr("--video-trials 'some'"));
-  const test::Result speed = test::run({"run", "peg_in_hole", "--video", "/tmp/maintbot_v",
-                                        "--video-speed", "0"});
+  const test::Result speed =
+      test::run({"run", "peg_in_hole", "--video", "/tmp/maintbot_v", "--video-speed", "0"});
   EXPECT_EQ(speed.code, kBadInput);
   EXPECT_THAT(speed.err, ::testing::HasSubstr("--video-speed"));
 }

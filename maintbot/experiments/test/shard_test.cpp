@@ -95,8 +95,8 @@ Cut cut(const std::vector<TrialGroup>& groups, int trials, int n) {
   return c;
 }
 
-const std::vector<TrialGroup> kGroups{{"peg_in_hole", "none"}, {"peg_in_hole", "grasp_slip"},
-                                      {"valve", "none"}};
+const std::vector<TrialGroup> kGroups{
+    {"peg_in_hole", "none"}, {"peg_in_hole", "grasp_slip"}, {"valve", "none"}};
 
 TEST(Shard, MergedShardsAreTheWholeCampaignInAnyOrderOfArrival) {
   for (const int n : {1, 2, 3, 5, 11}) {  // 11 > 3 trials of a group: some shards hold none

@@ -27,12 +27,10 @@ Pose translation(double x, double y, double z) {
 SerialChain six_axis(double range) {
   const Vector3 x = Vector3::UnitX();
   const Vector3 z = Vector3::UnitZ();
-  std::vector<ChainJoint> joints{{"j1", translation(0, 0, 0.1), z},
-                                 {"j2", translation(0, 0, 0.1), x},
-                                 {"j3", translation(0, 0, 0.35), x},
-                                 {"j4", translation(0, 0, 0.15), z},
-                                 {"j5", translation(0, 0, 0.15), x},
-                                 {"j6", translation(0, 0, 0.05), z}};
+  std::vector<ChainJoint> joints{
+      {"j1", translation(0, 0, 0.1), z},  {"j2", translation(0, 0, 0.1), x},
+      {"j3", translation(0, 0, 0.35), x}, {"j4", translation(0, 0, 0.15), z},
+      {"j5", translation(0, 0, 0.15), x}, {"j6", translation(0, 0, 0.05), z}};
   return SerialChain(Pose::Identity(), std::move(joints), limits_for(6, range),
                      translation(0, 0, 0.08), Pose::Identity(), Pose::Identity());
 }

@@ -60,9 +60,9 @@ TEST(Mp4Writer, FramesWrittenAreTheFramesFfprobeCounts) {
     EXPECT_THAT(info, ::testing::HasSubstr("nb_read_frames=" + std::to_string(frames))) << info;
     EXPECT_THAT(info, ::testing::HasSubstr("width=320"));
     EXPECT_THAT(info, ::testing::HasSubstr("avg_frame_rate=30/1"));
-    EXPECT_THAT(info, ::testing::HasSubstr("codec_name=" + std::string(writer.codec() == "libx264"
-                                                                          ? "h264"
-                                                                          : "mpeg4")));
+    EXPECT_THAT(info,
+                ::testing::HasSubstr("codec_name=" +
+                                     std::string(writer.codec() == "libx264" ? "h264" : "mpeg4")));
   }
   // A frame of another size is refused, not scaled silently.
   Mp4Writer writer(file, kWidth, kHeight, 30.0);

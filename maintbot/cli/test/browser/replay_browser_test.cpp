@@ -46,10 +46,10 @@ std::vector<std::uint8_t> screenshot(const std::string& url, const fs::path& dir
   const std::string chromium =
       "timeout 120 chromium --headless --no-sandbox --enable-unsafe-swiftshader --no-first-run "
       "--disable-background-networking --disable-component-update --disable-sync "
-      "--user-data-dir=" + (dir / ("profile-" + name)).string() +
-      " --window-size=" + std::to_string(kWidth) + "," + std::to_string(kHeight) +
-      " --virtual-time-budget=10000 --screenshot=" + png.string() + " '" + url + "' > " +
-      output.string() + " 2>&1";
+      "--user-data-dir=" +
+      (dir / ("profile-" + name)).string() + " --window-size=" + std::to_string(kWidth) + "," +
+      std::to_string(kHeight) + " --virtual-time-budget=10000 --screenshot=" + png.string() + " '" +
+      url + "' > " + output.string() + " 2>&1";
   const std::string decode = "ffmpeg -loglevel error -y -i " + png.string() +
                              " -f rawvideo -pix_fmt rgb24 " + rgb.string() + " >> " +
                              output.string() + " 2>&1";
@@ -84,8 +84,8 @@ TEST(ReplayBrowser, TheViewerDrawsTheCellAndTheEndShowsThePartsBackInPlace) {
   fs::remove_all(root);
   const fs::path out = root / "out";
   const test::Result run = test::run({"run", "peg_in_hole", "--trials", "1", "--seed", "1",
-                                      "--perception", "noise_model", "--path-planner",
-                                      "straight", "--out", out.string(), "--progress", "none"});
+                                      "--perception", "noise_model", "--path-planner", "straight",
+                                      "--out", out.string(), "--progress", "none"});
   ASSERT_EQ(run.code, kSuccess) << run.err;
   const fs::path script = out / "replay" / "peg_in_hole.none.0.js";
   ASSERT_TRUE(fs::exists(script));
@@ -94,15 +94,16 @@ TEST(ReplayBrowser, TheViewerDrawsTheCellAndTheEndShowsThePartsBackInPlace) {
               ::testing::HasSubstr("href=\"#replay=peg_in_hole.none.0\""));
   // When the peg lies in storage: the end of the disassembly.
   const std::string text = read_text(script);
-  const json replay = json::parse(text.substr(text.find("] = ") + 4, text.rfind(';') - text.find("] = ") - 4));
+  const json replay =
+      json::parse(text.substr(text.find("] = ") + 4, text.rfind(';') - text.find("] = ") - 4));
   double t_stored = -1.0;
   for (const json& e : replay["timeline"]) {
     if (e["stage"] == "disassembly") t_stored = e["t1"].get<double>();
   }
   ASSERT_GT(t_stored, 0.0);
 
-  const std::string page = "file://" + fs::absolute(out / "report.html").string() +
-                           "#replay=peg_in_hole.none.0&bare";
+  const std::string page =
+      "file://" + fs::absolute(out / "report.html").string() + "#replay=peg_in_hole.none.0&bare";
   std::string log;
   const auto full = screenshot(page + "&t=0", root, "full", log);
   const auto start = screenshot(page + "&t=0&only=component", root, "start", log);

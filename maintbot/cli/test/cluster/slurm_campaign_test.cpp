@@ -53,7 +53,9 @@ class LocalCluster {
   explicit LocalCluster(fs::path state) : state_(std::move(state)) {
     started_ = shell((kScripts / "local-cluster").string() + " start " + state_.string()) == 0;
   }
-  ~LocalCluster() { (void)shell((kScripts / "local-cluster").string() + " stop " + state_.string()); }
+  ~LocalCluster() {
+    (void)shell((kScripts / "local-cluster").string() + " stop " + state_.string());
+  }
   [[nodiscard]] bool started() const { return started_; }
   [[nodiscard]] std::string env() const {
     return "SLURM_CONF=" + (state_ / "slurm.conf").string() + " ";
@@ -93,18 +95,18 @@ TEST(SlurmCampaign, ATwoShardJobArrayMergedEqualsTheOneProcessRun) {
   // The one-process run, in this process, while the cluster works.
   const fs::path whole = root / "whole";
   const test::Result one = test::run({"run", "peg_in_hole", "--trials", "2", "--seed", "1",
-                                      "--perception", "noise_model", "--path-planner",
-                                      "straight", "--out", whole.string(), "--progress", "none"});
+                                      "--perception", "noise_model", "--path-planner", "straight",
+                                      "--out", whole.string(), "--progress", "none"});
   ASSERT_LE(one.code, kTaskFailed) << one.err;
 
   // The merge job leaves the queue once it has run (a few seconds after the array).
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
   std::string queued = "?";
   while (std::chrono::steady_clock::now() < deadline) {
-    ASSERT_EQ(shell(cluster.env() + "squeue -h -j " + merge_job + "," + array_job +
-                        " -o %i 2>/dev/null",
-                    &queued),
-              0);
+    ASSERT_EQ(
+        shell(cluster.env() + "squeue -h -j " + merge_job + "," + array_job + " -o %i 2>/dev/null",
+              &queued),
+        0);
     if (queued.empty()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
