@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,18 @@ namespace maintbot::cli::internal {
 // A scenario named by its folder ("valve", looked up in ./scenarios, $MAINTBOT_SCENARIOS and the
 // source tree) or given as a path; throws InputError when there is none.
 [[nodiscard]] std::filesystem::path resolve_scenario(const std::string& argument);
+// The scenario's model, loaded and validated (InputError with file:line:col).
+[[nodiscard]] model::Assembly load_scenario(const std::string& argument);
+
+// [x, y, z] as JSON.
+[[nodiscard]] inline nlohmann::json vec_json(const Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+// `maintbot validate`, `maintbot plan`, `maintbot program`: exit codes as run_cli's.
+[[nodiscard]] int validate_command(const std::string& file, bool json, std::ostream& out);
+[[nodiscard]] int plan_command(const std::string& file, bool json, std::ostream& out,
+                               std::ostream& err);
+[[nodiscard]] int program_command(const std::string& file, bool json, std::ostream& out,
+                                  std::ostream& err);
 
 // Shape-checks, writes (DIR/report.json, DIR/report.html) and prints a campaign's report; the
 // exit code says whether every trial succeeded.
