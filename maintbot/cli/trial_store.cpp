@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/core/files.hpp"
 #include "maintbot/experiments/record_json.hpp"
 #include "maintbot/experiments/shard.hpp"
 
@@ -19,19 +20,6 @@ constexpr const char* kHeader = "maintbot trial records";
 
 std::string campaign_text(const std::string& signature, experiments::Shard shard) {
   return fmt::format("{}\n{}\nshard {}/{}\n", kHeader, signature, shard.index, shard.count);
-}
-
-void write_atomically(const fs::path& file, const std::string& text) {
-  const fs::path tmp = fs::path(file).concat(".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw InputError({tmp.string(), 0, 0}, "cannot write a trial record");
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) throw InputError({file.string(), 0, 0}, "cannot write a trial record: " + ec.message());
 }
 
 std::string read_text(const fs::path& file) {
@@ -77,7 +65,7 @@ TrialStore::TrialStore(const fs::path& out_dir, const std::string& signature,
     throw InputError({folder_.string(), 0, 0},
                      "cannot create the trial records' folder: " + ec.message());
   }
-  write_atomically(campaign, expected);
+  write_file_atomically(campaign, expected, "the trial records' campaign");
 }
 
 fs::path TrialStore::file(const experiments::TrialGroup& group, int index) const {
@@ -106,7 +94,8 @@ std::optional<experiments::TrialRecord> TrialStore::find(
 
 void TrialStore::save(const experiments::TrialGroup& group,
                       const experiments::TrialRecord& record) const {
-  write_atomically(file(group, record.index), experiments::trial_to_json(record).dump() + "\n");
+  write_file_atomically(file(group, record.index), experiments::trial_to_json(record).dump() + "\n",
+                        "a trial record");
 }
 
 }  // namespace maintbot::cli

@@ -4,10 +4,9 @@
 
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <string_view>
 
-#include "maintbot/core/error.hpp"
+#include "maintbot/core/files.hpp"
 #include "maintbot/experiments/shard.hpp"
 
 // The bundled viewer, assembled into the library by viewer_blob.S.
@@ -216,16 +215,10 @@ void write_replay(const std::filesystem::path& dir, const experiments::TrialReco
       replay_json(*record.replay, record, key, experiments::trial_name(group, record.index));
   std::error_code ec;
   std::filesystem::create_directories(dir / "replay", ec);
-  const std::filesystem::path file = dir / "replay" / (key + ".js");
-  const std::filesystem::path tmp = std::filesystem::path(file).concat(".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << "(window.MAINTBOT_REPLAYS = window.MAINTBOT_REPLAYS || {})[" << json(key).dump()
-        << "] = " << document.dump() << ";\n";
-    if (!out) throw InputError({tmp.string(), 0, 0}, "cannot write the replay");
-  }
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw InputError({file.string(), 0, 0}, "cannot write the replay: " + ec.message());
+  write_file_atomically(dir / "replay" / (key + ".js"),
+                        "(window.MAINTBOT_REPLAYS = window.MAINTBOT_REPLAYS || {})[" +
+                            json(key).dump() + "] = " + document.dump() + ";\n",
+                        "the replay");
 }
 
 DecodedFrames decode_frames(const json& replay) {
