@@ -15,8 +15,8 @@ namespace {
 
 // Time left, from the trials run in this process (reused ones cost nothing): their mean wall
 // time per finished trial times the trials still to come.
-double eta_s(const experiments::TrialDone& d, int reused) {
-  const int ran = d.done - reused;
+double eta_s(const experiments::TrialDone& d) {
+  const int ran = d.done - d.reused_count;
   if (ran <= 0) return 0.0;
   return d.elapsed_s / ran * (d.total - d.done);
 }
@@ -46,38 +46,33 @@ std::string format_duration(double seconds) {
 
 std::function<void(const experiments::TrialDone&)> progress_printer(ProgressMode mode,
                                                                     std::ostream& err) {
-  // The campaign calls its callback one trial at a time, so the count needs no lock.
-  auto reused = std::make_shared<int>(0);
   switch (mode) {
     case ProgressMode::kNone:
       return nullptr;
     case ProgressMode::kBar:
-      return [&err, reused](const experiments::TrialDone& d) {
-        if (d.reused) ++*reused;
+      return [&err](const experiments::TrialDone& d) {
         constexpr int kWidth = 30;
         const int filled = kWidth * d.done / std::max(d.total, 1);
         err << fmt::format("\r[{}{}] {}/{} trials  S {:.2f}  ETA {}   ",
                            std::string(static_cast<std::size_t>(filled), '#'),
                            std::string(static_cast<std::size_t>(kWidth - filled), ' '), d.done,
                            d.total, static_cast<double>(d.successes) / d.done,
-                           format_duration(eta_s(d, *reused)))
+                           format_duration(eta_s(d)))
             << (d.done == d.total ? "\n" : "") << std::flush;
       };
     case ProgressMode::kLines:
-      return [&err, reused](const experiments::TrialDone& d) {
-        if (d.reused) ++*reused;
+      return [&err](const experiments::TrialDone& d) {
         err << fmt::format(
                    "trial {}/{}: {} (seed {}) {}{}, t_exe {:.1f} s, {:.1f} s wall; S so far "
                    "{:.2f}, ETA {}\n",
                    d.done, d.total, experiments::trial_name(d.group, d.record.index), d.record.seed,
                    outcome(d.record), d.reused ? " (from the earlier run)" : "", d.record.t_exe,
                    d.record.wall_time_s, static_cast<double>(d.successes) / d.done,
-                   format_duration(eta_s(d, *reused)))
+                   format_duration(eta_s(d)))
             << std::flush;
       };
     case ProgressMode::kJson:
-      return [&err, reused](const experiments::TrialDone& d) {
-        if (d.reused) ++*reused;
+      return [&err](const experiments::TrialDone& d) {
         const nlohmann::json line = {{"done", d.done},
                                      {"total", d.total},
                                      {"scenario", d.group.scenario},
@@ -91,7 +86,7 @@ std::function<void(const experiments::TrialDone&)> progress_printer(ProgressMode
                                      {"reused", d.reused},
                                      {"success_rate", static_cast<double>(d.successes) / d.done},
                                      {"elapsed_s", d.elapsed_s},
-                                     {"eta_s", eta_s(d, *reused)}};
+                                     {"eta_s", eta_s(d)}};
         err << line.dump() << "\n" << std::flush;
       };
   }

@@ -30,7 +30,8 @@ std::string machine_name() {
   while (std::getline(in, line)) {
     if (line.rfind("model name", 0) == 0) {
       const auto colon = line.find(':');
-      name = fmt::format("{} ({} cores)", line.substr(colon + 2), std::thread::hardware_concurrency());
+      name =
+          fmt::format("{} ({} cores)", line.substr(colon + 2), std::thread::hardware_concurrency());
       break;
     }
   }
@@ -85,8 +86,7 @@ std::string campaign_signature(const std::vector<model::Assembly>& scenarios,
       fmt::join(names, ","), options.profile, options.seed, options.trials,
       to_string(options.perception), to_string(options.transfers),
       options.variant.empty() ? "none" : options.variant, fmt::join(classes, ","),
-      fmt::join(scenario_faults, ","),
-      std::filesystem::path(options.arm_mjcf).filename().string());
+      fmt::join(scenario_faults, ","), std::filesystem::path(options.arm_mjcf).filename().string());
 }
 
 CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
@@ -132,6 +132,7 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
   std::mutex progress_mutex;
   int done = 0;
   int successes = 0;
+  int reused_count = 0;
   // A trial that throws (bad input, a journal that cannot be written) stops the campaign; the
   // first such error is rethrown once the workers have stopped.
   std::exception_ptr error;
@@ -173,12 +174,12 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
       ++done;
       const TrialRecord& record = records[static_cast<std::size_t>(n)];
       if (record.success) ++successes;
+      if (reused) ++reused_count;
       if (options.on_trial) {
         try {
-          options.on_trial({groups[group], record, reused, done, total, successes,
-                            std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                          start)
-                                .count()});
+          options.on_trial(
+              {groups[group], record, reused, done, total, successes, reused_count,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
         } catch (...) {
           if (!error) error = std::current_exception();
           next = total;
@@ -188,8 +189,9 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
       records[static_cast<std::size_t>(n)].replay.reset();
     }
   };
-  const int workers = std::max(1, options.workers > 0 ? options.workers
-                                                      : static_cast<int>(std::thread::hardware_concurrency()));
+  const int workers =
+      std::max(1, options.workers > 0 ? options.workers
+                                      : static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<std::thread> threads;
   for (int w = 0; w < std::min(workers, std::max(total, 1)); ++w) threads.emplace_back(work);
   for (std::thread& t : threads) t.join();
@@ -207,10 +209,12 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
     metrics.push_back(aggregate(groups[g].scenario, std::move(trials)));
     metrics.back().fault = groups[g].fault;
   }
-  const bool whole = options.shard.count == 1;
   CampaignResult result = campaign_result(std::move(metrics), options, options.shard.index == 0);
-  if (!whole) result.shard = ShardInfo{options.shard, groups, campaign_signature(scenarios, options)};
-  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options.shard.count > 1) {
+    result.shard = ShardInfo{options.shard, groups, campaign_signature(scenarios, options)};
+  }
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
@@ -259,8 +263,8 @@ std::vector<IbvsRun> ibvs_experiment(const std::string& profile_name, std::uint6
   constexpr double kFocal = 300.0;        // px, the scenarios' camera
   constexpr double kPixelNoise = 0.5;
   // Four markers 0.15 m apart, seen from 0.4 m at the goal (the paper's Fig. 6 set-up).
-  const std::vector<Vector3> p_W{{0.075, 0.075, 0.0}, {-0.075, 0.075, 0.0}, {-0.075, -0.075, 0.0},
-                                 {0.075, -0.075, 0.0}};
+  const std::vector<Vector3> p_W{
+      {0.075, 0.075, 0.0}, {-0.075, 0.075, 0.0}, {-0.075, -0.075, 0.0}, {0.075, -0.075, 0.0}};
   const Pose X_WG = pose_from_xyz_rpy(Vector3(0.0, 0.0, 0.4), Vector3(M_PI, 0.0, 0.0));
   const std::vector<Vector3> starts{{0.05, 0.0, 0.0},
                                     {0.0, -0.05, 0.0},
@@ -298,8 +302,8 @@ std::vector<IbvsRun> ibvs_experiment(const std::string& profile_name, std::uint6
       const Vector3 w_W = X_WC.linear() * V_C.tail<3>();
       X_WC.translation() += v_W * kVisionPeriod;
       if (w_W.norm() > 0.0) {
-        X_WC.linear() = Eigen::AngleAxisd(w_W.norm() * kVisionPeriod, w_W.normalized()) *
-                        X_WC.linear();
+        X_WC.linear() =
+            Eigen::AngleAxisd(w_W.norm() * kVisionPeriod, w_W.normalized()) * X_WC.linear();
       }
       run.t.push_back(t);
       run.path.push_back(X_WC.translation() - X_WG.translation());

@@ -19,10 +19,11 @@ namespace maintbot::experiments {
 struct TrialDone {
   const TrialGroup& group;
   const TrialRecord& record;
-  bool reused = false;  // found by CampaignOptions::completed, not run now
-  int done = 0;         // trials finished so far in this run (or shard), this one included
-  int total = 0;        // trials of this run (or shard)
-  int successes = 0;    // of `done`
+  bool reused = false;     // found by CampaignOptions::completed, not run now
+  int done = 0;            // trials finished so far in this run (or shard), this one included
+  int total = 0;           // trials of this run (or shard)
+  int successes = 0;       // of `done`
+  int reused_count = 0;    // of `done`, found by `completed` rather than run
   double elapsed_s = 0.0;  // wall time since the campaign started
 };
 
