@@ -3,6 +3,7 @@
 #include <cmath>
 #include <optional>
 #include <string_view>
+#include <utility>
 
 namespace maintbot::sim {
 namespace {
@@ -138,10 +139,14 @@ void ReplayRecorder::sample(const mjModel* m, const mjData* d) {
 }
 
 Recording ReplayRecorder::take() {
-  Recording out = recording_;
-  recording_.t.clear();
-  recording_.poses.clear();
-  recording_.qpos.clear();
+  // The frames move out (a trial's are megabytes); the geometry stays for the next frames.
+  Recording out;
+  out.rate_hz = recording_.rate_hz;
+  out.bodies = recording_.bodies;
+  out.meshes = recording_.meshes;
+  out.t = std::exchange(recording_.t, {});
+  out.poses = std::exchange(recording_.poses, {});
+  out.qpos = std::exchange(recording_.qpos, {});
   next_t_ = -1.0;
   return out;
 }
