@@ -107,7 +107,7 @@ CampaignResult merge_shards(std::vector<ShardOutput> shards) {
   for (ShardOutput& s : shards) {
     machines.insert(s.campaign.machine);
     merged.wall_time_s = std::max(merged.wall_time_s, s.campaign.wall_time_s);
-    if (shard_info_of(s.campaign).shard.index == 0) {
+    if ((s.campaign.shard ? s.campaign.shard->shard.index : 0) == 0) {  // shard 0 has the figures
       merged.admittance = std::move(s.campaign.admittance);
       merged.ibvs = std::move(s.campaign.ibvs);
     }
