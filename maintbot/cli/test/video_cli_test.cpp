@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 using test::read_text;
 
 TEST(VideoCli, AChosenTrialGetsA720pClipWithAFrameEveryStepOfItsRecording) {
-  if (std::system("command -v ffprobe > /dev/null 2>&1") != 0) {
+  if (!test::on_path("ffprobe")) {
     GTEST_SKIP() << "ffprobe is not installed (scripts/install-deps installs ffmpeg)";
   }
   const fs::path root =

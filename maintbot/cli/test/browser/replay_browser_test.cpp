@@ -29,9 +29,7 @@ using nlohmann::json;
 constexpr int kWidth = 960;
 constexpr int kHeight = 540;
 
-bool on_path(const std::string& tool) {
-  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
-}
+using test::on_path;
 
 using test::read_text;
 

@@ -28,9 +28,7 @@ using nlohmann::json;
 
 const fs::path kScripts = fs::path(MAINTBOT_SOURCE_DIR) / "scripts" / "slurm";
 
-bool on_path(const std::string& tool) {
-  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
-}
+using test::on_path;
 
 // Runs a shell command; its exit code, and what it printed on stdout in `out`.
 int shell(const std::string& command, std::string* out = nullptr) {
