@@ -1,5 +1,6 @@
 #include "maintbot/sim/replay_recorder.hpp"
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string_view>
@@ -46,38 +47,16 @@ std::optional<GeomShape> shape_of(int type) {
 
 }  // namespace
 
+// In the order of the enums (recording.hpp).
 const char* to_string(GeomShape shape) {
-  switch (shape) {
-    case GeomShape::kPlane:
-      return "plane";
-    case GeomShape::kSphere:
-      return "sphere";
-    case GeomShape::kCapsule:
-      return "capsule";
-    case GeomShape::kEllipsoid:
-      return "ellipsoid";
-    case GeomShape::kCylinder:
-      return "cylinder";
-    case GeomShape::kBox:
-      return "box";
-    case GeomShape::kMesh:
-      return "mesh";
-  }
-  return "box";
+  static constexpr std::array<const char*, 7> kNames{"plane",    "sphere", "capsule", "ellipsoid",
+                                                     "cylinder", "box",    "mesh"};
+  return kNames[static_cast<std::size_t>(shape)];
 }
 
 const char* to_string(BodyKind kind) {
-  switch (kind) {
-    case BodyKind::kCell:
-      return "cell";
-    case BodyKind::kArm:
-      return "arm";
-    case BodyKind::kTool:
-      return "tool";
-    case BodyKind::kComponent:
-      return "component";
-  }
-  return "cell";
+  static constexpr std::array<const char*, 4> kNames{"cell", "arm", "tool", "component"};
+  return kNames[static_cast<std::size_t>(kind)];
 }
 
 ReplayRecorder::ReplayRecorder(const mjModel* m, double rate_hz) {
