@@ -47,8 +47,8 @@ std::vector<control::ControllerInput> make_inputs() {
   return inputs;
 }
 
-control::HybridMove hybrid_move(const control::ControllerInput& first, bool visual) {
-  control::HybridMove move;
+control::Setpoint hybrid_move(const control::ControllerInput& first, bool visual) {
+  control::Setpoint move;
   move.frame = control::TaskFrame::kTcp;
   move.X_WG = first.X_WT * control::testing::translation(0.02, 0.01, 0.0);
   move.F_des_K(2) = 10.0;

@@ -9,7 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(maintbot 0.1 CONFIG REQUIRED)
 
 add_executable(maintbot_consumer main.cpp)
-target_link_libraries(maintbot_consumer PRIVATE maintbot::planning maintbot::experiments
+target_link_libraries(maintbot_consumer PRIVATE maintbot::planning maintbot::execution
                                                 maintbot::sim)
 # The consumer's choice of where its data comes from: the package's installed scenarios/robots.
 target_compile_definitions(maintbot_consumer PRIVATE CONSUMER_DATA_DIR="${maintbot_DATA_DIR}")

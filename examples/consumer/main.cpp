@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "maintbot/experiments/profile.hpp"
-#include "maintbot/experiments/sim_executor.hpp"
+#include "maintbot/execution/profile.hpp"
+#include "maintbot/execution/robot_executor.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/planning/task_planner.hpp"
 #include "maintbot/robot/robot_interface.hpp"
@@ -91,7 +91,7 @@ int main() {
   KinematicArm arm(std::move(chain), names, q0);
 
   const std::vector<Pose> no_tools(valve.tools().size(), Pose::Identity());
-  experiments::SimExecutor executor(valve, arm, experiments::make_profile("fast"), no_tools);
+  execution::RobotExecutor executor(valve, arm, execution::make_profile("fast"), no_tools);
   const Pose X_WT0 = arm.tcp_pose();
   skills::SkillPrimitive ap;
   ap.kind = skills::ApKind::kRoughPos;

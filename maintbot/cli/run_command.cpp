@@ -111,7 +111,7 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
   options.seed = request.seed;
   options.trials = request.trials;
   options.perception = experiments::parse_perception_mode(request.perception);
-  options.transfers = experiments::parse_transfer_method(request.path_planner);
+  options.transfers = execution::parse_transfer_method(request.path_planner);
   options.variant = request.variant == "none" ? "" : request.variant;
   options.arm_mjcf = default_arm_file().string();
   if (!request.shard.empty()) options.shard = experiments::parse_shard(request.shard);

@@ -15,7 +15,7 @@ Pose tcp_with_world_axes(const Pose& X_WT) {
   return X_WA;
 }
 
-bool move_is_finite(const HybridMove& move) noexcept {
+bool move_is_finite(const Setpoint& move) noexcept {
   return internal::all_finite(move.X_WG.matrix()) && internal::all_finite(move.F_des_K);
 }
 
@@ -35,13 +35,13 @@ void SwitchingController::configure(const SwitchingControllerParams& params) {
   params_ = params;
   X_ST_ = params.X_TS.inverse();
   bias_.reset();
-  move_ = HybridMove{};
+  move_ = Setpoint{};
   move_pending_ = false;
   configured_ = true;
   reset();
 }
 
-void SwitchingController::set_move(const HybridMove& move) noexcept {
+void SwitchingController::set_move(const Setpoint& move) noexcept {
   pending_move_ = move;
   move_pending_ = true;
 }

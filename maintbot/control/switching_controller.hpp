@@ -10,6 +10,8 @@
 
 #include <array>
 
+#include "maintbot/core/task_frame.hpp"
+
 #include "maintbot/control/admittance_controller.hpp"
 #include "maintbot/control/control_status.hpp"
 #include "maintbot/control/differential_ik.hpp"
@@ -20,15 +22,16 @@
 
 namespace maintbot::control {
 
-// TF ∈ {world, tcp, tool_i, rgbd} of the hybrid move (paper section V-A).
-enum class TaskFrame { kWorld, kTcp, kTool, kRgbd };
+// TF ∈ {world, tcp, tool_i, rgbd} of the hybrid move (paper section V-A; core/task_frame.hpp).
+using TaskFrame = maintbot::TaskFrame;
 
 // control ∈ {pos, ftc, vsc} of one axis of the hybrid move.
 enum class AxisControl { kPosition, kForce, kVisual };
 
-// The hybrid move HM of a skill primitive, as far as the controller needs it. Fixed-size, so it
+// The controller's set-point: the hybrid move HM of a skill primitive (skills::HybridMove) as far
+// as the control laws need it. Fixed-size, so it
 // can be handed over inside the control cycle.
-struct HybridMove {
+struct Setpoint {
   TaskFrame frame = TaskFrame::kTcp;
   // Control law per task-frame axis [x y z rx ry rz].
   std::array<AxisControl, 6> axes{AxisControl::kPosition, AxisControl::kPosition,
@@ -85,7 +88,7 @@ class SwitchingController {
   void configure(const SwitchingControllerParams& params);
 
   // Takes effect at the next update(). Every axis then restarts bumpless from the last command.
-  void set_move(const HybridMove& move) noexcept;
+  void set_move(const Setpoint& move) noexcept;
   // Tool change (tool_i): the frame L of the mounted tool in T.
   void set_tool_frame(const Pose& X_TL) noexcept;
   // Force/torque bias; add unloaded samples before a force-controlled move (tare).
@@ -98,7 +101,7 @@ class SwitchingController {
   // non-throwing; on any stop status the command is zero.
   [[nodiscard]] ControlStatus update(const ControllerInput& in, ControllerOutput& out) noexcept;
 
-  [[nodiscard]] const HybridMove& move() const noexcept { return move_; }
+  [[nodiscard]] const Setpoint& move() const noexcept { return move_; }
   [[nodiscard]] const SwitchingControllerParams& params() const noexcept { return params_; }
 
  private:
@@ -116,8 +119,8 @@ class SwitchingController {
   ForceTorqueBias bias_;
   Pose X_ST_ = Pose::Identity();
 
-  HybridMove move_;
-  HybridMove pending_move_;
+  Setpoint move_;
+  Setpoint pending_move_;
   bool move_pending_ = false;
   bool restart_ = true;                     // re-initialise every axis at the next update
   Twist last_V_WT_ = Twist::Zero();         // last command sent, in W about T's origin

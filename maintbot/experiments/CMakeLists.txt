@@ -1,8 +1,8 @@
 maintbot_module(experiments
-  SOURCES metrics.cpp profile.cpp sim_executor.cpp sim_executor_transfer.cpp transfer_planner.cpp
+  SOURCES metrics.cpp
           survey.cpp variant.cpp faults.cpp trial.cpp trial_replay.cpp campaign.cpp shard.cpp
           record_json.cpp
-  DEPS maintbot::skills maintbot::control maintbot::robot maintbot::perception maintbot::motion
+  DEPS maintbot::execution maintbot::skills maintbot::control maintbot::robot maintbot::perception maintbot::motion
        nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE_DEPS maintbot::planning maintbot::sim spdlog::spdlog yaml-cpp Threads::Threads)
 maintbot_module_tests(experiments DEPS maintbot::sim)

@@ -16,7 +16,7 @@
 
 #include "maintbot/control/admittance_controller.hpp"
 #include "maintbot/control/ibvs_controller.hpp"
-#include "maintbot/experiments/profile.hpp"
+#include "maintbot/execution/profile.hpp"
 #include "maintbot/experiments/variant.hpp"
 
 namespace maintbot::experiments {
@@ -219,7 +219,7 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
 }
 
 std::vector<AdmittanceResponse> admittance_experiment(const std::string& profile_name) {
-  const ExecutionProfile profile = make_profile(profile_name);
+  const execution::ExecutionProfile profile = execution::make_profile(profile_name);
   const double T = profile.control_period;
   // The tool presses on a surface 5 mm below it; contact stiffness 5 kN/m (a stiff foam pad on
   // the table, inside the admittance's sampled-data stability bound at 50 Hz, docs/control.md).
@@ -256,7 +256,7 @@ std::vector<AdmittanceResponse> admittance_experiment(const std::string& profile
 }
 
 std::vector<IbvsRun> ibvs_experiment(const std::string& profile_name, std::uint64_t seed) {
-  const ExecutionProfile profile = make_profile(profile_name);
+  const execution::ExecutionProfile profile = execution::make_profile(profile_name);
   control::IbvsController ibvs;
   ibvs.configure(profile.controller.ibvs);
   constexpr double kVisionPeriod = 0.05;  // 20 Hz (section VI-B)

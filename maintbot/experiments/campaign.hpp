@@ -33,7 +33,7 @@ struct CampaignOptions {
   int trials = 5;
   int workers = 0;  // 0: one per core
   PerceptionMode perception = PerceptionMode::kRendered;
-  TransferMethod transfers = TransferMethod::kSampling;
+  execution::TransferMethod transfers = execution::TransferMethod::kSampling;
   std::string variant;  // make_variant name
   // Fault classes (issue 9), each run in its own trials with the same seeds (nullopt: the
   // fault-free baseline). Empty: one run per scenario with its scenario faults only.

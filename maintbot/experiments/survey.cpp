@@ -8,7 +8,7 @@
 #include <optional>
 #include <span>
 
-#include "maintbot/experiments/transfer_planner.hpp"
+#include "maintbot/execution/transfer_planner.hpp"
 #include "maintbot/motion/collision_checker.hpp"
 #include "maintbot/motion/path_planner.hpp"
 #include "maintbot/perception/point_cloud.hpp"
@@ -108,7 +108,7 @@ SurveyResult survey(robot::RobotInterface& robot, const robot::SerialChain& chai
   // the views are above everything the arm could meet); a straight joint line if none is found.
   const auto move_to = [&](const robot::VectorX& q_goal) {
     robot.read_joint_state(js);
-    const TransferPlannerOptions defaults;
+    const execution::TransferPlannerOptions defaults;
     motion::CollisionChecker checker(chain, motion::lwa4p_link_shapes(defaults.padding),
                                      map.octree());
     motion::PathPlannerOptions path_options = defaults.path;
@@ -121,11 +121,11 @@ SurveyResult survey(robot::RobotInterface& robot, const robot::SerialChain& chai
           motion::TimedPath({js.q, q_goal}, path_options.velocity_scale * chain.limits().velocity,
                             robot::VectorX::Constant(chain.dof(), path_options.max_acceleration));
     }
-    PathTracking tracking;
+    execution::PathTracking tracking;
     tracking.control_period = robot.control_period_s();
     tracking.deadline = robot.time_s() + r.path.duration() + 5.0;
     const auto t0 = Clock::now();
-    const bool arrived = track_joint_path(robot, r.path, tracking) == TrackingOutcome::kArrived;
+    const bool arrived = execution::track_joint_path(robot, r.path, tracking) == execution::TrackingOutcome::kArrived;
     simulation_ms += ms_since(t0);
     return arrived;
   };

@@ -12,8 +12,8 @@
 
 #include "maintbot/core/error.hpp"
 #include "maintbot/experiments/fault_setup.hpp"
-#include "maintbot/experiments/profile.hpp"
-#include "maintbot/experiments/sim_executor.hpp"
+#include "maintbot/execution/profile.hpp"
+#include "maintbot/execution/robot_executor.hpp"
 #include "maintbot/experiments/survey.hpp"
 #include "maintbot/experiments/trial_replay.hpp"
 #include "maintbot/experiments/variant.hpp"
@@ -53,7 +53,7 @@ std::pair<double, double> component_error(const model::Shape& shape, const Pose&
 }
 
 // The world with boxes no model knows standing in it (static, like the machine's base).
-model::Assembly with_obstacles(const model::Assembly& world, const std::vector<KnownBox>& boxes) {
+model::Assembly with_obstacles(const model::Assembly& world, const std::vector<execution::KnownBox>& boxes) {
   if (boxes.empty()) return world;
   model::AssemblyData d = world.data();
   for (std::size_t k = 0; k < boxes.size(); ++k) {
@@ -124,7 +124,7 @@ void add_events(const model::Assembly& a, const skills::RunResult& run, double t
 // and hands over to the live executor.
 class ResumingExecutor final : public skills::Executor {
  public:
-  ResumingExecutor(SimExecutor& live, sim::SimulatedRobot& robot, TransferPlanner* transfers,
+  ResumingExecutor(execution::RobotExecutor& live, sim::SimulatedRobot& robot, execution::TransferPlanner* transfers,
                    const TrialResume* resume, TrialJournal* journal)
       : live_(live), robot_(robot), transfers_(transfers), resume_(resume), journal_(journal) {}
 
@@ -176,9 +176,9 @@ class ResumingExecutor final : public skills::Executor {
   }
 
  private:
-  SimExecutor& live_;
+  execution::RobotExecutor& live_;
   sim::SimulatedRobot& robot_;
-  TransferPlanner* transfers_;
+  execution::TransferPlanner* transfers_;
   const TrialResume* resume_;
   TrialJournal* journal_;
   TrialStage stage_ = TrialStage::kDisassembly;
@@ -283,7 +283,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   if (replay != nullptr) robot.start_recording();
   const KeepRecording keep_recording{robot, cell, replay};
   const robot::SerialChain chain = sim::load_arm_kinematics(options.arm_mjcf);
-  ExecutionProfile profile = make_profile(options.profile);
+  execution::ExecutionProfile profile = execution::make_profile(options.profile);
 
   // Perception: the survey's views build the map for the transfers and localize the
   // components. A resumed trial has what perception decided from the journal; it takes the
@@ -433,7 +433,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
     }
   }
   profile.skills.X_WT_home = robot.tcp_pose();
-  profile.skills.X_TCam_per_tool = camera_in_tool_frames(robot, X_KT);
+  profile.skills.X_TCam_per_tool = execution::camera_in_tool_frames(robot, X_KT);
   // Faults (issue 9): where and when they strike, decided on the plan; the cell's physical ones
   // switch on now, the timed ones come through the injecting robot, which also runs the safety
   // monitor in every simulated step (with or without faults).
@@ -458,7 +458,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   monitor_limits.max_data_age = profile.controller.safety.max_wrench_age;
   monitor_limits.joints = profile.controller.joints;
   sim::FaultInjectingRobot monitored(robot, faults.sim, faults.timed, monitor_limits);
-  SimExecutor live(prior, monitored, profile, X_KT);
+  execution::RobotExecutor live(prior, monitored, profile, X_KT);
   // Re-localization after a lost servo or grasp: a stand-in for looking again, as accurate as
   // this trial's perception was for the component (its survey error repeated on the pose of the
   // moment); a component perception never found gets the noise model's draw, seeded by the
@@ -482,21 +482,21 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
                  X.linear();
     return X;
   });
-  std::shared_ptr<TransferPlanner> transfers;
-  if (options.transfers != TransferMethod::kStraight) {
+  std::shared_ptr<execution::TransferPlanner> transfers;
+  if (options.transfers != execution::TransferMethod::kStraight) {
     // The rack slots are modelled exactly (their tools come and go), not by the map's stale view.
     if (map) {
       for (std::size_t t = 0; t < prior.tools().size(); ++t) {
-        map->clear(bounds_of(parked_tool_box(prior.tools()[t], X_KT[t]), 0.015));
+        map->clear(execution::bounds_of(execution::parked_tool_box(prior.tools()[t], X_KT[t]), 0.015));
       }
     }
-    TransferPlannerOptions transfer_options;
+    execution::TransferPlannerOptions transfer_options;
     transfer_options.method = options.transfers;
     transfer_options.path.velocity_scale =
         std::min(1.0, profile.controller.position.max_angular_velocity) /
         chain.limits().velocity.maxCoeff();
     transfer_options.path.seed = options.seed;
-    transfers = std::make_shared<TransferPlanner>(chain, map, transfer_options);
+    transfers = std::make_shared<execution::TransferPlanner>(chain, map, transfer_options);
     // The map shows the world perception saw; the run's changes reach it before each query.
     (void)transfers->sync_world(prior, world);
     live.set_transfer_planner(transfers);
@@ -517,7 +517,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
       journal->primitive_ended(
           stage, ap, w,
           {robot.snapshot().bytes, live.carried_state(), robot.time_s(),
-           transfers ? transfers->queries() : std::vector<PathQuery>{}});
+           transfers ? transfers->queries() : std::vector<execution::PathQuery>{}});
     };
     return observer;
   };
@@ -603,7 +603,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   record.ap_count = static_cast<int>(dis.log.size() + as.log.size());
   if (transfers) {
     record.paths.method = std::string(to_string(options.transfers));
-    for (const PathQuery& q : transfers->queries()) {
+    for (const execution::PathQuery& q : transfers->queries()) {
       ++record.paths.queries;
       if (!q.success) ++record.paths.failures;
       record.paths.t_plan_ms += q.planning_time_ms;

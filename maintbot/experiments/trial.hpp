@@ -13,8 +13,8 @@
 #include "maintbot/core/error.hpp"
 #include "maintbot/experiments/faults.hpp"
 #include "maintbot/experiments/metrics.hpp"
-#include "maintbot/experiments/sim_executor.hpp"
-#include "maintbot/experiments/transfer_planner.hpp"
+#include "maintbot/execution/robot_executor.hpp"
+#include "maintbot/execution/transfer_planner.hpp"
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/perception/localization.hpp"
 #include "maintbot/planning/plan.hpp"
@@ -44,10 +44,10 @@ struct TrialOptions {
   double localization_angle_noise = 0.005;  // rad, σ of the perceived yaw (both kNoiseModel)
   // Transfers between places: planned on the voxel map (kRendered; known boxes only with the
   // noise model) or straight joint-space lines.
-  TransferMethod transfers = TransferMethod::kSampling;
+  execution::TransferMethod transfers = execution::TransferMethod::kSampling;
   std::string variant;  // experiments::make_variant name; empty: the world is the prior's
   // Boxes standing in the world that no model knows (the perceived map is all that sees them).
-  std::vector<KnownBox> obstacles;
+  std::vector<execution::KnownBox> obstacles;
   bool execute = true;  // false: stop after perception and planning (the record says what)
   double position_tolerance = 0.002;  // m: a component is "back" within this of its place
   double angle_tolerance = 0.05;      // rad (axis direction only for cylinders)
@@ -97,9 +97,9 @@ struct TrialStart {
 // What carries over from one skill primitive to the next outside the interpreter.
 struct TrialCheckpoint {
   std::string sim;  // sim::SimulatedRobot::snapshot() bytes
-  SimExecutor::CarriedState executor;
+  execution::RobotExecutor::CarriedState executor;
   double sim_time_s = 0.0;
-  std::vector<PathQuery> paths;  // every transfer query so far, for the report
+  std::vector<execution::PathQuery> paths;  // every transfer query so far, for the report
 };
 
 // The record keeper of a trial (the execution journal implements it). Every call returns only

@@ -95,7 +95,7 @@ skills::ApResult result_from_json(const json& j) {
   return r;
 }
 
-json executor_to_json(const experiments::SimExecutor::CarriedState& s) {
+json executor_to_json(const execution::RobotExecutor::CarriedState& s) {
   return {{"phi", s.phi},
           {"turned", s.turned},
           {"in_contact", s.in_contact},
@@ -103,8 +103,8 @@ json executor_to_json(const experiments::SimExecutor::CarriedState& s) {
           {"ft_bias_samples", s.ft_bias_samples}};
 }
 
-experiments::SimExecutor::CarriedState executor_from_json(const json& j) {
-  experiments::SimExecutor::CarriedState s;
+execution::RobotExecutor::CarriedState executor_from_json(const json& j) {
+  execution::RobotExecutor::CarriedState s;
   s.phi = j.at("phi").get<double>();
   s.turned = j.at("turned").get<double>();
   s.in_contact = j.at("in_contact").get<bool>();
@@ -121,7 +121,7 @@ static_assert(sizeof(experiments::TrialOptions) == 256,
 
 json options_to_json(const experiments::TrialOptions& o) {
   json obstacles = json::array();
-  for (const experiments::KnownBox& b : o.obstacles) {
+  for (const execution::KnownBox& b : o.obstacles) {
     obstacles.push_back(
         {{"X_WB", pose_to_json(b.X_WB)}, {"size", {b.size.x(), b.size.y(), b.size.z()}}});
   }
@@ -139,7 +139,7 @@ json options_to_json(const experiments::TrialOptions& o) {
           {"depth_noise", o.depth_noise},
           {"localization_noise", o.localization_noise},
           {"localization_angle_noise", o.localization_angle_noise},
-          {"transfers", experiments::to_string(o.transfers)},
+          {"transfers", execution::to_string(o.transfers)},
           {"variant", o.variant},
           {"obstacles", obstacles},
           {"execute", o.execute},
@@ -162,10 +162,10 @@ experiments::TrialOptions options_from_json(const json& j) {
   o.depth_noise = j.at("depth_noise").get<double>();
   o.localization_noise = j.at("localization_noise").get<double>();
   o.localization_angle_noise = j.at("localization_angle_noise").get<double>();
-  o.transfers = experiments::parse_transfer_method(j.at("transfers").get<std::string>());
+  o.transfers = execution::parse_transfer_method(j.at("transfers").get<std::string>());
   o.variant = j.at("variant").get<std::string>();
   for (const json& b : j.at("obstacles")) {
-    experiments::KnownBox box;
+    execution::KnownBox box;
     box.X_WB = pose_from_json(b.at("X_WB"));
     const json& size = b.at("size");
     box.size =
@@ -242,9 +242,9 @@ experiments::PerceptionRecord perception_from_json(const json& j) {
   return r;
 }
 
-json paths_to_json(const std::vector<experiments::PathQuery>& queries) {
+json paths_to_json(const std::vector<execution::PathQuery>& queries) {
   json out = json::array();
-  for (const experiments::PathQuery& q : queries) {
+  for (const execution::PathQuery& q : queries) {
     out.push_back({{"method", q.method},
                    {"success", q.success},
                    {"reason", q.reason},
@@ -255,10 +255,10 @@ json paths_to_json(const std::vector<experiments::PathQuery>& queries) {
   return out;
 }
 
-std::vector<experiments::PathQuery> paths_from_json(const json& j) {
-  std::vector<experiments::PathQuery> out;
+std::vector<execution::PathQuery> paths_from_json(const json& j) {
+  std::vector<execution::PathQuery> out;
   for (const json& e : j) {
-    experiments::PathQuery q;
+    execution::PathQuery q;
     q.method = e.at("method").get<std::string>();
     q.success = e.at("success").get<bool>();
     q.reason = e.at("reason").get<std::string>();

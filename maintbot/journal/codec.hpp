@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "maintbot/experiments/sim_executor.hpp"
+#include "maintbot/execution/robot_executor.hpp"
 #include "maintbot/experiments/trial.hpp"
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/planning/plan.hpp"
@@ -30,8 +30,8 @@ namespace maintbot::journal {
 [[nodiscard]] nlohmann::json result_to_json(const skills::ApResult& r);
 [[nodiscard]] skills::ApResult result_from_json(const nlohmann::json& j);
 
-[[nodiscard]] nlohmann::json executor_to_json(const experiments::SimExecutor::CarriedState& s);
-[[nodiscard]] experiments::SimExecutor::CarriedState executor_from_json(const nlohmann::json& j);
+[[nodiscard]] nlohmann::json executor_to_json(const execution::RobotExecutor::CarriedState& s);
+[[nodiscard]] execution::RobotExecutor::CarriedState executor_from_json(const nlohmann::json& j);
 
 [[nodiscard]] nlohmann::json options_to_json(const experiments::TrialOptions& o);
 [[nodiscard]] experiments::TrialOptions options_from_json(const nlohmann::json& j);
@@ -46,8 +46,8 @@ namespace maintbot::journal {
 [[nodiscard]] experiments::PerceptionRecord perception_from_json(const nlohmann::json& j);
 
 // The transfer path queries so far (a primitive's checkpoint).
-[[nodiscard]] nlohmann::json paths_to_json(const std::vector<experiments::PathQuery>& queries);
-[[nodiscard]] std::vector<experiments::PathQuery> paths_from_json(const nlohmann::json& j);
+[[nodiscard]] nlohmann::json paths_to_json(const std::vector<execution::PathQuery>& queries);
+[[nodiscard]] std::vector<execution::PathQuery> paths_from_json(const nlohmann::json& j);
 
 // Written only: a resume plans again and compares.
 [[nodiscard]] nlohmann::json plan_to_json(const planning::Plan& plan,

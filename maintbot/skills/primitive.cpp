@@ -6,16 +6,6 @@
 
 namespace maintbot::skills {
 
-std::string_view to_string(TaskFrame frame) {
-  switch (frame) {
-    case TaskFrame::kWorld: return "world";
-    case TaskFrame::kTcp: return "tcp";
-    case TaskFrame::kTool: return "tool";
-    case TaskFrame::kRgbd: return "rgbd";
-  }
-  return "?";
-}
-
 std::string_view to_string(ControlMode mode) {
   switch (mode) {
     case ControlMode::kNone: return "-";

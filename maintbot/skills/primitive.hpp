@@ -11,11 +11,13 @@
 #include <vector>
 
 #include "maintbot/core/pose.hpp"
+#include "maintbot/core/task_frame.hpp"
 #include "maintbot/model/assembly.hpp"
 
 namespace maintbot::skills {
 
-enum class TaskFrame { kWorld, kTcp, kTool, kRgbd };
+using TaskFrame = maintbot::TaskFrame;  // core/task_frame.hpp
+using maintbot::to_string;
 // kNone: the axis is not commanded (zero velocity), as in a pure tool command.
 enum class ControlMode { kNone, kPos, kFtc, kVsc };
 
@@ -33,7 +35,6 @@ enum class ToolCmd {
   kCalibrate,  // zero the force/torque sensor bias
 };
 
-[[nodiscard]] std::string_view to_string(TaskFrame frame);
 [[nodiscard]] std::string_view to_string(ControlMode mode);
 [[nodiscard]] std::string_view to_string(ToolCmd cmd);
 

@@ -115,13 +115,13 @@ TEST(Realtime, SwitchingControllerUpdateNeverAllocates) {
     }
     return set;
   };
-  HybridMove hybrid;  // x, y visual; z force; rotations position: all three laws at once
+  Setpoint hybrid;  // x, y visual; z force; rotations position: all three laws at once
   hybrid.axes = {AxisControl::kVisual,   AxisControl::kVisual,   AxisControl::kForce,
                  AxisControl::kPosition, AxisControl::kPosition, AxisControl::kPosition};
   hybrid.F_des_K(2) = 10.0;
   hybrid.X_WG = X_WT0;
   hybrid.desired_features = features_at(X_WT0 * testing::translation(0.02, -0.01, 0.0));
-  HybridMove world_move;
+  Setpoint world_move;
   world_move.frame = TaskFrame::kWorld;
   world_move.X_WG = X_WT0 * testing::translation(0.1, 0.05, -0.05);
 

@@ -99,7 +99,7 @@ SwitchingController make_controller(double period, double blend_time = 0.2) {
   return controller;
 }
 
-TEST(SwitchingController, HybridMoveHoldsForceAlongZWhileXYTrackPosition) {
+TEST(SwitchingController, SetpointHoldsForceAlongZWhileXYTrackPosition) {
   // Paper Fig. 7 setting: tool z force-controlled (F_des = 10 N), x, y and the rotations
   // position-controlled toward a goal 30 mm, 20 mm off in tool x, y; a 5 kN/m surface 5 mm ahead.
   // At 50 Hz. The tool reaches the surface at F_des/c = 20 mm/s, then eq. (15) settles the force
@@ -108,7 +108,7 @@ TEST(SwitchingController, HybridMoveHoldsForceAlongZWhileXYTrackPosition) {
   Cell cell(kT);
   cell.add_surface(0.005, 5000.0);
   SwitchingController controller = make_controller(kT);
-  HybridMove move;
+  Setpoint move;
   move.frame = TaskFrame::kTcp;
   move.axes[2] = AxisControl::kForce;
   move.F_des_K(2) = 10.0;
@@ -146,7 +146,7 @@ SwitchRun run_switches(double blend_time) {
   constexpr double kT = 0.02;
   Cell cell(kT);
   SwitchingController controller = make_controller(kT, blend_time);
-  HybridMove move;
+  Setpoint move;
   move.frame = TaskFrame::kTcp;
   move.X_WG = cell.tcp() * translation(0.15, 0.0, 0.0);
   controller.set_move(move);
@@ -202,7 +202,7 @@ TEST(SwitchingController, ToolFrameRotationTurnsAboutTheToolPoint) {
   const Pose X_TL = translation(0.05, 0.0, 0.1);
   controller.set_tool_frame(X_TL);
   const Pose X_WL0 = cell.tcp() * X_TL;
-  HybridMove move;
+  Setpoint move;
   move.frame = TaskFrame::kTool;
   Pose turn = Pose::Identity();
   turn.linear() = Eigen::AngleAxisd(0.3, Vector3::UnitZ()).matrix();
@@ -225,7 +225,7 @@ TEST(SwitchingController, ForceLimitStopsAndRestartIsRateLimited) {
   Cell cell(kT);
   cell.add_surface(0.002, 20000.0);
   SwitchingController controller = make_controller(kT);
-  HybridMove move;
+  Setpoint move;
   move.axes[2] = AxisControl::kForce;
   move.F_des_K(2) = 150.0;
   move.X_WG = cell.tcp();
@@ -246,7 +246,7 @@ TEST(SwitchingController, ForceLimitStopsAndRestartIsRateLimited) {
   EXPECT_LT(out.F_K(2), 80.0 + 20000.0 * 0.25 * kT);
   // Retreat: a position move back; the first command after the stop starts from rest under the
   // acceleration limit of 2 m/s² (40 mm/s per cycle).
-  HybridMove back;
+  Setpoint back;
   back.X_WG = cell.tcp() * translation(0.0, 0.0, -0.05);
   controller.set_move(back);
   ControllerInput in = cell.input();
@@ -274,7 +274,7 @@ TEST(SwitchingController, StopsOnStaleOrNonFiniteInputsAndLostFeatures) {
   EXPECT_EQ(controller.update(bad, out), ControlStatus::kStoppedNonFinite);
   EXPECT_TRUE(out.qd.isZero());
 
-  HybridMove visual;
+  Setpoint visual;
   visual.axes[0] = AxisControl::kVisual;
   visual.desired_features = cell.features_at(cell.tcp());
   controller.set_move(visual);

@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <numbers>
 
-#include "maintbot/experiments/sim_executor.hpp"
+#include "maintbot/execution/robot_executor.hpp"
 #include "maintbot/experiments/survey.hpp"
-#include "maintbot/experiments/transfer_planner.hpp"
+#include "maintbot/execution/transfer_planner.hpp"
 #include "maintbot/experiments/trial.hpp"
 #include "maintbot/experiments/variant.hpp"
 #include "maintbot/model/loader.hpp"
@@ -243,12 +243,12 @@ struct TransferRun {
   int contact_cycles = 0;     // control cycles in which the arm or its tool touched the box
   std::vector<Vector3> p_WT;  // the bit tip during the rough positioning
   Pose X_WT_end = Pose::Identity();
-  std::vector<PathQuery> queries;
+  std::vector<execution::PathQuery> queries;
 };
 
 // Runs getTool + roughPos in the valve cell with `box` (if any), the transfers planned on the
 // perceived map when `planned`.
-TransferRun run_transfers(const model::Assembly& a, const std::optional<KnownBox>& box,
+TransferRun run_transfers(const model::Assembly& a, const std::optional<execution::KnownBox>& box,
                           bool planned) {
   model::AssemblyData d = a.data();
   if (box) {
@@ -266,7 +266,7 @@ TransferRun run_transfers(const model::Assembly& a, const std::optional<KnownBox
   std::vector<Pose> X_KT;
   for (const sim::ToolLayout& l : cell.layout.tools) X_KT.push_back(l.X_KT);
   const robot::SerialChain chain = sim::load_arm_kinematics(arm());
-  std::shared_ptr<TransferPlanner> planner;
+  std::shared_ptr<execution::TransferPlanner> planner;
   if (planned) {
     SurveyOptions survey_options;
     survey_options.seed = 3;
@@ -274,19 +274,19 @@ TransferRun run_transfers(const model::Assembly& a, const std::optional<KnownBox
     std::printf("survey: %zu frames, coverage %.2f, %.0f ms\n", seen.frames, seen.coverage,
                 seen.compute_ms);
     for (std::size_t t = 0; t < a.tools().size(); ++t) {
-      seen.map->clear(bounds_of(parked_tool_box(a.tools()[t], X_KT[t]), 0.015));
+      seen.map->clear(execution::bounds_of(execution::parked_tool_box(a.tools()[t], X_KT[t]), 0.015));
     }
     if (box) {
-      const perception::VoxelCounts seen_box = seen.map->count(bounds_of(*box, 0.0));
+      const perception::VoxelCounts seen_box = seen.map->count(execution::bounds_of(*box, 0.0));
       std::printf("box voxels: %zu occupied, %zu free, %zu unknown\n", seen_box.occupied,
                   seen_box.free, seen_box.unknown);
       EXPECT_GT(seen_box.occupied, 100u);  // the survey saw it: nothing else tells the planner
     }
-    TransferPlannerOptions options;
+    execution::TransferPlannerOptions options;
     options.path.velocity_scale = 0.5;
-    planner = std::make_shared<TransferPlanner>(chain, seen.map, options);
+    planner = std::make_shared<execution::TransferPlanner>(chain, seen.map, options);
   }
-  SimExecutor executor(a, robot, make_profile("fast"), X_KT);
+  execution::RobotExecutor executor(a, robot, execution::make_profile("fast"), X_KT);
   executor.set_transfer_planner(planner);
   const mjModel* m = robot.model();
   const int obstacle = box ? mj_name2id(m, mjOBJ_BODY, "c_obstacle_1") : -1;
@@ -300,7 +300,7 @@ TransferRun run_transfers(const model::Assembly& a, const std::optional<KnownBox
     }
     return false;
   };
-  executor.set_observer([&](const CycleSample& sample) {
+  executor.set_observer([&](const execution::CycleSample& sample) {
     if (touching()) {
       ++run.contact_cycles;
       const mjData* data = robot.data();
@@ -350,7 +350,7 @@ TEST(PlannedTransfer, BoxBetweenTheRackAndTheWorkPieceIsAvoided) {
   const TransferRun free_run = run_transfers(a, std::nullopt, false);
   ASSERT_TRUE(free_run.arrived) << free_run.detail;
   const Vector3 p_mid = free_run.p_WT[free_run.p_WT.size() / 2];
-  KnownBox box;
+  execution::KnownBox box;
   box.size = Vector3(0.08, 0.08, p_mid.z() + 0.03);
   box.X_WB.translation() = Vector3(p_mid.x(), p_mid.y(), 0.5 * box.size.z());
   std::printf("box %.2f m tall at (%.3f, %.3f)\n", box.size.z(), p_mid.x(), p_mid.y());
@@ -362,7 +362,7 @@ TEST(PlannedTransfer, BoxBetweenTheRackAndTheWorkPieceIsAvoided) {
 
   // The planned ones go around it and arrive where the straight one would have.
   const TransferRun planned = run_transfers(a, box, true);
-  for (const PathQuery& q : planned.queries) {
+  for (const execution::PathQuery& q : planned.queries) {
     std::printf("path query: %s, %.1f ms, %zu checks, %.2f s of motion %s\n", q.method.c_str(),
                 q.planning_time_ms, q.collision_checks, q.duration_s, q.reason.c_str());
     EXPECT_TRUE(q.success) << q.reason;

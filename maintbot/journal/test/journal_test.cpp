@@ -92,7 +92,7 @@ TEST(JournalCodec, ResultsPosesOptionsAndExecutorStateRoundTripToTheBit) {
   o.ft_noise = 1.0 / 3.0;
   o.randomize = false;
   o.perception = experiments::PerceptionMode::kNoiseModel;
-  o.transfers = experiments::TransferMethod::kGlobalSearch;
+  o.transfers = execution::TransferMethod::kGlobalSearch;
   o.variant = "missing_screw";
   o.obstacles.push_back({awkward_pose(rng), Vector3(0.1, 1.0 / 3.0, 0.7)});
   o.execute = false;
@@ -104,7 +104,7 @@ TEST(JournalCodec, ResultsPosesOptionsAndExecutorStateRoundTripToTheBit) {
   ASSERT_EQ(ob.obstacles.size(), 1u);
   EXPECT_TRUE(bit_equal(ob.obstacles[0].X_WB, o.obstacles[0].X_WB));
 
-  experiments::SimExecutor::CarriedState s{2.0 * M_PI / 12.0, 1.0 / 7.0, true,
+  execution::RobotExecutor::CarriedState s{2.0 * M_PI / 12.0, 1.0 / 7.0, true,
                                            Wrench::Constant(0.1 + 0.2), 10};
   const auto sb = executor_from_json(nlohmann::json::parse(executor_to_json(s).dump()));
   EXPECT_EQ(sb.phi, s.phi);
@@ -171,7 +171,7 @@ Written write_run(const fs::path& path, const model::Assembly& prior, int ended,
                              {snapshot,
                               {0.5, 0.25, k % 2 == 0, Wrench::Constant(k), k},
                               2.0 * k,
-                              std::vector<experiments::PathQuery>(
+                              std::vector<execution::PathQuery>(
                                   static_cast<std::size_t>(k),
                                   {"rrt_connect", true, "", 1.0 / 3.0, 40, 2.5})});
   }

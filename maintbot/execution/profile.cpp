@@ -1,8 +1,8 @@
-#include "maintbot/experiments/profile.hpp"
+#include "maintbot/execution/profile.hpp"
 
 #include "maintbot/core/error.hpp"
 
-namespace maintbot::experiments {
+namespace maintbot::execution {
 
 ExecutionProfile make_profile(std::string_view name) {
   ExecutionProfile p;
@@ -70,4 +70,4 @@ ExecutionProfile make_profile(std::string_view name) {
   return p;
 }
 
-}  // namespace maintbot::experiments
+}  // namespace maintbot::execution

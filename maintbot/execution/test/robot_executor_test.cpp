@@ -1,6 +1,6 @@
-// The SimExecutor on the MuJoCo valve cell: tool changes and transfers through the switching
+// The RobotExecutor on the MuJoCo valve cell: tool changes and transfers through the switching
 // controller, checked against the simulator's ground truth.
-#include "maintbot/experiments/sim_executor.hpp"
+#include "maintbot/execution/robot_executor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include "maintbot/sim/simulated_robot.hpp"
 #include "maintbot/skills/interpreter.hpp"
 
-namespace maintbot::experiments {
+namespace maintbot::execution {
 namespace {
 
 struct Cell {
@@ -49,10 +49,10 @@ skills::SkillPrimitive tool_change(bool get, std::size_t tool, const model::Asse
   return ap;
 }
 
-TEST(SimExecutor, FetchesTheScrewdriverTransfersAboveTheScrewAndParksTheTool) {
+TEST(RobotExecutor, FetchesTheScrewdriverTransfersAboveTheScrewAndParksTheTool) {
   Cell cell = valve_cell();
   sim::SimulatedRobot robot(cell.description);
-  SimExecutor executor(cell.assembly, robot, make_profile("fast"), cell.X_KT);
+  RobotExecutor executor(cell.assembly, robot, make_profile("fast"), cell.X_KT);
   skills::WorldState world = skills::WorldState::nominal(cell.assembly, robot.tcp_pose());
   const std::size_t screwdriver = *cell.assembly.find_tool(model::ToolKind::kScrewdriver);
 
@@ -166,4 +166,4 @@ TEST(Profiles, HeldAxesStaySettledAgainstAStiffChainWhereTheFreeSpaceLawRings) {
 }
 
 }  // namespace
-}  // namespace maintbot::experiments
+}  // namespace maintbot::execution

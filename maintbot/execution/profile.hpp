@@ -9,7 +9,7 @@
 #include "maintbot/control/switching_controller.hpp"
 #include "maintbot/skills/interpreter.hpp"
 
-namespace maintbot::experiments {
+namespace maintbot::execution {
 
 struct ExecutionProfile {
   std::string name;
@@ -29,4 +29,4 @@ struct ExecutionProfile {
 // Throws InputError for a name other than "paper" or "fast".
 [[nodiscard]] ExecutionProfile make_profile(std::string_view name);
 
-}  // namespace maintbot::experiments
+}  // namespace maintbot::execution

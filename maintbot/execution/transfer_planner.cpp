@@ -1,4 +1,4 @@
-#include "maintbot/experiments/transfer_planner.hpp"
+#include "maintbot/execution/transfer_planner.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -7,7 +7,7 @@
 
 #include "maintbot/core/error.hpp"
 
-namespace maintbot::experiments {
+namespace maintbot::execution {
 
 std::string_view to_string(TransferMethod method) {
   switch (method) {
@@ -204,4 +204,4 @@ TrackingOutcome track_joint_path(
   }
 }
 
-}  // namespace maintbot::experiments
+}  // namespace maintbot::execution

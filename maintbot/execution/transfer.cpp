@@ -1,20 +1,20 @@
-// SimExecutor's planned transfers (issue 8): the rough positioning between places on a
+// RobotExecutor's planned transfers (issue 8): the rough positioning between places on a
 // collision-free joint path (TransferPlanner) instead of a straight joint-space line.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 
-#include "maintbot/experiments/sim_executor.hpp"
+#include "maintbot/execution/robot_executor.hpp"
 #include "maintbot/motion/arm_geometry.hpp"
 
-namespace maintbot::experiments {
+namespace maintbot::execution {
 namespace {
 
 using Signal = skills::ApResult::Signal;
 
 }  // namespace
 
-bool SimExecutor::transfer_force_exceeded(control::SafetyFilter& safety, const robot::VectorX& q) {
+bool RobotExecutor::transfer_force_exceeded(control::SafetyFilter& safety, const robot::VectorX& q) {
   const robot::Kinematics& kin = robot_.kinematics();
   const Pose X_WT = kin.forward(q, tcp_on_last_link());
   const Pose X_WS = kin.forward(q, robot::ArmFrame::kForceTorque);
@@ -23,7 +23,7 @@ bool SimExecutor::transfer_force_exceeded(control::SafetyFilter& safety, const r
          control::ControlStatus::kStoppedForceLimit;
 }
 
-std::vector<motion::LinkShape> SimExecutor::carried_shapes() const {
+std::vector<motion::LinkShape> RobotExecutor::carried_shapes() const {
   std::vector<motion::LinkShape> shapes;
   const robot::Kinematics& kin = robot_.kinematics();
   const double padding = transfer_planner_->options().padding;
@@ -47,7 +47,7 @@ std::vector<motion::LinkShape> SimExecutor::carried_shapes() const {
   return shapes;
 }
 
-std::vector<KnownBox> SimExecutor::known_boxes() const {
+std::vector<KnownBox> RobotExecutor::known_boxes() const {
   std::vector<KnownBox> boxes;
   const std::optional<std::size_t> mounted = mounted_tool_index();
   for (std::size_t t = 0; t < assembly_.tools().size(); ++t) {
@@ -64,7 +64,7 @@ std::vector<KnownBox> SimExecutor::known_boxes() const {
   return boxes;
 }
 
-Signal SimExecutor::run_transfer(const robot::VectorX& q_goal, double deadline,
+Signal RobotExecutor::run_transfer(const robot::VectorX& q_goal, double deadline,
                                  skills::ModeTimes& times, std::string& detail) {
   if (!transfer_planner_) return run_joint_move(q_goal, deadline, times, detail);
   read_state();
@@ -83,7 +83,7 @@ Signal SimExecutor::run_transfer(const robot::VectorX& q_goal, double deadline,
   return signal;
 }
 
-Signal SimExecutor::run_timed_path(const motion::TimedPath& path, double deadline,
+Signal RobotExecutor::run_timed_path(const motion::TimedPath& path, double deadline,
                                    skills::ModeTimes& times, std::string& detail) {
   const control::SwitchingControllerParams& params = controller_.params();
   control::SafetyFilter safety;
@@ -130,4 +130,4 @@ Signal SimExecutor::run_timed_path(const motion::TimedPath& path, double deadlin
   return Signal::kNone;
 }
 
-}  // namespace maintbot::experiments
+}  // namespace maintbot::execution

@@ -1,7 +1,7 @@
 // The transfer planner's voxel map follows the world the run makes (issue 8): a part that has left
 // its place frees the space it took, one put into storage blocks the space it now takes, and the
 // parts that stay keep their voxels.
-#include "maintbot/experiments/transfer_planner.hpp"
+#include "maintbot/execution/transfer_planner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include "maintbot/robot/test/facing_ik.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 
-namespace maintbot::experiments {
+namespace maintbot::execution {
 namespace {
 
 model::Assembly scenario(const std::string& name) {
@@ -80,4 +80,4 @@ TEST(TransferMap, RemovedPartFreesItsSpaceAndAStoredOneBlocksItsPlace) {
 }
 
 }  // namespace
-}  // namespace maintbot::experiments
+}  // namespace maintbot::execution

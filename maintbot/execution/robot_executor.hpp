@@ -1,10 +1,14 @@
-// The Executor that runs skill primitives on a robot through the switching controller: every
-// control period it reads the joint state, the wrist wrench and the camera's point features,
-// evaluates the hybrid move's laws per task-frame axis (control::SwitchingController), checks the
-// stop condition λ, and sends the joint velocities. Tool commands go to the robot's tool
-// interface. Time is accounted per control cycle by mode (DESIGN.md, "Time per mode").
+// The Executor that runs skill primitives on any robot::RobotInterface through the switching
+// controller: every control period it reads the joint state, the wrist wrench and the camera's
+// point features, evaluates the hybrid move's laws per task-frame axis
+// (control::SwitchingController), checks the stop condition λ (stop_condition.hpp), and sends
+// the joint velocities. Tool commands go to the robot's tool interface. Time is charged per
+// control cycle by mode (mode_clock.hpp). Its parts: set-points of an AP (setpoints.hpp), the
+// control loop (control_loop.cpp), transfer routing (routing.cpp, transfer.cpp).
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -13,22 +17,23 @@
 #include "maintbot/control/safety_filter.hpp"
 #include "maintbot/control/switching_controller.hpp"
 #include "maintbot/control/wrench_spike_filter.hpp"
-#include "maintbot/experiments/profile.hpp"
-#include "maintbot/experiments/transfer_planner.hpp"
+#include "maintbot/execution/profile.hpp"
+#include "maintbot/execution/setpoints.hpp"
+#include "maintbot/execution/transfer_planner.hpp"
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/robot/robot_interface.hpp"
 #include "maintbot/skills/executor.hpp"
 
-namespace maintbot::experiments {
+namespace maintbot::execution {
 
 // Per-cycle record for plots and safety monitors.
 struct CycleSample {
+  std::uint64_t move = 0;  // counts the moves (control loops) the executor has run
   double t = 0.0;
   Pose X_WT = Pose::Identity();
   Wrench F_K = Wrench::Zero();   // bias-free wrench in the task frame
   Twist V_K = Twist::Zero();     // switching-law output in the task frame
   double feature_error_px = 0.0;
-  std::vector<Eigen::Vector2d> features_px;
   control::ControlStatus status = control::ControlStatus::kOk;
 };
 
@@ -37,11 +42,11 @@ struct CycleSample {
 [[nodiscard]] std::vector<Pose> camera_in_tool_frames(const robot::RobotInterface& robot,
                                                       const std::vector<Pose>& X_KT);
 
-class SimExecutor final : public skills::Executor {
+class RobotExecutor final : public skills::Executor {
  public:
   // `tool_coupling_offsets` gives, per tool of the assembly, the TCP in the coupling frame
   // (X_KT): where the flange must be to take the tool from its rack. `robot` outlives this.
-  SimExecutor(const model::Assembly& assembly, robot::RobotInterface& robot,
+  RobotExecutor(const model::Assembly& assembly, robot::RobotInterface& robot,
               ExecutionProfile profile, std::vector<Pose> tool_coupling_offsets);
 
   [[nodiscard]] skills::ApResult execute(const skills::SkillPrimitive& ap,
@@ -91,19 +96,51 @@ class SimExecutor final : public skills::Executor {
   void restore(const CarriedState& state);
 
  private:
+  // The markers of servo_ a camera frame matched, by index.
+  struct ServoMembers {
+    std::array<std::size_t, control::kMaxFeaturePoints> index{};
+    std::size_t count = 0;
+    [[nodiscard]] bool same_as(const ServoMembers& o) const noexcept {
+      return count == o.count && std::equal(index.begin(), index.begin() + count, o.index.begin());
+    }
+  };
+
+  // The three kinds of AP: a tool change at the rack, a transfer between places, and the work at
+  // a place (approach, fine positioning, grasp, process, place, retract).
+  skills::ApResult::Signal run_tool_change(const skills::SkillPrimitive& ap, control::Setpoint& hm,
+                                           const Pose& X_WT0, const Pose& X_FT, double deadline,
+                                           skills::ModeTimes& times, std::string& detail);
+  skills::ApResult::Signal run_at_place(const skills::SkillPrimitive& ap, control::Setpoint& hm,
+                                        const Pose& X_WT0, const Pose& X_TC,
+                                        const skills::WorldState& world, double deadline,
+                                        skills::ApResult& result, std::string& detail);
+  // A gripper turning stroke; `seated`: it ended on a force condition short of its turn.
+  skills::ApResult::Signal run_wrist_stroke(const skills::SkillPrimitive& ap,
+                                            control::Setpoint& hm, const Pose& X_WT0,
+                                            double deadline, skills::ModeTimes& times,
+                                            std::string& detail, bool& seated);
+  // After a failure that leaves the belief about a component wrong (see Relocalizer).
+  void relocalize_after(const skills::SkillPrimitive& ap, skills::ApResult& result);
+
   // Runs one hybrid move to its end; returns the signal that ended it (kNone = success).
-  skills::ApResult::Signal run_move(const skills::SkillPrimitive& ap, const control::HybridMove& hm,
+  skills::ApResult::Signal run_move(const skills::SkillPrimitive& ap, const control::Setpoint& hm,
                                     const std::vector<skills::Predicate>& success, bool all_of,
                                     const std::vector<skills::Predicate>& failure, double deadline,
                                     bool wait_for_tool, skills::ModeTimes& times,
                                     std::string& detail);
+  // The F/T tare: unloaded samples standing still.
+  void tare(skills::ModeTimes& times);
+  // Matches the last camera frame's points to servo_: the current features into `in`, their
+  // desired ones into `desired`; returns how many matched, with their mean pixel error.
+  int match_servo_features(control::ControllerInput& in, control::FeatureSet& desired,
+                           ServoMembers& members, double& feature_error) const;
   // A leg to an intermediate pose: `hm` until its goal is within the profile's via tolerance.
   skills::ApResult::Signal run_via_leg(const skills::SkillPrimitive& ap,
-                                       const control::HybridMove& hm, double deadline,
+                                       const control::Setpoint& hm, double deadline,
                                        skills::ModeTimes& times, std::string& detail);
   // Follows a path of TCP poses: transfers (long horizontal legs) in joint space, the rest as
   // Cartesian position moves.
-  skills::ApResult::Signal follow(const skills::SkillPrimitive& ap, control::HybridMove hm,
+  skills::ApResult::Signal follow(const skills::SkillPrimitive& ap, control::Setpoint hm,
                                   const std::vector<Pose>& path,
                                   const std::vector<skills::Predicate>& failure, double deadline,
                                   skills::ModeTimes& times, std::string& detail);
@@ -129,13 +166,13 @@ class SimExecutor final : public skills::Executor {
   // by π grips the same; a screwdriver bit by any angle), that puts the goal deepest inside the
   // joint limits (the last wrist joint turns only ±120°).
   [[nodiscard]] double choose_tool_symmetry(const Pose& X_WG) const;
-  // Joint configuration at X_WG by damped least squares from the current one; nullopt when the
-  // pose is out of reach within the limits.
-  // A wrist turn from X_WT0 towards X_WG (the same pose turned about its own z) cut to what the
-  // last joint's range allows, with a margin: a gripper turning stroke or its way back.
   // The mounted tool's TCP on the arm's last link (the flange without a tool).
   [[nodiscard]] Pose tcp_on_last_link() const;
+  // A wrist turn from X_WT0 towards X_WG (the same pose turned about its own z) cut to what the
+  // last joint's range allows, with a margin: a gripper turning stroke or its way back.
   [[nodiscard]] Pose within_wrist_range(const Pose& X_WT0, const Pose& X_WG) const;
+  // Joint configuration at X_WG (robot::solve_pose_ik) from the current one or the start-up one,
+  // whichever lies deeper inside the limits; nullopt when out of reach within the limits.
   [[nodiscard]] std::optional<robot::VectorX> solve_ik(const Pose& X_WG) const;
   [[nodiscard]] std::optional<robot::VectorX> solve_ik_from(const Pose& X_WG,
                                                             robot::VectorX q) const;
@@ -144,7 +181,7 @@ class SimExecutor final : public skills::Executor {
   skills::ApResult::Signal run_joint_move(const robot::VectorX& q_goal, double deadline,
                                           skills::ModeTimes& times, std::string& detail);
   // A transfer to q_goal on a planned path when a planner is set, else (or when planning
-  // fails) the straight joint-space move (sim_executor_transfer.cpp).
+  // fails) the straight joint-space move (transfer.cpp).
   skills::ApResult::Signal run_transfer(const robot::VectorX& q_goal, double deadline,
                                         skills::ModeTimes& times, std::string& detail);
   skills::ApResult::Signal run_timed_path(const motion::TimedPath& path, double deadline,
@@ -181,13 +218,9 @@ class SimExecutor final : public skills::Executor {
 
   // Fine positioning: every marker that may guide the servo, with its desired image point, and
   // which of them the controller's move holds now.
-  struct ServoMarker {
-    int component = -1;  // assembly index
-    int marker = -1;
-    control::PointFeature desired;
-  };
   std::vector<ServoMarker> servo_;
-  std::vector<std::size_t> servo_members_;
+  ServoMembers servo_members_;
+  std::uint64_t moves_ = 0;
 };
 
-}  // namespace maintbot::experiments
+}  // namespace maintbot::execution

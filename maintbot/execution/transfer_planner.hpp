@@ -24,7 +24,7 @@
 #include "maintbot/robot/robot_interface.hpp"
 #include "maintbot/skills/world_state.hpp"
 
-namespace maintbot::experiments {
+namespace maintbot::execution {
 
 // How transfers move: straight joint-space lines (no planning), or planned paths.
 enum class TransferMethod { kStraight, kSampling, kGlobalSearch };
@@ -131,4 +131,4 @@ enum class TrackingOutcome { kArrived, kStopped, kTimedOut };
     robot::RobotInterface& robot, const motion::TimedPath& path, const PathTracking& tracking,
     const std::function<bool(const robot::JointState&, robot::VectorX&)>& on_cycle = {});
 
-}  // namespace maintbot::experiments
+}  // namespace maintbot::execution

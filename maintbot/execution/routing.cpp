@@ -1,0 +1,204 @@
+// RobotExecutor's transfer routing: via points above the cell, the tool-symmetry turn and the
+// wrist range, inverse kinematics for joint-space transfers, and the legs that follow a path.
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "maintbot/execution/robot_executor.hpp"
+#include "maintbot/robot/inverse_kinematics.hpp"
+
+namespace maintbot::execution {
+
+using skills::Predicate;
+using skills::PredicateKind;
+using skills::SkillPrimitive;
+using Signal = skills::ApResult::Signal;
+
+std::vector<Pose> RobotExecutor::via_points(const Pose& X_WT, const Pose& X_WG) const {
+  std::vector<Pose> via;
+  const Vector3 a = X_WT.translation(), b = X_WG.translation();
+  const double horizontal = (b - a).head<2>().norm();
+  if (horizontal > 0.03) {
+    // Straight up out of where the tool is, across in joint space above everything, straight
+    // down onto the goal.
+    via.push_back(reachable_above(X_WT, std::max(a.z() + 0.10, profile_.safe_height)));
+    via.push_back(reachable_above(X_WG, std::max(b.z() + 0.08, profile_.safe_height)));
+  }
+  via.push_back(X_WG);
+  return via;
+}
+
+Pose RobotExecutor::reachable_above(const Pose& X, double z) const {
+  // Far out with a long tool the safe height can lie at the edge of the workspace: the elbow
+  // stretches and the vertical leg from there stalls in the singularity. Lower the via point
+  // until the arm reaches it with some dexterity left (never below 3 cm above X).
+  constexpr double kStep = 0.02;
+  constexpr double kMinSingularValue = 0.03;  // of the TCP Jacobian, m/rad or rad/rad
+  const robot::Kinematics& kin = robot_.kinematics();
+  const Pose X_LT = tcp_on_last_link();
+  robot::Matrix6X J(6, kin.dof());
+  const double z_low = X.translation().z() + 0.03;
+  Pose via = X;
+  for (double height = z; height >= z_low - 1e-9; height -= kStep) {
+    via.translation().z() = height;
+    const std::optional<robot::VectorX> q = solve_ik(via);
+    if (!q) continue;
+    kin.jacobian(*q, X_LT, J);
+    const Eigen::JacobiSVD<Eigen::Matrix<double, 6, Eigen::Dynamic>> svd(J);
+    if (svd.singularValues().minCoeff() >= kMinSingularValue) return via;
+  }
+  via.translation().z() = z;
+  return via;
+}
+
+Pose RobotExecutor::tcp_on_last_link() const {
+  return robot_.kinematics().frame_on_last_link(robot::ArmFrame::kFlange) *
+         robot_.tool_status().X_FT;
+}
+
+Pose RobotExecutor::within_wrist_range(const Pose& X_WT0, const Pose& X_WG) const {
+  constexpr double kMargin = 0.1;  // rad kept from the last joint's limits
+  const robot::Kinematics& kin = robot_.kinematics();
+  const robot::JointLimits& limits = kin.limits();
+  const Eigen::Index last = joints_.q.size() - 1;
+  const Pose X_LT = tcp_on_last_link();
+  robot::Matrix6X J(6, joints_.q.size());
+  kin.jacobian(joints_.q, X_LT, J);
+  // How far the TCP turns about its own z per radian of the last joint (±1 when they align).
+  const double gain = J.block<3, 1>(3, last).dot(X_WT0.linear().col(2));
+  if (std::abs(gain) < 0.9) return X_WG;  // the last joint does not turn the tool axis
+  const Eigen::Matrix3d R = X_WT0.linear().transpose() * X_WG.linear();
+  const double wanted = std::atan2(R(1, 0), R(0, 0));
+  const double q_end = std::clamp(joints_.q(last) + wanted / gain, limits.lower(last) + kMargin,
+                                  limits.upper(last) - kMargin);
+  Pose X = rotated_about_own_z(X_WT0, gain * (q_end - joints_.q(last)));
+  X.translation() = X_WG.translation();
+  return X;
+}
+
+std::optional<robot::VectorX> RobotExecutor::solve_ik(const Pose& X_WG) const {
+  // Two seeds: where the arm is, and its start-up configuration; the solution deeper inside the
+  // joint limits wins.
+  const robot::JointLimits& limits = robot_.kinematics().limits();
+  std::optional<robot::VectorX> best;
+  double best_margin = -1e9;
+  for (const robot::VectorX& seed : {joints_.q, q_home_}) {
+    const std::optional<robot::VectorX> q = solve_ik_from(X_WG, seed);
+    if (!q) continue;
+    const double margin = std::min((*q - limits.lower).minCoeff(), (limits.upper - *q).minCoeff());
+    if (margin > best_margin) {
+      best_margin = margin;
+      best = q;
+    }
+  }
+  return best;
+}
+
+std::optional<robot::VectorX> RobotExecutor::solve_ik_from(const Pose& X_WG,
+                                                         robot::VectorX q) const {
+  // A transfer target needs no more than a millimetre: the Cartesian legs finish the approach.
+  constexpr robot::PoseTolerance kTransferTarget{1e-3, 1e-2};
+  robot::IkStep step;
+  step.max_iterations = 300;
+  step.max_step_rad = 0.3;
+  robot::IkResult ik = robot::solve_pose_ik(robot_.kinematics(), tcp_on_last_link(), X_WG,
+                                            std::move(q), kTransferTarget, step);
+  if (!ik.converged) return std::nullopt;
+  return std::move(ik.q);
+}
+
+double RobotExecutor::choose_tool_symmetry(const Pose& X_WG) const {
+  const std::optional<std::size_t> tool = mounted_tool_index();
+  if (!tool) return 0.0;
+  const int order = assembly_.tools()[*tool].kind == model::ToolKind::kScrewdriver ? 12 : 2;
+  const robot::JointLimits& limits = robot_.kinematics().limits();
+  double best_phi = phi_, best_margin = -1e9;
+  for (int k = 0; k < order; ++k) {
+    const double phi = 2.0 * std::numbers::pi * k / order;
+    const std::optional<robot::VectorX> q = solve_ik(rotated_about_own_z(X_WG, phi));
+    if (!q) continue;
+    const double margin = std::min((*q - limits.lower).minCoeff(), (limits.upper - *q).minCoeff());
+    if (margin > best_margin + 1e-6) {
+      best_margin = margin;
+      best_phi = phi;
+    }
+  }
+  return best_phi;
+}
+
+Signal RobotExecutor::follow(const SkillPrimitive& ap, control::Setpoint hm,
+                          const std::vector<Pose>& path, const std::vector<Predicate>& failure,
+                          double deadline, skills::ModeTimes& times, std::string& detail) {
+  Signal signal = Signal::kNone;
+  for (std::size_t k = 0; k < path.size() && signal == Signal::kNone; ++k) {
+    const bool last = k + 1 == path.size();
+    const Vector3 from = robot_.tcp_pose().translation();
+    const bool transfer = (path[k].translation() - from).head<2>().norm() > 0.03;
+    if (transfer) {
+      const std::optional<robot::VectorX> q = solve_ik(path[k]);
+      if (q) {
+        signal = run_transfer(*q, deadline, times, detail);
+        continue;
+      }
+    }
+    hm.X_WG = path[k];
+    const Predicate reached{PredicateKind::kPoseReached, 2, 0.0,
+                            last ? profile_.skills.position_tolerance : profile_.via_tolerance,
+                            last ? profile_.skills.angle_tolerance : 0.05};
+    signal = run_move(ap, hm, {reached}, false, failure, deadline, false, times, detail);
+  }
+  return signal;
+}
+
+Signal RobotExecutor::run_via_leg(const SkillPrimitive& ap, const control::Setpoint& hm,
+                                double deadline, skills::ModeTimes& times, std::string& detail) {
+  const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, profile_.via_tolerance, 0.05};
+  return run_move(ap, hm, {reached}, false, {}, deadline, false, times, detail);
+}
+
+Signal RobotExecutor::run_joint_move(const robot::VectorX& q_goal, double deadline,
+                                  skills::ModeTimes& times, std::string& detail) {
+  const robot::Kinematics& kin = robot_.kinematics();
+  const control::SwitchingControllerParams& params = controller_.params();
+  control::SafetyFilter safety;
+  safety.configure(params.safety, params.joints, profile_.control_period);
+  const Pose X_LT = tcp_on_last_link();
+  // Synchronized: every joint arrives together, the slowest at the profile's joint speed.
+  const double speed = std::min(1.0, params.position.max_angular_velocity);
+  const double gain = 2.0 * params.position.gain_angular;
+  while (true) {
+    read_state();
+    const Eigen::Matrix<double, 6, 1> q = joints_.q;
+    const Eigen::Matrix<double, 6, 1> e = q_goal - joints_.q;
+    if (e.cwiseAbs().maxCoeff() < 2e-3 && joints_.qd.cwiseAbs().maxCoeff() < 0.02) return Signal::kNone;
+    Eigen::Matrix<double, 6, 1> qd = gain * e;
+    const double peak = qd.cwiseAbs().maxCoeff();
+    if (peak > speed) qd *= speed / peak;
+    if (sensors_stale(safety, joints_.time_s)) {
+      qd.setZero();  // a protective stop until the data is fresh again
+      safety.reset();
+    }
+    (void)safety.limit_joint_velocity(q, qd);
+    const Pose X_WT = kin.forward(joints_.q, X_LT);
+    if (transfer_force_exceeded(safety, joints_.q)) {
+      detail = "contact force above the limit during a transfer";
+      return Signal::kForceLimit;
+    }
+    times.path += profile_.control_period;
+    if (observer_) {
+      CycleSample sample;
+      sample.t = now();
+      sample.X_WT = X_WT;
+      observer_(sample);
+    }
+    if (now() >= deadline) {
+      detail = "transfer did not arrive in time";
+      return Signal::kGoalNotReached;
+    }
+    step_period(qd);
+  }
+}
+
+}  // namespace maintbot::execution
