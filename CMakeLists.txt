@@ -56,7 +56,7 @@ include(CMakePackageConfigHelpers)
 set(MAINTBOT_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/maintbot)
 install(DIRECTORY maintbot/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/maintbot
         FILES_MATCHING PATTERN "*.hpp"
-        PATTERN "test" EXCLUDE PATTERN "viewer" EXCLUDE PATTERN "cli" EXCLUDE
+        PATTERN "test" EXCLUDE PATTERN "detail" EXCLUDE PATTERN "viewer" EXCLUDE PATTERN "cli" EXCLUDE
         PATTERN "video" EXCLUDE)
 install(DIRECTORY scenarios robots DESTINATION ${MAINTBOT_DATA_INSTALL_DIR})
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
@@ -73,6 +73,11 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/maintbotConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/maintbot)
 
 if(MAINTBOT_BUILD_TESTS)
+  # MuJoCo only inside sim; the ground truth out of reach of everything that would drive a real
+  # arm (cmake/CheckSeams.cmake).
+  add_test(NAME Seams.MujocoOnlyInsideSimAndNoSimOnTheSensorSide
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -P ${PROJECT_SOURCE_DIR}/cmake/CheckSeams.cmake)
   # The installed package as a user gets it: installed into a fresh prefix, the consumer project
   # configured against it with find_package, built and run (cmake/TestConsumer.cmake).
   add_test(NAME PackageConsumer.InstalledPackageBuildsAndRunsTheConsumer

@@ -79,8 +79,8 @@ int main() {
   std::printf("t=%.2f s  mounted %s\n", arm.time_s(), arm.tool_status().mounted_tool.c_str());
 
   // Bit onto the head of screw_1, pressed 2 mm into its spring.
-  const int screw = arm.component_index("screw_1");
-  const Vector3 p_head = arm.component_pose(screw) * Vector3(0, 0, 0.031);
+  const int screw = arm.truth().component_index("screw_1");
+  const Vector3 p_head = arm.truth().component_pose(screw) * Vector3(0, 0, 0.031);
   move_tcp(arm, down_at(p_head + Vector3(0, 0, 0.03)), 3.0);
   move_tcp(arm, down_at(p_head - Vector3(0, 0, 0.002)), 1.5);
 
@@ -90,7 +90,7 @@ int main() {
   turn.torque_limit_nm = 3.0;
   (void)arm.command_tool(turn);
   const double pitch = arm.layout().components[static_cast<std::size_t>(screw)].thread->pitch_m;
-  while (arm.thread_engaged(screw) && arm.time_s() < 60.0) {
+  while (arm.truth().thread_engaged(screw) && arm.time_s() < 60.0) {
     twist_tcp(
         arm, (maintbot::Twist() << 0, 0, pitch * turn.speed_rad_s / (2 * std::numbers::pi), 0, 0, 0)
                  .finished());
@@ -98,8 +98,8 @@ int main() {
   }
   (void)arm.command_tool(robot::tool_command(robot::ToolAction::kStopTurn));
   std::printf("t=%.2f s  thread run out after %.2f turns, %.2f mm travel\n", arm.time_s(),
-              arm.thread_turn_rad(screw) / (2 * std::numbers::pi),
-              1e3 * arm.thread_travel_m(screw));
+              arm.truth().thread_turn_rad(screw) / (2 * std::numbers::pi),
+              1e3 * arm.truth().thread_travel_m(screw));
 
   // Lift the screw away on the bit.
   for (int i = 0; i < 1000; ++i) {
@@ -108,7 +108,7 @@ int main() {
   }
   (void)arm.command_joint_velocity(robot::VectorX::Zero(6));
   arm.run_for(0.2);
-  const Vector3 p = arm.component_pose(screw).translation();
+  const Vector3 p = arm.truth().component_pose(screw).translation();
   std::printf("t=%.2f s  screw_1 on the bit at (%.3f, %.3f, %.3f) m, held=%d, F/T z %.2f N\n",
               arm.time_s(), p.x(), p.y(), p.z(), arm.tool_status().held_component == screw,
               arm.wrist_wrench().z());

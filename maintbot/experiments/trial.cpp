@@ -327,7 +327,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
     c.status = std::string(perception::to_string(o.status));
     c.in_world = truth.find_component(o.name).has_value();
     if (c.in_world) {
-      const Pose X_true = robot.component_pose(robot.component_index(o.name));
+      const Pose X_true = robot.truth().component_pose(robot.truth().component_index(o.name));
       if (o.status == perception::ComponentStatus::kPresent ||
           o.status == perception::ComponentStatus::kDisplaced) {
         // A cylinder's turn about its axis is not observed: only its position error counts.
@@ -466,7 +466,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   live.set_relocalizer([&](std::size_t c) -> std::optional<Pose> {
     const std::string& name = prior.component(c).name;
     if (!truth.find_component(name)) return std::nullopt;
-    Pose X = robot.component_pose(robot.component_index(name));
+    Pose X = robot.truth().component_pose(robot.truth().component_index(name));
     if (perception_error[c]) {
       X.translation() += perception_error[c]->first;
       X.linear() = X.linear() * perception_error[c]->second;
@@ -621,7 +621,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
     if (c.is_base() || !in_world) continue;  // what is not there cannot come back
     ComponentCheck check;
     check.component = c.name;
-    const Pose X_true = robot.component_pose(robot.component_index(c.name));
+    const Pose X_true = robot.truth().component_pose(robot.truth().component_index(c.name));
     std::tie(check.position_error, check.angle_error) =
         component_error(c.shape, X_true, truth.X_WC(*in_world));
     check.within_tolerance = check.position_error <= options.position_tolerance &&

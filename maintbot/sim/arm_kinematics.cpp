@@ -6,6 +6,7 @@
 
 #include "maintbot/core/data_dir.hpp"
 #include "maintbot/core/error.hpp"
+#include "maintbot/sim/detail/arm_chain.hpp"
 
 namespace maintbot::sim {
 namespace {

@@ -7,7 +7,6 @@
 #include <string>
 
 #include "maintbot/robot/kinematics.hpp"
-#include "maintbot/sim/mujoco_support.hpp"
 
 namespace maintbot::sim {
 
@@ -18,12 +17,6 @@ inline constexpr const char* kFlangeBody = "flange";
 inline constexpr const char* kFlangeSite = "flange_site";  // the flange face: frame F
 inline constexpr const char* kForceTorqueSite = "ft";
 inline constexpr const char* kWristCamera = "wrist_camera";
-
-// The chain of the arm joints in `m`. Joint frames are taken from the bodies at qpos0 (the arm
-// joints must have zero reference and their anchor at the body origin); velocity limits come from
-// `velocity_limit` (MJCF has no field for them), efforts from the actuators' ctrlrange. The
-// camera frame is the optical (OpenCV) frame: MuJoCo's camera frame turned by pi about x.
-[[nodiscard]] robot::SerialChain arm_chain_from_model(const mjModel* m, double velocity_limit);
 
 // Compiles an arm MJCF file and reads its chain (2.0 rad/s velocity limit of the LWA4p).
 [[nodiscard]] robot::SerialChain load_arm_kinematics(const std::string& mjcf_path);

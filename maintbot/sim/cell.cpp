@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/sim/detail/mujoco_support.hpp"
 
 namespace maintbot::sim {
 namespace {

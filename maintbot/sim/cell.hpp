@@ -23,7 +23,7 @@
 #include "maintbot/core/pose.hpp"
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/robot/robot_interface.hpp"
-#include "maintbot/sim/mujoco_support.hpp"
+#include "maintbot/sim/mjcf_source.hpp"
 
 namespace maintbot::sim {
 

@@ -155,7 +155,7 @@ void FaultInjectingRobot::step() {
   s.qd = joints_.qd;
   s.qd_cmd = qd_cmd_;
   s.command_finite = command_finite_;
-  s.contact_force = robot_.contact_force_n();
+  s.contact_force = robot_.truth().contact_force_n();
   // The data the controller is given is as old as the frozen samples.
   s.data_age = stale() ? s.t - frozen_time_ : 0.0;
   (void)monitor_.check(s);

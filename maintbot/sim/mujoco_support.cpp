@@ -1,4 +1,4 @@
-#include "maintbot/sim/mujoco_support.hpp"
+#include "maintbot/sim/detail/mujoco_support.hpp"
 
 #include <spdlog/spdlog.h>
 

@@ -1,4 +1,4 @@
-#include "maintbot/sim/replay_recorder.hpp"
+#include "maintbot/sim/detail/replay_recorder.hpp"
 
 #include <array>
 #include <cmath>

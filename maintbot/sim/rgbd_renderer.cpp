@@ -1,4 +1,4 @@
-#include "maintbot/sim/rgbd_renderer.hpp"
+#include "maintbot/sim/detail/rgbd_renderer.hpp"
 
 #include <numbers>
 #include <string>

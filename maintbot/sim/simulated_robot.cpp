@@ -11,8 +11,10 @@
 
 #include "maintbot/core/error.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
-#include "maintbot/sim/rgbd_renderer.hpp"
-#include "maintbot/sim/replay_recorder.hpp"
+#include "maintbot/sim/detail/arm_chain.hpp"
+#include "maintbot/sim/detail/mujoco_access.hpp"
+#include "maintbot/sim/detail/rgbd_renderer.hpp"
+#include "maintbot/sim/detail/replay_recorder.hpp"
 
 namespace maintbot::sim {
 namespace {
@@ -747,8 +749,69 @@ struct SimulatedRobot::Impl {
   }
 };
 
+// --- ground truth ------------------------------------------------------------------------------
+class SimulatedRobot::Truth final : public GroundTruth {
+ public:
+  explicit Truth(const Impl& s) : s_(s) {}
+
+  int component_index(const std::string& name) const override {
+    const auto it = std::find(s_.names.begin(), s_.names.end(), name);
+    if (it == s_.names.end()) throw InputError({}, "no component named '" + name + "'", name);
+    return static_cast<int>(it - s_.names.begin());
+  }
+  Pose component_pose(int component) const override {
+    return s_.body_pose(s_.components.at(static_cast<std::size_t>(component)).body);
+  }
+  bool thread_engaged(int component) const override {
+    const auto& c = s_.components.at(static_cast<std::size_t>(component));
+    return c.thread && c.thread->engaged;
+  }
+  double thread_travel_m(int component) const override {
+    const auto& c = s_.components.at(static_cast<std::size_t>(component));
+    return c.thread ? s_.data->qpos[c.thread->tz_qpos] : 0.0;
+  }
+  double thread_turn_rad(int component) const override {
+    const auto& c = s_.components.at(static_cast<std::size_t>(component));
+    return c.thread ? s_.data->qpos[c.thread->rz_qpos] : 0.0;
+  }
+  bool retained(int component) const override {
+    return s_.components.at(static_cast<std::size_t>(component)).retained;
+  }
+  double contact_force_n() const noexcept override {
+    const mjModel* m = s_.model.get();
+    double mass = m->body_mass[s_.flange_body];
+    if (s_.mounted >= 0) {
+      mass += m->body_subtreemass[s_.tools[static_cast<std::size_t>(s_.mounted)].body];
+    }
+    if (s_.held >= 0) mass += m->body_mass[s_.components[static_cast<std::size_t>(s_.held)].body];
+    const Vector3 g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
+    const Vector3 f_W = s_.site_pose(s_.ft_site).linear() * s_.filtered_wrench.head<3>();
+    return (f_W - mass * g).norm();
+  }
+  Pose site_pose(const std::string& site) const override {
+    return s_.site_pose(require_id(s_.model.get(), mjOBJ_SITE, site));
+  }
+  std::vector<std::string> contacts_of(const std::string& body) const override {
+    const mjModel* m = s_.model.get();
+    const mjData* d = s_.data.get();
+    const int b = require_id(m, mjOBJ_BODY, body);
+    std::vector<std::string> out;
+    for (int k = 0; k < d->ncon; ++k) {
+      const mjContact& c = d->contact[k];
+      if (m->geom_bodyid[c.geom1] != b && m->geom_bodyid[c.geom2] != b) continue;
+      const char* a = mj_id2name(m, mjOBJ_GEOM, c.geom1);
+      const char* z = mj_id2name(m, mjOBJ_GEOM, c.geom2);
+      out.push_back(std::string(a ? a : "?") + " - " + (z ? z : "?"));
+    }
+    return out;
+  }
+
+ private:
+  const Impl& s_;
+};
+
 SimulatedRobot::SimulatedRobot(const CellDescription& cell, SimConfig config)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_(std::make_unique<Impl>()), truth_(std::make_unique<Truth>(*impl_)) {
   Impl& s = *impl_;
   s.layout = cell.layout;
   s.config = std::move(config);
@@ -840,8 +903,10 @@ double SimulatedRobot::control_period_s() const noexcept { return impl_->dt; }
 double SimulatedRobot::time_s() const noexcept { return impl_->data->time; }
 const robot::VectorX& SimulatedRobot::joint_positions() const noexcept { return impl_->q; }
 const CellLayout& SimulatedRobot::layout() const noexcept { return impl_->layout; }
-const mjModel* SimulatedRobot::model() const noexcept { return impl_->model.get(); }
-const mjData* SimulatedRobot::data() const noexcept { return impl_->data.get(); }
+const mjModel* MujocoAccess::model(const SimulatedRobot& robot) noexcept {
+  return robot.impl_->model.get();
+}
+mjData* MujocoAccess::data(const SimulatedRobot& robot) noexcept { return robot.impl_->data.get(); }
 
 void SimulatedRobot::read_joint_state(robot::JointState& out) const {
   out.time_s = impl_->data->time;
@@ -1032,51 +1097,11 @@ Recording SimulatedRobot::take_recording() {
   return impl_->recorder ? impl_->recorder->take() : Recording{};
 }
 
-double SimulatedRobot::contact_force_n() const noexcept {
-  const Impl& s = *impl_;
-  const mjModel* m = s.model.get();
-  double mass = m->body_mass[s.flange_body];
-  if (s.mounted >= 0)
-    mass += m->body_subtreemass[s.tools[static_cast<std::size_t>(s.mounted)].body];
-  if (s.held >= 0) mass += m->body_mass[s.components[static_cast<std::size_t>(s.held)].body];
-  const Vector3 g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
-  const Vector3 f_W = s.site_pose(s.ft_site).linear() * s.filtered_wrench.head<3>();
-  return (f_W - mass * g).norm();
-}
+const GroundTruth& SimulatedRobot::truth() const noexcept { return *truth_; }
 
 void SimulatedRobot::set_faults(const SimFaults& faults) {
   impl_->config.faults = faults;
   impl_->apply_faults();
-}
-
-int SimulatedRobot::component_index(const std::string& name) const {
-  const auto& names = impl_->names;
-  const auto it = std::find(names.begin(), names.end(), name);
-  if (it == names.end()) throw InputError({}, "no component named '" + name + "'", name);
-  return static_cast<int>(it - names.begin());
-}
-
-Pose SimulatedRobot::component_pose(int component) const {
-  return impl_->body_pose(impl_->components.at(static_cast<std::size_t>(component)).body);
-}
-
-bool SimulatedRobot::thread_engaged(int component) const {
-  const auto& c = impl_->components.at(static_cast<std::size_t>(component));
-  return c.thread && c.thread->engaged;
-}
-
-double SimulatedRobot::thread_travel_m(int component) const {
-  const auto& c = impl_->components.at(static_cast<std::size_t>(component));
-  return c.thread ? impl_->data->qpos[c.thread->tz_qpos] : 0.0;
-}
-
-double SimulatedRobot::thread_turn_rad(int component) const {
-  const auto& c = impl_->components.at(static_cast<std::size_t>(component));
-  return c.thread ? impl_->data->qpos[c.thread->rz_qpos] : 0.0;
-}
-
-bool SimulatedRobot::retained(int component) const {
-  return impl_->components.at(static_cast<std::size_t>(component)).retained;
 }
 
 // --- snapshot and restore ----------------------------------------------------------------------

@@ -19,7 +19,7 @@
 #include "maintbot/robot/robot_interface.hpp"
 #include "maintbot/sim/cell.hpp"
 #include "maintbot/sim/joint_cascade.hpp"
-#include "maintbot/sim/mujoco_support.hpp"
+#include "maintbot/sim/ground_truth.hpp"
 #include "maintbot/sim/recording.hpp"
 
 namespace maintbot::sim {
@@ -98,19 +98,11 @@ class SimulatedRobot final : public robot::RobotInterface {
   [[nodiscard]] robot::ToolStatus tool_status() const override;
   void step() override;
 
-  // Simulation only (ground truth for tests and experiments, fault injection).
+  // Simulation only (ground truth for scoring, fault injection and tests).
   void set_faults(const SimFaults& faults);
   [[nodiscard]] const CellLayout& layout() const noexcept;
-  [[nodiscard]] int component_index(const std::string& name) const;  // throws InputError
-  [[nodiscard]] Pose component_pose(int component) const;            // X_WC, ground truth
-  [[nodiscard]] bool thread_engaged(int component) const;
-  [[nodiscard]] double thread_travel_m(int component) const;  // axial slide out of the seat
-  [[nodiscard]] double thread_turn_rad(int component) const;  // rotation about the thread axis
-  [[nodiscard]] bool retained(int component) const;
-  // |f| of the contact on the tool side, ground truth for the safety monitor: the F/T's low-passed
-  // mechanical load before noise, bias and spikes, less the static weight of the flange, the
-  // mounted tool and the held part (N, in W).
-  [[nodiscard]] double contact_force_n() const noexcept;
+  // What the cell really is (ground_truth.hpp); lives as long as the robot.
+  [[nodiscard]] const GroundTruth& truth() const noexcept;
   // restore(snapshot()) on a robot built from the same cell and configuration continues bit for
   // bit as the robot the snapshot was taken of (the execution journal resumes a run with it).
   // Throws ScenarioError for a snapshot of another cell or format; the robot is then unchanged.
@@ -120,15 +112,16 @@ class SimulatedRobot final : public robot::RobotInterface {
   // step. take_recording() hands over what was recorded (empty when not recording).
   void start_recording(double rate_hz = 30.0);
   [[nodiscard]] Recording take_recording();
-  [[nodiscard]] const mjModel* model() const noexcept;
-  [[nodiscard]] const mjData* data() const noexcept;
 
  protected:
   [[nodiscard]] const robot::VectorX& joint_positions() const noexcept override;
 
  private:
+  friend struct MujocoAccess;  // detail/mujoco_access.hpp: sim's own tests
   struct Impl;
+  class Truth;
   std::unique_ptr<Impl> impl_;
+  std::unique_ptr<Truth> truth_;
 };
 
 }  // namespace maintbot::sim

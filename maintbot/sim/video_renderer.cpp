@@ -6,7 +6,7 @@
 
 #include "maintbot/core/error.hpp"
 #include "maintbot/sim/egl_context.hpp"
-#include "maintbot/sim/mujoco_support.hpp"
+#include "maintbot/sim/detail/mujoco_support.hpp"
 
 namespace maintbot::sim {
 namespace {

@@ -1,5 +1,5 @@
 // The RobotExecutor on the MuJoCo valve cell: tool changes and transfers through the switching
-// controller, checked against the simulator's ground truth.
+// controller, checked against the simulator's ground truth (sim::GroundTruth).
 #include "maintbot/execution/robot_executor.hpp"
 
 #include <gtest/gtest.h>
@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <mujoco/mujoco.h>
 
 #include "maintbot/model/loader.hpp"
 #include "maintbot/sim/cell.hpp"
@@ -88,7 +87,7 @@ TEST(RobotExecutor, FetchesTheScrewdriverTransfersAboveTheScrewAndParksTheTool) 
   // The real tool axis points straight down at the screw (the symmetry turn is about it).
   EXPECT_GT(-robot.tcp_pose().linear().col(2).z(), std::cos(0.01));
   // Nothing was pushed: the screw is still in its thread where the model puts it.
-  EXPECT_TRUE(robot.thread_engaged(robot.component_index("screw_1")));
+  EXPECT_TRUE(robot.truth().thread_engaged(robot.truth().component_index("screw_1")));
 
   // putTool: back into the rack slot; the tool stays there within 1 mm.
   world.robot.X_WT = r.X_WT;
@@ -98,11 +97,8 @@ TEST(RobotExecutor, FetchesTheScrewdriverTransfersAboveTheScrewAndParksTheTool) 
   robot.run_for(0.3);
   EXPECT_TRUE(robot.tool_status().mounted_tool.empty());
   // The parked tool's tip, read from the simulator (the flange has left it): in its slot.
-  const int tip = mj_name2id(robot.model(), mjOBJ_SITE, "tool_screwdriver_tcp");
-  ASSERT_GE(tip, 0);
-  const double* p = robot.data()->site_xpos + 3 * tip;
-  EXPECT_LT((Vector3(p[0], p[1], p[2]) - cell.assembly.tools()[screwdriver].X_WR.translation()).norm(),
-            0.001);
+  const Vector3 p_tip = robot.truth().site_pose("tool_screwdriver_tcp").translation();
+  EXPECT_LT((p_tip - cell.assembly.tools()[screwdriver].X_WR.translation()).norm(), 0.001);
 }
 
 TEST(Profiles, PaperProfileUsesThePapersRatesAndGains) {

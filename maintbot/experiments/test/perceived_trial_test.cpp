@@ -2,7 +2,6 @@
 // rendered depth frames, the planner follows what it sees (a missing screw left out, a displaced
 // part at its observed pose), and transfers avoid a box that only the voxel map knows about.
 #include <gtest/gtest.h>
-#include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <cmath>
@@ -288,30 +287,21 @@ TransferRun run_transfers(const model::Assembly& a, const std::optional<executio
   }
   execution::RobotExecutor executor(a, robot, execution::make_profile("fast"), X_KT);
   executor.set_transfer_planner(planner);
-  const mjModel* m = robot.model();
-  const int obstacle = box ? mj_name2id(m, mjOBJ_BODY, "c_obstacle_1") : -1;
+  const std::string obstacle = box ? "c_obstacle_1" : "";
   TransferRun run;
   bool rough = false;
-  const auto touching = [&] {
-    const mjData* data = robot.data();
-    for (int k = 0; k < data->ncon; ++k) {
-      const mjContact& c = data->contact[k];
-      if (m->geom_bodyid[c.geom1] == obstacle || m->geom_bodyid[c.geom2] == obstacle) return true;
+  const auto touching = [&] { return box && !robot.truth().contacts_of(obstacle).empty(); };
+  const auto print_contacts = [&](const char* when) {
+    const Vector3 p = robot.tcp_pose().translation();
+    for (const std::string& pair : robot.truth().contacts_of(obstacle)) {
+      std::printf("%s at t %.3f: %s, tcp (%.3f %.3f %.3f)\n", when, robot.time_s(), pair.c_str(),
+                  p.x(), p.y(), p.z());
     }
-    return false;
   };
   executor.set_observer([&](const execution::CycleSample& sample) {
     if (touching()) {
       ++run.contact_cycles;
-      const mjData* data = robot.data();
-      for (int k = 0; k < data->ncon; ++k) {
-        const mjContact& c = data->contact[k];
-        if (m->geom_bodyid[c.geom1] != obstacle && m->geom_bodyid[c.geom2] != obstacle) continue;
-        std::printf("touch at t %.3f (%s AP): %s - %s, tcp (%.3f %.3f %.3f)\n", data->time,
-                    rough ? "rough" : "getTool", mj_id2name(m, mjOBJ_GEOM, c.geom1),
-                    mj_id2name(m, mjOBJ_GEOM, c.geom2), sample.X_WT.translation().x(),
-                    sample.X_WT.translation().y(), sample.X_WT.translation().z());
-      }
+      print_contacts(rough ? "touch (rough AP)" : "touch (getTool AP)");
     }
     if (rough) run.p_WT.push_back(sample.X_WT.translation());
   });
@@ -327,15 +317,7 @@ TransferRun run_transfers(const model::Assembly& a, const std::optional<executio
     r = executor.execute(rough_pos_above_screw(a), world);
     if (touching()) ++run.contact_cycles;
     std::printf("roughPos: %s at %.2f s\n", r.detail.c_str(), robot.time_s());
-    const mjData* data = robot.data();
-    for (int k = 0; k < data->ncon; ++k) {
-      const mjContact& c = data->contact[k];
-      if (m->geom_bodyid[c.geom1] != obstacle && m->geom_bodyid[c.geom2] != obstacle) continue;
-      const Vector3 p = robot.tcp_pose().translation();
-      std::printf("  touching: %s - %s at (%.3f %.3f %.3f), tcp (%.3f %.3f %.3f)\n",
-                  mj_id2name(m, mjOBJ_GEOM, c.geom1), mj_id2name(m, mjOBJ_GEOM, c.geom2), c.pos[0],
-                  c.pos[1], c.pos[2], p.x(), p.y(), p.z());
-    }
+    if (box) print_contacts("  touching");
   }
   run.arrived = r.outcome == skills::ApOutcome::kSuccess;
   run.detail = r.detail;

@@ -21,7 +21,7 @@ TEST(WristCamera, ProjectsVisibleMarkersAtTwentyHertz) {
   EXPECT_LT(translation_distance(frame.X_WC, robot.camera_pose()), 1e-3);
   int valve_markers = 0;
   for (const robot::ImagePoint& point : frame.points) {
-    const Vector3 p_C = X_CW * (robot.component_pose(point.component) *
+    const Vector3 p_C = X_CW * (robot.truth().component_pose(point.component) *
                                 robot.layout().components[point.component].markers_C[point.marker]);
     EXPECT_NEAR(point.uv.x(), K.fx * p_C.x() / p_C.z() + K.cx, 1e-6);
     EXPECT_NEAR(point.uv.y(), K.fy * p_C.y() / p_C.z() + K.cy, 1e-6);
@@ -41,13 +41,13 @@ TEST(WristCamera, HidesOccludedMarkersAndInjectsNoiseAndDrops) {
   config.faults.camera.pixel_noise_px = 1.0;
   config.seed = 9;
   SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()), config);
-  const int valve = robot.component_index("valve");
+  const int valve = robot.truth().component_index("valve");
   robot.run_for(10.0);  // 200 camera periods
   robot::CameraFrame frame;
   ASSERT_TRUE(robot.read_camera(frame));
   EXPECT_NEAR(static_cast<double>(frame.sequence), 100.0, 25.0);  // binomial(200, 0.5): 3.5 sigma
   // The mounted gripper hangs 0.13 m below the flange, in the camera's view of the valve.
-  const Pose X_WV = robot.component_pose(valve);
+  const Pose X_WV = robot.truth().component_pose(valve);
   ASSERT_LT(test::move_tcp(robot, test::downward_at(X_WV * Vector3(0.0, 0.0, 0.08)), 3.0), 1e-3);
   robot.run_for(0.2);
   ASSERT_TRUE(robot.read_camera(frame));

@@ -18,7 +18,7 @@ TEST_P(ScenarioCell, StartsAtTheModelPosesAndSettlesInPlace) {
   SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()));
   ASSERT_EQ(robot.component_names().size(), assembly.components().size());
   for (std::size_t i = 0; i < assembly.components().size(); ++i) {
-    EXPECT_LT(translation_distance(robot.component_pose(static_cast<int>(i)), assembly.X_WC(i)),
+    EXPECT_LT(translation_distance(robot.truth().component_pose(static_cast<int>(i)), assembly.X_WC(i)),
               1e-9)
         << assembly.component(i).name;
   }
@@ -31,7 +31,7 @@ TEST_P(ScenarioCell, StartsAtTheModelPosesAndSettlesInPlace) {
   }
   robot.run_for(1.0);
   for (std::size_t i = 0; i < assembly.components().size(); ++i) {
-    EXPECT_LT(translation_distance(robot.component_pose(static_cast<int>(i)), assembly.X_WC(i)),
+    EXPECT_LT(translation_distance(robot.truth().component_pose(static_cast<int>(i)), assembly.X_WC(i)),
               5e-4)
         << assembly.component(i).name;
   }
@@ -45,12 +45,12 @@ TEST(ToolRack, ParkedToolsRestInTheirSlots) {
   const model::Assembly assembly = test::scenario("valve");
   SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()));
   robot.run_for(1.0);
-  const mjModel* m = robot.model();
+  const mjModel* m = MujocoAccess::model(robot);
   for (const model::Tool& tool : assembly.tools()) {
     const int site = mj_name2id(m, mjOBJ_SITE, ("tool_" + tool.name + "_tcp").c_str());
     ASSERT_GE(site, 0);
-    const Vector3 p(robot.data()->site_xpos[3 * site], robot.data()->site_xpos[3 * site + 1],
-                    robot.data()->site_xpos[3 * site + 2]);
+    const Vector3 p(MujocoAccess::data(robot)->site_xpos[3 * site], MujocoAccess::data(robot)->site_xpos[3 * site + 1],
+                    MujocoAccess::data(robot)->site_xpos[3 * site + 2]);
     EXPECT_LT((p - tool.X_WR.translation()).norm(), 5e-4) << tool.name;
   }
 }

@@ -10,6 +10,7 @@
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
 #include "maintbot/sim/simulated_robot.hpp"
+#include "maintbot/sim/detail/mujoco_access.hpp"
 
 namespace maintbot::sim::test {
 

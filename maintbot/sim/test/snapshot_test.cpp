@@ -61,11 +61,11 @@ std::string observe(const SimulatedRobot& robot) {
   put(&tool.gripper_opening_m, sizeof tool.gripper_opening_m);
   // Kinematic quantities MuJoCo derives inside a step (body poses, read between steps).
   for (int c = 0; c < static_cast<int>(robot.component_names().size()); ++c) {
-    const Pose X = robot.component_pose(c);
+    const Pose X = robot.truth().component_pose(c);
     put(X.data(), sizeof(double) * 16);
   }
-  const mjData* d = robot.data();
-  const mjModel* m = robot.model();
+  const mjData* d = MujocoAccess::data(robot);
+  const mjModel* m = MujocoAccess::model(robot);
   put(d->qpos, sizeof(double) * static_cast<std::size_t>(m->nq));
   put(d->qvel, sizeof(double) * static_cast<std::size_t>(m->nv));
   put(d->qacc_warmstart, sizeof(double) * static_cast<std::size_t>(m->nv));

@@ -16,13 +16,13 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // Puts the screwdriver's bit tip on the head of `screw` (pressed `press` into it), aligned with
 // its axis, with a lateral offset.
 void put_bit_on_head(SimulatedRobot& robot, int screw, double press, const Vector3& offset_W) {
-  const Pose X_WS = robot.component_pose(screw);
+  const Pose X_WS = robot.truth().component_pose(screw);
   const double head_top = (X_WS * Vector3(0, 0, 0.5 * 0.062)).z();
   (void)head_top;
   const int site =
-      mj_name2id(robot.model(), mjOBJ_SITE,
+      mj_name2id(MujocoAccess::model(robot), mjOBJ_SITE,
                  ("c_" + std::string(robot.component_names()[screw]) + "_head").c_str());
-  const double* p = robot.data()->site_xpos + 3 * site;
+  const double* p = MujocoAccess::data(robot)->site_xpos + 3 * site;
   const Vector3 p_head(p[0], p[1], p[2]);
   ASSERT_LT(test::move_tcp(robot, test::downward_at(p_head + offset_W + Vector3(0, 0, 0.03)), 3.0),
             1e-3);
@@ -44,7 +44,7 @@ SimulatedRobot valve_with_screwdriver(SimFaults faults = {}) {
 // 0.792 mm for 0.8 mm unloaded).
 TEST(Screw, AdvancesOnePitchPerTurn) {
   SimulatedRobot robot = valve_with_screwdriver();
-  const int screw = robot.component_index("screw_1");
+  const int screw = robot.truth().component_index("screw_1");
   put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
   robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
   turn.direction = robot::TurnDirection::kLoosen;
@@ -58,20 +58,20 @@ TEST(Screw, AdvancesOnePitchPerTurn) {
   double tz_half = 0.0;
   for (int i = 0; i < 4000 && robot.tool_status().activity == robot::ToolActivity::kBusy; ++i) {
     robot.step();
-    if (rz_half == 0.0 && robot.thread_turn_rad(screw) >= kTwoPi) {
-      rz_half = robot.thread_turn_rad(screw);
-      tz_half = robot.thread_travel_m(screw);
+    if (rz_half == 0.0 && robot.truth().thread_turn_rad(screw) >= kTwoPi) {
+      rz_half = robot.truth().thread_turn_rad(screw);
+      tz_half = robot.truth().thread_travel_m(screw);
     }
   }
   ASSERT_TRUE(robot.tool_status().bit_engaged);
   ASSERT_EQ(robot.tool_status().activity, robot::ToolActivity::kDone)
       << robot.tool_status().message;
-  const double turns = robot.thread_turn_rad(screw) / kTwoPi;
+  const double turns = robot.truth().thread_turn_rad(screw) / kTwoPi;
   const double per_turn =
-      (robot.thread_travel_m(screw) - tz_half) / (robot.thread_turn_rad(screw) - rz_half) * kTwoPi;
+      (robot.truth().thread_travel_m(screw) - tz_half) / (robot.truth().thread_turn_rad(screw) - rz_half) * kTwoPi;
   EXPECT_NEAR(turns, 2.0, 0.05);
   EXPECT_NEAR(per_turn, 0.0007, 0.03 * 0.0007);
-  EXPECT_TRUE(robot.thread_engaged(screw));
+  EXPECT_TRUE(robot.truth().thread_engaged(screw));
   const double travel = per_turn * turns;
   RecordProperty("advance_per_turn_mm", std::to_string(1e3 * travel / turns));
 }
@@ -82,7 +82,7 @@ TEST(Screw, SeizedScrewStallsTheClutchAndFails) {
   SimFaults faults;
   faults.thread_friction_nm = {{"screw_1", 5.0}};
   SimulatedRobot robot = valve_with_screwdriver(faults);
-  const int screw = robot.component_index("screw_1");
+  const int screw = robot.truth().component_index("screw_1");
   put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
   robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
   turn.torque_limit_nm = 3.0;
@@ -92,47 +92,47 @@ TEST(Screw, SeizedScrewStallsTheClutchAndFails) {
   }
   EXPECT_EQ(robot.tool_status().activity, robot::ToolActivity::kFailed);
   EXPECT_TRUE(robot.tool_status().bit_stalled);
-  EXPECT_LT(std::abs(robot.thread_turn_rad(screw)), 0.05);
+  EXPECT_LT(std::abs(robot.truth().thread_turn_rad(screw)), 0.05);
 }
 
 // The bit only engages when aligned: 2 mm off the head's axis (tolerance 1 mm) it spins freely.
 TEST(Screw, MisalignedBitDoesNotEngage) {
   SimulatedRobot robot = valve_with_screwdriver();
-  const int screw = robot.component_index("screw_1");
+  const int screw = robot.truth().component_index("screw_1");
   put_bit_on_head(robot, screw, 0.0, Vector3(0.002, 0, 0));
   robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
   turn.angle_rad = kTwoPi;
   ASSERT_EQ(robot.command_tool(turn), robot::CommandResult::kAccepted);
   robot.run_for(1.0);
   EXPECT_FALSE(robot.tool_status().bit_engaged);
-  EXPECT_LT(std::abs(robot.thread_turn_rad(screw)), 0.05);
+  EXPECT_LT(std::abs(robot.truth().thread_turn_rad(screw)), 0.05);
 }
 
 // Unscrewing all the way: with the arm following the screw out at pitch * omega / 2pi, the thread
 // runs out after thread_length / pitch turns, the screw is free and comes away on the bit.
 TEST(Screw, RunsOutOfTheThreadAndComesAwayOnTheBit) {
   SimulatedRobot robot = valve_with_screwdriver();
-  const int screw = robot.component_index("screw_1");
+  const int screw = robot.truth().component_index("screw_1");
   put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
   robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
   turn.speed_rad_s = 20.0;
   turn.torque_limit_nm = 3.0;
   ASSERT_EQ(robot.command_tool(turn), robot::CommandResult::kAccepted);
   const double follow = 0.0007 * turn.speed_rad_s / kTwoPi;
-  for (int i = 0; i < 8000 && robot.thread_engaged(screw); ++i) {
+  for (int i = 0; i < 8000 && robot.truth().thread_engaged(screw); ++i) {
     test::command_tcp_twist(robot, (Twist() << 0, 0, follow, 0, 0, 0).finished());
     robot.step();
   }
-  EXPECT_FALSE(robot.thread_engaged(screw));
+  EXPECT_FALSE(robot.truth().thread_engaged(screw));
   ASSERT_EQ(robot.command_tool(robot::tool_command(ToolAction::kStopTurn)),
             robot::CommandResult::kAccepted);
-  const double z0 = robot.component_pose(screw).translation().z();
+  const double z0 = robot.truth().component_pose(screw).translation().z();
   for (int i = 0; i < 1000; ++i) {
     test::command_tcp_twist(robot, (Twist() << 0, 0, 0.05, 0, 0, 0).finished());
     robot.step();
   }
   (void)robot.command_joint_velocity(robot::VectorX::Zero(6));
-  EXPECT_GT(robot.component_pose(screw).translation().z() - z0, 0.04);
+  EXPECT_GT(robot.truth().component_pose(screw).translation().z() - z0, 0.04);
   EXPECT_EQ(robot.tool_status().held_component, screw);
 }
 
@@ -143,8 +143,8 @@ TEST(Screw, RunsOutOfTheThreadAndComesAwayOnTheBit) {
 // turned on past its seat at full speed.
 TEST(Screw, BroughtBackOnTheBitCatchesAtTheEntryAndStopsOnItsSeat) {
   SimulatedRobot robot = valve_with_screwdriver();
-  const int screw = robot.component_index("screw_1");
-  const Pose X_seated = robot.component_pose(screw);
+  const int screw = robot.truth().component_index("screw_1");
+  const Pose X_seated = robot.truth().component_pose(screw);
   put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
   robot::ToolCommand out = robot::tool_command(ToolAction::kTurn);
   out.speed_rad_s = 20.0;
@@ -152,11 +152,11 @@ TEST(Screw, BroughtBackOnTheBitCatchesAtTheEntryAndStopsOnItsSeat) {
   ASSERT_EQ(robot.command_tool(out), robot::CommandResult::kAccepted);
   const double pitch = 0.0007;
   const double follow = pitch * out.speed_rad_s / kTwoPi;
-  for (int i = 0; i < 8000 && robot.thread_engaged(screw); ++i) {
+  for (int i = 0; i < 8000 && robot.truth().thread_engaged(screw); ++i) {
     test::command_tcp_twist(robot, (Twist() << 0, 0, follow, 0, 0, 0).finished());
     robot.step();
   }
-  ASSERT_FALSE(robot.thread_engaged(screw));
+  ASSERT_FALSE(robot.truth().thread_engaged(screw));
   ASSERT_EQ(robot.command_tool(robot::tool_command(ToolAction::kStopTurn)),
             robot::CommandResult::kAccepted);
   // Up 10 mm clear of the entry, 1 mm across, and down until the thread has it.
@@ -168,14 +168,14 @@ TEST(Screw, BroughtBackOnTheBitCatchesAtTheEntryAndStopsOnItsSeat) {
   };
   move(Vector3(0, 0, 0.02), 500);
   move(Vector3(0.002, 0, 0), 500);
-  ASSERT_FALSE(robot.thread_engaged(screw));
-  const Vector3 off = robot.component_pose(screw).translation() - X_seated.translation();
+  ASSERT_FALSE(robot.truth().thread_engaged(screw));
+  const Vector3 off = robot.truth().component_pose(screw).translation() - X_seated.translation();
   EXPECT_NEAR(off.x(), 0.001, 3e-4);
-  for (int i = 0; i < 3000 && !robot.thread_engaged(screw); ++i) move(Vector3(0, 0, -0.01), 1);
-  ASSERT_TRUE(robot.thread_engaged(screw));
+  for (int i = 0; i < 3000 && !robot.truth().thread_engaged(screw); ++i) move(Vector3(0, 0, -0.01), 1);
+  ASSERT_TRUE(robot.truth().thread_engaged(screw));
   EXPECT_EQ(robot.tool_status().held_component, screw);
   // Caught at the entry, not at the seat: most of the thread is still to go.
-  EXPECT_GT(robot.thread_travel_m(screw), 0.006);
+  EXPECT_GT(robot.truth().thread_travel_m(screw), 0.006);
   robot::ToolCommand in = robot::tool_command(ToolAction::kTurn);
   in.direction = robot::TurnDirection::kTighten;
   in.speed_rad_s = 20.0;
@@ -189,9 +189,9 @@ TEST(Screw, BroughtBackOnTheBitCatchesAtTheEntryAndStopsOnItsSeat) {
   EXPECT_EQ(robot.tool_status().activity, robot::ToolActivity::kDone)
       << robot.tool_status().message;
   EXPECT_TRUE(robot.tool_status().bit_stalled);
-  EXPECT_TRUE(robot.thread_engaged(screw));
+  EXPECT_TRUE(robot.truth().thread_engaged(screw));
   // On its seat (the 8 mm thread turned all the way in, not past it) and on its axis.
-  const Vector3 d = robot.component_pose(screw).translation() - X_seated.translation();
+  const Vector3 d = robot.truth().component_pose(screw).translation() - X_seated.translation();
   EXPECT_NEAR(d.z(), 0.0, 2e-4);
   EXPECT_LT(d.head<2>().norm(), 1e-4);
 }
@@ -208,8 +208,8 @@ class PegInHole : public ::testing::Test {
     SimConfig config;
     config.initial_tool = "gripper";
     SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()), config);
-    const int peg = robot.component_index("peg");
-    const Pose X_WP0 = robot.component_pose(peg);
+    const int peg = robot.truth().component_index("peg");
+    const Pose X_WP0 = robot.truth().component_pose(peg);
     const Pose X_WG = X_WP0 * assembly.component(1).grasps.front().X_CG;
     EXPECT_LT(test::move_tcp(robot, X_WG * Pose(Eigen::Translation3d(0, 0, -0.05)), 3.0), 1e-3);
     EXPECT_LT(test::move_tcp(robot, X_WG, 2.0), 1e-3);
@@ -235,7 +235,7 @@ class PegInHole : public ::testing::Test {
       robot.step();
     }
     (void)robot.command_joint_velocity(robot::VectorX::Zero(6));
-    const Pose X_WP = robot.component_pose(peg);
+    const Pose X_WP = robot.truth().component_pose(peg);
     const double block_top = 0.06;
     return block_top - (X_WP * Vector3(0, 0, -0.04)).z();
   }
@@ -261,10 +261,10 @@ TEST_F(PegInHole, JamsWhenTiltedByFourDegrees) {
 // face has holds it: the turn must stay below 0.5 deg (0.02 deg measured), the axis where it was.
 TEST(PegAtRest, DoesNotTurnInItsBore) {
   SimulatedRobot robot(test::scenario_cell("peg_in_hole"));
-  const int peg = robot.component_index("peg");
-  const Pose X_WP0 = robot.component_pose(peg);
+  const int peg = robot.truth().component_index("peg");
+  const Pose X_WP0 = robot.truth().component_pose(peg);
   robot.run_for(20.0);
-  const Pose X_WP = robot.component_pose(peg);
+  const Pose X_WP = robot.truth().component_pose(peg);
   const double turn_deg =
       rad_to_deg(Eigen::AngleAxisd(X_WP0.linear().transpose() * X_WP.linear()).angle());
   EXPECT_LT(turn_deg, 0.5);
@@ -279,8 +279,8 @@ TEST(Hose, NeedsAPullAboveItsRetention) {
   SimConfig config;
   config.initial_tool = "gripper";
   SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()), config);
-  const int hose = robot.component_index("hose");
-  const Pose X_WG = robot.component_pose(hose) *
+  const int hose = robot.truth().component_index("hose");
+  const Pose X_WG = robot.truth().component_pose(hose) *
                     assembly.component(static_cast<std::size_t>(hose)).grasps.front().X_CG;
   ASSERT_LT(test::move_tcp(robot, X_WG * Pose(Eigen::Translation3d(0, 0, -0.05)), 3.0), 1e-3);
   ASSERT_LT(test::move_tcp(robot, X_WG, 2.0), 1e-3);
@@ -288,17 +288,17 @@ TEST(Hose, NeedsAPullAboveItsRetention) {
             robot::CommandResult::kAccepted);
   robot.run_for(0.5);
   ASSERT_EQ(robot.tool_status().held_component, hose);
-  ASSERT_TRUE(robot.retained(hose));
+  ASSERT_TRUE(robot.truth().retained(hose));
   const Vector3 f0 = test::force_W(robot);
   double peak_pull = 0.0;
   for (int i = 0; i < 2500; ++i) {
     test::command_tcp_twist(robot, (Twist() << 0, 0, 0.01, 0, 0, 0).finished());
     robot.step();
-    if (robot.retained(hose)) peak_pull = std::max(peak_pull, -(test::force_W(robot) - f0).z());
+    if (robot.truth().retained(hose)) peak_pull = std::max(peak_pull, -(test::force_W(robot) - f0).z());
   }
-  EXPECT_FALSE(robot.retained(hose));
+  EXPECT_FALSE(robot.truth().retained(hose));
   EXPECT_GT(peak_pull, 15.0 * 0.9);
-  EXPECT_GT(robot.component_pose(hose).translation().z() - X_WG.translation().z(), 0.01);
+  EXPECT_GT(robot.truth().component_pose(hose).translation().z() - X_WG.translation().z(), 0.01);
   RecordProperty("peak_pull_N", std::to_string(peak_pull));
 }
 

@@ -63,9 +63,9 @@ TEST(ForceTorque, TorqueIsAboutTheSensorPoint) {
     return Wrench(sum / n);
   };
   const Wrench before = mean_wrench(0.3);
-  const mjModel* m = robot.model();
+  const mjModel* m = MujocoAccess::model(robot);
   // The test pushes on the tool the way a contact would; the robot offers no such input.
-  auto* d = const_cast<mjData*>(robot.data());
+  auto* d = const_cast<mjData*>(MujocoAccess::data(robot));
   const int tool = mj_name2id(m, mjOBJ_BODY, "tool_gripper");
   const int site = mj_name2id(m, mjOBJ_SITE, "ft");
   ASSERT_GE(tool, 0);
@@ -138,8 +138,8 @@ TEST(ToolChanger, AttachesReleasesAndReattaches) {
   EXPECT_EQ(robot.tool_status().mounted_tool, "gripper");
   robot.run_for(0.2);
   ASSERT_LT(test::move_tcp(robot, X_WR * Pose(Eigen::Translation3d(0, 0, -0.08)), 2.0), 1e-3);
-  const int tcp = mj_name2id(robot.model(), mjOBJ_SITE, "tool_gripper_tcp");
-  const double* p = robot.data()->site_xpos + 3 * tcp;
+  const int tcp = mj_name2id(MujocoAccess::model(robot), mjOBJ_SITE, "tool_gripper_tcp");
+  const double* p = MujocoAccess::data(robot)->site_xpos + 3 * tcp;
   EXPECT_LT((Vector3(p[0], p[1], p[2]) - robot.tcp_pose().translation()).norm(), 1e-3);
 
   ASSERT_LT(test::move_tcp(robot, X_WR, 2.0), 1e-3);

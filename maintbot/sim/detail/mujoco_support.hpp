@@ -1,5 +1,5 @@
-// Thin RAII and loading helpers around the MuJoCo 2.2.2 C API. Only the sim module (and the CLI)
-// include MuJoCo headers (DESIGN.md).
+// Thin RAII and loading helpers around the MuJoCo 2.2.2 C API. Private to sim: only sim's sources
+// and tests include it (DESIGN.md: MuJoCo types only inside sim; a test checks the seam).
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -9,13 +9,9 @@
 #include <string>
 #include <vector>
 
-namespace maintbot::sim {
+#include "maintbot/sim/mjcf_source.hpp"
 
-// MuJoCo reported an error during simulation (mju_error): the simulation state is unusable.
-class SimulationError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace maintbot::sim {
 
 struct ModelDeleter {
   void operator()(mjModel* m) const noexcept { mj_deleteModel(m); }
@@ -25,19 +21,6 @@ struct DataDeleter {
 };
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
-
-// An in-memory MJCF file (name without directory, text).
-struct VirtualFile {
-  std::string name;
-  std::string text;
-};
-
-// An MJCF document to compile: `main_file` names the entry in `files` to load; the others can be
-// <include>d by name.
-struct MjcfSource {
-  std::string main_file;
-  std::vector<VirtualFile> files;
-};
 
 // Replaces MuJoCo's default handlers (the error handler waits for Enter, then exits): errors
 // throw SimulationError, warnings go to the log. Idempotent and thread-safe.

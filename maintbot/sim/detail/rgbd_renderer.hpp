@@ -7,7 +7,7 @@
 
 #include "maintbot/robot/robot_interface.hpp"
 #include "maintbot/sim/egl_context.hpp"
-#include "maintbot/sim/mujoco_support.hpp"
+#include "maintbot/sim/detail/mujoco_support.hpp"
 
 namespace maintbot::sim {
 

@@ -3,7 +3,7 @@
 // geometry once a frame is due. Sim-private (it reads mjModel and mjData).
 #pragma once
 
-#include "maintbot/sim/mujoco_support.hpp"
+#include "maintbot/sim/detail/mujoco_support.hpp"
 #include "maintbot/sim/recording.hpp"
 
 namespace maintbot::sim {
