@@ -14,6 +14,7 @@
 #include "maintbot/experiments/faults.hpp"
 #include "maintbot/experiments/metrics.hpp"
 #include "maintbot/execution/robot_executor.hpp"
+#include "maintbot/execution/task.hpp"
 #include "maintbot/execution/transfer_planner.hpp"
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/perception/localization.hpp"
@@ -82,9 +83,9 @@ struct TrialWorld {
 [[nodiscard]] TrialWorld draw_trial_world(const model::Assembly& prior,
                                           const TrialOptions& options);
 
-// The two interpreter runs of a trial.
-enum class TrialStage { kDisassembly, kAssembly };
-[[nodiscard]] std::string_view to_string(TrialStage stage);
+// The two interpreter runs of a trial: the task's stages (execution/task.hpp).
+using TrialStage = execution::TaskStage;
+using execution::to_string;  // of TrialStage
 
 // What a trial is built from, known before its first skill primitive.
 struct TrialStart {

@@ -1,0 +1,118 @@
+// The last stage of a trial: what the run achieved against the simulator's truth, what the
+// faults did and what the safety monitor saw (trial_stages.hpp).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <tuple>
+
+#include "maintbot/experiments/trial_stages.hpp"
+
+namespace maintbot::experiments::internal {
+
+void score_run(TrialContext& t, const execution::TaskResult& run,
+               const execution::TransferPlanner* transfers, double perception_motion_s) {
+  TrialRecord& record = t.record;
+  record.times = run.times;
+  record.times.path += perception_motion_s;  // moving between views is position-controlled
+  record.t_exe = record.times.total();
+  record.mp_count = run.mp_count;
+  record.ap_count = run.ap_count;
+  if (transfers != nullptr) {
+    record.paths.method = std::string(execution::to_string(t.options.transfers));
+    for (const execution::PathQuery& q : transfers->queries()) {
+      ++record.paths.queries;
+      if (!q.success) ++record.paths.failures;
+      record.paths.t_plan_ms += q.planning_time_ms;
+      record.paths.query_ms.push_back(q.planning_time_ms);
+    }
+  } else {
+    record.paths.method = "straight";
+  }
+
+  // Final state against the real assembly.
+  const sim::GroundTruth& truth = t.robot->truth();
+  bool all_back = true;
+  for (std::size_t i = 0; i < t.prior.components().size(); ++i) {
+    const model::Component& c = t.prior.component(i);
+    const std::optional<std::size_t> in_world = t.truth->find_component(c.name);
+    if (c.is_base() || !in_world) continue;  // what is not there cannot come back
+    ComponentCheck check;
+    check.component = c.name;
+    const Pose X_true = truth.component_pose(truth.component_index(c.name));
+    std::tie(check.position_error, check.angle_error) =
+        component_error(c.shape, X_true, t.truth->X_WC(*in_world));
+    check.within_tolerance = check.position_error <= t.options.position_tolerance &&
+                             check.angle_error <= t.options.angle_tolerance;
+    all_back = all_back && check.within_tolerance;
+    record.final_state.push_back(check);
+  }
+  record.success = run.success && all_back;
+  if (!record.success) {
+    const auto first_cause = [&](const skills::RunResult& r) -> std::string {
+      for (const skills::FailureRecord& f : r.failures) {
+        if (f.cause != skills::FailureCause::kNone) return std::string(skills::to_string(f.cause));
+      }
+      return {};
+    };
+    record.failure_cause = first_cause(run.disassembly);
+    if (record.failure_cause.empty()) record.failure_cause = first_cause(run.assembly);
+    if (record.failure_cause.empty()) record.failure_cause = "sense_and_control";
+    record.reason = !run.success ? run.reason : "a component is not back within tolerance";
+  }
+}
+
+void score_faults(TrialContext& t, const execution::TaskResult& run, FaultSetup& faults,
+                  const sim::FaultInjectingRobot& monitored,
+                  const execution::RobotExecutor& executor, const planning::TaskPlan& plan,
+                  double t_exec0) {
+  TrialRecord& record = t.record;
+  FaultEvidence evidence;
+  evidence.t0 = t_exec0;
+  evidence.injected = monitored.events();
+  evidence.events = record.events;
+  for (const std::size_t c : run.disassembly.unremovable) {
+    evidence.unremovable.push_back(t.prior.component(c).name);
+  }
+  for (const planning::PlanStep& s : plan.disassembly.steps) {
+    const std::string& name = t.prior.component(s.component).name;
+    const bool came_out =
+        std::any_of(run.removed.steps.begin(), run.removed.steps.end(),
+                    [&](const planning::PlanStep& r) { return r.component == s.component; });
+    if (!came_out && std::find(evidence.not_removed.begin(), evidence.not_removed.end(), name) ==
+                         evidence.not_removed.end()) {
+      evidence.not_removed.push_back(name);
+    }
+  }
+  record.not_removed = evidence.not_removed;
+  evidence.perceived = record.perception.components;
+  evidence.spikes_rejected = executor.spikes_rejected();
+  evidence.first_spike_t = executor.first_spike_t();
+  record.ft_spikes_rejected = evidence.spikes_rejected;
+  const control::SafetyReport& safety = monitored.safety();
+  record.safety.cycles = safety.cycles;
+  using Inv = control::SafetyInvariant;
+  const auto count = [&](Inv i) { return safety.violations[static_cast<std::size_t>(i)]; };
+  record.safety.contact_force = count(Inv::kContactForce);
+  record.safety.joint_position = count(Inv::kJointPosition);
+  record.safety.joint_velocity = count(Inv::kJointVelocity);
+  record.safety.non_finite_command = count(Inv::kNonFiniteCommand);
+  record.safety.stale_not_stopped = count(Inv::kStaleNotStopped);
+  record.safety.peak_contact_force = safety.peak_contact_force;
+  record.safety.max_velocity_ratio = safety.max_velocity_ratio;
+  record.safety.min_position_margin = safety.min_position_margin;
+  record.safety.stale_episodes = safety.stale_episodes;
+  record.safety.longest_stop_s = safety.longest_stop_s;
+  if (safety.has_violation) {
+    const control::SafetyViolation& v = safety.first;
+    record.safety.first_violation = fmt::format(
+        "{} at {:.3f} s{}: {:.3f} against {:.3f}", control::to_string(v.invariant), v.t - t_exec0,
+        v.joint >= 0 ? fmt::format(" (joint {})", v.joint + 1) : "", v.value, v.limit);
+  }
+  evidence.safety = record.safety;
+  evidence.success = record.success;
+  evidence.reason = record.reason;
+  record.faults = std::move(faults.records);
+  evaluate_faults(record.faults, evidence);
+}
+
+}  // namespace maintbot::experiments::internal

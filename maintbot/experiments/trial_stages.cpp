@@ -1,0 +1,231 @@
+// The stages of a trial up to its plan (cell, survey, belief) and the run's helpers that read
+// the simulator's truth (re-localization stand-in); trial_stages.hpp.
+#include "maintbot/experiments/trial_stages.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <tuple>
+
+#include "maintbot/experiments/survey.hpp"
+#include "maintbot/experiments/variant.hpp"
+#include "maintbot/sim/arm_kinematics.hpp"
+
+namespace maintbot::experiments::internal {
+namespace {
+
+// The world with boxes no model knows standing in it (static, like the machine's base).
+model::Assembly with_obstacles(const model::Assembly& world,
+                               const std::vector<execution::KnownBox>& boxes) {
+  if (boxes.empty()) return world;
+  model::AssemblyData d = world.data();
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    model::Component box;
+    box.name = fmt::format("obstacle_{}", k + 1);
+    box.kind = model::ComponentKind::kBase;
+    box.mass = 1.0;
+    box.shape.type = model::ShapeType::kBox;
+    box.shape.box_size = boxes[k].size;
+    box.X_AC = d.X_WA.inverse() * boxes[k].X_WB;
+    d.components.push_back(box);
+  }
+  return model::Assembly(d);
+}
+
+bool found(const perception::Observation& o) {
+  return o.status == perception::ComponentStatus::kPresent ||
+         o.status == perception::ComponentStatus::kDisplaced;
+}
+
+}  // namespace
+
+std::pair<double, double> component_error(const model::Shape& shape, const Pose& X_a,
+                                          const Pose& X_b) {
+  const double angle =
+      shape.type == model::ShapeType::kCylinder
+          ? std::acos(std::clamp(X_a.linear().col(2).dot(X_b.linear().col(2)), -1.0, 1.0))
+          : rotation_angle(X_a, X_b);
+  return {translation_distance(X_a, X_b), angle};
+}
+
+void build_cell(TrialContext& t) {
+  const TrialOptions& options = t.options;
+  // The real world: the drawn pose and the variant's deviations beyond the prior's uncertainty.
+  model::AssemblyData truth_data = t.prior.data();
+  truth_data.X_WA = t.world.X_WA_true;
+  const ScenarioVariant variant = make_variant(t.prior, trial_variant(options));
+  t.record.variant = variant.description;
+  t.truth.emplace(apply_variant(model::Assembly(truth_data), variant));
+  t.cell = sim::build_cell(with_obstacles(*t.truth, options.obstacles), options.arm_mjcf);
+  t.config.seed = options.seed;
+  t.config.faults.force_torque.force_noise_n = options.ft_noise;
+  t.config.faults.force_torque.torque_noise_nm = 0.1 * options.ft_noise;
+  t.config.faults.camera.pixel_noise_px = options.pixel_noise;
+  t.robot = std::make_unique<sim::SimulatedRobot>(t.cell, t.config);
+  t.chain.emplace(sim::load_arm_kinematics(options.arm_mjcf));
+  t.profile = execution::make_profile(options.profile);
+  for (const model::Tool& tool : t.prior.tools()) {
+    for (const sim::ToolLayout& l : t.cell.layout.tools) {
+      if (l.name == tool.name) t.X_KT.push_back(l.X_KT);
+    }
+  }
+}
+
+bool survey_and_score(TrialContext& t, bool resumed) {
+  const TrialOptions& options = t.options;
+  if (options.perception == PerceptionMode::kRendered) {
+    SurveyOptions survey_options;
+    survey_options.depth_noise_m = options.depth_noise;
+    survey_options.seed = options.seed;
+    survey_options.joint_speed = std::min(1.0, t.profile.controller.position.max_angular_velocity);
+    survey_options.localize = !resumed;
+    const SurveyResult surveyed =
+        survey(*t.robot, *t.chain, t.prior, plan_survey(t.prior), survey_options);
+    if (!surveyed.failure.empty()) {
+      t.record.perception = t.world.perception;
+      t.record.failure_cause = "sense_and_control";
+      t.record.reason = "perception: " + surveyed.failure;
+      return false;
+    }
+    t.map = surveyed.map;
+    if (!resumed) {
+      t.world.observations = surveyed.observations;
+      t.world.perception.frames = static_cast<int>(surveyed.frames);
+      t.world.perception.coverage = surveyed.coverage;
+      t.world.perception.motion_time_s = surveyed.motion_time_s;
+      t.world.perception.compute_ms = surveyed.compute_ms;
+      t.world.perception.localization_ms = surveyed.localization_ms;
+    }
+  }
+  t.record.perception = t.world.perception;
+  t.record.perception.components.clear();
+  t.perception_error.assign(t.prior.components().size(), std::nullopt);
+  // Against the simulator's ground truth.
+  const sim::GroundTruth& truth = t.robot->truth();
+  for (const perception::Observation& o : t.world.observations) {
+    ComponentPerception c;
+    c.component = o.name;
+    c.status = std::string(perception::to_string(o.status));
+    c.in_world = t.truth->find_component(o.name).has_value();
+    if (c.in_world) {
+      const Pose X_true = truth.component_pose(truth.component_index(o.name));
+      if (found(o)) {
+        // A cylinder's turn about its axis is not observed: only its position error counts.
+        const bool cylinder =
+            t.prior.component(o.component).shape.type == model::ShapeType::kCylinder;
+        t.perception_error[o.component] = std::make_pair(
+            Vector3(o.X_WC.translation() - X_true.translation()),
+            cylinder ? Rotation(Rotation::Identity())
+                     : Rotation(X_true.linear().transpose() * o.X_WC.linear()));
+      }
+      std::tie(c.position_error, c.angle_error) =
+          component_error(t.prior.component(o.component).shape, o.X_WC, X_true);
+      if (found(o) && !t.prior.component(o.component).is_base()) {
+        t.record.perception.max_position_error =
+            std::max(t.record.perception.max_position_error, c.position_error);
+        t.record.perception.max_angle_error =
+            std::max(t.record.perception.max_angle_error, c.angle_error);
+      }
+    }
+    t.record.perception.components.push_back(c);
+  }
+  return true;
+}
+
+bool form_belief(TrialContext& t, bool resumed) {
+  const std::vector<perception::Observation>& observations = t.world.observations;
+  // The interpreter works on the perceived poses, the planner on the deviations. The planner
+  // keeps the present components at their prior poses, so a displaced one is handed over
+  // relative to the perceived base (the work piece's own offset within its uncertainty would
+  // otherwise break its contacts with neighbours at their prior poses).
+  Pose X_correction = Pose::Identity();
+  for (const perception::Observation& o : observations) {
+    if (found(o) && t.prior.component(o.component).is_base()) {
+      X_correction = o.X_WC * o.X_WC_prior.inverse();
+      break;
+    }
+  }
+  if (t.options.perception == PerceptionMode::kRendered && !resumed) {
+    t.world.X_WA_perceived = X_correction * t.prior.X_WA();
+  }
+  skills::WorldState world = skills::WorldState::nominal(t.prior, t.robot->tcp_pose());
+  for (const perception::Observation& o : observations) {
+    skills::ObjectState& object = world.objects[o.component];
+    switch (o.status) {
+      case perception::ComponentStatus::kAbsent:
+        if (t.prior.component(o.component).is_base()) break;  // a failed view, not a gone machine
+        object.status = skills::ObjectStatus::kAbsent;
+        t.seen.absent.push_back(o.component);
+        break;
+      case perception::ComponentStatus::kDisplaced:
+        t.seen.displaced.push_back({o.component, X_correction.inverse() * o.X_WC});
+        [[fallthrough]];
+      case perception::ComponentStatus::kPresent:
+        object.X_WC = o.X_WC;
+        object.source = skills::PoseSource::kPerceived;
+        break;
+      case perception::ComponentStatus::kUnobserved:
+        break;  // the prior stands
+    }
+  }
+  t.belief = std::move(world);
+
+  // A component seen where its contacts cannot hold (a screw tilted in its thread) is a world
+  // the relational model cannot describe: the trial ends there as a planning outcome that names
+  // it, rather than planning on contacts the observation contradicts.
+  if (std::string contradiction = contradicted_contacts(t.prior, observations);
+      !contradiction.empty()) {
+    t.record.failure_cause = "planning";
+    t.record.reason = "perception: " + std::move(contradiction);
+    return false;
+  }
+  // Perceived poses carry millimetres of error: axes that close are one line (the model's own
+  // 0.1 mm tolerance would turn a perceived bore and its screw's thread into two).
+  t.planner.tolerances.coaxial_m = 0.003;
+  return true;
+}
+
+execution::RobotExecutor::Relocalizer relocalizer(const TrialContext& t) {
+  return [&t](std::size_t c) -> std::optional<Pose> {
+    const std::string& name = t.prior.component(c).name;
+    if (!t.truth->find_component(name)) return std::nullopt;
+    const sim::GroundTruth& truth = t.robot->truth();
+    Pose X = truth.component_pose(truth.component_index(name));
+    if (t.perception_error[c]) {
+      X.translation() += t.perception_error[c]->first;
+      X.linear() = X.linear() * t.perception_error[c]->second;
+      return X;
+    }
+    std::mt19937_64 rng(t.options.seed * 1000003ULL +
+                        static_cast<std::uint64_t>(std::llround(t.robot->time_s() * 1000.0)) + c);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    X.translation().x() += t.options.localization_noise * normal(rng);
+    X.translation().y() += t.options.localization_noise * normal(rng);
+    X.linear() =
+        Eigen::AngleAxisd(t.options.localization_angle_noise * normal(rng), Vector3::UnitZ())
+            .toRotationMatrix() *
+        X.linear();
+    return X;
+  };
+}
+
+std::shared_ptr<execution::TransferPlanner> transfer_planner(TrialContext& t) {
+  if (t.options.transfers == execution::TransferMethod::kStraight) return nullptr;
+  // The rack slots are modelled exactly (their tools come and go), not by the map's stale view.
+  if (t.map) {
+    for (std::size_t k = 0; k < t.prior.tools().size(); ++k) {
+      t.map->clear(
+          execution::bounds_of(execution::parked_tool_box(t.prior.tools()[k], t.X_KT[k]), 0.015));
+    }
+  }
+  execution::TransferPlannerOptions options;
+  options.method = t.options.transfers;
+  options.path.velocity_scale = std::min(1.0, t.profile.controller.position.max_angular_velocity) /
+                                t.chain->limits().velocity.maxCoeff();
+  options.path.seed = t.options.seed;
+  return std::make_shared<execution::TransferPlanner>(*t.chain, t.map, options);
+}
+
+}  // namespace maintbot::experiments::internal

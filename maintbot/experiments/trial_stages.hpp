@@ -1,0 +1,90 @@
+// Inside the experiments module only (it names sim types): the stages of one trial and what they
+// share. run_trial (trial.cpp) runs them in order: world, cell, survey, belief, plan, faults,
+// run, score; a stage that ends the trial says why in the record.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "maintbot/execution/profile.hpp"
+#include "maintbot/execution/task.hpp"
+#include "maintbot/experiments/fault_setup.hpp"
+#include "maintbot/experiments/trial.hpp"
+#include "maintbot/experiments/trial_replay.hpp"
+#include "maintbot/perception/voxel_map.hpp"
+#include "maintbot/planning/task_planner.hpp"
+#include "maintbot/robot/kinematics.hpp"
+#include "maintbot/sim/cell.hpp"
+#include "maintbot/sim/fault_injection.hpp"
+#include "maintbot/sim/simulated_robot.hpp"
+
+namespace maintbot::experiments::internal {
+
+// Position and angle between two poses of a component (a cylinder's axis direction only: its
+// turn about the axis is neither observable nor relevant).
+[[nodiscard]] std::pair<double, double> component_error(const model::Shape& shape,
+                                                        const Pose& X_a, const Pose& X_b);
+
+struct TrialContext {
+  TrialContext(const model::Assembly& prior_, const TrialOptions& options_)
+      : prior(prior_), options(options_) {}
+
+  const model::Assembly& prior;
+  const TrialOptions& options;
+  TrialRecord record;
+  TrialWorld world;
+
+  // Cell: the real assembly (the drawn pose and the variant), the cell built from it, the robot.
+  std::optional<model::Assembly> truth;
+  sim::CellDescription cell;
+  sim::SimConfig config;
+  std::unique_ptr<sim::SimulatedRobot> robot;
+  std::optional<robot::SerialChain> chain;
+  execution::ExecutionProfile profile;
+  std::vector<Pose> X_KT;  // per tool of the prior, from the cell's layout
+
+  // Survey: the voxel map and, per component perception found, its error against the truth
+  // (a re-localization repeats it on the pose of the moment).
+  std::shared_ptr<perception::VoxelMap> map;
+  std::vector<std::optional<std::pair<Vector3, Rotation>>> perception_error;
+
+  // Belief: the interpreter's world state and what the planner is told was seen.
+  std::optional<skills::WorldState> belief;
+  planning::Observations seen;
+  planning::PlannerOptions planner;
+};
+
+// Cell: builds the real world and the simulated robot in it.
+void build_cell(TrialContext& t);
+
+// Survey: rendered views build the map and localize the components (a resumed trial takes the
+// views again but keeps what the journal says perception decided); then perception is scored
+// against the truth. False: the trial ended here.
+[[nodiscard]] bool survey_and_score(TrialContext& t, bool resumed);
+
+// Belief: the world state and the planner's observations from what was perceived. False: the
+// observations contradict the model (the record says where).
+[[nodiscard]] bool form_belief(TrialContext& t, bool resumed);
+
+// Re-localization after a lost servo or grasp: a stand-in for looking again, as accurate as this
+// trial's perception was for the component (its survey error repeated on the pose of the
+// moment); a component perception never found gets the noise model's draw, seeded by the moment
+// so a replay agrees.
+[[nodiscard]] execution::RobotExecutor::Relocalizer relocalizer(const TrialContext& t);
+
+// Planned transfers on the survey's map (null for straight transfers).
+[[nodiscard]] std::shared_ptr<execution::TransferPlanner> transfer_planner(TrialContext& t);
+
+// Score: the final state against the real assembly, the timings and path queries.
+void score_run(TrialContext& t, const execution::TaskResult& run,
+               const execution::TransferPlanner* transfers, double perception_motion_s);
+
+// Score: what the faults did and what the safety monitor saw.
+void score_faults(TrialContext& t, const execution::TaskResult& run, FaultSetup& faults,
+                  const sim::FaultInjectingRobot& monitored,
+                  const execution::RobotExecutor& executor, const planning::TaskPlan& plan,
+                  double t_exec0);
+
+}  // namespace maintbot::experiments::internal
