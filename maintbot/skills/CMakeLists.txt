@@ -1,5 +1,7 @@
 maintbot_module(skills
-  SOURCES primitive.cpp world_state.cpp rules.cpp interpreter.cpp dry_run.cpp
+  SOURCES primitive.cpp world_state.cpp rules.cpp interpreter.cpp interpreter_geometry.cpp
+    primitive_factories.cpp belief_update.cpp recovery.cpp process.cpp sequence_walker.cpp
+    dry_run.cpp
   DEPS maintbot::planning
   PRIVATE_DEPS fmt::fmt)
 maintbot_module_tests(skills)

@@ -1,0 +1,145 @@
+// The interpreter's run of one plan (Interpreter::run): private to maintbot/skills. Its members
+// are defined by responsibility in
+//   sequence_walker.cpp     the plan loop and the general sequences (4)–(6) with rules (9)–(14)
+//   process.cpp             processObj of (4): the process-defined steps of twist, pull, move
+//   primitive_factories.cpp the skill primitives AP = ⟨HM, τ, λ⟩ the sequences are built from
+//   belief_update.cpp       running one AP and updating the world state from its result
+//   recovery.cpp            retries, their re-entry points, letting go, leaving a part out
+//   interpreter_geometry.cpp poses the interpreter derives from the model and the belief
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "maintbot/skills/interpreter.hpp"
+
+namespace maintbot::skills::internal {
+
+using planning::Mp;
+using planning::PlanSense;
+using planning::PlanStep;
+
+constexpr int kX = 0, kY = 1, kZ = 2, kRx = 3, kRy = 4, kRz = 5;
+
+// Compliant across the tool axis, in translation and tilt (zero force and torque there), like a
+// remote-centre-compliance wrist: a part in a bore, a cap on its thread or a bit in a screw head
+// centres and aligns itself instead of binding.
+void comply_across_axis(SkillPrimitive& ap);
+// The gripper turns a part on its thread: the TCP is held along the axis too (the screwdriver's
+// spring-loaded bit is not: it follows the screw on its spring).
+void follow_thread(SkillPrimitive& ap);
+[[nodiscard]] AxisModes force_along_z();
+[[nodiscard]] Predicate pose_reached(const SkillParameters& p);
+[[nodiscard]] Predicate force_above(int axis, double threshold);
+[[nodiscard]] Predicate travelled(double distance);
+[[nodiscard]] Predicate tool_done();
+[[nodiscard]] Predicate tool_fault();
+
+// Where a failed manipulation primitive is re-entered.
+using Phase = ApPhase;
+
+struct StepFailure {
+  Phase phase = Phase::kTool;
+  SkillPrimitive ap;
+  ApResult result;
+};
+
+// One run of a plan: the mutable state of Interpreter::run.
+class Session {
+ public:
+  Session(const Interpreter& interpreter, const model::Assembly& assembly, Executor& executor,
+          WorldState& world, double t0, const ApObserver& observer,
+          std::optional<model::ToolKind> then_tool)
+      : in_(interpreter),
+        a_(assembly),
+        p_(interpreter.parameters()),
+        executor_(executor),
+        world_(world),
+        t_(t0),
+        observer_(observer),
+        then_tool_(then_tool) {}
+
+  RunResult run(const planning::Plan& initial, const Replanner& replanner);
+
+ private:
+  // --- recovery.cpp ------------------------------------------------------------------------------
+  bool leave_out(std::size_t c);
+  [[nodiscard]] bool rests_on(std::size_t c, const std::vector<std::size_t>& out) const;
+  [[nodiscard]] FailureRecord left_out_record(std::size_t c, std::size_t because) const;
+  bool execute_step(PlanSense sense, const PlanStep& step, const PlanStep* next, std::size_t index);
+  bool let_go_before_moving(const PlanStep& step, const StepFailure& f);
+  bool recover(const PlanStep& step, const StepFailure& f, Phase& entry, std::string& what);
+
+  // --- helpers on the state ----------------------------------------------------------------------
+  [[nodiscard]] std::optional<std::size_t> tool_index(model::ToolKind kind) const {
+    return a_.find_tool(kind);
+  }
+  [[nodiscard]] bool holding(std::size_t c) const { return world_.robot.held_object == c; }
+  // The torque limit of this try for a tool of `max_torque`: the first try's fraction of it,
+  // raised by each torque-limit retry (recover()).
+  [[nodiscard]] double torque_this_try(double max_torque) const {
+    return p_.screw_torque_fraction * max_torque * torque_scale_;
+  }
+
+  // --- primitive_factories.cpp -------------------------------------------------------------------
+  [[nodiscard]] SkillPrimitive base(ApKind kind, std::string name, std::string rule,
+                                    std::optional<std::size_t> component) const;
+  [[nodiscard]] SkillPrimitive rough_pos(const Pose& X_WG, std::optional<std::size_t> c,
+                                         std::string rule) const;
+  [[nodiscard]] SkillPrimitive tool_change(bool get, std::size_t tool, std::string rule) const;
+  [[nodiscard]] SkillPrimitive stroke(std::string name, const Pose& X_WG, std::size_t c,
+                                      std::string rule, std::vector<Predicate> failure = {}) const;
+  [[nodiscard]] SkillPrimitive contact(ApKind kind, std::string name, const Pose& X_WG_expected,
+                                       double force, double max_travel, std::size_t c,
+                                       std::string rule) const;
+  [[nodiscard]] SkillPrimitive tool_only(std::string name, std::size_t tool, ToolCmd cmd,
+                                         std::size_t c, std::string rule, double value = 0.0) const;
+
+  // --- belief_update.cpp -------------------------------------------------------------------------
+  bool exec(SkillPrimitive ap, Phase phase, std::optional<StepFailure>& failure);
+  void apply(const SkillPrimitive& ap, const ApResult& r);
+  bool relocalized(std::size_t component, const Pose& X_WC_observed, bool untouched,
+                   PoseSource source);
+  void move_with_servo_target(const SkillPrimitive& ap, PoseSource source);
+
+  // --- sequence_walker.cpp -----------------------------------------------------------------------
+  bool run_phases(const PlanStep& step, const PlanStep* next, Phase entry,
+                  std::optional<StepFailure>& failure);
+  bool get_obj(std::size_t c, std::size_t tool, std::optional<StepFailure>& failure);
+  bool approach(const PlanStep& step, std::optional<StepFailure>& failure);
+  bool put(std::size_t c, std::size_t tool, std::optional<StepFailure>& failure);
+
+  // --- process.cpp -------------------------------------------------------------------------------
+  bool process(const PlanStep& step, std::size_t tool, std::optional<StepFailure>& failure);
+  bool turn_strokes(const PlanStep& step, std::size_t tool, ToolCmd cmd, std::size_t c,
+                    const std::string& rule, std::optional<StepFailure>& failure);
+
+  // --- interpreter_geometry.cpp ------------------------------------------------------------------
+  [[nodiscard]] Pose work_grasp(std::size_t c) const;
+  [[nodiscard]] Pose pre_pose(const PlanStep& step) const;
+  [[nodiscard]] Vector3 step_direction_into(const PlanStep& step) const;
+  [[nodiscard]] Pose work_start(const PlanStep& step) const;
+
+  using Component = model::Component;
+
+  const Interpreter& in_;
+  const model::Assembly& a_;
+  const SkillParameters& p_;
+  Executor& executor_;
+  WorldState& world_;
+  double t_;
+  const ApObserver& observer_;
+  std::optional<model::ToolKind> then_tool_;  // the tool the work after this plan starts with
+  RunResult result_;
+  PlanSense sense_ = PlanSense::kDisassembly;
+  std::size_t mp_index_ = 0;
+  int attempt_ = 0;
+  double torque_scale_ = 1.0;
+  bool position_fallback_ = false;  // this MP's servo failed: position control only
+  bool servo_again_ = false;        // the last servo corrected the survey from far off
+};
+
+}  // namespace maintbot::skills::internal
