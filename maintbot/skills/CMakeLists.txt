@@ -1,5 +1,5 @@
 maintbot_module(skills
-  SOURCES primitive.cpp world_state.cpp rules.cpp interpreter.cpp interpreter_geometry.cpp
+  SOURCES primitive.cpp world_state.cpp decomposition.cpp interpreter.cpp interpreter_geometry.cpp
     primitive_factories.cpp belief_update.cpp recovery.cpp process.cpp sequence_walker.cpp
     dry_run.cpp
   DEPS maintbot::planning

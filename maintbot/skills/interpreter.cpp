@@ -61,24 +61,6 @@ std::string_view to_string(ApResult::Signal signal) {
   return "?";
 }
 
-std::string_view to_string(ApPhase phase) {
-  switch (phase) {
-    case ApPhase::kTool:
-      return "tool";
-    case ApPhase::kGetObj:
-      return "get_obj";
-    case ApPhase::kMove:
-      return "move";
-    case ApPhase::kProcess:
-      return "process";
-    case ApPhase::kPut:
-      return "put";
-    case ApPhase::kPutTool:
-      return "put_tool";
-  }
-  return "?";
-}
-
 FailureCause classify_failure(const SkillPrimitive& ap, const ApResult& result) {
   using S = ApResult::Signal;
   if (result.outcome == ApOutcome::kSuccess) return FailureCause::kNone;

@@ -14,6 +14,7 @@
 
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/planning/plan.hpp"
+#include "maintbot/skills/decomposition.hpp"
 #include "maintbot/skills/executor.hpp"
 #include "maintbot/skills/primitive.hpp"
 #include "maintbot/skills/world_state.hpp"
@@ -104,11 +105,6 @@ struct RunResult {
 // components to treat as immovable, the rest of the task, or nullopt when nothing is left to do.
 using Replanner = std::function<std::optional<planning::Plan>(
     const WorldState& world, const std::vector<std::size_t>& unremovable)>;
-
-// The part of a manipulation primitive's general sequence (4)–(6) a skill primitive belongs to;
-// also where a failed one is re-entered.
-enum class ApPhase { kTool, kGetObj, kMove, kProcess, kPut, kPutTool };
-[[nodiscard]] std::string_view to_string(ApPhase phase);
 
 // A skill primitive about to run.
 struct ApStart {

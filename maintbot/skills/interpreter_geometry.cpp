@@ -124,6 +124,14 @@ Pose Session::work_start(const PlanStep& step) const {
   const Pose X_WGt = in_.assembled_pose(c, world_) * in_.grasp_frame(c);
   return translated(X_WGt, -step.direction_W * step.travel);
 }
+// The grasp at the component's storage place (a put's goal), and the pre-pose above it.
+Pose Session::storage_grasp(std::size_t c) const {
+  return *a_.component(c).X_WS * in_.grasp_frame(c);
+}
+
+Pose Session::storage_pre_pose(std::size_t c) const {
+  return translated(storage_grasp(c), Vector3(0, 0, p_.approach_distance));
+}
 
 }  // namespace internal
 }  // namespace maintbot::skills

@@ -1,4 +1,5 @@
 // Session: the skill primitives AP = ⟨HM, τ, λ⟩ (eq. 2) the general sequences are built from.
+#include <string>
 #include <utility>
 
 #include "maintbot/skills/session_internal.hpp"
@@ -41,21 +42,20 @@ Predicate travelled(double distance) { return {PredicateKind::kTravelled, kZ, 0.
 Predicate tool_done() { return {PredicateKind::kToolDone, kZ, 0.0, 0.0, 0.0}; }
 Predicate tool_fault() { return {PredicateKind::kToolFault, kZ, 0.0, 0.0, 0.0}; }
 
-SkillPrimitive Session::base(ApKind kind, std::string name, std::string rule,
+SkillPrimitive Session::base(ApKind kind, std::string name, std::string_view rule,
                              std::optional<std::size_t> component) const {
   SkillPrimitive ap;
   ap.kind = kind;
   ap.name = std::move(name);
-  ap.rule = std::move(rule);
+  ap.rule = std::string(rule);
   ap.component = component;
   ap.mp_index = mp_index_;
   return ap;
 }
 
-SkillPrimitive Session::rough_pos(const Pose& X_WG, std::optional<std::size_t> c,
-                                  std::string rule) const {
+SkillPrimitive Session::rough_pos(const Pose& X_WG, std::optional<std::size_t> c) const {
   // eq. (7): TF = world, all axes pos, d = the goal pose, λ = p_g reached.
-  SkillPrimitive ap = base(ApKind::kRoughPos, "roughPos", std::move(rule), c);
+  SkillPrimitive ap = base(ApKind::kRoughPos, "roughPos", kRoughPosRule.label, c);
   ap.hm.frame = TaskFrame::kWorld;
   ap.hm.control = all_axes(ControlMode::kPos);
   ap.hm.X_WG = X_WG;
@@ -64,9 +64,9 @@ SkillPrimitive Session::rough_pos(const Pose& X_WG, std::optional<std::size_t> c
   return ap;
 }
 
-SkillPrimitive Session::tool_change(bool get, std::size_t tool, std::string rule) const {
+SkillPrimitive Session::tool_change(bool get, std::size_t tool, std::string_view rule) const {
   SkillPrimitive ap = base(get ? ApKind::kGetTool : ApKind::kPutTool, get ? "getTool" : "putTool",
-                           std::move(rule), std::nullopt);
+                           rule, std::nullopt);
   ap.hm.frame = TaskFrame::kWorld;
   ap.hm.control = all_axes(ControlMode::kPos);
   ap.hm.X_WG = a_.tools()[tool].X_WR;
@@ -78,9 +78,9 @@ SkillPrimitive Session::tool_change(bool get, std::size_t tool, std::string rule
 }
 
 // A straight stroke of the TCP to X_WG in the tool frame, all axes position-controlled.
-SkillPrimitive Session::stroke(std::string name, const Pose& X_WG, std::size_t c, std::string rule,
-                               std::vector<Predicate> failure) const {
-  SkillPrimitive ap = base(ApKind::kProcess, std::move(name), std::move(rule), c);
+SkillPrimitive Session::stroke(std::string name, const Pose& X_WG, std::size_t c,
+                               std::string_view rule, std::vector<Predicate> failure) const {
+  SkillPrimitive ap = base(ApKind::kProcess, std::move(name), rule, c);
   ap.hm.frame = TaskFrame::kTcp;
   ap.hm.control = all_axes(ControlMode::kPos);
   ap.hm.X_WG = X_WG;
@@ -94,8 +94,8 @@ SkillPrimitive Session::stroke(std::string name, const Pose& X_WG, std::size_t c
 // rotations held in position.
 SkillPrimitive Session::contact(ApKind kind, std::string name, const Pose& X_WG_expected,
                                 double force, double max_travel, std::size_t c,
-                                std::string rule) const {
-  SkillPrimitive ap = base(kind, std::move(name), std::move(rule), c);
+                                std::string_view rule) const {
+  SkillPrimitive ap = base(kind, std::move(name), rule, c);
   ap.hm.frame = TaskFrame::kTool;
   ap.hm.control = force_along_z();
   ap.hm.X_WG = X_WG_expected;
@@ -107,8 +107,8 @@ SkillPrimitive Session::contact(ApKind kind, std::string name, const Pose& X_WG_
 }
 
 SkillPrimitive Session::tool_only(std::string name, std::size_t tool, ToolCmd cmd, std::size_t c,
-                                  std::string rule, double value) const {
-  SkillPrimitive ap = base(ApKind::kProcess, std::move(name), std::move(rule), c);
+                                  std::string_view rule, double value) const {
+  SkillPrimitive ap = base(ApKind::kProcess, std::move(name), rule, c);
   ap.hm.frame = TaskFrame::kTcp;
   ap.hm.X_WG = world_.robot.X_WT;
   ap.tau = {tool, cmd, value, false, 0.0};

@@ -14,7 +14,7 @@ bool Session::process(const PlanStep& step, std::size_t tool, std::optional<Step
   const bool screwdriver = a_.tools()[tool].kind == model::ToolKind::kScrewdriver;
   const Vector3 into = step_direction_into(step);
   const Pose X_start = work_start(step);
-  const std::string rule = fmt::format("(4) processObj {}", planning::to_string(step.mp));
+  const std::string rule = process_label(step.mp);
   const auto run = [&](SkillPrimitive ap) { return exec(std::move(ap), Phase::kProcess, failure); };
   const double torque = torque_this_try(a_.tools()[tool].max_torque);
   const double turns = step.pitch > 0.0 ? step.travel / step.pitch : 0.0;
@@ -111,7 +111,7 @@ bool Session::process(const PlanStep& step, std::size_t tool, std::optional<Step
 
 // {processObj}: gripper turning strokes, repeated until the thread lets go (or is seated).
 bool Session::turn_strokes(const PlanStep& step, std::size_t tool, ToolCmd cmd, std::size_t c,
-                           const std::string& rule, std::optional<StepFailure>& failure) {
+                           std::string_view rule, std::optional<StepFailure>& failure) {
   const double sign = cmd == ToolCmd::kTurnOut ? 1.0 : -1.0;
   const double total_angle =
       step.pitch > 0.0 ? 2.0 * std::numbers::pi * step.travel / step.pitch : 0.0;

@@ -7,6 +7,12 @@
 #include "maintbot/skills/session_internal.hpp"
 
 namespace maintbot::skills::internal {
+namespace {
+
+// Not a rule of the paper: what recovery inserts before the arm moves again.
+constexpr std::string_view kLetGoLabel = "recovery: let go of the part";
+
+}  // namespace
 
 bool Session::execute_step(PlanSense sense, const PlanStep& step, const PlanStep* next,
                            std::size_t index) {
@@ -55,9 +61,9 @@ bool Session::let_go_before_moving(const PlanStep& step, const StepFailure& f) {
   const bool emptied = f.result.signal == S::kGraspLost && !bit && !world_.robot.held_object;
   if (!stuck && !emptied) return true;
   std::optional<StepFailure> ignored;
-  const bool ok = exec(tool_only(bit ? "disengage" : "open", *tool, ToolCmd::kOpen, step.component,
-                                 "recovery: let go of the part"),
-                       Phase::kProcess, ignored);
+  const bool ok = exec(
+      tool_only(bit ? "disengage" : "open", *tool, ToolCmd::kOpen, step.component, kLetGoLabel),
+      Phase::kProcess, ignored);
   if (ok && !result_.failures.empty()) {
     result_.failures.back().recovery += bit ? "; bit disengaged" : "; gripper opened";
   }

@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "maintbot/skills/decomposition.hpp"
 #include "maintbot/skills/interpreter.hpp"
 
 namespace maintbot::skills::internal {
@@ -85,18 +86,21 @@ class Session {
   }
 
   // --- primitive_factories.cpp -------------------------------------------------------------------
-  [[nodiscard]] SkillPrimitive base(ApKind kind, std::string name, std::string rule,
+  // `rule`: the label of what decided the AP, from the decomposition tables.
+  [[nodiscard]] SkillPrimitive base(ApKind kind, std::string name, std::string_view rule,
                                     std::optional<std::size_t> component) const;
-  [[nodiscard]] SkillPrimitive rough_pos(const Pose& X_WG, std::optional<std::size_t> c,
-                                         std::string rule) const;
-  [[nodiscard]] SkillPrimitive tool_change(bool get, std::size_t tool, std::string rule) const;
+  // eq. (7), labelled by rule (11).
+  [[nodiscard]] SkillPrimitive rough_pos(const Pose& X_WG, std::optional<std::size_t> c) const;
+  [[nodiscard]] SkillPrimitive tool_change(bool get, std::size_t tool, std::string_view rule) const;
   [[nodiscard]] SkillPrimitive stroke(std::string name, const Pose& X_WG, std::size_t c,
-                                      std::string rule, std::vector<Predicate> failure = {}) const;
+                                      std::string_view rule,
+                                      std::vector<Predicate> failure = {}) const;
   [[nodiscard]] SkillPrimitive contact(ApKind kind, std::string name, const Pose& X_WG_expected,
                                        double force, double max_travel, std::size_t c,
-                                       std::string rule) const;
+                                       std::string_view rule) const;
   [[nodiscard]] SkillPrimitive tool_only(std::string name, std::size_t tool, ToolCmd cmd,
-                                         std::size_t c, std::string rule, double value = 0.0) const;
+                                         std::size_t c, std::string_view rule,
+                                         double value = 0.0) const;
 
   // --- belief_update.cpp -------------------------------------------------------------------------
   bool exec(SkillPrimitive ap, Phase phase, std::optional<StepFailure>& failure);
@@ -106,22 +110,32 @@ class Session {
   void move_with_servo_target(const SkillPrimitive& ap, PoseSource source);
 
   // --- sequence_walker.cpp -----------------------------------------------------------------------
+  // The general sequence (4) of one plan step, from the re-entry phase `entry` on.
   bool run_phases(const PlanStep& step, const PlanStep* next, Phase entry,
                   std::optional<StepFailure>& failure);
+  bool run_slot(const Slot& slot, const PlanStep& step, const PlanStep* next, std::size_t tool,
+                bool& put_away, std::optional<StepFailure>& failure);
+  bool get_tool(std::size_t tool, std::optional<StepFailure>& failure);
+  bool put_tool(const PlanStep* next, std::optional<StepFailure>& failure);
   bool get_obj(std::size_t c, std::size_t tool, std::optional<StepFailure>& failure);
   bool approach(const PlanStep& step, std::optional<StepFailure>& failure);
+  bool carry_to_storage(std::size_t c, std::optional<StepFailure>& failure);
+  bool put_down(std::size_t c, std::size_t tool, std::optional<StepFailure>& failure);
+  // Both of the above: the part in the gripper goes to its storage place.
   bool put(std::size_t c, std::size_t tool, std::optional<StepFailure>& failure);
 
   // --- process.cpp -------------------------------------------------------------------------------
   bool process(const PlanStep& step, std::size_t tool, std::optional<StepFailure>& failure);
   bool turn_strokes(const PlanStep& step, std::size_t tool, ToolCmd cmd, std::size_t c,
-                    const std::string& rule, std::optional<StepFailure>& failure);
+                    std::string_view rule, std::optional<StepFailure>& failure);
 
   // --- interpreter_geometry.cpp ------------------------------------------------------------------
   [[nodiscard]] Pose work_grasp(std::size_t c) const;
   [[nodiscard]] Pose pre_pose(const PlanStep& step) const;
   [[nodiscard]] Vector3 step_direction_into(const PlanStep& step) const;
   [[nodiscard]] Pose work_start(const PlanStep& step) const;
+  [[nodiscard]] Pose storage_grasp(std::size_t c) const;
+  [[nodiscard]] Pose storage_pre_pose(std::size_t c) const;
 
   using Component = model::Component;
 
