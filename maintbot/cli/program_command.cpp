@@ -7,11 +7,48 @@
 #include "maintbot/cli/commands.hpp"
 #include "maintbot/cli/internal.hpp"
 #include "maintbot/planning/task_planner.hpp"
+#include "maintbot/skills/decomposition.hpp"
 #include "maintbot/skills/dry_run.hpp"
 #include "maintbot/skills/interpreter.hpp"
 
 namespace maintbot::cli::internal {
 namespace {
+
+// What the decomposition tables say (section V-C): the sequences (4)–(6) slot by slot, and the
+// rules (9)–(14) that guard the slots.
+std::string describe_decomposition() {
+  std::string text = "decomposition (section V-C): [x] at most once, {x} at least once\n";
+  for (const skills::Sequence* sequence : skills::kSequences) {
+    std::string slots;
+    for (const skills::Slot& slot : sequence->slots)
+      slots += fmt::format(" {}", skills::notation(slot));
+    text += fmt::format("({}) {} →{}\n", sequence->equation, sequence->mp, slots);
+    for (const skills::Slot& slot : sequence->slots) {
+      const std::string rule = slot.rule ? fmt::format("rule ({})", slot.rule->equation) : "";
+      const std::string expands = slot.expands ? fmt::format("is ({})", slot.expands) : "";
+      const std::string_view phase = slot.phase ? skills::to_string(*slot.phase) : "of the move";
+      text += fmt::format("    {:<14} {:<9} {:<7} phase {:<11} APs {}\n", skills::notation(slot),
+                          rule, expands, phase, slot.kinds.describe());
+    }
+  }
+  text += "rules (9)–(14): the AP inserted ← the paper's formula | our reading; the APs' label\n";
+  for (const skills::Rule* rule : skills::kRules) {
+    text += fmt::format("({:>2}) {:<9} ← {:<40} | {}\n", rule->equation, rule->ap, rule->formula,
+                        rule->reading);
+    text += fmt::format("     label \"{}\"", rule->label);
+    if (rule == &skills::kPutToolRule) {
+      text += fmt::format(", \"{}\" when there is no next step", skills::kPutToolRule.label_last);
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+// The equation of the rule (9)–(14) whose label `label` is; null for a processObj or recovery AP.
+nlohmann::json rule_equation(std::string_view label) {
+  const skills::Rule* rule = skills::rule_of_label(label);
+  return rule ? nlohmann::json(rule->equation) : nlohmann::json(nullptr);
+}
 
 // Runs the interpreter on the nominal dry-run executor (every move reaches its goal), so the
 // listing is the program of the paper's Fig. 11 with the rule that decided each AP.
@@ -50,6 +87,7 @@ int print_program(const model::Assembly& assembly, const planning::TaskPlan& tas
                          {"cmd", skills::to_string(ap.tau.cmd)},
                          {"stop", skills::describe(ap.lambda)},
                          {"rule", ap.rule},
+                         {"rule_equation", rule_equation(ap.rule)},
                          {"t_start", rec.t_start},
                          {"t_end", rec.t_end}});
       text +=
@@ -64,7 +102,8 @@ int print_program(const model::Assembly& assembly, const planning::TaskPlan& tas
   } else {
     out << fmt::format("program '{}': {} skill primitives, {:.1f} s nominal\n", assembly.name(),
                        listing.size(), t)
-        << text;
+        << text << "\n"
+        << describe_decomposition();
   }
   return kSuccess;
 }
