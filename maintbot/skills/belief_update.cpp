@@ -42,7 +42,7 @@ void Session::apply(const SkillPrimitive& ap, const ApResult& r) {
     if (r.X_WC_observed) o.X_WC = *r.X_WC_observed;
     robot.X_TO = robot.X_WT.inverse() * o.X_WC;
     if (robot.mounted_tool &&
-        a_.tools()[*robot.mounted_tool].kind == model::ToolKind::kScrewdriver) {
+        assembly_.tools()[*robot.mounted_tool].kind == model::ToolKind::kScrewdriver) {
       // A screw on the bit sits in its recess, on the bit's axis, wherever it was believed
       // (a belief 2 mm off was stored 2 mm off and the bit missed it there).
       robot.X_TO.translation().x() = 0.0;
@@ -59,8 +59,8 @@ void Session::apply(const SkillPrimitive& ap, const ApResult& r) {
                : ap.kind == ApKind::kPutObj ? ObjectStatus::kStored
                                             : ObjectStatus::kInPlace;
     o.source = o.status == ObjectStatus::kStored ? PoseSource::kPredefined : PoseSource::kPerceived;
-    if (o.status == ObjectStatus::kStored && a_.component(*held_before).X_WS) {
-      o.X_WC = rest_on_support(o.X_WC, *a_.component(*held_before).X_WS);
+    if (o.status == ObjectStatus::kStored && assembly_.component(*held_before).X_WS) {
+      o.X_WC = rest_on_support(o.X_WC, *assembly_.component(*held_before).X_WS);
     }
     if (o.status == ObjectStatus::kInPlace && sense_ == PlanSense::kAssembly) {
       o.source = PoseSource::kVerified;
@@ -104,7 +104,7 @@ bool Session::relocalized(std::size_t component, const Pose& X_WC_observed, bool
   ObjectState& o = world_.objects[component];
   const bool from_survey =
       untouched && o.source == PoseSource::kPerceived && o.status == ObjectStatus::kInPlace;
-  const bool gross = translation_distance(o.X_WC, X_WC_observed) > p_.survey_correction;
+  const bool gross = translation_distance(o.X_WC, X_WC_observed) > params_.survey_correction;
   if (!from_survey || !gross) {
     o.X_WC = X_WC_observed;
     o.source = source;
@@ -126,7 +126,8 @@ bool Session::relocalized(std::size_t component, const Pose& X_WC_observed, bool
     const Pose X_guess = correction * other.X_WC;
     other.X_WC = X_guess;
     const std::optional<Pose> seen = executor_.look_again(j, world_);
-    if (seen && translation_distance(*seen, X_guess) < p_.survey_correction) other.X_WC = *seen;
+    if (seen && translation_distance(*seen, X_guess) < params_.survey_correction)
+      other.X_WC = *seen;
   }
   return true;
 }
@@ -139,7 +140,7 @@ void Session::move_with_servo_target(const SkillPrimitive& ap, PoseSource source
       world_.objects[*ap.component].status != ObjectStatus::kInPlace) {
     return;
   }
-  const Pose X_TC = a_.X_WC(target).inverse() * a_.X_WC(*ap.component);
+  const Pose X_TC = assembly_.X_WC(target).inverse() * assembly_.X_WC(*ap.component);
   world_.objects[*ap.component].X_WC = world_.objects[target].X_WC * X_TC;
   world_.objects[*ap.component].source = source;
 }

@@ -98,7 +98,7 @@ std::vector<Eigen::Vector2d> Interpreter::project_markers(std::size_t component,
 namespace internal {
 
 Pose Session::work_grasp(std::size_t c) const {
-  return world_.objects[c].X_WC * in_.grasp_frame(c);
+  return world_.objects[c].X_WC * interpreter_.grasp_frame(c);
 }
 
 // The pre-pose of the work on the component's current belief. In assembly the component
@@ -106,7 +106,8 @@ Pose Session::work_grasp(std::size_t c) const {
 Pose Session::pre_pose(const PlanStep& step) const {
   const double extra =
       sense_ == PlanSense::kAssembly ? std::max(0.0, step.clear_travel - step.travel) : 0.0;
-  return translated(work_start(step), -step_direction_into(step) * (p_.approach_distance + extra));
+  return translated(work_start(step),
+                    -step_direction_into(step) * (params_.approach_distance + extra));
 }
 
 // Unit world direction in which the TCP moves to do the work: into the part.
@@ -121,16 +122,16 @@ Vector3 Session::step_direction_into(const PlanStep& step) const {
 Pose Session::work_start(const PlanStep& step) const {
   const std::size_t c = step.component;
   if (sense_ == PlanSense::kDisassembly) return work_grasp(c);
-  const Pose X_WGt = in_.assembled_pose(c, world_) * in_.grasp_frame(c);
+  const Pose X_WGt = interpreter_.assembled_pose(c, world_) * interpreter_.grasp_frame(c);
   return translated(X_WGt, -step.direction_W * step.travel);
 }
 // The grasp at the component's storage place (a put's goal), and the pre-pose above it.
 Pose Session::storage_grasp(std::size_t c) const {
-  return *a_.component(c).X_WS * in_.grasp_frame(c);
+  return *assembly_.component(c).X_WS * interpreter_.grasp_frame(c);
 }
 
 Pose Session::storage_pre_pose(std::size_t c) const {
-  return translated(storage_grasp(c), Vector3(0, 0, p_.approach_distance));
+  return translated(storage_grasp(c), Vector3(0, 0, params_.approach_distance));
 }
 
 }  // namespace internal

@@ -59,8 +59,8 @@ SkillPrimitive Session::rough_pos(const Pose& X_WG, std::optional<std::size_t> c
   ap.hm.frame = TaskFrame::kWorld;
   ap.hm.control = all_axes(ControlMode::kPos);
   ap.hm.X_WG = X_WG;
-  ap.lambda.success = {pose_reached(p_)};
-  ap.lambda.timeout = p_.timeout_rough;
+  ap.lambda.success = {pose_reached(params_)};
+  ap.lambda.timeout = params_.timeout_rough;
   return ap;
 }
 
@@ -69,11 +69,11 @@ SkillPrimitive Session::tool_change(bool get, std::size_t tool, std::string_view
                            rule, std::nullopt);
   ap.hm.frame = TaskFrame::kWorld;
   ap.hm.control = all_axes(ControlMode::kPos);
-  ap.hm.X_WG = a_.tools()[tool].X_WR;
+  ap.hm.X_WG = assembly_.tools()[tool].X_WR;
   ap.tau = {tool, get ? ToolCmd::kAttach : ToolCmd::kDetach, 0.0, true, 0.0};
   ap.lambda.success = {tool_done()};
   ap.lambda.failure = {tool_fault()};
-  ap.lambda.timeout = p_.timeout_rough + p_.timeout_tool;
+  ap.lambda.timeout = params_.timeout_rough + params_.timeout_tool;
   return ap;
 }
 
@@ -84,9 +84,9 @@ SkillPrimitive Session::stroke(std::string name, const Pose& X_WG, std::size_t c
   ap.hm.frame = TaskFrame::kTcp;
   ap.hm.control = all_axes(ControlMode::kPos);
   ap.hm.X_WG = X_WG;
-  ap.lambda.success = {pose_reached(p_)};
+  ap.lambda.success = {pose_reached(params_)};
   ap.lambda.failure = std::move(failure);
-  ap.lambda.timeout = p_.timeout_contact;
+  ap.lambda.timeout = params_.timeout_contact;
   return ap;
 }
 
@@ -102,7 +102,7 @@ SkillPrimitive Session::contact(ApKind kind, std::string name, const Pose& X_WG_
   ap.hm.F_des[kZ] = force;
   ap.lambda.success = {force_above(kZ, 0.8 * force)};
   ap.lambda.failure = {travelled(max_travel)};
-  ap.lambda.timeout = p_.timeout_contact;
+  ap.lambda.timeout = params_.timeout_contact;
   return ap;
 }
 
@@ -114,7 +114,7 @@ SkillPrimitive Session::tool_only(std::string name, std::size_t tool, ToolCmd cm
   ap.tau = {tool, cmd, value, false, 0.0};
   ap.lambda.success = {tool_done()};
   ap.lambda.failure = {tool_fault()};
-  ap.lambda.timeout = p_.timeout_tool;
+  ap.lambda.timeout = params_.timeout_tool;
   return ap;
 }
 

@@ -21,7 +21,7 @@ bool Session::execute_step(PlanSense sense, const PlanStep& step, const PlanStep
   Phase entry = Phase::kTool;
   torque_scale_ = 1.0;
   position_fallback_ = false;
-  for (attempt_ = 0; attempt_ <= p_.max_retries; ++attempt_) {
+  for (attempt_ = 0; attempt_ <= params_.max_retries; ++attempt_) {
     std::optional<StepFailure> failure;
     if (run_phases(step, next, entry, failure)) return true;
     if (!failure) return false;
@@ -32,10 +32,10 @@ bool Session::execute_step(PlanSense sense, const PlanStep& step, const PlanStep
     rec.signal = failure->result.signal;
     rec.detail = failure->result.detail;
     rec.t = t_;
-    const bool last_try = attempt_ == p_.max_retries;
+    const bool last_try = attempt_ == params_.max_retries;
     bool retry = false;
     if (last_try) {
-      rec.recovery = "gave up after " + std::to_string(p_.max_retries) + " retries";
+      rec.recovery = "gave up after " + std::to_string(params_.max_retries) + " retries";
     } else {
       retry = recover(step, *failure, entry, rec.recovery);
     }
@@ -55,7 +55,7 @@ bool Session::let_go_before_moving(const PlanStep& step, const StepFailure& f) {
   using S = ApResult::Signal;
   const auto tool = world_.robot.mounted_tool;
   if (!tool) return true;
-  const bool bit = a_.tools()[*tool].kind == model::ToolKind::kScrewdriver;
+  const bool bit = assembly_.tools()[*tool].kind == model::ToolKind::kScrewdriver;
   const bool stuck = (f.result.signal == S::kTorqueLimit || f.result.signal == S::kCamOut) &&
                      holding(step.component) && step.mp == Mp::kTwist;
   const bool emptied = f.result.signal == S::kGraspLost && !bit && !world_.robot.held_object;
@@ -82,12 +82,13 @@ bool Session::recover(const PlanStep& step, const StepFailure& f, Phase& entry, 
       return false;
     case S::kTorqueLimit: {
       const auto tool = tool_index(step.tool);
-      const double max = tool ? a_.tools()[*tool].max_torque : 0.0;
+      const double max = tool ? assembly_.tools()[*tool].max_torque : 0.0;
       if (torque_this_try(max) >= max - 1e-9) {
         what = fmt::format("gave up: already at the tool's torque limit {:.2f} N·m", max);
         return false;
       }
-      torque_scale_ = std::min(torque_scale_ * p_.torque_boost, 1.0 / p_.screw_torque_fraction);
+      torque_scale_ =
+          std::min(torque_scale_ * params_.torque_boost, 1.0 / params_.screw_torque_fraction);
       entry = Phase::kMove;
       what = fmt::format("retry with torque limit {:.2f} N·m", torque_this_try(max));
       return true;
@@ -134,15 +135,15 @@ bool Session::leave_out(std::size_t c) {
     if (!result_.failures.empty()) result_.failures.back().recovery += "; put back in storage";
     return true;
   }
-  result_.reason =
-      fmt::format("'{}' could not be assembled nor put back in storage", a_.component(c).name);
+  result_.reason = fmt::format("'{}' could not be assembled nor put back in storage",
+                               assembly_.component(c).name);
   return false;
 }
 
 // Whether `c` touches a component that stays out (it would be assembled onto nothing).
 bool Session::rests_on(std::size_t c, const std::vector<std::size_t>& out) const {
-  for (const std::size_t k : a_.contacts_of(c)) {
-    const std::size_t other = a_.contact(k).other(c);
+  for (const std::size_t k : assembly_.contacts_of(c)) {
+    const std::size_t other = assembly_.contact(k).other(c);
     if (std::find(out.begin(), out.end(), other) != out.end()) return true;
   }
   return false;
@@ -154,7 +155,7 @@ FailureRecord Session::left_out_record(std::size_t c, std::size_t because) const
   rec.component = c;
   rec.cause = FailureCause::kPlanning;
   rec.signal = ApResult::Signal::kGoalNotReached;
-  rec.detail = fmt::format("goes onto '{}', which stays out", a_.component(because).name);
+  rec.detail = fmt::format("goes onto '{}', which stays out", assembly_.component(because).name);
   rec.recovery = "left out";
   rec.t = t_;
   return rec;

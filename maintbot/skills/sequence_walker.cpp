@@ -27,11 +27,11 @@ RunResult Session::run(const planning::Plan& initial, const Replanner& replanner
           result_.unremovable.end()) {
         result_.unremovable.push_back(c);
       }
-      if (replanner && result_.replans < p_.max_replans) {
+      if (replanner && result_.replans < params_.max_replans) {
         ++result_.replans;
         if (!result_.failures.empty()) {
           result_.failures.back().recovery +=
-              fmt::format("; replanned around '{}'", a_.component(c).name);
+              fmt::format("; replanned around '{}'", assembly_.component(c).name);
         }
         std::optional<planning::Plan> again = replanner(world_, result_.unremovable);
         if (!again || again->steps.empty()) break;
@@ -56,7 +56,7 @@ RunResult Session::run(const planning::Plan& initial, const Replanner& replanner
   if (!result_.success && result_.reason.empty()) {
     std::string names;
     for (std::size_t c : result_.unremovable) {
-      names += fmt::format("{}'{}'", names.empty() ? "" : ", ", a_.component(c).name);
+      names += fmt::format("{}'{}'", names.empty() ? "" : ", ", assembly_.component(c).name);
     }
     result_.reason = names.empty() ? "a manipulation primitive failed after its retries"
                                    : fmt::format("could not remove {}", names);
@@ -71,7 +71,7 @@ bool Session::run_phases(const PlanStep& step, const PlanStep* next, Phase entry
   const std::optional<std::size_t> tool = tool_index(step.tool);
   if (!tool) {
     result_.reason = fmt::format("no {} in the tool rack for '{}'", model::to_string(step.tool),
-                                 a_.component(step.component).name);
+                                 assembly_.component(step.component).name);
     return false;
   }
   bool put_away = false;  // (13), decided once for the carry to storage and the put
@@ -146,17 +146,18 @@ bool Session::put_tool(const PlanStep* next, std::optional<StepFailure>& failure
 // [getObj], rule (14): take the component from its storage place, after a move there that is
 // (5) with a predefined goal, where (12) never holds: only (11) decides.
 bool Session::get_obj(std::size_t c, std::size_t tool, std::optional<StepFailure>& failure) {
-  const Pose X_WG = world_.objects[c].X_WC * in_.grasp_frame(c);
-  const Pose X_pre = translated(X_WG, Vector3(0, 0, p_.approach_distance));
-  if (kRoughPosRule(X_pre, world_.robot.X_WT, p_.position_tolerance, p_.angle_tolerance) &&
+  const Pose X_WG = world_.objects[c].X_WC * interpreter_.grasp_frame(c);
+  const Pose X_pre = translated(X_WG, Vector3(0, 0, params_.approach_distance));
+  if (kRoughPosRule(X_pre, world_.robot.X_WT, params_.position_tolerance,
+                    params_.angle_tolerance) &&
       !exec(rough_pos(X_pre, c), Phase::kGetObj, failure)) {
     return false;
   }
   // The screwdriver's bit finds the head by force; the gripper's open fingers straddle the
   // part, so it moves to the grasp pose and closes there.
-  const bool screwdriver = a_.tools()[tool].kind == model::ToolKind::kScrewdriver;
-  SkillPrimitive ap = screwdriver ? contact(ApKind::kGetObj, "getObj", X_WG, p_.engage_force,
-                                            p_.approach_distance + 0.01, c, kGetObjRule.label)
+  const bool screwdriver = assembly_.tools()[tool].kind == model::ToolKind::kScrewdriver;
+  SkillPrimitive ap = screwdriver ? contact(ApKind::kGetObj, "getObj", X_WG, params_.engage_force,
+                                            params_.approach_distance + 0.01, c, kGetObjRule.label)
                                   : stroke("getObj", X_WG, c, kGetObjRule.label);
   ap.kind = ApKind::kGetObj;
   ap.tau = {tool, ToolCmd::kClose, 0.0, true, 0.0};
@@ -167,12 +168,13 @@ bool Session::get_obj(std::size_t c, std::size_t tool, std::optional<StepFailure
 bool Session::approach(const PlanStep& step, std::optional<StepFailure>& failure) {
   const std::size_t c = step.component;
   const Pose X_pre = pre_pose(step);
-  const std::optional<std::size_t> target = in_.servo_target(c, sense_, world_);
+  const std::optional<std::size_t> target = interpreter_.servo_target(c, sense_, world_);
   const bool fine =
       !position_fallback_ && target &&
-      kFinePosRule(world_.objects[*target].source, !a_.component(*target).markers_C.empty());
+      kFinePosRule(world_.objects[*target].source, !assembly_.component(*target).markers_C.empty());
   const Pose& X_goal = X_pre;  // finePos servoes at the pre-pose itself
-  if (kRoughPosRule(X_goal, world_.robot.X_WT, p_.position_tolerance, p_.angle_tolerance) &&
+  if (kRoughPosRule(X_goal, world_.robot.X_WT, params_.position_tolerance,
+                    params_.angle_tolerance) &&
       !exec(rough_pos(X_goal, c), Phase::kMove, failure)) {
     return false;
   }
@@ -191,10 +193,10 @@ bool Session::approach(const PlanStep& step, std::optional<StepFailure>& failure
     ap.hm.control = all_axes(ControlMode::kVsc);
     ap.hm.X_WG = X_fine;
     ap.hm.vsc_component = target;
-    ap.hm.features_des =
-        in_.project_markers(*target, t.X_WC, X_fine * in_.camera_in_tcp(world_.robot.mounted_tool));
-    ap.lambda.success = {{PredicateKind::kFeatureError, kZ, 0.0, p_.feature_tolerance, 0.0}};
-    ap.lambda.timeout = p_.timeout_fine;
+    ap.hm.features_des = interpreter_.project_markers(
+        *target, t.X_WC, X_fine * interpreter_.camera_in_tcp(world_.robot.mounted_tool));
+    ap.lambda.success = {{PredicateKind::kFeatureError, kZ, 0.0, params_.feature_tolerance, 0.0}};
+    ap.lambda.timeout = params_.timeout_fine;
     if (!exec(ap, Phase::kMove, failure)) return false;
     if (!servo_again_) return true;
   }
@@ -205,15 +207,16 @@ bool Session::approach(const PlanStep& step, std::optional<StepFailure>& failure
 // where (12) never holds, so only (11) decides.
 bool Session::carry_to_storage(std::size_t c, std::optional<StepFailure>& failure) {
   const Pose X_pre = storage_pre_pose(c);
-  return !kRoughPosRule(X_pre, world_.robot.X_WT, p_.position_tolerance, p_.angle_tolerance) ||
+  return !kRoughPosRule(X_pre, world_.robot.X_WT, params_.position_tolerance,
+                        params_.angle_tolerance) ||
          exec(rough_pos(X_pre, c), Phase::kPut, failure);
 }
 
 // (6) put → [putObj_j] [move]: place with contact detection and release, then the release move,
 // which follows every putObj.
 bool Session::put_down(std::size_t c, std::size_t tool, std::optional<StepFailure>& failure) {
-  SkillPrimitive ap = contact(ApKind::kPutObj, "putObj", storage_grasp(c), p_.place_force,
-                              p_.approach_distance + 0.01, c, kPutObjRule.label);
+  SkillPrimitive ap = contact(ApKind::kPutObj, "putObj", storage_grasp(c), params_.place_force,
+                              params_.approach_distance + 0.01, c, kPutObjRule.label);
   ap.tau = {tool, ToolCmd::kOpen, 0.0, true, 0.0};
   if (!exec(ap, Phase::kPut, failure)) return false;
   SkillPrimitive release = rough_pos(storage_pre_pose(c), c);

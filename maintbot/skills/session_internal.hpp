@@ -54,9 +54,9 @@ class Session {
   Session(const Interpreter& interpreter, const model::Assembly& assembly, Executor& executor,
           WorldState& world, double t0, const ApObserver& observer,
           std::optional<model::ToolKind> then_tool)
-      : in_(interpreter),
-        a_(assembly),
-        p_(interpreter.parameters()),
+      : interpreter_(interpreter),
+        assembly_(assembly),
+        params_(interpreter.parameters()),
         executor_(executor),
         world_(world),
         t_(t0),
@@ -76,13 +76,13 @@ class Session {
 
   // --- helpers on the state ----------------------------------------------------------------------
   [[nodiscard]] std::optional<std::size_t> tool_index(model::ToolKind kind) const {
-    return a_.find_tool(kind);
+    return assembly_.find_tool(kind);
   }
   [[nodiscard]] bool holding(std::size_t c) const { return world_.robot.held_object == c; }
   // The torque limit of this try for a tool of `max_torque`: the first try's fraction of it,
   // raised by each torque-limit retry (recover()).
   [[nodiscard]] double torque_this_try(double max_torque) const {
-    return p_.screw_torque_fraction * max_torque * torque_scale_;
+    return params_.screw_torque_fraction * max_torque * torque_scale_;
   }
 
   // --- primitive_factories.cpp -------------------------------------------------------------------
@@ -139,9 +139,9 @@ class Session {
 
   using Component = model::Component;
 
-  const Interpreter& in_;
-  const model::Assembly& a_;
-  const SkillParameters& p_;
+  const Interpreter& interpreter_;
+  const model::Assembly& assembly_;
+  const SkillParameters& params_;
   Executor& executor_;
   WorldState& world_;
   double t_;
