@@ -64,6 +64,7 @@ RobotExecutor::RobotExecutor(const model::Assembly& assembly, robot::RobotInterf
     component_of_robot_.push_back(index ? static_cast<int>(*index) : -1);
   }
   J_.resize(6, robot_.kinematics().dof());
+  qd_command_ = robot::VectorX::Zero(robot_.kinematics().dof());
   robot_.read_joint_state(joints_);
   q_home_ = joints_.q;
   // Above the work piece, the storage and the parked tools (their couplings stand X_KT above
@@ -83,7 +84,8 @@ void RobotExecutor::read_state() {
 Pose RobotExecutor::tcp_pose() const { return robot_.tcp_pose(); }
 
 void RobotExecutor::step_period(const Eigen::Matrix<double, 6, 1>& qd) {
-  (void)robot_.command_joint_velocity(qd);
+  qd_command_ = qd;  // sized at construction: the robot takes a VectorX, made without allocating
+  (void)robot_.command_joint_velocity(qd_command_);
   const int steps =
       std::max(1, static_cast<int>(std::lround(profile_.control_period / robot_.control_period_s())));
   for (int i = 0; i < steps; ++i) {

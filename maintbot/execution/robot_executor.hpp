@@ -203,6 +203,7 @@ class RobotExecutor final : public skills::Executor {
   robot::JointState joints_;
   robot::CameraFrame frame_;
   robot::Matrix6X J_;
+  robot::VectorX qd_command_;  // the joint velocity command handed to the robot
   Observer observer_;
   Relocalizer relocalizer_;
   // Its samples restart with every AP (nothing to journal); its spike count runs on.

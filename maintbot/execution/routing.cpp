@@ -168,6 +168,7 @@ Signal RobotExecutor::run_joint_move(const robot::VectorX& q_goal, double deadli
   // Synchronized: every joint arrives together, the slowest at the profile's joint speed.
   const double speed = std::min(1.0, params.position.max_angular_velocity);
   const double gain = 2.0 * params.position.gain_angular;
+  const std::uint64_t move = ++moves_;
   while (true) {
     read_state();
     const Eigen::Matrix<double, 6, 1> q = joints_.q;
@@ -189,6 +190,7 @@ Signal RobotExecutor::run_joint_move(const robot::VectorX& q_goal, double deadli
     times.path += profile_.control_period;
     if (observer_) {
       CycleSample sample;
+      sample.move = move;
       sample.t = now();
       sample.X_WT = X_WT;
       observer_(sample);

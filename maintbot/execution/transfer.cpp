@@ -95,6 +95,7 @@ Signal RobotExecutor::run_timed_path(const motion::TimedPath& path, double deadl
   tracking.gain = 2.0 * params.position.gain_angular;
   tracking.deadline = deadline;
   bool force_stop = false;
+  const std::uint64_t move = ++moves_;
   const TrackingOutcome outcome = track_joint_path(
       robot_, path, tracking, [&](const robot::JointState& js, robot::VectorX& qd) {
         Eigen::Matrix<double, 6, 1> q6 = js.q;
@@ -112,6 +113,7 @@ Signal RobotExecutor::run_timed_path(const motion::TimedPath& path, double deadl
         times.path += profile_.control_period;
         if (observer_) {
           CycleSample sample;
+          sample.move = move;
           sample.t = now();
           sample.X_WT = kin.forward(js.q, X_LT);
           observer_(sample);

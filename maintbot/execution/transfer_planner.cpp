@@ -178,6 +178,9 @@ TrackingOutcome track_joint_path(
   const int steps = std::max(
       1, static_cast<int>(std::lround(tracking.control_period / robot.control_period_s())));
   const robot::VectorX q_end = path.waypoints().back();
+  const robot::VectorX stop = robot::VectorX::Zero(q_end.size());
+  // Sized once: the loop allocates nothing.
+  robot::VectorX q_path = q_end, qd_path = stop, qd = stop;
   robot::JointState js;
   const double t0 = robot.time_s();
   while (true) {
@@ -185,18 +188,19 @@ TrackingOutcome track_joint_path(
     const double t = robot.time_s() - t0;
     if (t >= path.duration() && (q_end - js.q).cwiseAbs().maxCoeff() < tracking.settle_rad &&
         js.qd.cwiseAbs().maxCoeff() < 0.02) {
-      (void)robot.command_joint_velocity(robot::VectorX::Zero(js.q.size()));
+      (void)robot.command_joint_velocity(stop);
       return TrackingOutcome::kArrived;
     }
     if (robot.time_s() >= tracking.deadline) {
-      (void)robot.command_joint_velocity(robot::VectorX::Zero(js.q.size()));
+      (void)robot.command_joint_velocity(stop);
       return TrackingOutcome::kTimedOut;
     }
     const double tc = std::min(t, path.duration());
-    robot::VectorX qd = tracking.gain * (path.position(tc) - js.q);
-    if (t < path.duration()) qd += path.velocity(tc);
+    path.sample(tc, q_path, qd_path);
+    qd.noalias() = tracking.gain * (q_path - js.q);
+    if (t < path.duration()) qd += qd_path;
     if (on_cycle && !on_cycle(js, qd)) {
-      (void)robot.command_joint_velocity(robot::VectorX::Zero(js.q.size()));
+      (void)robot.command_joint_velocity(stop);
       return TrackingOutcome::kStopped;
     }
     (void)robot.command_joint_velocity(qd);

@@ -100,4 +100,24 @@ robot::VectorX TimedPath::velocity(double t) const {
   return ds * (waypoints_[k + 1] - waypoints_[k]);
 }
 
+void TimedPath::sample(double t, robot::VectorX& q, robot::VectorX& qd) const {
+  if (waypoints_.empty()) return;
+  if (segments_.empty()) {
+    q = waypoints_.front();
+    qd.setZero(q.size());
+    return;
+  }
+  double local = 0.0;
+  const std::size_t k = segment_at(t, local);
+  double s = 0.0;
+  double ds = 0.0;
+  profile(segments_[k], local, s, ds);
+  q.noalias() = waypoints_[k] + s * (waypoints_[k + 1] - waypoints_[k]);
+  if (t >= duration()) {
+    qd.setZero(q.size());
+  } else {
+    qd.noalias() = ds * (waypoints_[k + 1] - waypoints_[k]);
+  }
+}
+
 }  // namespace maintbot::motion

@@ -23,6 +23,9 @@ class TimedPath {
 
   [[nodiscard]] robot::VectorX position(double t) const;
   [[nodiscard]] robot::VectorX velocity(double t) const;
+  // position(t) and velocity(t) into `q` and `qd`, without allocating once they have the
+  // waypoints' size (for control loops).
+  void sample(double t, robot::VectorX& q, robot::VectorX& qd) const;
 
  private:
   struct Segment {

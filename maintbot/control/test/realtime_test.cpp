@@ -1,7 +1,5 @@
-// update() must never allocate (STYLE.md, real-time rules). This translation unit interposes the
-// C allocator of the whole test binary (glibc: malloc & co. forward to __libc_*) and counts
-// allocations made while a guard is active. Eigen allocates through malloc, the standard library
-// through operator new, which calls malloc: both are seen.
+// update() must never allocate (STYLE.md, real-time rules); the counter interposes the test
+// binary's allocator (core/test/allocation_counter.hpp).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -18,67 +16,12 @@
 #include "maintbot/control/switching_controller.hpp"
 #include "maintbot/control/test/arm_kinematics.hpp"
 #include "maintbot/control/wrench_spike_filter.hpp"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-void __libc_free(void* pointer);
-}
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void count_allocation() noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) {
-  count_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  count_allocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  count_allocation();
-  return __libc_realloc(pointer, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  count_allocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** result, std::size_t alignment, std::size_t size) {
-  count_allocation();
-  *result = __libc_memalign(alignment, size);
-  return *result != nullptr ? 0 : 12;  // ENOMEM
-}
-void free(void* pointer) { __libc_free(pointer); }
-}
+#include "maintbot/core/test/allocation_counter.hpp"
 
 namespace maintbot::control {
 namespace {
 
-// Counts heap allocations between construction and count().
-class AllocationGuard {
- public:
-  AllocationGuard() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~AllocationGuard() { g_counting = false; }
-  AllocationGuard(const AllocationGuard&) = delete;
-  AllocationGuard& operator=(const AllocationGuard&) = delete;
-  long count() {
-    g_counting = false;
-    return g_allocations.load();
-  }
-};
+using maintbot::testing::AllocationGuard;
 
 TEST(Realtime, GuardSeesStandardLibraryAndEigenAllocations) {
   // The check can fail: both kinds of allocation are counted.
