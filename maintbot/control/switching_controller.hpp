@@ -10,8 +10,6 @@
 
 #include <array>
 
-#include "maintbot/core/task_frame.hpp"
-
 #include "maintbot/control/admittance_controller.hpp"
 #include "maintbot/control/control_status.hpp"
 #include "maintbot/control/differential_ik.hpp"
@@ -19,6 +17,7 @@
 #include "maintbot/control/limits.hpp"
 #include "maintbot/control/position_controller.hpp"
 #include "maintbot/control/safety_filter.hpp"
+#include "maintbot/core/task_frame.hpp"
 
 namespace maintbot::control {
 
@@ -122,8 +121,8 @@ class SwitchingController {
   Setpoint move_;
   Setpoint pending_move_;
   bool move_pending_ = false;
-  bool restart_ = true;                     // re-initialise every axis at the next update
-  Twist last_V_WT_ = Twist::Zero();         // last command sent, in W about T's origin
+  bool restart_ = true;              // re-initialise every axis at the next update
+  Twist last_V_WT_ = Twist::Zero();  // last command sent, in W about T's origin
   Eigen::Matrix3d R_WK_last_ = Eigen::Matrix3d::Identity();  // K's axes at the last update
   Vector6 blend_offset_ = Vector6::Zero();  // per-axis offset at the switch, fading out
   double blend_remaining_ = 0.0;            // s

@@ -10,10 +10,14 @@ enum class TaskFrame { kWorld, kTcp, kTool, kRgbd };
 
 [[nodiscard]] constexpr std::string_view to_string(TaskFrame frame) {
   switch (frame) {
-    case TaskFrame::kWorld: return "world";
-    case TaskFrame::kTcp: return "tcp";
-    case TaskFrame::kTool: return "tool";
-    case TaskFrame::kRgbd: return "rgbd";
+    case TaskFrame::kWorld:
+      return "world";
+    case TaskFrame::kTcp:
+      return "tcp";
+    case TaskFrame::kTool:
+      return "tool";
+    case TaskFrame::kRgbd:
+      return "rgbd";
   }
   return "?";
 }

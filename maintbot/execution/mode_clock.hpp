@@ -18,12 +18,8 @@ enum class CycleMode { kIdle, kPath, kFtc, kVsc };
 }
 
 constexpr void charge(skills::ModeTimes& times, CycleMode mode, double period_s) noexcept {
-  switch (mode) {
-    case CycleMode::kIdle: times.idle += period_s; return;
-    case CycleMode::kPath: times.path += period_s; return;
-    case CycleMode::kFtc: times.ftc += period_s; return;
-    case CycleMode::kVsc: times.vsc += period_s; return;
-  }
+  double* const clocks[] = {&times.idle, &times.path, &times.ftc, &times.vsc};  // CycleMode's order
+  *clocks[static_cast<int>(mode)] += period_s;
 }
 
 }  // namespace maintbot::execution

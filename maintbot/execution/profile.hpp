@@ -20,10 +20,10 @@ struct ExecutionProfile {
   // free-space law (controller.admittance) would ring against it through the velocity loop's lag.
   control::AdmittanceParams held_admittance;
   skills::SkillParameters skills;
-  double safe_height = 0.20;        // m above the table for transfers between places
-  double via_tolerance = 0.004;     // m at intermediate points of a rough move
+  double safe_height = 0.20;         // m above the table for transfers between places
+  double via_tolerance = 0.004;      // m at intermediate points of a rough move
   double feature_settle_frames = 3;  // consecutive frames below the feature tolerance
-  double screwdriver_speed = 6.0;   // rad/s of the bit
+  double screwdriver_speed = 6.0;    // rad/s of the bit
 };
 
 // Throws InputError for a name other than "paper" or "fast".

@@ -30,7 +30,7 @@ double top_of_cell(const model::Assembly& a) {
   for (std::size_t i = 0; i < a.components().size(); ++i) {
     const model::Shape& s = a.component(i).shape;
     const double half = s.type == model::ShapeType::kBox ? 0.5 * s.box_size.norm()
-                                                          : std::hypot(s.radius, 0.5 * s.length);
+                                                         : std::hypot(s.radius, 0.5 * s.length);
     top = std::max(top, a.X_WC(i).translation().z() + half);
   }
   return top;
@@ -51,7 +51,7 @@ std::vector<Pose> camera_in_tool_frames(const robot::RobotInterface& robot,
 }
 
 RobotExecutor::RobotExecutor(const model::Assembly& assembly, robot::RobotInterface& robot,
-                         ExecutionProfile profile, std::vector<Pose> tool_coupling_offsets)
+                             ExecutionProfile profile, std::vector<Pose> tool_coupling_offsets)
     : assembly_(assembly),
       robot_(robot),
       profile_(std::move(profile)),
@@ -71,23 +71,22 @@ RobotExecutor::RobotExecutor(const model::Assembly& assembly, robot::RobotInterf
   // the rack's TCP pose), so no transfer sweeps through a neighbouring tool.
   double top = top_of_cell(assembly_);
   for (std::size_t t = 0; t < X_KT_.size(); ++t) {
-    top = std::max(top, assembly_.tools()[t].X_WR.translation().z() + X_KT_[t].translation().norm());
+    top =
+        std::max(top, assembly_.tools()[t].X_WR.translation().z() + X_KT_[t].translation().norm());
   }
   profile_.safe_height = top + 0.06;
   read_state();
 }
 
-void RobotExecutor::read_state() {
-  robot_.read_joint_state(joints_);
-}
+void RobotExecutor::read_state() { robot_.read_joint_state(joints_); }
 
 Pose RobotExecutor::tcp_pose() const { return robot_.tcp_pose(); }
 
 void RobotExecutor::step_period(const Eigen::Matrix<double, 6, 1>& qd) {
   qd_command_ = qd;  // sized at construction: the robot takes a VectorX, made without allocating
   (void)robot_.command_joint_velocity(qd_command_);
-  const int steps =
-      std::max(1, static_cast<int>(std::lround(profile_.control_period / robot_.control_period_s())));
+  const int steps = std::max(
+      1, static_cast<int>(std::lround(profile_.control_period / robot_.control_period_s())));
   for (int i = 0; i < steps; ++i) {
     robot_.step();
     (void)filtered_wrench();
@@ -100,7 +99,7 @@ Wrench RobotExecutor::filtered_wrench() {
 }
 
 bool RobotExecutor::sensors_stale(const control::SafetyFilter& safety,
-                                double joint_state_time) const {
+                                  double joint_state_time) const {
   const control::SensorStamps stamps{now(), joint_state_time, robot_.wrist_wrench_time_s(), now(),
                                      false};
   return safety.check_sensors(stamps) == control::ControlStatus::kStoppedStaleSensor;
@@ -318,9 +317,8 @@ Signal RobotExecutor::run_at_place(const SkillPrimitive& ap, control::Setpoint& 
 }
 
 Signal RobotExecutor::run_wrist_stroke(const SkillPrimitive& ap, control::Setpoint& hm,
-                                       const Pose& X_WT0, double deadline,
-                                       skills::ModeTimes& times, std::string& detail,
-                                       bool& seated) {
+                                       const Pose& X_WT0, double deadline, skills::ModeTimes& times,
+                                       std::string& detail, bool& seated) {
   // Gripper turning stroke: the wrist turns to the AP's goal, or as far as its last joint goes;
   // the thread follows.
   hm.X_WG = within_wrist_range(X_WT0, hm.X_WG);
@@ -362,7 +360,7 @@ void RobotExecutor::relocalize_after(const SkillPrimitive& ap, ApResult& result)
 }
 
 std::optional<Pose> RobotExecutor::look_again(std::size_t component,
-                                            const skills::WorldState& /*world*/) {
+                                              const skills::WorldState& /*world*/) {
   return relocalizer_ ? relocalizer_(component) : std::nullopt;
 }
 

@@ -31,8 +31,8 @@ struct CycleSample {
   std::uint64_t move = 0;  // counts the moves (control loops) the executor has run
   double t = 0.0;
   Pose X_WT = Pose::Identity();
-  Wrench F_K = Wrench::Zero();   // bias-free wrench in the task frame
-  Twist V_K = Twist::Zero();     // switching-law output in the task frame
+  Wrench F_K = Wrench::Zero();  // bias-free wrench in the task frame
+  Twist V_K = Twist::Zero();    // switching-law output in the task frame
   double feature_error_px = 0.0;
   control::ControlStatus status = control::ControlStatus::kOk;
 };
@@ -47,7 +47,7 @@ class RobotExecutor final : public skills::Executor {
   // `tool_coupling_offsets` gives, per tool of the assembly, the TCP in the coupling frame
   // (X_KT): where the flange must be to take the tool from its rack. `robot` outlives this.
   RobotExecutor(const model::Assembly& assembly, robot::RobotInterface& robot,
-              ExecutionProfile profile, std::vector<Pose> tool_coupling_offsets);
+                ExecutionProfile profile, std::vector<Pose> tool_coupling_offsets);
 
   [[nodiscard]] skills::ApResult execute(const skills::SkillPrimitive& ap,
                                          const skills::WorldState& world) override;
@@ -115,10 +115,10 @@ class RobotExecutor final : public skills::Executor {
                                         const skills::WorldState& world, double deadline,
                                         skills::ApResult& result, std::string& detail);
   // A gripper turning stroke; `seated`: it ended on a force condition short of its turn.
-  skills::ApResult::Signal run_wrist_stroke(const skills::SkillPrimitive& ap,
-                                            control::Setpoint& hm, const Pose& X_WT0,
-                                            double deadline, skills::ModeTimes& times,
-                                            std::string& detail, bool& seated);
+  skills::ApResult::Signal run_wrist_stroke(const skills::SkillPrimitive& ap, control::Setpoint& hm,
+                                            const Pose& X_WT0, double deadline,
+                                            skills::ModeTimes& times, std::string& detail,
+                                            bool& seated);
   // After a failure that leaves the belief about a component wrong (see Relocalizer).
   void relocalize_after(const skills::SkillPrimitive& ap, skills::ApResult& result);
 
@@ -197,7 +197,7 @@ class RobotExecutor final : public skills::Executor {
   const model::Assembly& assembly_;
   robot::RobotInterface& robot_;
   ExecutionProfile profile_;
-  std::vector<Pose> X_KT_;  // per assembly tool
+  std::vector<Pose> X_KT_;               // per assembly tool
   std::vector<int> component_of_robot_;  // robot's component index → assembly index
   control::SwitchingController controller_;
   robot::JointState joints_;

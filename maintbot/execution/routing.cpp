@@ -1,7 +1,6 @@
 // RobotExecutor's transfer routing: via points above the cell, the tool-symmetry turn and the
 // wrist range, inverse kinematics for joint-space transfers, and the legs that follow a path.
 #include <Eigen/SVD>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -97,7 +96,7 @@ std::optional<robot::VectorX> RobotExecutor::solve_ik(const Pose& X_WG) const {
 }
 
 std::optional<robot::VectorX> RobotExecutor::solve_ik_from(const Pose& X_WG,
-                                                         robot::VectorX q) const {
+                                                           robot::VectorX q) const {
   // A transfer target needs no more than a millimetre: the Cartesian legs finish the approach.
   constexpr robot::PoseTolerance kTransferTarget{1e-3, 1e-2};
   robot::IkStep step;
@@ -129,8 +128,8 @@ double RobotExecutor::choose_tool_symmetry(const Pose& X_WG) const {
 }
 
 Signal RobotExecutor::follow(const SkillPrimitive& ap, control::Setpoint hm,
-                          const std::vector<Pose>& path, const std::vector<Predicate>& failure,
-                          double deadline, skills::ModeTimes& times, std::string& detail) {
+                             const std::vector<Pose>& path, const std::vector<Predicate>& failure,
+                             double deadline, skills::ModeTimes& times, std::string& detail) {
   Signal signal = Signal::kNone;
   for (std::size_t k = 0; k < path.size() && signal == Signal::kNone; ++k) {
     const bool last = k + 1 == path.size();
@@ -153,13 +152,13 @@ Signal RobotExecutor::follow(const SkillPrimitive& ap, control::Setpoint hm,
 }
 
 Signal RobotExecutor::run_via_leg(const SkillPrimitive& ap, const control::Setpoint& hm,
-                                double deadline, skills::ModeTimes& times, std::string& detail) {
+                                  double deadline, skills::ModeTimes& times, std::string& detail) {
   const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, profile_.via_tolerance, 0.05};
   return run_move(ap, hm, {reached}, false, {}, deadline, false, times, detail);
 }
 
 Signal RobotExecutor::run_joint_move(const robot::VectorX& q_goal, double deadline,
-                                  skills::ModeTimes& times, std::string& detail) {
+                                     skills::ModeTimes& times, std::string& detail) {
   const robot::Kinematics& kin = robot_.kinematics();
   const control::SwitchingControllerParams& params = controller_.params();
   control::SafetyFilter safety;
@@ -173,7 +172,8 @@ Signal RobotExecutor::run_joint_move(const robot::VectorX& q_goal, double deadli
     read_state();
     const Eigen::Matrix<double, 6, 1> q = joints_.q;
     const Eigen::Matrix<double, 6, 1> e = q_goal - joints_.q;
-    if (e.cwiseAbs().maxCoeff() < 2e-3 && joints_.qd.cwiseAbs().maxCoeff() < 0.02) return Signal::kNone;
+    if (e.cwiseAbs().maxCoeff() < 2e-3 && joints_.qd.cwiseAbs().maxCoeff() < 0.02)
+      return Signal::kNone;
     Eigen::Matrix<double, 6, 1> qd = gain * e;
     const double peak = qd.cwiseAbs().maxCoeff();
     if (peak > speed) qd *= speed / peak;

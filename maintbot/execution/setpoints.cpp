@@ -9,10 +9,13 @@ using skills::ToolCmd;
 
 control::AxisControl to_axis_control(ControlMode mode) noexcept {
   switch (mode) {
-    case ControlMode::kFtc: return control::AxisControl::kForce;
-    case ControlMode::kVsc: return control::AxisControl::kVisual;
+    case ControlMode::kFtc:
+      return control::AxisControl::kForce;
+    case ControlMode::kVsc:
+      return control::AxisControl::kVisual;
     case ControlMode::kNone:
-    case ControlMode::kPos: break;
+    case ControlMode::kPos:
+      break;
   }
   return control::AxisControl::kPosition;
 }
@@ -80,7 +83,9 @@ bool tool_command_of(const skills::SkillPrimitive& ap, const model::Assembly& as
       cmd.action = robot::ToolAction::kAttach;
       cmd.tool = assembly.tools()[*ap.tau.tool].name;
       return true;
-    case ToolCmd::kDetach: cmd.action = robot::ToolAction::kRelease; return true;
+    case ToolCmd::kDetach:
+      cmd.action = robot::ToolAction::kRelease;
+      return true;
     case ToolCmd::kOpen:
       cmd.action = screwdriver ? robot::ToolAction::kDisengage : robot::ToolAction::kOpenGripper;
       return true;
@@ -108,7 +113,8 @@ bool tool_command_of(const skills::SkillPrimitive& ap, const model::Assembly& as
     case ToolCmd::kTurnOut:
     case ToolCmd::kTurnIn:
     case ToolCmd::kCalibrate:
-    case ToolCmd::kNone: return false;  // wrist motion or nothing for the tool
+    case ToolCmd::kNone:
+      return false;  // wrist motion or nothing for the tool
   }
   return false;
 }

@@ -28,13 +28,20 @@ bool predicate_holds(const Predicate& p, const CycleReadings& r, const control::
       return e_K.head<3>().norm() < std::max(p.tolerance, 1e-4) &&
              e_K.tail<3>().norm() < std::max(p.angle_tolerance, 1e-3);
     }
-    case PredicateKind::kFeatureError: return r.settled_frames >= settle_frames;
-    case PredicateKind::kForceAbove: return std::abs(r.F_K[p.axis]) > p.threshold;
-    case PredicateKind::kForceBelow: return std::abs(r.F_K[p.axis]) < p.threshold;
-    case PredicateKind::kForceDrop: return r.peak_force_n - std::abs(r.F_K[p.axis]) > p.threshold;
-    case PredicateKind::kTravelled: return (r.X_WT.translation() - r.p_start).norm() > p.tolerance;
-    case PredicateKind::kToolDone: return r.tool == robot::ToolActivity::kDone;
-    case PredicateKind::kToolFault: return r.tool == robot::ToolActivity::kFailed;
+    case PredicateKind::kFeatureError:
+      return r.settled_frames >= settle_frames;
+    case PredicateKind::kForceAbove:
+      return std::abs(r.F_K[p.axis]) > p.threshold;
+    case PredicateKind::kForceBelow:
+      return std::abs(r.F_K[p.axis]) < p.threshold;
+    case PredicateKind::kForceDrop:
+      return r.peak_force_n - std::abs(r.F_K[p.axis]) > p.threshold;
+    case PredicateKind::kTravelled:
+      return (r.X_WT.translation() - r.p_start).norm() > p.tolerance;
+    case PredicateKind::kToolDone:
+      return r.tool == robot::ToolActivity::kDone;
+    case PredicateKind::kToolFault:
+      return r.tool == robot::ToolActivity::kFailed;
   }
   return false;
 }

@@ -15,11 +15,11 @@ namespace maintbot::execution {
 
 // What the predicates look at, as measured in the cycle.
 struct CycleReadings {
-  Pose X_WT = Pose::Identity();          // TCP
-  Wrench F_K = Wrench::Zero();           // bias-free wrench in the task frame
-  double peak_force_n = 0.0;             // largest |f_z| in K since the move started
-  Vector3 p_start = Vector3::Zero();     // TCP position when the move started
-  int settled_frames = 0;                // consecutive camera frames under the feature tolerance
+  Pose X_WT = Pose::Identity();       // TCP
+  Wrench F_K = Wrench::Zero();        // bias-free wrench in the task frame
+  double peak_force_n = 0.0;          // largest |f_z| in K since the move started
+  Vector3 p_start = Vector3::Zero();  // TCP position when the move started
+  int settled_frames = 0;             // consecutive camera frames under the feature tolerance
   robot::ToolActivity tool = robot::ToolActivity::kIdle;
 };
 
@@ -35,8 +35,7 @@ struct CycleReadings {
                                  int settle_frames) noexcept;
 
 // The signal a holding failure predicate ends the move with.
-[[nodiscard]] skills::ApResult::Signal failure_signal(const skills::Predicate& p,
-                                                      const Wrench& F_K,
+[[nodiscard]] skills::ApResult::Signal failure_signal(const skills::Predicate& p, const Wrench& F_K,
                                                       const robot::ToolStatus& tool,
                                                       std::string& detail);
 

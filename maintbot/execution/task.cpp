@@ -91,13 +91,14 @@ TaskResult TaskRun::run(skills::Executor* through) {
   const model::Assembly found = model_as_found(assembly_, options_.observed);
   const skills::Interpreter interpreter(found, options_.profile.skills);
   const planning::TaskPlanner planner(options_.planner);
-  const skills::Replanner replanner = [&](const skills::WorldState& w,
-                                          const std::vector<std::size_t>& unremovable)
-      -> std::optional<planning::Plan> {
+  const skills::Replanner replanner =
+      [&](const skills::WorldState& w,
+          const std::vector<std::size_t>& unremovable) -> std::optional<planning::Plan> {
     planning::PlanRequest request;
     request.unremovable = unremovable;
     for (std::size_t i = 0; i < w.objects.size(); ++i) {
-      if (w.objects[i].status == skills::ObjectStatus::kStored) request.already_removed.push_back(i);
+      if (w.objects[i].status == skills::ObjectStatus::kStored)
+        request.already_removed.push_back(i);
     }
     if (w.robot.mounted_tool) request.current_tool = assembly_.tools()[*w.robot.mounted_tool].kind;
     const planning::TaskPlan again = planner.plan(assembly_, options_.observed, request);
@@ -126,8 +127,7 @@ TaskResult TaskRun::run(skills::Executor* through) {
     // Assembly: the inverse of what was taken apart.
     if (options_.stage_started) options_.stage_started(TaskStage::kAssembly);
     result.assembly = interpreter.run(planning::inverse(result.removed), executor, world_, {},
-                                      result.disassembly.times.total(),
-                                      options_.assembly_observer);
+                                      result.disassembly.times.total(), options_.assembly_observer);
     result.times += result.assembly.times;
     result.success = result.success && result.assembly.success;
   }

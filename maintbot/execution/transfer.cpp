@@ -14,7 +14,8 @@ using Signal = skills::ApResult::Signal;
 
 }  // namespace
 
-bool RobotExecutor::transfer_force_exceeded(control::SafetyFilter& safety, const robot::VectorX& q) {
+bool RobotExecutor::transfer_force_exceeded(control::SafetyFilter& safety,
+                                            const robot::VectorX& q) {
   const robot::Kinematics& kin = robot_.kinematics();
   const Pose X_WT = kin.forward(q, tcp_on_last_link());
   const Pose X_WS = kin.forward(q, robot::ArmFrame::kForceTorque);
@@ -65,7 +66,7 @@ std::vector<KnownBox> RobotExecutor::known_boxes() const {
 }
 
 Signal RobotExecutor::run_transfer(const robot::VectorX& q_goal, double deadline,
-                                 skills::ModeTimes& times, std::string& detail) {
+                                   skills::ModeTimes& times, std::string& detail) {
   if (!transfer_planner_) return run_joint_move(q_goal, deadline, times, detail);
   read_state();
   if (world_ != nullptr) (void)transfer_planner_->sync_world(assembly_, *world_);
@@ -84,7 +85,7 @@ Signal RobotExecutor::run_transfer(const robot::VectorX& q_goal, double deadline
 }
 
 Signal RobotExecutor::run_timed_path(const motion::TimedPath& path, double deadline,
-                                   skills::ModeTimes& times, std::string& detail) {
+                                     skills::ModeTimes& times, std::string& detail) {
   const control::SwitchingControllerParams& params = controller_.params();
   control::SafetyFilter safety;
   safety.configure(params.safety, params.joints, profile_.control_period);

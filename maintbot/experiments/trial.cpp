@@ -90,8 +90,9 @@ void add_events(const model::Assembly& a, const skills::RunResult& run, double t
 // and hands over to the live executor.
 class ResumingExecutor final : public skills::Executor {
  public:
-  ResumingExecutor(execution::RobotExecutor& live, sim::SimulatedRobot& robot, execution::TransferPlanner* transfers,
-                   const TrialResume* resume, TrialJournal* journal)
+  ResumingExecutor(execution::RobotExecutor& live, sim::SimulatedRobot& robot,
+                   execution::TransferPlanner* transfers, const TrialResume* resume,
+                   TrialJournal* journal)
       : live_(live), robot_(robot), transfers_(transfers), resume_(resume), journal_(journal) {}
 
   void set_stage(TrialStage stage) { stage_ = stage; }
@@ -310,9 +311,9 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
       replay->timeline.push_back({0.0, t_exec0, "survey", "survey", "", "", "path", "", "success"});
     }
   }
-  internal::FaultSetup faults = internal::setup_faults(
-      prior, plan.disassembly, options.faults, t.config.faults, t_exec0, options.seed,
-      record.variant);
+  internal::FaultSetup faults =
+      internal::setup_faults(prior, plan.disassembly, options.faults, t.config.faults, t_exec0,
+                             options.seed, record.variant);
   if (!options.faults.empty()) robot.set_faults(faults.sim);
   if (faults.localization_error) {
     for (skills::ObjectState& o : t.belief->objects) {
@@ -343,8 +344,8 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   }
   ResumingExecutor executor(live, robot, transfers.get(), resume, journal);
   std::size_t ended = 0;
-  const StageObservers observers = stage_observers(
-      t, journal, resume ? resume->done.size() : 0, ended, live, transfers.get(), replay);
+  const StageObservers observers = stage_observers(t, journal, resume ? resume->done.size() : 0,
+                                                   ended, live, transfers.get(), replay);
   task.set_observers(observers.disassembly, observers.assembly,
                      [&executor](TrialStage stage) { executor.set_stage(stage); });
   const execution::TaskResult run = task.run(&executor);
@@ -369,8 +370,8 @@ TrialRecord run_trial(const model::Assembly& prior, const TrialOptions& options,
   auto replay = std::make_shared<TrialReplay>();
   TrialRecord record = run_trial_into(prior, options, journal, resume, replay.get());
   for (const FailureEvent& e : record.events) {
-    replay->events.push_back({replay->t_execution_start + e.t, e.component, e.cause, e.signal,
-                              e.detail, e.recovery});
+    replay->events.push_back(
+        {replay->t_execution_start + e.t, e.component, e.cause, e.signal, e.detail, e.recovery});
   }
   record.replay = std::move(replay);
   return record;

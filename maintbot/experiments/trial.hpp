@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "maintbot/core/error.hpp"
-#include "maintbot/experiments/faults.hpp"
-#include "maintbot/experiments/metrics.hpp"
 #include "maintbot/execution/robot_executor.hpp"
 #include "maintbot/execution/task.hpp"
 #include "maintbot/execution/transfer_planner.hpp"
+#include "maintbot/experiments/faults.hpp"
+#include "maintbot/experiments/metrics.hpp"
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/perception/localization.hpp"
 #include "maintbot/planning/plan.hpp"
@@ -36,12 +36,12 @@ struct TrialOptions {
   std::string profile = "fast";
   std::uint64_t seed = 1;
   int index = 0;
-  std::string arm_mjcf;               // the arm's MJCF (robots/lwa4p/lwa4p.xml)
-  double ft_noise = 0.3;              // N, σ per axis of the wrist F/T
-  double pixel_noise = 0.5;           // px, σ of the point features
+  std::string arm_mjcf;      // the arm's MJCF (robots/lwa4p/lwa4p.xml)
+  double ft_noise = 0.3;     // N, σ per axis of the wrist F/T
+  double pixel_noise = 0.5;  // px, σ of the point features
   PerceptionMode perception = PerceptionMode::kRendered;
-  double depth_noise = 0.001;         // m, σ of the rendered depth (kRendered)
-  double localization_noise = 0.001;  // m, σ per axis of the perceived work-piece position
+  double depth_noise = 0.001;               // m, σ of the rendered depth (kRendered)
+  double localization_noise = 0.001;        // m, σ per axis of the perceived work-piece position
   double localization_angle_noise = 0.005;  // rad, σ of the perceived yaw (both kNoiseModel)
   // Transfers between places: planned on the voxel map (kRendered; known boxes only with the
   // noise model) or straight joint-space lines.

@@ -115,10 +115,10 @@ bool survey_and_score(TrialContext& t, bool resumed) {
         // A cylinder's turn about its axis is not observed: only its position error counts.
         const bool cylinder =
             t.prior.component(o.component).shape.type == model::ShapeType::kCylinder;
-        t.perception_error[o.component] = std::make_pair(
-            Vector3(o.X_WC.translation() - X_true.translation()),
-            cylinder ? Rotation(Rotation::Identity())
-                     : Rotation(X_true.linear().transpose() * o.X_WC.linear()));
+        t.perception_error[o.component] =
+            std::make_pair(Vector3(o.X_WC.translation() - X_true.translation()),
+                           cylinder ? Rotation(Rotation::Identity())
+                                    : Rotation(X_true.linear().transpose() * o.X_WC.linear()));
       }
       std::tie(c.position_error, c.angle_error) =
           component_error(t.prior.component(o.component).shape, o.X_WC, X_true);

@@ -24,8 +24,8 @@ namespace maintbot::experiments::internal {
 
 // Position and angle between two poses of a component (a cylinder's axis direction only: its
 // turn about the axis is neither observable nor relevant).
-[[nodiscard]] std::pair<double, double> component_error(const model::Shape& shape,
-                                                        const Pose& X_a, const Pose& X_b);
+[[nodiscard]] std::pair<double, double> component_error(const model::Shape& shape, const Pose& X_a,
+                                                        const Pose& X_b);
 
 struct TrialContext {
   TrialContext(const model::Assembly& prior_, const TrialOptions& options_)

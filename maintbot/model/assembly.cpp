@@ -7,53 +7,35 @@
 #include <set>
 #include <utility>
 
+#include "maintbot/core/enum_names.hpp"
+
 namespace maintbot::model {
 
 std::string_view to_string(ComponentKind kind) {
-  switch (kind) {
-    case ComponentKind::kBase: return "base";
-    case ComponentKind::kPart: return "part";
-    case ComponentKind::kPeg: return "peg";
-    case ComponentKind::kScrew: return "screw";
-    case ComponentKind::kHose: return "hose";
-    case ComponentKind::kCover: return "cover";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 6> kNames{"base",  "part", "peg",
+                                                          "screw", "hose", "cover"};
+  return name_of(kind, kNames);
 }
 
 std::string_view to_string(FeatureType type) {
-  switch (type) {
-    case FeatureType::kPlane: return "plane";
-    case FeatureType::kAxis: return "axis";
-    case FeatureType::kPoint: return "point";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 3> kNames{"plane", "axis", "point"};
+  return name_of(type, kNames);
 }
 
 std::string_view to_string(ContactType type) {
-  switch (type) {
-    case ContactType::kPlanar: return "planar";
-    case ContactType::kConcentric: return "concentric";
-    case ContactType::kScrewed: return "screwed";
-    case ContactType::kPoint: return "point";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 4> kNames{"planar", "concentric", "screwed",
+                                                          "point"};
+  return name_of(type, kNames);
 }
 
 std::string_view to_string(ToolKind kind) {
-  switch (kind) {
-    case ToolKind::kGripper: return "gripper";
-    case ToolKind::kScrewdriver: return "screwdriver";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 2> kNames{"gripper", "screwdriver"};
+  return name_of(kind, kNames);
 }
 
 std::string_view to_string(ShapeType type) {
-  switch (type) {
-    case ShapeType::kBox: return "box";
-    case ShapeType::kCylinder: return "cylinder";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 2> kNames{"box", "cylinder"};
+  return name_of(type, kNames);
 }
 
 std::optional<std::size_t> Component::find_feature(std::string_view feature_name) const {
@@ -80,10 +62,13 @@ bool all_finite(std::initializer_list<double> values) {
 // The SSR a contact type needs on each side.
 bool feature_fits(ContactType contact, FeatureType feature) {
   switch (contact) {
-    case ContactType::kPlanar: return feature == FeatureType::kPlane;
+    case ContactType::kPlanar:
+      return feature == FeatureType::kPlane;
     case ContactType::kConcentric:
-    case ContactType::kScrewed: return feature == FeatureType::kAxis;
-    case ContactType::kPoint: return feature == FeatureType::kPoint || feature == FeatureType::kPlane;
+    case ContactType::kScrewed:
+      return feature == FeatureType::kAxis;
+    case ContactType::kPoint:
+      return feature == FeatureType::kPoint || feature == FeatureType::kPlane;
   }
   return false;
 }
@@ -133,14 +118,14 @@ void Assembly::validate() const {
     require_unique_names(c.features, "feature");
     for (const Feature& f : c.features) {
       if (!f.p_CF.allFinite()) {
-        throw InputError(f.where, fmt::format("feature '{}.{}': point is not finite", c.name, f.name),
-                         f.name);
+        throw InputError(
+            f.where, fmt::format("feature '{}.{}': point is not finite", c.name, f.name), f.name);
       }
       if (!is_unit(f.n_C)) {
-        throw InputError(f.where,
-                         fmt::format("feature '{}.{}': direction must be a finite unit vector",
-                                     c.name, f.name),
-                         f.name);
+        throw InputError(
+            f.where,
+            fmt::format("feature '{}.{}': direction must be a finite unit vector", c.name, f.name),
+            f.name);
       }
     }
     if (!c.markers_C.empty() && c.markers_C.size() < 4) {
@@ -159,7 +144,8 @@ void Assembly::validate() const {
     const auto fail = [&](const std::string& why) {
       throw InputError(k.where, fmt::format("contact '{}': {}", k.name, why), k.name);
     };
-    if (k.component_a >= n || k.component_b >= n) fail("references a component that does not exist");
+    if (k.component_a >= n || k.component_b >= n)
+      fail("references a component that does not exist");
     if (k.component_a == k.component_b) fail("a component cannot be in contact with itself");
     const Component& a = data_.components[k.component_a];
     const Component& b = data_.components[k.component_b];

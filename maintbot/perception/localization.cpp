@@ -6,6 +6,7 @@
 #include <numeric>
 #include <optional>
 
+#include "maintbot/core/enum_names.hpp"
 #include "maintbot/core/error.hpp"
 
 namespace maintbot::perception {
@@ -98,17 +99,9 @@ Pose apply_step(const Pose& X, const Vector6& step, const Vector3& c) {
 }  // namespace
 
 std::string_view to_string(ComponentStatus status) {
-  switch (status) {
-    case ComponentStatus::kPresent:
-      return "present";
-    case ComponentStatus::kDisplaced:
-      return "displaced";
-    case ComponentStatus::kAbsent:
-      return "absent";
-    case ComponentStatus::kUnobserved:
-      return "unobserved";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 4> kNames{"present", "displaced", "absent",
+                                                          "unobserved"};
+  return name_of(status, kNames);
 }
 
 Scene make_scene(std::vector<robot::RgbdImage> images, const DepthToCloudOptions& options) {

@@ -1,37 +1,18 @@
 #include "maintbot/planning/plan.hpp"
 
+#include "maintbot/core/enum_names.hpp"
+
 namespace maintbot::planning {
 
 std::string_view to_string(Mp mp) {
-  switch (mp) {
-    case Mp::kMove:
-      return "move";
-    case Mp::kTwist:
-      return "twist";
-    case Mp::kPut:
-      return "put";
-    case Mp::kPull:
-      return "pull";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 4> kNames{"move", "twist", "put", "pull"};
+  return name_of(mp, kNames);
 }
 
 std::string_view to_string(Sdof sdof) {
-  switch (sdof) {
-    case Sdof::kFix:
-      return "fix";
-    case Sdof::kLin:
-      return "lin";
-    case Sdof::kRot:
-      return "rot";
-    case Sdof::kFits:
-      return "fits";
-    case Sdof::kAgpp:
-      return "agpp";
-    case Sdof::kFree:
-      return "free";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 6> kNames{"fix",  "lin",  "rot",
+                                                          "fits", "agpp", "free"};
+  return name_of(sdof, kNames);
 }
 
 std::string_view to_string(PlanSense sense) {

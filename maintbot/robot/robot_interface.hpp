@@ -151,6 +151,9 @@ class RobotInterface {
  protected:
   // The measured joint positions without copying (implementations own them).
   [[nodiscard]] virtual const VectorX& joint_positions() const noexcept = 0;
+
+ private:
+  friend class RobotDecorator;  // robot_decorator.hpp: forwards joint_positions() too
 };
 
 }  // namespace maintbot::robot

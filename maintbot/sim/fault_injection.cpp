@@ -10,23 +10,11 @@ namespace maintbot::sim {
 FaultInjectingRobot::FaultInjectingRobot(SimulatedRobot& robot, SimFaults built_with,
                                          TimedFaults faults,
                                          const control::SafetyMonitorLimits& monitor_limits)
-    : robot_(robot), faults_(faults), base_faults_(std::move(built_with)) {
+    : RobotDecorator(robot), robot_(robot), faults_(faults), base_faults_(std::move(built_with)) {
   monitor_.configure(monitor_limits);
   robot_.read_joint_state(joints_);
   frozen_joints_ = joints_;
 }
-
-const robot::Kinematics& FaultInjectingRobot::kinematics() const noexcept {
-  return robot_.kinematics();
-}
-std::span<const std::string> FaultInjectingRobot::component_names() const noexcept {
-  return robot_.component_names();
-}
-const robot::CameraIntrinsics& FaultInjectingRobot::camera_intrinsics() const noexcept {
-  return robot_.camera_intrinsics();
-}
-double FaultInjectingRobot::control_period_s() const noexcept { return robot_.control_period_s(); }
-double FaultInjectingRobot::time_s() const noexcept { return robot_.time_s(); }
 
 bool FaultInjectingRobot::stale() const noexcept { return robot_.time_s() < stale_until_; }
 
@@ -59,10 +47,6 @@ bool FaultInjectingRobot::read_camera(robot::CameraFrame& out) const {
   // Frames keep arriving (new sequence numbers), without the features in them.
   if (t < burst_until_) out.points.clear();
   return true;
-}
-
-std::optional<robot::RgbdImage> FaultInjectingRobot::capture_rgbd() {
-  return robot_.capture_rgbd();
 }
 
 robot::CommandResult FaultInjectingRobot::command_joint_velocity(

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "maintbot/control/safety_monitor.hpp"
-#include "maintbot/robot/robot_interface.hpp"
+#include "maintbot/robot/robot_decorator.hpp"
 #include "maintbot/sim/simulated_robot.hpp"
 
 namespace maintbot::sim {
@@ -43,23 +43,18 @@ struct InjectionEvent {
   std::string detail;
 };
 
-class FaultInjectingRobot final : public robot::RobotInterface {
+class FaultInjectingRobot final : public robot::RobotDecorator {
  public:
   // `robot` outlives this. Throws InputError for invalid monitor limits.
   // `built_with` are the SimFaults `robot` was built with (the slip arms and disarms on them).
   FaultInjectingRobot(SimulatedRobot& robot, SimFaults built_with, TimedFaults faults,
                       const control::SafetyMonitorLimits& monitor_limits);
 
-  [[nodiscard]] const robot::Kinematics& kinematics() const noexcept override;
-  [[nodiscard]] std::span<const std::string> component_names() const noexcept override;
-  [[nodiscard]] const robot::CameraIntrinsics& camera_intrinsics() const noexcept override;
-  [[nodiscard]] double control_period_s() const noexcept override;
-  [[nodiscard]] double time_s() const noexcept override;
+  // What the faults change; the rest goes straight through (robot::RobotDecorator).
   void read_joint_state(robot::JointState& out) const override;
   [[nodiscard]] Wrench wrist_wrench() const noexcept override;
   [[nodiscard]] double wrist_wrench_time_s() const noexcept override;
   bool read_camera(robot::CameraFrame& out) const override;
-  [[nodiscard]] std::optional<robot::RgbdImage> capture_rgbd() override;
   [[nodiscard]] robot::CommandResult command_joint_velocity(
       const robot::VectorX& qd) noexcept override;
   [[nodiscard]] robot::CommandResult command_tool(const robot::ToolCommand& command) override;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "maintbot/core/enum_names.hpp"
+
 namespace maintbot::skills {
 
 bool GetToolRule::operator()(std::optional<std::size_t> tool_i,
@@ -46,21 +48,9 @@ const Rule* rule_of_label(std::string_view label) {
 }
 
 std::string_view to_string(ApPhase phase) {
-  switch (phase) {
-    case ApPhase::kTool:
-      return "tool";
-    case ApPhase::kGetObj:
-      return "get_obj";
-    case ApPhase::kMove:
-      return "move";
-    case ApPhase::kProcess:
-      return "process";
-    case ApPhase::kPut:
-      return "put";
-    case ApPhase::kPutTool:
-      return "put_tool";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 6> kNames{"tool",    "get_obj", "move",
+                                                          "process", "put",     "put_tool"};
+  return name_of(phase, kNames);
 }
 
 std::string ApKinds::describe() const {

@@ -4,34 +4,20 @@
 
 #include <utility>
 
+#include "maintbot/core/enum_names.hpp"
 #include "maintbot/skills/session_internal.hpp"
 
 namespace maintbot::skills {
 
 std::string_view to_string(ApOutcome outcome) {
-  switch (outcome) {
-    case ApOutcome::kSuccess:
-      return "success";
-    case ApOutcome::kFailed:
-      return "failed";
-    case ApOutcome::kTimeout:
-      return "timeout";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 3> kNames{"success", "failed", "timeout"};
+  return name_of(outcome, kNames);
 }
 
 std::string_view to_string(FailureCause cause) {
-  switch (cause) {
-    case FailureCause::kNone:
-      return "none";
-    case FailureCause::kPlanning:
-      return "planning";
-    case FailureCause::kSenseAndControl:
-      return "sense_and_control";
-    case FailureCause::kDevice:
-      return "device";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 4> kNames{"none", "planning", "sense_and_control",
+                                                          "device"};
+  return name_of(cause, kNames);
 }
 
 std::string_view to_string(ApResult::Signal signal) {

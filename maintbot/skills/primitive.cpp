@@ -4,46 +4,26 @@
 
 #include <algorithm>
 
+#include "maintbot/core/enum_names.hpp"
+
 namespace maintbot::skills {
 
 std::string_view to_string(ControlMode mode) {
-  switch (mode) {
-    case ControlMode::kNone: return "-";
-    case ControlMode::kPos: return "pos";
-    case ControlMode::kFtc: return "ftc";
-    case ControlMode::kVsc: return "vsc";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 4> kNames{"-", "pos", "ftc", "vsc"};
+  return name_of(mode, kNames);
 }
 
 std::string_view to_string(ToolCmd cmd) {
-  switch (cmd) {
-    case ToolCmd::kNone: return "/";
-    case ToolCmd::kAttach: return "attach";
-    case ToolCmd::kDetach: return "detach";
-    case ToolCmd::kOpen: return "open";
-    case ToolCmd::kClose: return "close";
-    case ToolCmd::kUnscrew: return "unscrew";
-    case ToolCmd::kScrew: return "screw";
-    case ToolCmd::kTurnOut: return "turn_out";
-    case ToolCmd::kTurnIn: return "turn_in";
-    case ToolCmd::kCalibrate: return "calibrate";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 10> kNames{
+      "/",       "attach", "detach",   "open",    "close",
+      "unscrew", "screw",  "turn_out", "turn_in", "calibrate"};
+  return name_of(cmd, kNames);
 }
 
 std::string_view to_string(ApKind kind) {
-  switch (kind) {
-    case ApKind::kGetTool: return "getTool";
-    case ApKind::kPutTool: return "putTool";
-    case ApKind::kGetObj: return "getObj";
-    case ApKind::kRoughPos: return "roughPos";
-    case ApKind::kFinePos: return "finePos";
-    case ApKind::kPutObj: return "putObj";
-    case ApKind::kRelease: return "release";
-    case ApKind::kProcess: return "process";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 8> kNames{
+      "getTool", "putTool", "getObj", "roughPos", "finePos", "putObj", "release", "process"};
+  return name_of(kind, kNames);
 }
 
 namespace {
@@ -54,16 +34,20 @@ std::string describe(const Predicate& p) {
   switch (p.kind) {
     case PredicateKind::kPoseReached:
       return fmt::format("pose_reached({:.4f} m, {:.4f} rad)", p.tolerance, p.angle_tolerance);
-    case PredicateKind::kFeatureError: return fmt::format("feature_error<{:.2f} px", p.tolerance);
+    case PredicateKind::kFeatureError:
+      return fmt::format("feature_error<{:.2f} px", p.tolerance);
     case PredicateKind::kForceAbove:
       return fmt::format("|F_{}|>{:.1f}", kAxisNames[p.axis], p.threshold);
     case PredicateKind::kForceBelow:
       return fmt::format("|F_{}|<{:.1f}", kAxisNames[p.axis], p.threshold);
     case PredicateKind::kForceDrop:
       return fmt::format("force_drop(F_{}, {:.1f})", kAxisNames[p.axis], p.threshold);
-    case PredicateKind::kTravelled: return fmt::format("travelled>{:.4f} m", p.tolerance);
-    case PredicateKind::kToolDone: return "tool_done";
-    case PredicateKind::kToolFault: return "tool_fault";
+    case PredicateKind::kTravelled:
+      return fmt::format("travelled>{:.4f} m", p.tolerance);
+    case PredicateKind::kToolDone:
+      return "tool_done";
+    case PredicateKind::kToolFault:
+      return "tool_fault";
   }
   return "?";
 }

@@ -12,6 +12,7 @@
 #include "maintbot/core/test/allocation_counter.hpp"
 #include "maintbot/execution/task.hpp"
 #include "maintbot/model/loader.hpp"
+#include "maintbot/robot/robot_decorator.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
 #include "maintbot/sim/simulated_robot.hpp"
@@ -25,57 +26,38 @@ using maintbot::testing::PauseCounting;
 
 // The cell seen through a robot driver whose own calls are not counted: what is counted is what
 // the executor does between them.
-class UncountedRobot final : public robot::RobotInterface {
+class UncountedRobot final : public robot::RobotDecorator {
  public:
-  explicit UncountedRobot(sim::SimulatedRobot& robot) : robot_(robot) { robot_.read_joint_state(js_); }
+  using RobotDecorator::RobotDecorator;
 
-  const robot::Kinematics& kinematics() const noexcept override { return robot_.kinematics(); }
-  std::span<const std::string> component_names() const noexcept override {
-    return robot_.component_names();
-  }
-  const robot::CameraIntrinsics& camera_intrinsics() const noexcept override {
-    return robot_.camera_intrinsics();
-  }
-  double control_period_s() const noexcept override { return robot_.control_period_s(); }
-  double time_s() const noexcept override { return robot_.time_s(); }
   void read_joint_state(robot::JointState& out) const override {
     const PauseCounting pause;
-    robot_.read_joint_state(out);
+    RobotDecorator::read_joint_state(out);
   }
-  Wrench wrist_wrench() const noexcept override { return robot_.wrist_wrench(); }
-  double wrist_wrench_time_s() const noexcept override { return robot_.wrist_wrench_time_s(); }
   bool read_camera(robot::CameraFrame& out) const override {
     const PauseCounting pause;
-    return robot_.read_camera(out);
+    return RobotDecorator::read_camera(out);
   }
   std::optional<robot::RgbdImage> capture_rgbd() override {
     const PauseCounting pause;
-    return robot_.capture_rgbd();
+    return RobotDecorator::capture_rgbd();
   }
   robot::CommandResult command_joint_velocity(const robot::VectorX& qd) noexcept override {
     const PauseCounting pause;
-    return robot_.command_joint_velocity(qd);
+    return RobotDecorator::command_joint_velocity(qd);
   }
   robot::CommandResult command_tool(const robot::ToolCommand& command) override {
     const PauseCounting pause;
-    return robot_.command_tool(command);
+    return RobotDecorator::command_tool(command);
   }
   robot::ToolStatus tool_status() const override {
     const PauseCounting pause;
-    return robot_.tool_status();
+    return RobotDecorator::tool_status();
   }
   void step() override {
     const PauseCounting pause;
-    robot_.step();
-    robot_.read_joint_state(js_);
+    RobotDecorator::step();
   }
-
- protected:
-  const robot::VectorX& joint_positions() const noexcept override { return js_.q; }
-
- private:
-  sim::SimulatedRobot& robot_;
-  robot::JointState js_;
 };
 
 struct LoopCount {

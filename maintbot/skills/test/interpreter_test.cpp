@@ -59,6 +59,22 @@ SkillParameters home_parameters() {
   return p;
 }
 
+// What most tests start from: a scenario's interpreter, the nominal executor, the world as the
+// model has it and the robot at home.
+struct Bench {
+  explicit Bench(const char* scenario)
+      : a(load(scenario)),
+        interpreter(a, home_parameters()),
+        executor(a),
+        world(WorldState::nominal(a, home())) {}
+  const model::Assembly a;
+  const Interpreter interpreter;
+  NominalExecutor executor;
+  WorldState world;
+
+  RunResult run(const Plan& plan) { return interpreter.run(plan, executor, world); }
+};
+
 // What a scripted AP returns instead of its nominal result: it ended with `signal`.
 ApResult scripted_failure(ApResult::Signal signal, std::string detail = {},
                           ApOutcome outcome = ApOutcome::kFailed) {
@@ -73,17 +89,16 @@ TEST(Interpreter, PaperFig5SingleTwistDecomposesIntoTheWalkedThroughSequence) {
   // Section V-D: twist(screwdriver, S) from an empty flange. (9) true → getTool; (14) false;
   // (11) and (12) true → rough and fine positioning; the screwing process; (11) to the storage;
   // (13) putObj; the release move (11); (10) putTool.
-  const model::Assembly a = load("valve");
-  const Interpreter interpreter(a, home_parameters());
-  NominalExecutor executor(a);
-  WorldState world = WorldState::nominal(a, home());
-  const Plan plan{PlanSense::kDisassembly,
-                  {step(a, Mp::kTwist, "screw_1", model::ToolKind::kScrewdriver, 0.008, 0.0007)}};
-  const RunResult r = interpreter.run(plan, executor, world);
+  Bench bench("valve");
+  const model::Assembly& a = bench.a;
+  const WorldState& world = bench.world;
+  const RunResult r =
+      bench.run({PlanSense::kDisassembly,
+                 {step(a, Mp::kTwist, "screw_1", model::ToolKind::kScrewdriver, 0.008, 0.0007)}});
   ASSERT_TRUE(r.success) << r.reason;
-  EXPECT_THAT(names(r), ::testing::ElementsAre("getTool", "roughPos", "finePos", "approach",
-                                               "engage", "turn", "retract", "roughPos", "putObj",
-                                               "release", "putTool"));
+  EXPECT_THAT(names(r),
+              ::testing::ElementsAre("getTool", "roughPos", "finePos", "approach", "engage", "turn",
+                                     "retract", "roughPos", "putObj", "release", "putTool"));
   EXPECT_EQ(r.log[0].ap.rule.substr(0, 3), "(9)");
   EXPECT_EQ(r.log[1].ap.rule.substr(0, 4), "(11)");
   EXPECT_EQ(r.log[2].ap.rule.substr(0, 4), "(12)");
@@ -104,10 +119,8 @@ TEST(Interpreter, PaperFig5SingleTwistDecomposesIntoTheWalkedThroughSequence) {
 }
 
 TEST(Interpreter, EveryApCarriesATimeoutAndItsStopCondition) {
-  const model::Assembly a = load("valve");
-  const Interpreter interpreter(a, home_parameters());
-  NominalExecutor executor(a);
-  WorldState world = WorldState::nominal(a, home());
+  Bench bench("valve");
+  auto& [a, interpreter, executor, world] = bench;
   const RunResult r = interpreter.run(valve_disassembly(a), executor, world);
   ASSERT_TRUE(r.success) << r.reason;
   for (const ApRecord& rec : r.log) {
@@ -123,10 +136,8 @@ int count(const RunResult& r, const std::string& name) {
 }
 
 TEST(Interpreter, ValveProgramFetchesTheScrewdriverOnceAndChangesToolOnce) {
-  const model::Assembly a = load("valve");
-  const Interpreter interpreter(a, home_parameters());
-  NominalExecutor executor(a);
-  WorldState world = WorldState::nominal(a, home());
+  Bench bench("valve");
+  auto& [a, interpreter, executor, world] = bench;
   const RunResult dis = interpreter.run(valve_disassembly(a), executor, world);
   ASSERT_TRUE(dis.success) << dis.reason;
   // getTool(screwdriver), putTool(screwdriver), getTool(gripper), putTool(gripper).
@@ -190,10 +201,8 @@ TEST(Interpreter, ServoTargetIsTheWidestMarkerSetThatStays) {
 }
 
 TEST(Interpreter, ModeTimesAddUpToTheLoggedDuration) {
-  const model::Assembly a = load("valve");
-  const Interpreter interpreter(a, home_parameters());
-  NominalExecutor executor(a);
-  WorldState world = WorldState::nominal(a, home());
+  Bench bench("valve");
+  auto& [a, interpreter, executor, world] = bench;
   const RunResult r = interpreter.run(valve_disassembly(a), executor, world);
   EXPECT_NEAR(r.times.total(), r.log.back().t_end, 1e-9);
   EXPECT_GT(r.times.vsc, 0.0);   // four finePos
@@ -204,17 +213,15 @@ TEST(Interpreter, ModeTimesAddUpToTheLoggedDuration) {
 TEST(Interpreter, CapIsUnscrewedInRepeatedGripperStrokes) {
   // Two turns of thread (6 mm at 3 mm pitch) = 4π rad = 12.57 rad; strokes of 3.0 rad (below π,
   // inside the wrist's ±120°) → 5 strokes (4 × 3.0 + 0.57), with four regrips between them.
-  const model::Assembly a = load("cooling_lubricant");
-  const Interpreter interpreter(a, home_parameters());
-  NominalExecutor executor(a);
-  WorldState world = WorldState::nominal(a, home());
-  const Plan plan{PlanSense::kDisassembly,
-                  {step(a, Mp::kTwist, "cap", model::ToolKind::kGripper, 0.006, 0.003)}};
-  const RunResult r = interpreter.run(plan, executor, world);
+  Bench bench("cooling_lubricant");
+  const model::Assembly& a = bench.a;
+  const RunResult r =
+      bench.run({PlanSense::kDisassembly,
+                 {step(a, Mp::kTwist, "cap", model::ToolKind::kGripper, 0.006, 0.003)}});
   ASSERT_TRUE(r.success) << r.reason;
   EXPECT_EQ(count(r, "turn"), 5);
   EXPECT_EQ(count(r, "rotate_back"), 4);
-  EXPECT_EQ(world.objects[*a.find_component("cap")].status, ObjectStatus::kStored);
+  EXPECT_EQ(bench.world.objects[*a.find_component("cap")].status, ObjectStatus::kStored);
 }
 
 TEST(Interpreter, FailedFinePositioningIsRetriedAfterReLocalization) {
@@ -312,10 +319,8 @@ TEST(Interpreter, APartThatCannotGoBackIsStoredAgainAndWhatGoesOntoItStaysOut) {
 // (the executor looked again) is not servoed again: the retry approaches the re-localized pose
 // under position control only.
 TEST(Interpreter, LostServoWithARelocalizedTargetFallsBackToPositionControl) {
-  const model::Assembly a = load("valve");
-  const Interpreter interpreter(a, home_parameters());
-  NominalExecutor executor(a);
-  WorldState world = WorldState::nominal(a, home());
+  Bench bench("valve");
+  auto& [a, interpreter, executor, world] = bench;
   const Vector3 shift(0.003, -0.002, 0.0);
   std::optional<std::size_t> servoed;
   std::vector<Pose> rough_goals;
@@ -465,8 +470,8 @@ TEST(Interpreter, StuckScrewIsRetriedWithMoreTorqueThenReplannedAround) {
   });
   WorldState world = WorldState::nominal(a, home());
   std::vector<std::size_t> asked_unremovable;
-  const Replanner replanner = [&](const WorldState& w, const std::vector<std::size_t>& unremovable)
-      -> std::optional<Plan> {
+  const Replanner replanner =
+      [&](const WorldState& w, const std::vector<std::size_t>& unremovable) -> std::optional<Plan> {
     asked_unremovable = unremovable;
     // The rest of the task: with screw_2 in place the hose can still come out; the block cannot.
     EXPECT_EQ(w.objects[*a.find_component("screw_1")].status, ObjectStatus::kStored);
