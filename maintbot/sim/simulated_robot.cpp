@@ -13,8 +13,9 @@
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/detail/arm_chain.hpp"
 #include "maintbot/sim/detail/mujoco_access.hpp"
-#include "maintbot/sim/detail/rgbd_renderer.hpp"
 #include "maintbot/sim/detail/replay_recorder.hpp"
+#include "maintbot/sim/detail/rgbd_renderer.hpp"
+#include "maintbot/sim/detail/simulated_robot_impl.hpp"
 
 namespace maintbot::sim {
 namespace {
@@ -54,761 +55,596 @@ constexpr double kRetentionAxialTolerance = 0.001;
 constexpr double kRetentionAngleTolerance = 0.0524;
 constexpr double kRetentionRearm = 0.002;
 
-Pose pose_of(const double* pos, const double* mat) {
-  Pose X = Pose::Identity();
-  X.translation() = Vector3(pos[0], pos[1], pos[2]);
-  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mat);
-  return X;
-}
-
-void write_relpose(double* eq_data, const Pose& X_12) {
-  const Eigen::Quaterniond q(X_12.linear());
-  eq_data[3] = X_12.translation().x();
-  eq_data[4] = X_12.translation().y();
-  eq_data[5] = X_12.translation().z();
-  eq_data[6] = q.w();
-  eq_data[7] = q.x();
-  eq_data[8] = q.y();
-  eq_data[9] = q.z();
-}
-
-Pose read_relpose(const double* eq_data) {
-  Pose X = Pose::Identity();
-  X.translation() = Vector3(eq_data[3], eq_data[4], eq_data[5]);
-  X.linear() = Eigen::Quaterniond(eq_data[6], eq_data[7], eq_data[8], eq_data[9])
-                   .normalized()
-                   .toRotationMatrix();
-  return X;
-}
-
 int find_id(const mjModel* m, mjtObj type, const std::string& name) {
   return mj_name2id(m, type, name.c_str());
 }
 
 }  // namespace
 
-struct SimulatedRobot::Impl {
-  struct Thread {
-    int tz_qpos = -1, rz_qpos = -1;
-    int tx_qpos = -1, ty_qpos = -1, rx_qpos = -1, ry_qpos = -1;
-    int tz_joint = -1;
-    int rz_joint = -1;
-    int rz_dof = -1;
-    int eq_thread = -1;
-    std::array<int, 4> eq_locks{};
-    double c1 = 0.0;  // m/rad
-    double length = 0.0;
-    double pitch = 0.0;
-    double friction = 0.0;
-    bool engaged = true;
-    // Ran out of the thread on the bit and not yet lifted clear (the bit's push would otherwise
-    // press it back into its first turn).
-    bool ran_out = false;
-    // Where the thread caught: the part's offsets from the axis (tx, ty, rx, ry) and its turn.
-    // The locks hold those offsets at the catch and draw them to zero over the first turn in, as
-    // the flanks centre a part that met its thread slightly off (a lock snapping to zero would
-    // throw the part, and whatever holds it, by its whole offset in one step).
-    std::array<double, 4> catch_offset{};
-    double catch_rz = 0.0;
-  };
-  struct Component {
-    int body = -1;
-    int head_site = -1;
-    std::optional<Thread> thread;
-    int eq_retain = -1;
-    int retain_holder_body = -1;
-    Pose X_HC_seated = Pose::Identity();  // in the holder's frame
-    bool retained = false;
-    bool retention_armed = false;
-  };
-  struct Tool {
-    ToolLayout layout;
-    int body = -1;
-    int coupling_site = -1;
-    int eq_mount = -1;
-    // Gripper.
-    std::array<int, 2> finger_qpos{-1, -1};
-    std::array<int, 2> finger_dof{-1, -1};
-    std::array<int, 2> finger_actuator{-1, -1};
-    std::array<int, 2> pad_geom{-1, -1};
-    std::vector<int> eq_grasp;  // per component, -1 where not graspable
-    // Screwdriver.
-    int bit_body = -1;
-    int bit_spin_qpos = -1;
-    int bit_spin_dof = -1;
-    int bit_actuator = -1;
-    int tip_site = -1;
-    std::vector<int> eq_bit;   // per component, -1 where not drivable
-    std::vector<int> eq_spin;  // per component: the bit turning a threaded screw
-  };
-
-  CellLayout layout;
-  ModelPtr model;
-  DataPtr data;
-  std::unique_ptr<ReplayRecorder> recorder;  // replays (issue 22); null unless recording
-  std::unique_ptr<robot::SerialChain> chain;
-  SimConfig config;
-  double dt = 1e-3;
-
-  // Arm.
-  std::array<int, 6> arm_qpos{};
-  std::array<int, 6> arm_dof{};
-  std::array<int, 6> arm_actuator{};
-  JointCascade cascade;
-  VectorX q, qd, tau, qd_command;
-  int flange_body = -1, flange_site = -1, link6_body = -1, camera = -1;
-  int ft_site = -1;
-
-  // Cell.
-  std::vector<std::string> names;
-  std::vector<Component> components;
-  std::vector<Tool> tools;
-
-  // Tool state.
-  int mounted = -1;  // index into tools
-  ToolActivity activity = ToolActivity::kIdle;
-  std::string message;
-  bool gripper_closed = false;
-  double finger_still_time = 0.0;
-  double settle_opening = 0.0;
-  int held = -1;  // component held by the gripper or on the bit
-  double held_since = 0.0;
-  bool slipped = false;
-  bool turning = false;
-  double turn_sign = 0.0;  // bit velocity sign about the bit z
-  double turn_speed = 0.0;
-  double turn_torque_limit = 0.0;
-  double turn_angle_goal = 0.0;
-  double turn_start_angle = 0.0;
-  double bit_integral = 0.0;
-  double bit_torque = 0.0;
-  double stall_time = 0.0;
-  bool stalled = false;
-  robot::TurnDirection turn_direction = robot::TurnDirection::kLoosen;
-
-  // Sensors.
-  std::mt19937_64 rng;
-  std::normal_distribution<double> unit_normal{0.0, 1.0};
-  std::uniform_real_distribution<double> unit_uniform{0.0, 1.0};
-  Wrench wrench = Wrench::Zero();
-  Wrench filtered_wrench = Wrench::Zero();  // the sensor's low-pass state
-  bool wrench_filtered = false;
-  int camera_period_steps = 50;
-  long step_count = 0;
-  robot::CameraFrame frame;
-  bool have_frame = false;
-  std::uint64_t frames_taken = 0;
-  std::unique_ptr<RgbdRenderer> renderer;
-  bool renderer_failed = false;
-
-  // MuJoCo's state before the last step: mj_step leaves the kinematic quantities (body and site
-  // poses, contacts) of that state in mjData, and restore() recomputes them from it.
-  struct StepInput {
-    double time = 0.0;
-    std::vector<double> qpos, qvel, act, qacc_warmstart;
-  };
-  StepInput before_step;
-  bool stepped = false;
-
-  void remember_step_input() noexcept {
-    const mjModel* m = model.get();
-    before_step.time = data->time;
-    std::copy_n(data->qpos, m->nq, before_step.qpos.begin());
-    std::copy_n(data->qvel, m->nv, before_step.qvel.begin());
-    std::copy_n(data->act, m->na, before_step.act.begin());
-    std::copy_n(data->qacc_warmstart, m->nv, before_step.qacc_warmstart.begin());
-    stepped = true;
+// --- construction and the arm --------------------------------------------------------------------
+void SimulatedRobot::Impl::resolve() {
+  const mjModel* m = model.get();
+  for (std::size_t i = 0; i < 6; ++i) {
+    const int j = require_id(m, mjOBJ_JOINT, kArmJoints[i]);
+    arm_qpos[i] = m->jnt_qposadr[j];
+    arm_dof[i] = m->jnt_dofadr[j];
+    arm_actuator[i] = require_id(m, mjOBJ_ACTUATOR, kArmActuators[i]);
   }
+  flange_body = require_id(m, mjOBJ_BODY, kFlangeBody);
+  flange_site = require_id(m, mjOBJ_SITE, kFlangeSite);
+  link6_body = require_id(m, mjOBJ_BODY, "link6");
+  camera = require_id(m, mjOBJ_CAMERA, kWristCamera);
+  ft_site = require_id(m, mjOBJ_SITE, kForceTorqueSite);
 
-  // --- construction ---------------------------------------------------------------------------
-  void resolve() {
-    const mjModel* m = model.get();
-    for (std::size_t i = 0; i < 6; ++i) {
-      const int j = require_id(m, mjOBJ_JOINT, kArmJoints[i]);
-      arm_qpos[i] = m->jnt_qposadr[j];
-      arm_dof[i] = m->jnt_dofadr[j];
-      arm_actuator[i] = require_id(m, mjOBJ_ACTUATOR, kArmActuators[i]);
+  for (const ComponentLayout& c : layout.components) {
+    const std::string body = "c_" + c.name;
+    names.push_back(c.name);
+    Component info;
+    info.body = require_id(m, mjOBJ_BODY, body);
+    info.head_site = find_id(m, mjOBJ_SITE, body + "_head");
+    if (c.thread) {
+      Thread t;
+      auto qadr = [&](const char* axis) {
+        return m->jnt_qposadr[require_id(m, mjOBJ_JOINT, body + "_" + axis)];
+      };
+      t.tx_qpos = qadr("tx");
+      t.ty_qpos = qadr("ty");
+      t.tz_qpos = qadr("tz");
+      t.rx_qpos = qadr("rx");
+      t.ry_qpos = qadr("ry");
+      t.rz_qpos = qadr("rz");
+      t.tz_joint = require_id(m, mjOBJ_JOINT, body + "_tz");
+      t.rz_joint = require_id(m, mjOBJ_JOINT, body + "_rz");
+      t.rz_dof = m->jnt_dofadr[t.rz_joint];
+      t.eq_thread = require_id(m, mjOBJ_EQUALITY, body + "_thread");
+      const char* locks[4] = {"tx", "ty", "rx", "ry"};
+      for (int k = 0; k < 4; ++k) {
+        t.eq_locks[static_cast<std::size_t>(k)] =
+            require_id(m, mjOBJ_EQUALITY, body + "_lock_" + locks[k]);
+      }
+      t.pitch = c.thread->pitch_m;
+      t.c1 = c.thread->pitch_m / (2.0 * std::numbers::pi);
+      t.length = c.thread->thread_length_m;
+      t.friction = c.thread->friction_torque_nm;
+      info.thread = t;
     }
-    flange_body = require_id(m, mjOBJ_BODY, kFlangeBody);
-    flange_site = require_id(m, mjOBJ_SITE, kFlangeSite);
-    link6_body = require_id(m, mjOBJ_BODY, "link6");
-    camera = require_id(m, mjOBJ_CAMERA, kWristCamera);
-    ft_site = require_id(m, mjOBJ_SITE, kForceTorqueSite);
-
+    if (c.retention_force_n > 0.0) {
+      info.eq_retain = require_id(m, mjOBJ_EQUALITY, body + "_retain");
+      info.retain_holder_body = m->eq_obj1id[info.eq_retain];
+      info.X_HC_seated = read_relpose(m->eq_data + mjNEQDATA * info.eq_retain);
+      info.retained = m->eq_active[info.eq_retain] != 0;
+    }
+    components.push_back(info);
+  }
+  for (const ToolLayout& t : layout.tools) {
+    Tool tool;
+    tool.layout = t;
+    const std::string body = "tool_" + t.name;
+    tool.body = require_id(m, mjOBJ_BODY, body);
+    tool.coupling_site = require_id(m, mjOBJ_SITE, body + "_coupling");
+    tool.eq_mount = require_id(m, mjOBJ_EQUALITY, "mount_" + t.name);
+    if (t.type == ToolType::kGripper) {
+      const char* sides[2] = {"l", "r"};
+      for (std::size_t k = 0; k < 2; ++k) {
+        const int j = require_id(m, mjOBJ_JOINT, body + "_finger_" + sides[k]);
+        tool.finger_qpos[k] = m->jnt_qposadr[j];
+        tool.finger_dof[k] = m->jnt_dofadr[j];
+        tool.finger_actuator[k] =
+            require_id(m, mjOBJ_ACTUATOR, body + "_finger_" + sides[k] + "_motor");
+        tool.pad_geom[k] = require_id(m, mjOBJ_GEOM, body + "_pad_" + sides[k]);
+      }
+    } else {
+      tool.bit_body = require_id(m, mjOBJ_BODY, body + "_bit");
+      const int spin = require_id(m, mjOBJ_JOINT, body + "_bit_spin");
+      tool.bit_spin_qpos = m->jnt_qposadr[spin];
+      tool.bit_spin_dof = m->jnt_dofadr[spin];
+      tool.bit_actuator = require_id(m, mjOBJ_ACTUATOR, body + "_bit_motor");
+      tool.tip_site = require_id(m, mjOBJ_SITE, body + "_tip");
+    }
     for (const ComponentLayout& c : layout.components) {
-      const std::string body = "c_" + c.name;
-      names.push_back(c.name);
-      Component info;
-      info.body = require_id(m, mjOBJ_BODY, body);
-      info.head_site = find_id(m, mjOBJ_SITE, body + "_head");
-      if (c.thread) {
-        Thread t;
-        auto qadr = [&](const char* axis) {
-          return m->jnt_qposadr[require_id(m, mjOBJ_JOINT, body + "_" + axis)];
-        };
-        t.tx_qpos = qadr("tx");
-        t.ty_qpos = qadr("ty");
-        t.tz_qpos = qadr("tz");
-        t.rx_qpos = qadr("rx");
-        t.ry_qpos = qadr("ry");
-        t.rz_qpos = qadr("rz");
-        t.tz_joint = require_id(m, mjOBJ_JOINT, body + "_tz");
-        t.rz_joint = require_id(m, mjOBJ_JOINT, body + "_rz");
-        t.rz_dof = m->jnt_dofadr[t.rz_joint];
-        t.eq_thread = require_id(m, mjOBJ_EQUALITY, body + "_thread");
-        const char* locks[4] = {"tx", "ty", "rx", "ry"};
-        for (int k = 0; k < 4; ++k) {
-          t.eq_locks[static_cast<std::size_t>(k)] =
-              require_id(m, mjOBJ_EQUALITY, body + "_lock_" + locks[k]);
-        }
-        t.pitch = c.thread->pitch_m;
-        t.c1 = c.thread->pitch_m / (2.0 * std::numbers::pi);
-        t.length = c.thread->thread_length_m;
-        t.friction = c.thread->friction_torque_nm;
-        info.thread = t;
-      }
-      if (c.retention_force_n > 0.0) {
-        info.eq_retain = require_id(m, mjOBJ_EQUALITY, body + "_retain");
-        info.retain_holder_body = m->eq_obj1id[info.eq_retain];
-        info.X_HC_seated = read_relpose(m->eq_data + mjNEQDATA * info.eq_retain);
-        info.retained = m->eq_active[info.eq_retain] != 0;
-      }
-      components.push_back(info);
+      tool.eq_grasp.push_back(find_id(m, mjOBJ_EQUALITY, "grasp_" + t.name + "_" + c.name));
+      tool.eq_bit.push_back(find_id(m, mjOBJ_EQUALITY, "bit_" + t.name + "_" + c.name));
+      tool.eq_spin.push_back(find_id(m, mjOBJ_EQUALITY, "spin_" + t.name + "_" + c.name));
     }
-    for (const ToolLayout& t : layout.tools) {
-      Tool tool;
-      tool.layout = t;
-      const std::string body = "tool_" + t.name;
-      tool.body = require_id(m, mjOBJ_BODY, body);
-      tool.coupling_site = require_id(m, mjOBJ_SITE, body + "_coupling");
-      tool.eq_mount = require_id(m, mjOBJ_EQUALITY, "mount_" + t.name);
-      if (t.type == ToolType::kGripper) {
-        const char* sides[2] = {"l", "r"};
-        for (std::size_t k = 0; k < 2; ++k) {
-          const int j = require_id(m, mjOBJ_JOINT, body + "_finger_" + sides[k]);
-          tool.finger_qpos[k] = m->jnt_qposadr[j];
-          tool.finger_dof[k] = m->jnt_dofadr[j];
-          tool.finger_actuator[k] =
-              require_id(m, mjOBJ_ACTUATOR, body + "_finger_" + sides[k] + "_motor");
-          tool.pad_geom[k] = require_id(m, mjOBJ_GEOM, body + "_pad_" + sides[k]);
-        }
-      } else {
-        tool.bit_body = require_id(m, mjOBJ_BODY, body + "_bit");
-        const int spin = require_id(m, mjOBJ_JOINT, body + "_bit_spin");
-        tool.bit_spin_qpos = m->jnt_qposadr[spin];
-        tool.bit_spin_dof = m->jnt_dofadr[spin];
-        tool.bit_actuator = require_id(m, mjOBJ_ACTUATOR, body + "_bit_motor");
-        tool.tip_site = require_id(m, mjOBJ_SITE, body + "_tip");
-      }
-      for (const ComponentLayout& c : layout.components) {
-        tool.eq_grasp.push_back(find_id(m, mjOBJ_EQUALITY, "grasp_" + t.name + "_" + c.name));
-        tool.eq_bit.push_back(find_id(m, mjOBJ_EQUALITY, "bit_" + t.name + "_" + c.name));
-        tool.eq_spin.push_back(find_id(m, mjOBJ_EQUALITY, "spin_" + t.name + "_" + c.name));
-      }
-      tools.push_back(std::move(tool));
-    }
+    tools.push_back(std::move(tool));
   }
+}
 
-  void apply_faults() {
-    mjModel* m = model.get();
-    for (std::size_t i = 0; i < components.size(); ++i) {
-      if (!components[i].thread) continue;
-      Thread& t = *components[i].thread;
-      t.friction = layout.components[i].thread->friction_torque_nm;
-      for (const auto& [name, torque] : config.faults.thread_friction_nm) {
-        if (name == names[i]) t.friction = torque;
+void SimulatedRobot::Impl::read_arm() noexcept {
+  for (std::size_t i = 0; i < 6; ++i) {
+    q[static_cast<Eigen::Index>(i)] = data->qpos[arm_qpos[i]];
+    qd[static_cast<Eigen::Index>(i)] = data->qvel[arm_dof[i]];
+  }
+}
+
+// --- tools ---------------------------------------------------------------------------------------
+void SimulatedRobot::Impl::control_tools() noexcept {
+  for (Tool& tool : tools) {
+    if (tool.layout.type == ToolType::kGripper) {
+      const bool slipping = slipped && held < 0;
+      const double open_target = 0.5 * tool.layout.max_opening_m;
+      const bool closing =
+          gripper_closed && mounted >= 0 && &tools[static_cast<std::size_t>(mounted)] == &tool;
+      const double limit = tool.layout.grip_force_n * (slipping ? 0.1 : 1.0);
+      for (std::size_t k = 0; k < 2; ++k) {
+        const double x = data->qpos[tool.finger_qpos[k]];
+        const double v = data->qvel[tool.finger_dof[k]];
+        const double target = closing ? 0.0 : open_target;
+        data->ctrl[tool.finger_actuator[k]] =
+            std::clamp(kFingerKp * (target - x) - kFingerKd * v, -limit, limit);
       }
-      m->dof_frictionloss[t.rz_dof] = t.engaged ? t.friction : 0.0;
-    }
-  }
-
-  // --- per cycle ------------------------------------------------------------------------------
-  [[nodiscard]] Pose site_pose(int site) const {
-    return pose_of(data->site_xpos + 3 * site, data->site_xmat + 9 * site);
-  }
-  [[nodiscard]] Pose body_pose(int body) const {
-    return pose_of(data->xpos + 3 * body, data->xmat + 9 * body);
-  }
-
-  void read_arm() noexcept {
-    for (std::size_t i = 0; i < 6; ++i) {
-      q[static_cast<Eigen::Index>(i)] = data->qpos[arm_qpos[i]];
-      qd[static_cast<Eigen::Index>(i)] = data->qvel[arm_dof[i]];
-    }
-  }
-
-  void control_tools() noexcept {
-    for (Tool& tool : tools) {
-      if (tool.layout.type == ToolType::kGripper) {
-        const bool slipping = slipped && held < 0;
-        const double open_target = 0.5 * tool.layout.max_opening_m;
-        const bool closing =
-            gripper_closed && mounted >= 0 && &tools[static_cast<std::size_t>(mounted)] == &tool;
-        const double limit = tool.layout.grip_force_n * (slipping ? 0.1 : 1.0);
-        for (std::size_t k = 0; k < 2; ++k) {
-          const double x = data->qpos[tool.finger_qpos[k]];
-          const double v = data->qvel[tool.finger_dof[k]];
-          const double target = closing ? 0.0 : open_target;
-          data->ctrl[tool.finger_actuator[k]] =
-              std::clamp(kFingerKp * (target - x) - kFingerKd * v, -limit, limit);
-        }
-      } else {
-        const double omega = data->qvel[tool.bit_spin_dof];
-        const bool active = mounted >= 0 && &tools[static_cast<std::size_t>(mounted)] == &tool;
-        const double omega_ref = (active && turning) ? turn_sign * turn_speed : 0.0;
-        const double tau_max = active && turning ? turn_torque_limit : tool.layout.max_torque_nm;
-        const double e = omega_ref - omega;
-        const double unsat = kBitKp * e + kBitKi * (bit_integral + e * dt);
-        if (std::abs(unsat) < tau_max || unsat * e < 0.0) bit_integral += e * dt;
-        bit_torque = std::clamp(unsat, -tau_max, tau_max);
-        data->ctrl[tool.bit_actuator] = active ? bit_torque : 0.0;
-      }
-    }
-  }
-
-  // What the tool side (flange, mounted tool and all it holds) applies on the sensor, in the
-  // sensor frame, about the sensor's point. MuJoCo's own force/torque sensors read through
-  // cfrc_int, which gets weld-constraint loads wrong (google-deepmind/mujoco#2533: a 20 N push
-  // on a welded tool read 1.6 N·m for 1.0 N·m, and a tool welded to a part that is itself held by
-  // a thread read couples of 10 N·m that no contact carries). So the reading is built here from
-  // what provably acts on the flange: the mount weld's constraint force (read where it acts on the
-  // tool's free joint, and taken with the opposite sign), the contacts on the flange itself, and
-  // the flange's weight.
-  [[nodiscard]] Wrench mechanical_load() noexcept {
-    const mjModel* m = model.get();
-    Vector3 f_W = Vector3::Zero();
-    Vector3 tau_W = Vector3::Zero();
-    const Pose X_WS = site_pose(ft_site);
-    const Vector3& p_site = X_WS.translation();
-    // The flange's weight at its centre of mass.
-    const Vector3 p_com(data->xipos[3 * flange_body], data->xipos[3 * flange_body + 1],
-                        data->xipos[3 * flange_body + 2]);
-    const Vector3 weight(m->opt.gravity[0] * m->body_mass[flange_body],
-                         m->opt.gravity[1] * m->body_mass[flange_body],
-                         m->opt.gravity[2] * m->body_mass[flange_body]);
-    f_W += weight;
-    tau_W += (p_com - p_site).cross(weight);
-    // Contacts on the flange's own geometry (the contact force acts on geom2's body; mjContact
-    // frames have the normal along their first row).
-    for (int i = 0; i < data->ncon; ++i) {
-      const mjContact& c = data->contact[i];
-      const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
-      if (b1 != flange_body && b2 != flange_body) continue;
-      mjtNum local[6];
-      mj_contactForce(m, data.get(), i, local);
-      Eigen::Matrix3d R_CW;
-      for (int r = 0; r < 3; ++r) {
-        for (int k = 0; k < 3; ++k) R_CW(r, k) = c.frame[3 * r + k];
-      }
-      Vector3 f = R_CW.transpose() * Vector3(local[0], local[1], local[2]);
-      if (b1 == flange_body) f = -f;
-      f_W += f;
-      tau_W += (Vector3(c.pos[0], c.pos[1], c.pos[2]) - p_site).cross(f);
-    }
-    // The mount weld, if a tool is on: J^T f of its rows on the tool's free joint is the wrench
-    // the weld applies on the tool, about the tool body's origin (linear dofs in the world frame,
-    // angular ones in the body frame). The flange takes the opposite, on the same line of action:
-    // exact, with no inversion of the arm's Jacobian (which fails near a wrist singularity). Only
-    // the weld's rows and the tool's six columns are read.
-    if (mounted >= 0) {
-      const Tool& tool = tools[static_cast<std::size_t>(mounted)];
-      const int dof = m->jnt_dofadr[m->body_jntadr[tool.body]];
-      const bool sparse = mj_isSparse(m) != 0;
-      Vector6 g = Vector6::Zero();
-      for (int r = 0; r < data->nefc; ++r) {
-        if (data->efc_type[r] != mjCNSTR_EQUALITY || data->efc_id[r] != tool.eq_mount) continue;
-        const double f = data->efc_force[r];
-        if (sparse) {
-          const int begin = data->efc_J_rowadr[r];
-          for (int k = begin; k < begin + data->efc_J_rownnz[r]; ++k) {
-            const int col = data->efc_J_colind[k];
-            if (col >= dof && col < dof + 6) g[col - dof] += data->efc_J[k] * f;
-          }
-        } else {
-          for (int k = 0; k < 6; ++k) g[k] += data->efc_J[r * m->nv + dof + k] * f;
-        }
-      }
-      const Pose X_WB = body_pose(tool.body);
-      const Vector3 f_on_tool = g.head<3>();
-      const Vector3 tau_on_tool = X_WB.linear() * g.tail<3>();
-      f_W -= f_on_tool;
-      tau_W -= tau_on_tool + (X_WB.translation() - p_site).cross(f_on_tool);
-    }
-    // The flange's loads are what the tool side applies on the sensor.
-    Wrench F;
-    F << X_WS.linear().transpose() * f_W, X_WS.linear().transpose() * tau_W;
-    return F;
-  }
-
-  void update_force_torque() noexcept {
-    Wrench F = mechanical_load();
-    // The sensor's low-pass on the mechanical load; the first sample starts it. Noise, bias and
-    // spikes come after it, with their configured statistics.
-    if (config.force_torque_cutoff_hz > 0.0 && wrench_filtered) {
-      const double alpha =
-          1.0 - std::exp(-2.0 * std::numbers::pi * config.force_torque_cutoff_hz * dt);
-      F = filtered_wrench + alpha * (F - filtered_wrench);
-    }
-    filtered_wrench = F;
-    wrench_filtered = true;
-    const ForceTorqueFaults& f = config.faults.force_torque;
-    if (f.force_noise_n > 0.0 || f.torque_noise_nm > 0.0) {
-      for (int k = 0; k < 3; ++k) {
-        F[k] += f.force_noise_n * unit_normal(rng);
-        F[3 + k] += f.torque_noise_nm * unit_normal(rng);
-      }
-    }
-    F += f.bias;
-    if (f.spike_probability > 0.0 && unit_uniform(rng) < f.spike_probability) {
-      F[static_cast<Eigen::Index>(rng() % 3)] +=
-          (unit_uniform(rng) < 0.5 ? -1.0 : 1.0) * f.spike_force_n;
-    }
-    wrench = F;
-  }
-
-  void set_weld(int eq, bool active, const Pose* X_12) noexcept {
-    if (eq < 0) return;
-    if (active && X_12 != nullptr) write_relpose(model->eq_data + mjNEQDATA * eq, *X_12);
-    model->eq_active[eq] = active ? 1 : 0;
-  }
-
-  [[nodiscard]] Pose relative_pose(int body1, int body2) const {
-    return body_pose(body1).inverse() * body_pose(body2);
-  }
-
-  void update_gripper(Tool& tool) noexcept {
-    if (!gripper_closed) return;
-    // Settled when the opening has stayed within kFingerSettleBand for kFingerSettleTime (the
-    // pads chatter by micrometres on a part that is itself in contact elsewhere).
-    const double opening = data->qpos[tool.finger_qpos[0]] + data->qpos[tool.finger_qpos[1]];
-    if (std::abs(opening - settle_opening) > kFingerSettleBand) {
-      settle_opening = opening;
-      finger_still_time = 0.0;
     } else {
-      finger_still_time += dt;
+      const double omega = data->qvel[tool.bit_spin_dof];
+      const bool active = mounted >= 0 && &tools[static_cast<std::size_t>(mounted)] == &tool;
+      const double omega_ref = (active && turning) ? turn_sign * turn_speed : 0.0;
+      const double tau_max = active && turning ? turn_torque_limit : tool.layout.max_torque_nm;
+      const double e = omega_ref - omega;
+      const double unsat = kBitKp * e + kBitKi * (bit_integral + e * dt);
+      if (std::abs(unsat) < tau_max || unsat * e < 0.0) bit_integral += e * dt;
+      bit_torque = std::clamp(unsat, -tau_max, tau_max);
+      data->ctrl[tool.bit_actuator] = active ? bit_torque : 0.0;
     }
-    if (held < 0 && !slipped && finger_still_time >= kFingerSettleTime) {
-      // Weld on grasp: both pads must touch the same graspable component.
-      std::array<int, 2> touched{-1, -1};
-      for (int c = 0; c < data->ncon; ++c) {
-        const mjContact& con = data->contact[c];
-        for (std::size_t k = 0; k < 2; ++k) {
-          int other = -1;
-          if (con.geom1 == tool.pad_geom[k]) other = con.geom2;
-          if (con.geom2 == tool.pad_geom[k]) other = con.geom1;
-          if (other < 0) continue;
-          const int body = model->geom_bodyid[other];
-          for (std::size_t i = 0; i < components.size(); ++i) {
-            if (components[i].body == body && tool.eq_grasp[i] >= 0)
-              touched[k] = static_cast<int>(i);
-          }
+  }
+}
+
+void SimulatedRobot::Impl::update_gripper(Tool& tool) noexcept {
+  if (!gripper_closed) return;
+  // Settled when the opening has stayed within kFingerSettleBand for kFingerSettleTime (the
+  // pads chatter by micrometres on a part that is itself in contact elsewhere).
+  const double opening = data->qpos[tool.finger_qpos[0]] + data->qpos[tool.finger_qpos[1]];
+  if (std::abs(opening - settle_opening) > kFingerSettleBand) {
+    settle_opening = opening;
+    finger_still_time = 0.0;
+  } else {
+    finger_still_time += dt;
+  }
+  if (held < 0 && !slipped && finger_still_time >= kFingerSettleTime) {
+    // Weld on grasp: both pads must touch the same graspable component.
+    std::array<int, 2> touched{-1, -1};
+    for (int c = 0; c < data->ncon; ++c) {
+      const mjContact& con = data->contact[c];
+      for (std::size_t k = 0; k < 2; ++k) {
+        int other = -1;
+        if (con.geom1 == tool.pad_geom[k]) other = con.geom2;
+        if (con.geom2 == tool.pad_geom[k]) other = con.geom1;
+        if (other < 0) continue;
+        const int body = model->geom_bodyid[other];
+        for (std::size_t i = 0; i < components.size(); ++i) {
+          if (components[i].body == body && tool.eq_grasp[i] >= 0) touched[k] = static_cast<int>(i);
         }
       }
-      if (touched[0] >= 0 && touched[0] == touched[1]) {
-        held = touched[0];
-        held_since = data->time;
-        const int eq = tool.eq_grasp[static_cast<std::size_t>(held)];
-        const Pose X_12 = relative_pose(tool.body, components[static_cast<std::size_t>(held)].body);
-        set_weld(eq, true, &X_12);
-      }
-      if (activity == ToolActivity::kBusy) activity = ToolActivity::kDone;
     }
-    if (held >= 0 && config.faults.grasp_slip_after_s >= 0.0 &&
-        data->time - held_since >= config.faults.grasp_slip_after_s) {
-      set_weld(tool.eq_grasp[static_cast<std::size_t>(held)], false, nullptr);
-      held = -1;
-      slipped = true;
+    if (touched[0] >= 0 && touched[0] == touched[1]) {
+      held = touched[0];
+      held_since = data->time;
+      const int eq = tool.eq_grasp[static_cast<std::size_t>(held)];
+      const Pose X_12 = relative_pose(tool.body, components[static_cast<std::size_t>(held)].body);
+      set_weld(eq, true, &X_12);
     }
+    if (activity == ToolActivity::kBusy) activity = ToolActivity::kDone;
   }
-
-  // The bit's hold on the screw it engaged: a joint coupling of the turn while the screw is in
-  // its thread, a weld (where the two are now) once it is free.
-  void couple_bit(Tool& tool, std::size_t i) noexcept {
-    mjModel* m = model.get();
-    const Component& c = components[i];
-    const bool threaded = c.thread && c.thread->engaged && tool.eq_spin[i] >= 0;
-    if (threaded) {
-      // Both hinges turn about their body's z (cell.cpp).
-      const Vector3 bit_axis_W = body_pose(tool.bit_body).linear().col(2);
-      const Vector3 screw_axis_W = body_pose(c.body).linear().col(2);
-      const double sign = bit_axis_W.dot(screw_axis_W) < 0.0 ? -1.0 : 1.0;
-      mjtNum* poly = m->eq_data + mjNEQDATA * tool.eq_spin[i];
-      poly[1] = sign;
-      poly[0] = data->qpos[c.thread->rz_qpos] - sign * data->qpos[tool.bit_spin_qpos];
-      set_weld(tool.eq_bit[i], false, nullptr);
-      m->eq_active[tool.eq_spin[i]] = 1;
-    } else {
-      if (tool.eq_spin[i] >= 0) m->eq_active[tool.eq_spin[i]] = 0;
-      // The bit in the head's recess centres the screw on its own axis: the weld keeps how far
-      // the screw sits along the bit and how it is turned, not how it was off the axis.
-      Pose X_12 = relative_pose(tool.bit_body, c.body);
-      const Vector3 z_screw = X_12.linear().col(2);
-      const Vector3 z_bit(0.0, 0.0, z_screw.z() < 0.0 ? -1.0 : 1.0);
-      X_12.linear() =
-          Eigen::Quaterniond::FromTwoVectors(z_screw, z_bit).toRotationMatrix() * X_12.linear();
-      X_12.translation().head<2>().setZero();
-      set_weld(tool.eq_bit[i], true, &X_12);
-    }
+  if (held >= 0 && config.faults.grasp_slip_after_s >= 0.0 &&
+      data->time - held_since >= config.faults.grasp_slip_after_s) {
+    set_weld(tool.eq_grasp[static_cast<std::size_t>(held)], false, nullptr);
+    held = -1;
+    slipped = true;
   }
+}
 
-  void uncouple_bit(Tool& tool, std::size_t i) noexcept {
+// The bit's hold on the screw it engaged: a joint coupling of the turn while the screw is in
+// its thread, a weld (where the two are now) once it is free.
+void SimulatedRobot::Impl::couple_bit(Tool& tool, std::size_t i) noexcept {
+  mjModel* m = model.get();
+  const Component& c = components[i];
+  const bool threaded = c.thread && c.thread->engaged && tool.eq_spin[i] >= 0;
+  if (threaded) {
+    // Both hinges turn about their body's z (cell.cpp).
+    const Vector3 bit_axis_W = body_pose(tool.bit_body).linear().col(2);
+    const Vector3 screw_axis_W = body_pose(c.body).linear().col(2);
+    const double sign = bit_axis_W.dot(screw_axis_W) < 0.0 ? -1.0 : 1.0;
+    mjtNum* poly = m->eq_data + mjNEQDATA * tool.eq_spin[i];
+    poly[1] = sign;
+    poly[0] = data->qpos[c.thread->rz_qpos] - sign * data->qpos[tool.bit_spin_qpos];
     set_weld(tool.eq_bit[i], false, nullptr);
-    if (tool.eq_spin[i] >= 0) model->eq_active[tool.eq_spin[i]] = 0;
+    m->eq_active[tool.eq_spin[i]] = 1;
+  } else {
+    if (tool.eq_spin[i] >= 0) m->eq_active[tool.eq_spin[i]] = 0;
+    // The bit in the head's recess centres the screw on its own axis: the weld keeps how far
+    // the screw sits along the bit and how it is turned, not how it was off the axis.
+    Pose X_12 = relative_pose(tool.bit_body, c.body);
+    const Vector3 z_screw = X_12.linear().col(2);
+    const Vector3 z_bit(0.0, 0.0, z_screw.z() < 0.0 ? -1.0 : 1.0);
+    X_12.linear() =
+        Eigen::Quaterniond::FromTwoVectors(z_screw, z_bit).toRotationMatrix() * X_12.linear();
+    X_12.translation().head<2>().setZero();
+    set_weld(tool.eq_bit[i], true, &X_12);
   }
+}
 
-  void update_screwdriver(Tool& tool) noexcept {
-    const double angle = data->qpos[tool.bit_spin_qpos];
-    if (!turning) return;
-    if (held < 0) {
-      // Engage a screw head only when the bit is aligned with it within tolerance.
-      const Pose X_WB = site_pose(tool.tip_site);
-      const Vector3 bit_axis_W = X_WB.linear().col(2);
-      for (std::size_t i = 0; i < components.size(); ++i) {
-        if (tool.eq_bit[i] < 0 || components[i].head_site < 0) continue;
-        const Pose X_WH = site_pose(components[i].head_site);
-        const Vector3 n_W = X_WH.linear().col(2);
-        const Vector3 d = X_WB.translation() - X_WH.translation();
-        const double axial = d.dot(n_W);
-        const double lateral = (d - axial * n_W).norm();
-        const double angle_error = std::acos(std::clamp(-bit_axis_W.dot(n_W), -1.0, 1.0));
-        if (lateral < kBitLateralTolerance && std::abs(axial) < kBitAxialTolerance &&
-            angle_error < kBitAngleTolerance) {
-          held = static_cast<int>(i);
-          couple_bit(tool, i);
-          turn_start_angle = angle;
-          break;
-        }
-      }
-    }
-    const double turned = std::abs(angle - turn_start_angle);
-    const double omega = data->qvel[tool.bit_spin_dof];
-    const bool at_limit = std::abs(bit_torque) >= 0.98 * turn_torque_limit;
-    stall_time = (at_limit && std::abs(omega) < 0.2 * turn_speed) ? stall_time + dt : 0.0;
-    if (stall_time >= kStallTime) {
-      stalled = true;
-      turning = false;
-      const bool tightened = turn_direction == robot::TurnDirection::kTighten;
-      activity = tightened ? ToolActivity::kDone : ToolActivity::kFailed;
-      message = tightened ? "" : "the screw needs more torque than the clutch limit";
-    } else if (held >= 0 && turn_angle_goal > 0.0 && turned >= turn_angle_goal) {
-      turning = false;
-      activity = ToolActivity::kDone;
-    }
-  }
+void SimulatedRobot::Impl::uncouple_bit(Tool& tool, std::size_t i) noexcept {
+  set_weld(tool.eq_bit[i], false, nullptr);
+  if (tool.eq_spin[i] >= 0) model->eq_active[tool.eq_spin[i]] = 0;
+}
 
-  // `c` is the screw on the mounted screwdriver's bit.
-  [[nodiscard]] bool on_bit(const Component& c) const noexcept {
-    return mounted >= 0 && held >= 0 &&
-           tools[static_cast<std::size_t>(mounted)].layout.type == ToolType::kScrewdriver &&
-           &components[static_cast<std::size_t>(held)] == &c;
-  }
-
-  // A screw on the bit catches its thread unless the bit is loosening it or it has just run out
-  // and is still in the entry: the bit's push would press such a screw back into its first turn.
-  [[nodiscard]] bool kept_out_by_bit(const Component& c) const noexcept {
-    if (!on_bit(c)) return false;
-    const bool loosening = turning && turn_direction == robot::TurnDirection::kLoosen;
-    return loosening || c.thread->ran_out;
-  }
-
-  void update_threads() noexcept {
-    mjModel* m = model.get();
-    for (Component& c : components) {
-      if (!c.thread) continue;
-      Thread& t = *c.thread;
-      const double tz = data->qpos[t.tz_qpos];
-      const bool was_engaged = t.engaged;
-      if (!on_bit(c) || tz >= t.length + kRunOutClearance) t.ran_out = false;
-      // A screw on the bit rests on the entry, and its chamfer centres it; a free part must be
-      // put on the axis.
-      const double lateral = on_bit(c) ? kEntryLateralTolerance : kThreadLateralTolerance;
-      if (t.engaged && tz >= t.length) {
-        set_thread(t, false);  // run out of the thread: a free body from here on
-        t.ran_out = on_bit(c);
-      } else if (!t.engaged && !kept_out_by_bit(c) && tz >= 0.0 &&
-                 tz <= t.length - kThreadReengageFraction * t.pitch &&
-                 std::hypot(data->qpos[t.tx_qpos], data->qpos[t.ty_qpos]) < lateral &&
-                 std::abs(data->qpos[t.rx_qpos]) < kThreadAngleTolerance &&
-                 std::abs(data->qpos[t.ry_qpos]) < kThreadAngleTolerance) {
-        // Back on its hole axis at the thread start: the thread catches where it is, and the
-        // turn's seat stop moves to the turn at which this start reaches the seat.
-        const double start = tz - t.c1 * data->qpos[t.rz_qpos];
-        m->eq_data[mjNEQDATA * t.eq_thread] = start;
-        const double span = m->jnt_range[2 * t.rz_joint + 1] - m->jnt_range[2 * t.rz_joint];
-        m->jnt_range[2 * t.rz_joint] = -start / t.c1;
-        m->jnt_range[2 * t.rz_joint + 1] = -start / t.c1 + span;
-        t.catch_offset = {data->qpos[t.tx_qpos], data->qpos[t.ty_qpos], data->qpos[t.rx_qpos],
-                          data->qpos[t.ry_qpos]};
-        t.catch_rz = data->qpos[t.rz_qpos];
-        set_thread(t, true);
-      }
-      if (t.engaged) {
-        const double turned_in = std::abs(data->qpos[t.rz_qpos] - t.catch_rz);
-        const double left = std::max(0.0, 1.0 - turned_in / (2.0 * std::numbers::pi));
-        for (std::size_t k = 0; k < 4; ++k) {
-          m->eq_data[mjNEQDATA * t.eq_locks[k]] = left * t.catch_offset[k];
-        }
-      }
-      // A screw on the bit changes how the bit holds it when its thread lets go or catches.
-      if (t.engaged != was_engaged && on_bit(c)) {
-        couple_bit(tools[static_cast<std::size_t>(mounted)], static_cast<std::size_t>(held));
+void SimulatedRobot::Impl::update_screwdriver(Tool& tool) noexcept {
+  const double angle = data->qpos[tool.bit_spin_qpos];
+  if (!turning) return;
+  if (held < 0) {
+    // Engage a screw head only when the bit is aligned with it within tolerance.
+    const Pose X_WB = site_pose(tool.tip_site);
+    const Vector3 bit_axis_W = X_WB.linear().col(2);
+    for (std::size_t i = 0; i < components.size(); ++i) {
+      if (tool.eq_bit[i] < 0 || components[i].head_site < 0) continue;
+      const Pose X_WH = site_pose(components[i].head_site);
+      const Vector3 n_W = X_WH.linear().col(2);
+      const Vector3 d = X_WB.translation() - X_WH.translation();
+      const double axial = d.dot(n_W);
+      const double lateral = (d - axial * n_W).norm();
+      const double angle_error = std::acos(std::clamp(-bit_axis_W.dot(n_W), -1.0, 1.0));
+      if (lateral < kBitLateralTolerance && std::abs(axial) < kBitAxialTolerance &&
+          angle_error < kBitAngleTolerance) {
+        held = static_cast<int>(i);
+        couple_bit(tool, i);
+        turn_start_angle = angle;
+        break;
       }
     }
   }
-
-  void set_thread(Thread& t, bool engaged) noexcept {
-    mjModel* m = model.get();
-    t.engaged = engaged;
-    m->eq_active[t.eq_thread] = engaged ? 1 : 0;
-    for (const int eq : t.eq_locks) m->eq_active[eq] = engaged ? 1 : 0;
-    m->jnt_limited[t.tz_joint] = engaged ? 1 : 0;
-    m->jnt_limited[t.rz_joint] = engaged ? 1 : 0;
-    m->dof_frictionloss[t.rz_dof] = engaged ? t.friction : 0.0;
+  const double turned = std::abs(angle - turn_start_angle);
+  const double omega = data->qvel[tool.bit_spin_dof];
+  const bool at_limit = std::abs(bit_torque) >= 0.98 * turn_torque_limit;
+  stall_time = (at_limit && std::abs(omega) < 0.2 * turn_speed) ? stall_time + dt : 0.0;
+  if (stall_time >= kStallTime) {
+    stalled = true;
+    turning = false;
+    const bool tightened = turn_direction == robot::TurnDirection::kTighten;
+    activity = tightened ? ToolActivity::kDone : ToolActivity::kFailed;
+    message = tightened ? "" : "the screw needs more torque than the clutch limit";
+  } else if (held >= 0 && turn_angle_goal > 0.0 && turned >= turn_angle_goal) {
+    turning = false;
+    activity = ToolActivity::kDone;
   }
+}
 
-  void update_retention() noexcept {
-    for (Component& c : components) {
-      if (c.eq_retain < 0) continue;
-      const std::size_t index = static_cast<std::size_t>(&c - components.data());
-      const ComponentLayout& info = layout.components[index];
-      const Pose X_HC = relative_pose(c.retain_holder_body, c.body);
-      const Vector3 a_H = c.X_HC_seated.linear() * info.retention_axis_C;
-      if (c.retained) {
-        // Axial part of the weld's translational constraint force (world frame rows).
-        Vector3 f = Vector3::Zero();
-        int row = 0;
-        for (int r = 0; r < data->nefc && row < 3; ++r) {
-          if (data->efc_type[r] == mjCNSTR_EQUALITY && data->efc_id[r] == c.eq_retain) {
-            f[row++] = data->efc_force[r];
-          }
+// --- threads and retention -----------------------------------------------------------------------
+void SimulatedRobot::Impl::apply_faults() {
+  mjModel* m = model.get();
+  for (std::size_t i = 0; i < components.size(); ++i) {
+    if (!components[i].thread) continue;
+    Thread& t = *components[i].thread;
+    t.friction = layout.components[i].thread->friction_torque_nm;
+    for (const auto& [name, torque] : config.faults.thread_friction_nm) {
+      if (name == names[i]) t.friction = torque;
+    }
+    m->dof_frictionloss[t.rz_dof] = t.engaged ? t.friction : 0.0;
+  }
+}
+
+// `c` is the screw on the mounted screwdriver's bit.
+bool SimulatedRobot::Impl::on_bit(const Component& c) const noexcept {
+  return mounted >= 0 && held >= 0 &&
+         tools[static_cast<std::size_t>(mounted)].layout.type == ToolType::kScrewdriver &&
+         &components[static_cast<std::size_t>(held)] == &c;
+}
+
+// A screw on the bit catches its thread unless the bit is loosening it or it has just run out
+// and is still in the entry: the bit's push would press such a screw back into its first turn.
+bool SimulatedRobot::Impl::kept_out_by_bit(const Component& c) const noexcept {
+  if (!on_bit(c)) return false;
+  const bool loosening = turning && turn_direction == robot::TurnDirection::kLoosen;
+  return loosening || c.thread->ran_out;
+}
+
+void SimulatedRobot::Impl::update_threads() noexcept {
+  mjModel* m = model.get();
+  for (Component& c : components) {
+    if (!c.thread) continue;
+    Thread& t = *c.thread;
+    const double tz = data->qpos[t.tz_qpos];
+    const bool was_engaged = t.engaged;
+    if (!on_bit(c) || tz >= t.length + kRunOutClearance) t.ran_out = false;
+    // A screw on the bit rests on the entry, and its chamfer centres it; a free part must be
+    // put on the axis.
+    const double lateral = on_bit(c) ? kEntryLateralTolerance : kThreadLateralTolerance;
+    if (t.engaged && tz >= t.length) {
+      set_thread(t, false);  // run out of the thread: a free body from here on
+      t.ran_out = on_bit(c);
+    } else if (!t.engaged && !kept_out_by_bit(c) && tz >= 0.0 &&
+               tz <= t.length - kThreadReengageFraction * t.pitch &&
+               std::hypot(data->qpos[t.tx_qpos], data->qpos[t.ty_qpos]) < lateral &&
+               std::abs(data->qpos[t.rx_qpos]) < kThreadAngleTolerance &&
+               std::abs(data->qpos[t.ry_qpos]) < kThreadAngleTolerance) {
+      // Back on its hole axis at the thread start: the thread catches where it is, and the
+      // turn's seat stop moves to the turn at which this start reaches the seat.
+      const double start = tz - t.c1 * data->qpos[t.rz_qpos];
+      m->eq_data[mjNEQDATA * t.eq_thread] = start;
+      const double span = m->jnt_range[2 * t.rz_joint + 1] - m->jnt_range[2 * t.rz_joint];
+      m->jnt_range[2 * t.rz_joint] = -start / t.c1;
+      m->jnt_range[2 * t.rz_joint + 1] = -start / t.c1 + span;
+      t.catch_offset = {data->qpos[t.tx_qpos], data->qpos[t.ty_qpos], data->qpos[t.rx_qpos],
+                        data->qpos[t.ry_qpos]};
+      t.catch_rz = data->qpos[t.rz_qpos];
+      set_thread(t, true);
+    }
+    if (t.engaged) {
+      const double turned_in = std::abs(data->qpos[t.rz_qpos] - t.catch_rz);
+      const double left = std::max(0.0, 1.0 - turned_in / (2.0 * std::numbers::pi));
+      for (std::size_t k = 0; k < 4; ++k) {
+        m->eq_data[mjNEQDATA * t.eq_locks[k]] = left * t.catch_offset[k];
+      }
+    }
+    // A screw on the bit changes how the bit holds it when its thread lets go or catches.
+    if (t.engaged != was_engaged && on_bit(c)) {
+      couple_bit(tools[static_cast<std::size_t>(mounted)], static_cast<std::size_t>(held));
+    }
+  }
+}
+
+void SimulatedRobot::Impl::set_thread(Thread& t, bool engaged) noexcept {
+  mjModel* m = model.get();
+  t.engaged = engaged;
+  m->eq_active[t.eq_thread] = engaged ? 1 : 0;
+  for (const int eq : t.eq_locks) m->eq_active[eq] = engaged ? 1 : 0;
+  m->jnt_limited[t.tz_joint] = engaged ? 1 : 0;
+  m->jnt_limited[t.rz_joint] = engaged ? 1 : 0;
+  m->dof_frictionloss[t.rz_dof] = engaged ? t.friction : 0.0;
+}
+
+void SimulatedRobot::Impl::update_retention() noexcept {
+  for (Component& c : components) {
+    if (c.eq_retain < 0) continue;
+    const std::size_t index = static_cast<std::size_t>(&c - components.data());
+    const ComponentLayout& info = layout.components[index];
+    const Pose X_HC = relative_pose(c.retain_holder_body, c.body);
+    const Vector3 a_H = c.X_HC_seated.linear() * info.retention_axis_C;
+    if (c.retained) {
+      // Axial part of the weld's translational constraint force (world frame rows).
+      Vector3 f = Vector3::Zero();
+      int row = 0;
+      for (int r = 0; r < data->nefc && row < 3; ++r) {
+        if (data->efc_type[r] == mjCNSTR_EQUALITY && data->efc_id[r] == c.eq_retain) {
+          f[row++] = data->efc_force[r];
         }
-        const Vector3 a_W = body_pose(c.retain_holder_body).linear() * a_H;
-        if (std::abs(f.dot(a_W)) > info.retention_force_n) {
-          set_weld(c.eq_retain, false, nullptr);
-          c.retained = false;
-          c.retention_armed = false;
+      }
+      const Vector3 a_W = body_pose(c.retain_holder_body).linear() * a_H;
+      if (std::abs(f.dot(a_W)) > info.retention_force_n) {
+        set_weld(c.eq_retain, false, nullptr);
+        c.retained = false;
+        c.retention_armed = false;
+      }
+    } else {
+      const Vector3 d = X_HC.translation() - c.X_HC_seated.translation();
+      const double axial = d.dot(a_H);
+      if (axial > kRetentionRearm) c.retention_armed = true;
+      const double lateral = (d - axial * a_H).norm();
+      const double angle =
+          Eigen::AngleAxisd(c.X_HC_seated.linear().transpose() * X_HC.linear()).angle();
+      if (c.retention_armed && lateral < kRetentionLateralTolerance &&
+          std::abs(axial) < kRetentionAxialTolerance && angle < kRetentionAngleTolerance) {
+        set_weld(c.eq_retain, true, &c.X_HC_seated);  // clicks into its seat
+        c.retained = true;
+      }
+    }
+  }
+}
+
+// --- sensors -------------------------------------------------------------------------------------
+// What the tool side (flange, mounted tool and all it holds) applies on the sensor, in the
+// sensor frame, about the sensor's point. MuJoCo's own force/torque sensors read through
+// cfrc_int, which gets weld-constraint loads wrong (google-deepmind/mujoco#2533: a 20 N push
+// on a welded tool read 1.6 N·m for 1.0 N·m, and a tool welded to a part that is itself held by
+// a thread read couples of 10 N·m that no contact carries). So the reading is built here from
+// what provably acts on the flange: the mount weld's constraint force (read where it acts on the
+// tool's free joint, and taken with the opposite sign), the contacts on the flange itself, and
+// the flange's weight.
+Wrench SimulatedRobot::Impl::mechanical_load() noexcept {
+  const mjModel* m = model.get();
+  Vector3 f_W = Vector3::Zero();
+  Vector3 tau_W = Vector3::Zero();
+  const Pose X_WS = site_pose(ft_site);
+  const Vector3& p_site = X_WS.translation();
+  // The flange's weight at its centre of mass.
+  const Vector3 p_com(data->xipos[3 * flange_body], data->xipos[3 * flange_body + 1],
+                      data->xipos[3 * flange_body + 2]);
+  const Vector3 weight(m->opt.gravity[0] * m->body_mass[flange_body],
+                       m->opt.gravity[1] * m->body_mass[flange_body],
+                       m->opt.gravity[2] * m->body_mass[flange_body]);
+  f_W += weight;
+  tau_W += (p_com - p_site).cross(weight);
+  // Contacts on the flange's own geometry (the contact force acts on geom2's body; mjContact
+  // frames have the normal along their first row).
+  for (int i = 0; i < data->ncon; ++i) {
+    const mjContact& c = data->contact[i];
+    const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
+    if (b1 != flange_body && b2 != flange_body) continue;
+    mjtNum local[6];
+    mj_contactForce(m, data.get(), i, local);
+    Eigen::Matrix3d R_CW;
+    for (int r = 0; r < 3; ++r) {
+      for (int k = 0; k < 3; ++k) R_CW(r, k) = c.frame[3 * r + k];
+    }
+    Vector3 f = R_CW.transpose() * Vector3(local[0], local[1], local[2]);
+    if (b1 == flange_body) f = -f;
+    f_W += f;
+    tau_W += (Vector3(c.pos[0], c.pos[1], c.pos[2]) - p_site).cross(f);
+  }
+  // The mount weld, if a tool is on: J^T f of its rows on the tool's free joint is the wrench
+  // the weld applies on the tool, about the tool body's origin (linear dofs in the world frame,
+  // angular ones in the body frame). The flange takes the opposite, on the same line of action:
+  // exact, with no inversion of the arm's Jacobian (which fails near a wrist singularity). Only
+  // the weld's rows and the tool's six columns are read.
+  if (mounted >= 0) {
+    const Tool& tool = tools[static_cast<std::size_t>(mounted)];
+    const int dof = m->jnt_dofadr[m->body_jntadr[tool.body]];
+    const bool sparse = mj_isSparse(m) != 0;
+    Vector6 g = Vector6::Zero();
+    for (int r = 0; r < data->nefc; ++r) {
+      if (data->efc_type[r] != mjCNSTR_EQUALITY || data->efc_id[r] != tool.eq_mount) continue;
+      const double f = data->efc_force[r];
+      if (sparse) {
+        const int begin = data->efc_J_rowadr[r];
+        for (int k = begin; k < begin + data->efc_J_rownnz[r]; ++k) {
+          const int col = data->efc_J_colind[k];
+          if (col >= dof && col < dof + 6) g[col - dof] += data->efc_J[k] * f;
         }
       } else {
-        const Vector3 d = X_HC.translation() - c.X_HC_seated.translation();
-        const double axial = d.dot(a_H);
-        if (axial > kRetentionRearm) c.retention_armed = true;
-        const double lateral = (d - axial * a_H).norm();
-        const double angle =
-            Eigen::AngleAxisd(c.X_HC_seated.linear().transpose() * X_HC.linear()).angle();
-        if (c.retention_armed && lateral < kRetentionLateralTolerance &&
-            std::abs(axial) < kRetentionAxialTolerance && angle < kRetentionAngleTolerance) {
-          set_weld(c.eq_retain, true, &c.X_HC_seated);  // clicks into its seat
-          c.retained = true;
-        }
+        for (int k = 0; k < 6; ++k) g[k] += data->efc_J[r * m->nv + dof + k] * f;
       }
     }
+    const Pose X_WB = body_pose(tool.body);
+    const Vector3 f_on_tool = g.head<3>();
+    const Vector3 tau_on_tool = X_WB.linear() * g.tail<3>();
+    f_W -= f_on_tool;
+    tau_W -= tau_on_tool + (X_WB.translation() - p_site).cross(f_on_tool);
   }
+  // The flange's loads are what the tool side applies on the sensor.
+  Wrench F;
+  F << X_WS.linear().transpose() * f_W, X_WS.linear().transpose() * tau_W;
+  return F;
+}
 
-  void update_camera() {
-    if (step_count % camera_period_steps != 0) return;
-    if (config.faults.camera.drop_probability > 0.0 &&
-        unit_uniform(rng) < config.faults.camera.drop_probability) {
-      return;
+void SimulatedRobot::Impl::update_force_torque() noexcept {
+  Wrench F = mechanical_load();
+  // The sensor's low-pass on the mechanical load; the first sample starts it. Noise, bias and
+  // spikes come after it, with their configured statistics.
+  if (config.force_torque_cutoff_hz > 0.0 && wrench_filtered) {
+    const double alpha =
+        1.0 - std::exp(-2.0 * std::numbers::pi * config.force_torque_cutoff_hz * dt);
+    F = filtered_wrench + alpha * (F - filtered_wrench);
+  }
+  filtered_wrench = F;
+  wrench_filtered = true;
+  const ForceTorqueFaults& f = config.faults.force_torque;
+  if (f.force_noise_n > 0.0 || f.torque_noise_nm > 0.0) {
+    for (int k = 0; k < 3; ++k) {
+      F[k] += f.force_noise_n * unit_normal(rng);
+      F[3 + k] += f.torque_noise_nm * unit_normal(rng);
     }
-    const mjModel* m = model.get();
-    Pose X_WC = pose_of(data->cam_xpos + 3 * camera, data->cam_xmat + 9 * camera);
-    X_WC.linear() =
-        X_WC.linear() * Eigen::AngleAxisd(std::numbers::pi, Vector3::UnitX()).toRotationMatrix();
-    const Pose X_CW = X_WC.inverse();
-    const robot::CameraIntrinsics& K = layout.camera;
-    frame.points.clear();
-    for (std::size_t i = 0; i < components.size(); ++i) {
-      const Pose X_WB = body_pose(components[i].body);
-      const auto& markers = layout.components[i].markers_C;
-      for (std::size_t k = 0; k < markers.size(); ++k) {
-        const Vector3 p_WM = X_WB * markers[k];
-        const Vector3 p_CM = X_CW * p_WM;
-        if (p_CM.z() < 0.02) continue;
-        Eigen::Vector2d uv = project(K, p_CM);
-        if (!in_image(K, uv)) continue;
-        // Occlusion: the first surface on the ray from the camera must be the marker's own.
-        const Vector3 ray = p_WM - X_WC.translation();
-        const double range = ray.norm();
-        const Vector3 dir = ray / range;
-        int geom = -1;
-        const double hit = mj_ray(m, data.get(), X_WC.translation().data(), dir.data(), nullptr, 1,
-                                  link6_body, &geom);
-        const bool own = geom >= 0 && m->geom_bodyid[geom] == components[i].body;
-        if (hit >= 0.0 && hit < range - (own ? 0.003 : 0.001)) continue;
-        if (config.faults.camera.pixel_noise_px > 0.0) {
-          uv.x() += config.faults.camera.pixel_noise_px * unit_normal(rng);
-          uv.y() += config.faults.camera.pixel_noise_px * unit_normal(rng);
-        }
-        frame.points.push_back({static_cast<int>(i), static_cast<int>(k), uv, p_CM.z()});
+  }
+  F += f.bias;
+  if (f.spike_probability > 0.0 && unit_uniform(rng) < f.spike_probability) {
+    F[static_cast<Eigen::Index>(rng() % 3)] +=
+        (unit_uniform(rng) < 0.5 ? -1.0 : 1.0) * f.spike_force_n;
+  }
+  wrench = F;
+}
+
+void SimulatedRobot::Impl::update_camera() {
+  if (step_count % camera_period_steps != 0) return;
+  if (config.faults.camera.drop_probability > 0.0 &&
+      unit_uniform(rng) < config.faults.camera.drop_probability) {
+    return;
+  }
+  const mjModel* m = model.get();
+  Pose X_WC = pose_of(data->cam_xpos + 3 * camera, data->cam_xmat + 9 * camera);
+  X_WC.linear() =
+      X_WC.linear() * Eigen::AngleAxisd(std::numbers::pi, Vector3::UnitX()).toRotationMatrix();
+  const Pose X_CW = X_WC.inverse();
+  const robot::CameraIntrinsics& K = layout.camera;
+  frame.points.clear();
+  for (std::size_t i = 0; i < components.size(); ++i) {
+    const Pose X_WB = body_pose(components[i].body);
+    const auto& markers = layout.components[i].markers_C;
+    for (std::size_t k = 0; k < markers.size(); ++k) {
+      const Vector3 p_WM = X_WB * markers[k];
+      const Vector3 p_CM = X_CW * p_WM;
+      if (p_CM.z() < 0.02) continue;
+      Eigen::Vector2d uv = project(K, p_CM);
+      if (!in_image(K, uv)) continue;
+      // Occlusion: the first surface on the ray from the camera must be the marker's own.
+      const Vector3 ray = p_WM - X_WC.translation();
+      const double range = ray.norm();
+      const Vector3 dir = ray / range;
+      int geom = -1;
+      const double hit = mj_ray(m, data.get(), X_WC.translation().data(), dir.data(), nullptr, 1,
+                                link6_body, &geom);
+      const bool own = geom >= 0 && m->geom_bodyid[geom] == components[i].body;
+      if (hit >= 0.0 && hit < range - (own ? 0.003 : 0.001)) continue;
+      if (config.faults.camera.pixel_noise_px > 0.0) {
+        uv.x() += config.faults.camera.pixel_noise_px * unit_normal(rng);
+        uv.y() += config.faults.camera.pixel_noise_px * unit_normal(rng);
       }
+      frame.points.push_back({static_cast<int>(i), static_cast<int>(k), uv, p_CM.z()});
     }
-    frame.time_s = data->time;
-    frame.X_WC = X_WC;
-    frame.sequence = ++frames_taken;
-    have_frame = true;
   }
-};
+  frame.time_s = data->time;
+  frame.X_WC = X_WC;
+  frame.sequence = ++frames_taken;
+  have_frame = true;
+}
 
-// --- ground truth ------------------------------------------------------------------------------
-class SimulatedRobot::Truth final : public GroundTruth {
- public:
-  explicit Truth(const Impl& s) : s_(s) {}
+// --- snapshot support ----------------------------------------------------------------------------
+void SimulatedRobot::Impl::remember_step_input() noexcept {
+  const mjModel* m = model.get();
+  before_step.time = data->time;
+  std::copy_n(data->qpos, m->nq, before_step.qpos.begin());
+  std::copy_n(data->qvel, m->nv, before_step.qvel.begin());
+  std::copy_n(data->act, m->na, before_step.act.begin());
+  std::copy_n(data->qacc_warmstart, m->nv, before_step.qacc_warmstart.begin());
+  stepped = true;
+}
 
-  int component_index(const std::string& name) const override {
-    const auto it = std::find(s_.names.begin(), s_.names.end(), name);
-    if (it == s_.names.end()) throw InputError({}, "no component named '" + name + "'", name);
-    return static_cast<int>(it - s_.names.begin());
-  }
-  Pose component_pose(int component) const override {
-    return s_.body_pose(s_.components.at(static_cast<std::size_t>(component)).body);
-  }
-  bool thread_engaged(int component) const override {
-    const auto& c = s_.components.at(static_cast<std::size_t>(component));
-    return c.thread && c.thread->engaged;
-  }
-  double thread_travel_m(int component) const override {
-    const auto& c = s_.components.at(static_cast<std::size_t>(component));
-    return c.thread ? s_.data->qpos[c.thread->tz_qpos] : 0.0;
-  }
-  double thread_turn_rad(int component) const override {
-    const auto& c = s_.components.at(static_cast<std::size_t>(component));
-    return c.thread ? s_.data->qpos[c.thread->rz_qpos] : 0.0;
-  }
-  bool retained(int component) const override {
-    return s_.components.at(static_cast<std::size_t>(component)).retained;
-  }
-  double contact_force_n() const noexcept override {
-    const mjModel* m = s_.model.get();
-    double mass = m->body_mass[s_.flange_body];
-    if (s_.mounted >= 0) {
-      mass += m->body_subtreemass[s_.tools[static_cast<std::size_t>(s_.mounted)].body];
-    }
-    if (s_.held >= 0) mass += m->body_mass[s_.components[static_cast<std::size_t>(s_.held)].body];
-    const Vector3 g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
-    const Vector3 f_W = s_.site_pose(s_.ft_site).linear() * s_.filtered_wrench.head<3>();
-    return (f_W - mass * g).norm();
-  }
-  Pose site_pose(const std::string& site) const override {
-    return s_.site_pose(require_id(s_.model.get(), mjOBJ_SITE, site));
-  }
-  std::vector<std::string> contacts_of(const std::string& body) const override {
-    const mjModel* m = s_.model.get();
-    const mjData* d = s_.data.get();
-    const int b = require_id(m, mjOBJ_BODY, body);
-    std::vector<std::string> out;
-    for (int k = 0; k < d->ncon; ++k) {
-      const mjContact& c = d->contact[k];
-      if (m->geom_bodyid[c.geom1] != b && m->geom_bodyid[c.geom2] != b) continue;
-      const char* a = mj_id2name(m, mjOBJ_GEOM, c.geom1);
-      const char* z = mj_id2name(m, mjOBJ_GEOM, c.geom2);
-      out.push_back(std::string(a ? a : "?") + " - " + (z ? z : "?"));
-    }
-    return out;
-  }
+// --- ground truth
+// ---------------------------------------------------------------------------------
+int SimulatedRobot::Truth::component_index(const std::string& name) const {
+  const auto it = std::find(s_.names.begin(), s_.names.end(), name);
+  if (it == s_.names.end()) throw InputError({}, "no component named '" + name + "'", name);
+  return static_cast<int>(it - s_.names.begin());
+}
 
- private:
-  const Impl& s_;
-};
+Pose SimulatedRobot::Truth::component_pose(int component) const {
+  return s_.body_pose(s_.components.at(static_cast<std::size_t>(component)).body);
+}
+
+bool SimulatedRobot::Truth::thread_engaged(int component) const {
+  const auto& c = s_.components.at(static_cast<std::size_t>(component));
+  return c.thread && c.thread->engaged;
+}
+
+double SimulatedRobot::Truth::thread_travel_m(int component) const {
+  const auto& c = s_.components.at(static_cast<std::size_t>(component));
+  return c.thread ? s_.data->qpos[c.thread->tz_qpos] : 0.0;
+}
+
+double SimulatedRobot::Truth::thread_turn_rad(int component) const {
+  const auto& c = s_.components.at(static_cast<std::size_t>(component));
+  return c.thread ? s_.data->qpos[c.thread->rz_qpos] : 0.0;
+}
+
+bool SimulatedRobot::Truth::retained(int component) const {
+  return s_.components.at(static_cast<std::size_t>(component)).retained;
+}
+
+double SimulatedRobot::Truth::contact_force_n() const noexcept {
+  const mjModel* m = s_.model.get();
+  double mass = m->body_mass[s_.flange_body];
+  if (s_.mounted >= 0) {
+    mass += m->body_subtreemass[s_.tools[static_cast<std::size_t>(s_.mounted)].body];
+  }
+  if (s_.held >= 0) mass += m->body_mass[s_.components[static_cast<std::size_t>(s_.held)].body];
+  const Vector3 g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
+  const Vector3 f_W = s_.site_pose(s_.ft_site).linear() * s_.filtered_wrench.head<3>();
+  return (f_W - mass * g).norm();
+}
+
+Pose SimulatedRobot::Truth::site_pose(const std::string& site) const {
+  return s_.site_pose(require_id(s_.model.get(), mjOBJ_SITE, site));
+}
+
+std::vector<std::string> SimulatedRobot::Truth::contacts_of(const std::string& body) const {
+  const mjModel* m = s_.model.get();
+  const mjData* d = s_.data.get();
+  const int b = require_id(m, mjOBJ_BODY, body);
+  std::vector<std::string> out;
+  for (int k = 0; k < d->ncon; ++k) {
+    const mjContact& c = d->contact[k];
+    if (m->geom_bodyid[c.geom1] != b && m->geom_bodyid[c.geom2] != b) continue;
+    const char* a = mj_id2name(m, mjOBJ_GEOM, c.geom1);
+    const char* z = mj_id2name(m, mjOBJ_GEOM, c.geom2);
+    out.push_back(std::string(a ? a : "?") + " - " + (z ? z : "?"));
+  }
+  return out;
+}
 
 SimulatedRobot::SimulatedRobot(const CellDescription& cell, SimConfig config)
     : impl_(std::make_unique<Impl>()), truth_(std::make_unique<Truth>(*impl_)) {
