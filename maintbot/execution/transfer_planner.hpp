@@ -39,7 +39,7 @@ struct KnownBox {
 };
 
 // The body of a tool between its coupling and its TCP (X_KT), across a gripper's fully open
-// fingers (sim/cell.cpp's tool geometry, to the centimetre): on the flange when mounted ...
+// fingers (sim/cell_tools.cpp's tool geometry, to the centimetre): on the flange when mounted ...
 [[nodiscard]] Vector3 tool_body_size(const model::Tool& tool, const Pose& X_KT);
 // ... and parked in its rack slot.
 [[nodiscard]] KnownBox parked_tool_box(const model::Tool& tool, const Pose& X_KT);

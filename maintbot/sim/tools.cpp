@@ -114,7 +114,7 @@ void SimulatedRobot::Impl::couple_bit(Tool& tool, std::size_t i) noexcept {
   const Component& c = components[i];
   const bool threaded = c.thread && c.thread->engaged && tool.eq_spin[i] >= 0;
   if (threaded) {
-    // Both hinges turn about their body's z (cell.cpp).
+    // Both hinges turn about their body's z (cell.cpp, cell_tools.cpp).
     const Vector3 bit_axis_W = body_pose(tool.bit_body).linear().col(2);
     const Vector3 screw_axis_W = body_pose(c.body).linear().col(2);
     const double sign = bit_axis_W.dot(screw_axis_W) < 0.0 ? -1.0 : 1.0;

@@ -31,7 +31,7 @@ struct Cell {
   std::shared_ptr<perception::VoxelMap> map;
 };
 
-// The gripper's housing and fingers (sim/cell.cpp: 0.06 m housing, fingers to 0.105 m).
+// The gripper's housing and fingers (sim/cell_tools.cpp: 0.06 m housing, fingers to 0.105 m).
 constexpr double kGripperLength = 0.105;
 
 Cell make_cell() {
