@@ -1,85 +1,23 @@
+// SimulatedRobot: construction, the arm, the RobotInterface methods and the control cycle. The
+// tools, threads, sensors, snapshot and ground truth live in files of their own
+// (detail/simulated_robot_impl.hpp lists them).
 #include "maintbot/sim/simulated_robot.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <numbers>
-#include <sstream>
-#include <type_traits>
 
 #include "maintbot/core/error.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/detail/arm_chain.hpp"
 #include "maintbot/sim/detail/mujoco_access.hpp"
-#include "maintbot/sim/detail/rgbd_renderer.hpp"
 #include "maintbot/sim/detail/replay_recorder.hpp"
+#include "maintbot/sim/detail/simulated_robot_impl.hpp"
 
 namespace maintbot::sim {
 namespace {
 
-using robot::ToolActivity;
 using robot::VectorX;
-
-// Tool changer: the flange face must be on the tool's coupling face within these (pins centre
-// the rest).
-constexpr double kMountPositionTolerance = 0.003;  // m
-constexpr double kMountAngleTolerance = 0.0524;    // rad, 3 degrees
-// Screwdriver bit: engages a screw head only when aligned within these.
-constexpr double kBitLateralTolerance = 0.001;  // m from the head's axis
-constexpr double kBitAxialTolerance = 0.0015;   // m from the head's top
-constexpr double kBitAngleTolerance = 0.0524;   // rad
-constexpr double kBitKp = 0.05;                 // N m s/rad
-constexpr double kBitKi = 2.0;                  // N m/rad
-constexpr double kStallTime = 0.15;             // s at the clutch limit without turning
-// Gripper finger position loop.
-constexpr double kFingerKp = 3000.0;          // N/m
-constexpr double kFingerKd = 30.0;            // N s/m
-constexpr double kFingerSettleBand = 0.0003;  // m
-constexpr double kFingerSettleTime = 0.05;    // s
-// Threads: re-engage a free threaded part when it sits on its hole axis within these.
-constexpr double kThreadLateralTolerance = 0.0005;  // m
-constexpr double kThreadAngleTolerance = 0.035;     // rad, 2 degrees
-constexpr double kThreadReengageFraction = 0.3;     // of a pitch below the thread start
-// A screw brought back on the bit rests on its hole's entry; the entry's chamfer centres it onto
-// the thread within this of the axis.
-constexpr double kEntryLateralTolerance = 0.0015;  // m
-// A screw that ran out on the bit is clear of its thread once lifted this far past the run-out.
-constexpr double kRunOutClearance = 0.005;  // m
-// Retention (push-in fittings): re-seat within these of the seated pose, after backing out by
-// kRetentionRearm first.
-constexpr double kRetentionLateralTolerance = 0.0005;
-constexpr double kRetentionAxialTolerance = 0.001;
-constexpr double kRetentionAngleTolerance = 0.0524;
-constexpr double kRetentionRearm = 0.002;
-
-Pose pose_of(const double* pos, const double* mat) {
-  Pose X = Pose::Identity();
-  X.translation() = Vector3(pos[0], pos[1], pos[2]);
-  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mat);
-  return X;
-}
-
-void write_relpose(double* eq_data, const Pose& X_12) {
-  const Eigen::Quaterniond q(X_12.linear());
-  eq_data[3] = X_12.translation().x();
-  eq_data[4] = X_12.translation().y();
-  eq_data[5] = X_12.translation().z();
-  eq_data[6] = q.w();
-  eq_data[7] = q.x();
-  eq_data[8] = q.y();
-  eq_data[9] = q.z();
-}
-
-Pose read_relpose(const double* eq_data) {
-  Pose X = Pose::Identity();
-  X.translation() = Vector3(eq_data[3], eq_data[4], eq_data[5]);
-  X.linear() = Eigen::Quaterniond(eq_data[6], eq_data[7], eq_data[8], eq_data[9])
-                   .normalized()
-                   .toRotationMatrix();
-  return X;
-}
 
 int find_id(const mjModel* m, mjtObj type, const std::string& name) {
   return mj_name2id(m, type, name.c_str());
@@ -87,728 +25,100 @@ int find_id(const mjModel* m, mjtObj type, const std::string& name) {
 
 }  // namespace
 
-struct SimulatedRobot::Impl {
-  struct Thread {
-    int tz_qpos = -1, rz_qpos = -1;
-    int tx_qpos = -1, ty_qpos = -1, rx_qpos = -1, ry_qpos = -1;
-    int tz_joint = -1;
-    int rz_joint = -1;
-    int rz_dof = -1;
-    int eq_thread = -1;
-    std::array<int, 4> eq_locks{};
-    double c1 = 0.0;  // m/rad
-    double length = 0.0;
-    double pitch = 0.0;
-    double friction = 0.0;
-    bool engaged = true;
-    // Ran out of the thread on the bit and not yet lifted clear (the bit's push would otherwise
-    // press it back into its first turn).
-    bool ran_out = false;
-    // Where the thread caught: the part's offsets from the axis (tx, ty, rx, ry) and its turn.
-    // The locks hold those offsets at the catch and draw them to zero over the first turn in, as
-    // the flanks centre a part that met its thread slightly off (a lock snapping to zero would
-    // throw the part, and whatever holds it, by its whole offset in one step).
-    std::array<double, 4> catch_offset{};
-    double catch_rz = 0.0;
-  };
-  struct Component {
-    int body = -1;
-    int head_site = -1;
-    std::optional<Thread> thread;
-    int eq_retain = -1;
-    int retain_holder_body = -1;
-    Pose X_HC_seated = Pose::Identity();  // in the holder's frame
-    bool retained = false;
-    bool retention_armed = false;
-  };
-  struct Tool {
-    ToolLayout layout;
-    int body = -1;
-    int coupling_site = -1;
-    int eq_mount = -1;
-    // Gripper.
-    std::array<int, 2> finger_qpos{-1, -1};
-    std::array<int, 2> finger_dof{-1, -1};
-    std::array<int, 2> finger_actuator{-1, -1};
-    std::array<int, 2> pad_geom{-1, -1};
-    std::vector<int> eq_grasp;  // per component, -1 where not graspable
-    // Screwdriver.
-    int bit_body = -1;
-    int bit_spin_qpos = -1;
-    int bit_spin_dof = -1;
-    int bit_actuator = -1;
-    int tip_site = -1;
-    std::vector<int> eq_bit;   // per component, -1 where not drivable
-    std::vector<int> eq_spin;  // per component: the bit turning a threaded screw
-  };
-
-  CellLayout layout;
-  ModelPtr model;
-  DataPtr data;
-  std::unique_ptr<ReplayRecorder> recorder;  // replays (issue 22); null unless recording
-  std::unique_ptr<robot::SerialChain> chain;
-  SimConfig config;
-  double dt = 1e-3;
-
-  // Arm.
-  std::array<int, 6> arm_qpos{};
-  std::array<int, 6> arm_dof{};
-  std::array<int, 6> arm_actuator{};
-  JointCascade cascade;
-  VectorX q, qd, tau, qd_command;
-  int flange_body = -1, flange_site = -1, link6_body = -1, camera = -1;
-  int ft_site = -1;
-
-  // Cell.
-  std::vector<std::string> names;
-  std::vector<Component> components;
-  std::vector<Tool> tools;
-
-  // Tool state.
-  int mounted = -1;  // index into tools
-  ToolActivity activity = ToolActivity::kIdle;
-  std::string message;
-  bool gripper_closed = false;
-  double finger_still_time = 0.0;
-  double settle_opening = 0.0;
-  int held = -1;  // component held by the gripper or on the bit
-  double held_since = 0.0;
-  bool slipped = false;
-  bool turning = false;
-  double turn_sign = 0.0;  // bit velocity sign about the bit z
-  double turn_speed = 0.0;
-  double turn_torque_limit = 0.0;
-  double turn_angle_goal = 0.0;
-  double turn_start_angle = 0.0;
-  double bit_integral = 0.0;
-  double bit_torque = 0.0;
-  double stall_time = 0.0;
-  bool stalled = false;
-  robot::TurnDirection turn_direction = robot::TurnDirection::kLoosen;
-
-  // Sensors.
-  std::mt19937_64 rng;
-  std::normal_distribution<double> unit_normal{0.0, 1.0};
-  std::uniform_real_distribution<double> unit_uniform{0.0, 1.0};
-  Wrench wrench = Wrench::Zero();
-  Wrench filtered_wrench = Wrench::Zero();  // the sensor's low-pass state
-  bool wrench_filtered = false;
-  int camera_period_steps = 50;
-  long step_count = 0;
-  robot::CameraFrame frame;
-  bool have_frame = false;
-  std::uint64_t frames_taken = 0;
-  std::unique_ptr<RgbdRenderer> renderer;
-  bool renderer_failed = false;
-
-  // MuJoCo's state before the last step: mj_step leaves the kinematic quantities (body and site
-  // poses, contacts) of that state in mjData, and restore() recomputes them from it.
-  struct StepInput {
-    double time = 0.0;
-    std::vector<double> qpos, qvel, act, qacc_warmstart;
-  };
-  StepInput before_step;
-  bool stepped = false;
-
-  void remember_step_input() noexcept {
-    const mjModel* m = model.get();
-    before_step.time = data->time;
-    std::copy_n(data->qpos, m->nq, before_step.qpos.begin());
-    std::copy_n(data->qvel, m->nv, before_step.qvel.begin());
-    std::copy_n(data->act, m->na, before_step.act.begin());
-    std::copy_n(data->qacc_warmstart, m->nv, before_step.qacc_warmstart.begin());
-    stepped = true;
+void SimulatedRobot::Impl::resolve() {
+  const mjModel* m = model.get();
+  for (std::size_t i = 0; i < 6; ++i) {
+    const int j = require_id(m, mjOBJ_JOINT, kArmJoints[i]);
+    arm_qpos[i] = m->jnt_qposadr[j];
+    arm_dof[i] = m->jnt_dofadr[j];
+    arm_actuator[i] = require_id(m, mjOBJ_ACTUATOR, kArmActuators[i]);
   }
+  flange_body = require_id(m, mjOBJ_BODY, kFlangeBody);
+  flange_site = require_id(m, mjOBJ_SITE, kFlangeSite);
+  link6_body = require_id(m, mjOBJ_BODY, "link6");
+  camera = require_id(m, mjOBJ_CAMERA, kWristCamera);
+  ft_site = require_id(m, mjOBJ_SITE, kForceTorqueSite);
 
-  // --- construction ---------------------------------------------------------------------------
-  void resolve() {
-    const mjModel* m = model.get();
-    for (std::size_t i = 0; i < 6; ++i) {
-      const int j = require_id(m, mjOBJ_JOINT, kArmJoints[i]);
-      arm_qpos[i] = m->jnt_qposadr[j];
-      arm_dof[i] = m->jnt_dofadr[j];
-      arm_actuator[i] = require_id(m, mjOBJ_ACTUATOR, kArmActuators[i]);
+  for (const ComponentLayout& c : layout.components) {
+    const std::string body = "c_" + c.name;
+    names.push_back(c.name);
+    Component info;
+    info.body = require_id(m, mjOBJ_BODY, body);
+    info.head_site = find_id(m, mjOBJ_SITE, body + "_head");
+    if (c.thread) {
+      Thread t;
+      auto qadr = [&](const char* axis) {
+        return m->jnt_qposadr[require_id(m, mjOBJ_JOINT, body + "_" + axis)];
+      };
+      t.tx_qpos = qadr("tx");
+      t.ty_qpos = qadr("ty");
+      t.tz_qpos = qadr("tz");
+      t.rx_qpos = qadr("rx");
+      t.ry_qpos = qadr("ry");
+      t.rz_qpos = qadr("rz");
+      t.tz_joint = require_id(m, mjOBJ_JOINT, body + "_tz");
+      t.rz_joint = require_id(m, mjOBJ_JOINT, body + "_rz");
+      t.rz_dof = m->jnt_dofadr[t.rz_joint];
+      t.eq_thread = require_id(m, mjOBJ_EQUALITY, body + "_thread");
+      const char* locks[4] = {"tx", "ty", "rx", "ry"};
+      for (int k = 0; k < 4; ++k) {
+        t.eq_locks[static_cast<std::size_t>(k)] =
+            require_id(m, mjOBJ_EQUALITY, body + "_lock_" + locks[k]);
+      }
+      t.pitch = c.thread->pitch_m;
+      t.c1 = c.thread->pitch_m / (2.0 * std::numbers::pi);
+      t.length = c.thread->thread_length_m;
+      t.friction = c.thread->friction_torque_nm;
+      info.thread = t;
     }
-    flange_body = require_id(m, mjOBJ_BODY, kFlangeBody);
-    flange_site = require_id(m, mjOBJ_SITE, kFlangeSite);
-    link6_body = require_id(m, mjOBJ_BODY, "link6");
-    camera = require_id(m, mjOBJ_CAMERA, kWristCamera);
-    ft_site = require_id(m, mjOBJ_SITE, kForceTorqueSite);
-
+    if (c.retention_force_n > 0.0) {
+      info.eq_retain = require_id(m, mjOBJ_EQUALITY, body + "_retain");
+      info.retain_holder_body = m->eq_obj1id[info.eq_retain];
+      info.X_HC_seated = read_relpose(m->eq_data + mjNEQDATA * info.eq_retain);
+      info.retained = m->eq_active[info.eq_retain] != 0;
+    }
+    components.push_back(info);
+  }
+  for (const ToolLayout& t : layout.tools) {
+    Tool tool;
+    tool.layout = t;
+    const std::string body = "tool_" + t.name;
+    tool.body = require_id(m, mjOBJ_BODY, body);
+    tool.coupling_site = require_id(m, mjOBJ_SITE, body + "_coupling");
+    tool.eq_mount = require_id(m, mjOBJ_EQUALITY, "mount_" + t.name);
+    if (t.type == ToolType::kGripper) {
+      const char* sides[2] = {"l", "r"};
+      for (std::size_t k = 0; k < 2; ++k) {
+        const int j = require_id(m, mjOBJ_JOINT, body + "_finger_" + sides[k]);
+        tool.finger_qpos[k] = m->jnt_qposadr[j];
+        tool.finger_dof[k] = m->jnt_dofadr[j];
+        tool.finger_actuator[k] =
+            require_id(m, mjOBJ_ACTUATOR, body + "_finger_" + sides[k] + "_motor");
+        tool.pad_geom[k] = require_id(m, mjOBJ_GEOM, body + "_pad_" + sides[k]);
+      }
+    } else {
+      tool.bit_body = require_id(m, mjOBJ_BODY, body + "_bit");
+      const int spin = require_id(m, mjOBJ_JOINT, body + "_bit_spin");
+      tool.bit_spin_qpos = m->jnt_qposadr[spin];
+      tool.bit_spin_dof = m->jnt_dofadr[spin];
+      tool.bit_actuator = require_id(m, mjOBJ_ACTUATOR, body + "_bit_motor");
+      tool.tip_site = require_id(m, mjOBJ_SITE, body + "_tip");
+    }
     for (const ComponentLayout& c : layout.components) {
-      const std::string body = "c_" + c.name;
-      names.push_back(c.name);
-      Component info;
-      info.body = require_id(m, mjOBJ_BODY, body);
-      info.head_site = find_id(m, mjOBJ_SITE, body + "_head");
-      if (c.thread) {
-        Thread t;
-        auto qadr = [&](const char* axis) {
-          return m->jnt_qposadr[require_id(m, mjOBJ_JOINT, body + "_" + axis)];
-        };
-        t.tx_qpos = qadr("tx");
-        t.ty_qpos = qadr("ty");
-        t.tz_qpos = qadr("tz");
-        t.rx_qpos = qadr("rx");
-        t.ry_qpos = qadr("ry");
-        t.rz_qpos = qadr("rz");
-        t.tz_joint = require_id(m, mjOBJ_JOINT, body + "_tz");
-        t.rz_joint = require_id(m, mjOBJ_JOINT, body + "_rz");
-        t.rz_dof = m->jnt_dofadr[t.rz_joint];
-        t.eq_thread = require_id(m, mjOBJ_EQUALITY, body + "_thread");
-        const char* locks[4] = {"tx", "ty", "rx", "ry"};
-        for (int k = 0; k < 4; ++k) {
-          t.eq_locks[static_cast<std::size_t>(k)] =
-              require_id(m, mjOBJ_EQUALITY, body + "_lock_" + locks[k]);
-        }
-        t.pitch = c.thread->pitch_m;
-        t.c1 = c.thread->pitch_m / (2.0 * std::numbers::pi);
-        t.length = c.thread->thread_length_m;
-        t.friction = c.thread->friction_torque_nm;
-        info.thread = t;
-      }
-      if (c.retention_force_n > 0.0) {
-        info.eq_retain = require_id(m, mjOBJ_EQUALITY, body + "_retain");
-        info.retain_holder_body = m->eq_obj1id[info.eq_retain];
-        info.X_HC_seated = read_relpose(m->eq_data + mjNEQDATA * info.eq_retain);
-        info.retained = m->eq_active[info.eq_retain] != 0;
-      }
-      components.push_back(info);
+      tool.eq_grasp.push_back(find_id(m, mjOBJ_EQUALITY, "grasp_" + t.name + "_" + c.name));
+      tool.eq_bit.push_back(find_id(m, mjOBJ_EQUALITY, "bit_" + t.name + "_" + c.name));
+      tool.eq_spin.push_back(find_id(m, mjOBJ_EQUALITY, "spin_" + t.name + "_" + c.name));
     }
-    for (const ToolLayout& t : layout.tools) {
-      Tool tool;
-      tool.layout = t;
-      const std::string body = "tool_" + t.name;
-      tool.body = require_id(m, mjOBJ_BODY, body);
-      tool.coupling_site = require_id(m, mjOBJ_SITE, body + "_coupling");
-      tool.eq_mount = require_id(m, mjOBJ_EQUALITY, "mount_" + t.name);
-      if (t.type == ToolType::kGripper) {
-        const char* sides[2] = {"l", "r"};
-        for (std::size_t k = 0; k < 2; ++k) {
-          const int j = require_id(m, mjOBJ_JOINT, body + "_finger_" + sides[k]);
-          tool.finger_qpos[k] = m->jnt_qposadr[j];
-          tool.finger_dof[k] = m->jnt_dofadr[j];
-          tool.finger_actuator[k] =
-              require_id(m, mjOBJ_ACTUATOR, body + "_finger_" + sides[k] + "_motor");
-          tool.pad_geom[k] = require_id(m, mjOBJ_GEOM, body + "_pad_" + sides[k]);
-        }
-      } else {
-        tool.bit_body = require_id(m, mjOBJ_BODY, body + "_bit");
-        const int spin = require_id(m, mjOBJ_JOINT, body + "_bit_spin");
-        tool.bit_spin_qpos = m->jnt_qposadr[spin];
-        tool.bit_spin_dof = m->jnt_dofadr[spin];
-        tool.bit_actuator = require_id(m, mjOBJ_ACTUATOR, body + "_bit_motor");
-        tool.tip_site = require_id(m, mjOBJ_SITE, body + "_tip");
-      }
-      for (const ComponentLayout& c : layout.components) {
-        tool.eq_grasp.push_back(find_id(m, mjOBJ_EQUALITY, "grasp_" + t.name + "_" + c.name));
-        tool.eq_bit.push_back(find_id(m, mjOBJ_EQUALITY, "bit_" + t.name + "_" + c.name));
-        tool.eq_spin.push_back(find_id(m, mjOBJ_EQUALITY, "spin_" + t.name + "_" + c.name));
-      }
-      tools.push_back(std::move(tool));
-    }
+    tools.push_back(std::move(tool));
   }
+}
 
-  void apply_faults() {
-    mjModel* m = model.get();
-    for (std::size_t i = 0; i < components.size(); ++i) {
-      if (!components[i].thread) continue;
-      Thread& t = *components[i].thread;
-      t.friction = layout.components[i].thread->friction_torque_nm;
-      for (const auto& [name, torque] : config.faults.thread_friction_nm) {
-        if (name == names[i]) t.friction = torque;
-      }
-      m->dof_frictionloss[t.rz_dof] = t.engaged ? t.friction : 0.0;
-    }
+void SimulatedRobot::Impl::read_arm() noexcept {
+  for (std::size_t i = 0; i < 6; ++i) {
+    q[static_cast<Eigen::Index>(i)] = data->qpos[arm_qpos[i]];
+    qd[static_cast<Eigen::Index>(i)] = data->qvel[arm_dof[i]];
   }
-
-  // --- per cycle ------------------------------------------------------------------------------
-  [[nodiscard]] Pose site_pose(int site) const {
-    return pose_of(data->site_xpos + 3 * site, data->site_xmat + 9 * site);
-  }
-  [[nodiscard]] Pose body_pose(int body) const {
-    return pose_of(data->xpos + 3 * body, data->xmat + 9 * body);
-  }
-
-  void read_arm() noexcept {
-    for (std::size_t i = 0; i < 6; ++i) {
-      q[static_cast<Eigen::Index>(i)] = data->qpos[arm_qpos[i]];
-      qd[static_cast<Eigen::Index>(i)] = data->qvel[arm_dof[i]];
-    }
-  }
-
-  void control_tools() noexcept {
-    for (Tool& tool : tools) {
-      if (tool.layout.type == ToolType::kGripper) {
-        const bool slipping = slipped && held < 0;
-        const double open_target = 0.5 * tool.layout.max_opening_m;
-        const bool closing =
-            gripper_closed && mounted >= 0 && &tools[static_cast<std::size_t>(mounted)] == &tool;
-        const double limit = tool.layout.grip_force_n * (slipping ? 0.1 : 1.0);
-        for (std::size_t k = 0; k < 2; ++k) {
-          const double x = data->qpos[tool.finger_qpos[k]];
-          const double v = data->qvel[tool.finger_dof[k]];
-          const double target = closing ? 0.0 : open_target;
-          data->ctrl[tool.finger_actuator[k]] =
-              std::clamp(kFingerKp * (target - x) - kFingerKd * v, -limit, limit);
-        }
-      } else {
-        const double omega = data->qvel[tool.bit_spin_dof];
-        const bool active = mounted >= 0 && &tools[static_cast<std::size_t>(mounted)] == &tool;
-        const double omega_ref = (active && turning) ? turn_sign * turn_speed : 0.0;
-        const double tau_max = active && turning ? turn_torque_limit : tool.layout.max_torque_nm;
-        const double e = omega_ref - omega;
-        const double unsat = kBitKp * e + kBitKi * (bit_integral + e * dt);
-        if (std::abs(unsat) < tau_max || unsat * e < 0.0) bit_integral += e * dt;
-        bit_torque = std::clamp(unsat, -tau_max, tau_max);
-        data->ctrl[tool.bit_actuator] = active ? bit_torque : 0.0;
-      }
-    }
-  }
-
-  // What the tool side (flange, mounted tool and all it holds) applies on the sensor, in the
-  // sensor frame, about the sensor's point. MuJoCo's own force/torque sensors read through
-  // cfrc_int, which gets weld-constraint loads wrong (google-deepmind/mujoco#2533: a 20 N push
-  // on a welded tool read 1.6 N·m for 1.0 N·m, and a tool welded to a part that is itself held by
-  // a thread read couples of 10 N·m that no contact carries). So the reading is built here from
-  // what provably acts on the flange: the mount weld's constraint force (read where it acts on the
-  // tool's free joint, and taken with the opposite sign), the contacts on the flange itself, and
-  // the flange's weight.
-  [[nodiscard]] Wrench mechanical_load() noexcept {
-    const mjModel* m = model.get();
-    Vector3 f_W = Vector3::Zero();
-    Vector3 tau_W = Vector3::Zero();
-    const Pose X_WS = site_pose(ft_site);
-    const Vector3& p_site = X_WS.translation();
-    // The flange's weight at its centre of mass.
-    const Vector3 p_com(data->xipos[3 * flange_body], data->xipos[3 * flange_body + 1],
-                        data->xipos[3 * flange_body + 2]);
-    const Vector3 weight(m->opt.gravity[0] * m->body_mass[flange_body],
-                         m->opt.gravity[1] * m->body_mass[flange_body],
-                         m->opt.gravity[2] * m->body_mass[flange_body]);
-    f_W += weight;
-    tau_W += (p_com - p_site).cross(weight);
-    // Contacts on the flange's own geometry (the contact force acts on geom2's body; mjContact
-    // frames have the normal along their first row).
-    for (int i = 0; i < data->ncon; ++i) {
-      const mjContact& c = data->contact[i];
-      const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
-      if (b1 != flange_body && b2 != flange_body) continue;
-      mjtNum local[6];
-      mj_contactForce(m, data.get(), i, local);
-      Eigen::Matrix3d R_CW;
-      for (int r = 0; r < 3; ++r) {
-        for (int k = 0; k < 3; ++k) R_CW(r, k) = c.frame[3 * r + k];
-      }
-      Vector3 f = R_CW.transpose() * Vector3(local[0], local[1], local[2]);
-      if (b1 == flange_body) f = -f;
-      f_W += f;
-      tau_W += (Vector3(c.pos[0], c.pos[1], c.pos[2]) - p_site).cross(f);
-    }
-    // The mount weld, if a tool is on: J^T f of its rows on the tool's free joint is the wrench
-    // the weld applies on the tool, about the tool body's origin (linear dofs in the world frame,
-    // angular ones in the body frame). The flange takes the opposite, on the same line of action:
-    // exact, with no inversion of the arm's Jacobian (which fails near a wrist singularity). Only
-    // the weld's rows and the tool's six columns are read.
-    if (mounted >= 0) {
-      const Tool& tool = tools[static_cast<std::size_t>(mounted)];
-      const int dof = m->jnt_dofadr[m->body_jntadr[tool.body]];
-      const bool sparse = mj_isSparse(m) != 0;
-      Vector6 g = Vector6::Zero();
-      for (int r = 0; r < data->nefc; ++r) {
-        if (data->efc_type[r] != mjCNSTR_EQUALITY || data->efc_id[r] != tool.eq_mount) continue;
-        const double f = data->efc_force[r];
-        if (sparse) {
-          const int begin = data->efc_J_rowadr[r];
-          for (int k = begin; k < begin + data->efc_J_rownnz[r]; ++k) {
-            const int col = data->efc_J_colind[k];
-            if (col >= dof && col < dof + 6) g[col - dof] += data->efc_J[k] * f;
-          }
-        } else {
-          for (int k = 0; k < 6; ++k) g[k] += data->efc_J[r * m->nv + dof + k] * f;
-        }
-      }
-      const Pose X_WB = body_pose(tool.body);
-      const Vector3 f_on_tool = g.head<3>();
-      const Vector3 tau_on_tool = X_WB.linear() * g.tail<3>();
-      f_W -= f_on_tool;
-      tau_W -= tau_on_tool + (X_WB.translation() - p_site).cross(f_on_tool);
-    }
-    // The flange's loads are what the tool side applies on the sensor.
-    Wrench F;
-    F << X_WS.linear().transpose() * f_W, X_WS.linear().transpose() * tau_W;
-    return F;
-  }
-
-  void update_force_torque() noexcept {
-    Wrench F = mechanical_load();
-    // The sensor's low-pass on the mechanical load; the first sample starts it. Noise, bias and
-    // spikes come after it, with their configured statistics.
-    if (config.force_torque_cutoff_hz > 0.0 && wrench_filtered) {
-      const double alpha =
-          1.0 - std::exp(-2.0 * std::numbers::pi * config.force_torque_cutoff_hz * dt);
-      F = filtered_wrench + alpha * (F - filtered_wrench);
-    }
-    filtered_wrench = F;
-    wrench_filtered = true;
-    const ForceTorqueFaults& f = config.faults.force_torque;
-    if (f.force_noise_n > 0.0 || f.torque_noise_nm > 0.0) {
-      for (int k = 0; k < 3; ++k) {
-        F[k] += f.force_noise_n * unit_normal(rng);
-        F[3 + k] += f.torque_noise_nm * unit_normal(rng);
-      }
-    }
-    F += f.bias;
-    if (f.spike_probability > 0.0 && unit_uniform(rng) < f.spike_probability) {
-      F[static_cast<Eigen::Index>(rng() % 3)] +=
-          (unit_uniform(rng) < 0.5 ? -1.0 : 1.0) * f.spike_force_n;
-    }
-    wrench = F;
-  }
-
-  void set_weld(int eq, bool active, const Pose* X_12) noexcept {
-    if (eq < 0) return;
-    if (active && X_12 != nullptr) write_relpose(model->eq_data + mjNEQDATA * eq, *X_12);
-    model->eq_active[eq] = active ? 1 : 0;
-  }
-
-  [[nodiscard]] Pose relative_pose(int body1, int body2) const {
-    return body_pose(body1).inverse() * body_pose(body2);
-  }
-
-  void update_gripper(Tool& tool) noexcept {
-    if (!gripper_closed) return;
-    // Settled when the opening has stayed within kFingerSettleBand for kFingerSettleTime (the
-    // pads chatter by micrometres on a part that is itself in contact elsewhere).
-    const double opening = data->qpos[tool.finger_qpos[0]] + data->qpos[tool.finger_qpos[1]];
-    if (std::abs(opening - settle_opening) > kFingerSettleBand) {
-      settle_opening = opening;
-      finger_still_time = 0.0;
-    } else {
-      finger_still_time += dt;
-    }
-    if (held < 0 && !slipped && finger_still_time >= kFingerSettleTime) {
-      // Weld on grasp: both pads must touch the same graspable component.
-      std::array<int, 2> touched{-1, -1};
-      for (int c = 0; c < data->ncon; ++c) {
-        const mjContact& con = data->contact[c];
-        for (std::size_t k = 0; k < 2; ++k) {
-          int other = -1;
-          if (con.geom1 == tool.pad_geom[k]) other = con.geom2;
-          if (con.geom2 == tool.pad_geom[k]) other = con.geom1;
-          if (other < 0) continue;
-          const int body = model->geom_bodyid[other];
-          for (std::size_t i = 0; i < components.size(); ++i) {
-            if (components[i].body == body && tool.eq_grasp[i] >= 0)
-              touched[k] = static_cast<int>(i);
-          }
-        }
-      }
-      if (touched[0] >= 0 && touched[0] == touched[1]) {
-        held = touched[0];
-        held_since = data->time;
-        const int eq = tool.eq_grasp[static_cast<std::size_t>(held)];
-        const Pose X_12 = relative_pose(tool.body, components[static_cast<std::size_t>(held)].body);
-        set_weld(eq, true, &X_12);
-      }
-      if (activity == ToolActivity::kBusy) activity = ToolActivity::kDone;
-    }
-    if (held >= 0 && config.faults.grasp_slip_after_s >= 0.0 &&
-        data->time - held_since >= config.faults.grasp_slip_after_s) {
-      set_weld(tool.eq_grasp[static_cast<std::size_t>(held)], false, nullptr);
-      held = -1;
-      slipped = true;
-    }
-  }
-
-  // The bit's hold on the screw it engaged: a joint coupling of the turn while the screw is in
-  // its thread, a weld (where the two are now) once it is free.
-  void couple_bit(Tool& tool, std::size_t i) noexcept {
-    mjModel* m = model.get();
-    const Component& c = components[i];
-    const bool threaded = c.thread && c.thread->engaged && tool.eq_spin[i] >= 0;
-    if (threaded) {
-      // Both hinges turn about their body's z (cell.cpp).
-      const Vector3 bit_axis_W = body_pose(tool.bit_body).linear().col(2);
-      const Vector3 screw_axis_W = body_pose(c.body).linear().col(2);
-      const double sign = bit_axis_W.dot(screw_axis_W) < 0.0 ? -1.0 : 1.0;
-      mjtNum* poly = m->eq_data + mjNEQDATA * tool.eq_spin[i];
-      poly[1] = sign;
-      poly[0] = data->qpos[c.thread->rz_qpos] - sign * data->qpos[tool.bit_spin_qpos];
-      set_weld(tool.eq_bit[i], false, nullptr);
-      m->eq_active[tool.eq_spin[i]] = 1;
-    } else {
-      if (tool.eq_spin[i] >= 0) m->eq_active[tool.eq_spin[i]] = 0;
-      // The bit in the head's recess centres the screw on its own axis: the weld keeps how far
-      // the screw sits along the bit and how it is turned, not how it was off the axis.
-      Pose X_12 = relative_pose(tool.bit_body, c.body);
-      const Vector3 z_screw = X_12.linear().col(2);
-      const Vector3 z_bit(0.0, 0.0, z_screw.z() < 0.0 ? -1.0 : 1.0);
-      X_12.linear() =
-          Eigen::Quaterniond::FromTwoVectors(z_screw, z_bit).toRotationMatrix() * X_12.linear();
-      X_12.translation().head<2>().setZero();
-      set_weld(tool.eq_bit[i], true, &X_12);
-    }
-  }
-
-  void uncouple_bit(Tool& tool, std::size_t i) noexcept {
-    set_weld(tool.eq_bit[i], false, nullptr);
-    if (tool.eq_spin[i] >= 0) model->eq_active[tool.eq_spin[i]] = 0;
-  }
-
-  void update_screwdriver(Tool& tool) noexcept {
-    const double angle = data->qpos[tool.bit_spin_qpos];
-    if (!turning) return;
-    if (held < 0) {
-      // Engage a screw head only when the bit is aligned with it within tolerance.
-      const Pose X_WB = site_pose(tool.tip_site);
-      const Vector3 bit_axis_W = X_WB.linear().col(2);
-      for (std::size_t i = 0; i < components.size(); ++i) {
-        if (tool.eq_bit[i] < 0 || components[i].head_site < 0) continue;
-        const Pose X_WH = site_pose(components[i].head_site);
-        const Vector3 n_W = X_WH.linear().col(2);
-        const Vector3 d = X_WB.translation() - X_WH.translation();
-        const double axial = d.dot(n_W);
-        const double lateral = (d - axial * n_W).norm();
-        const double angle_error = std::acos(std::clamp(-bit_axis_W.dot(n_W), -1.0, 1.0));
-        if (lateral < kBitLateralTolerance && std::abs(axial) < kBitAxialTolerance &&
-            angle_error < kBitAngleTolerance) {
-          held = static_cast<int>(i);
-          couple_bit(tool, i);
-          turn_start_angle = angle;
-          break;
-        }
-      }
-    }
-    const double turned = std::abs(angle - turn_start_angle);
-    const double omega = data->qvel[tool.bit_spin_dof];
-    const bool at_limit = std::abs(bit_torque) >= 0.98 * turn_torque_limit;
-    stall_time = (at_limit && std::abs(omega) < 0.2 * turn_speed) ? stall_time + dt : 0.0;
-    if (stall_time >= kStallTime) {
-      stalled = true;
-      turning = false;
-      const bool tightened = turn_direction == robot::TurnDirection::kTighten;
-      activity = tightened ? ToolActivity::kDone : ToolActivity::kFailed;
-      message = tightened ? "" : "the screw needs more torque than the clutch limit";
-    } else if (held >= 0 && turn_angle_goal > 0.0 && turned >= turn_angle_goal) {
-      turning = false;
-      activity = ToolActivity::kDone;
-    }
-  }
-
-  // `c` is the screw on the mounted screwdriver's bit.
-  [[nodiscard]] bool on_bit(const Component& c) const noexcept {
-    return mounted >= 0 && held >= 0 &&
-           tools[static_cast<std::size_t>(mounted)].layout.type == ToolType::kScrewdriver &&
-           &components[static_cast<std::size_t>(held)] == &c;
-  }
-
-  // A screw on the bit catches its thread unless the bit is loosening it or it has just run out
-  // and is still in the entry: the bit's push would press such a screw back into its first turn.
-  [[nodiscard]] bool kept_out_by_bit(const Component& c) const noexcept {
-    if (!on_bit(c)) return false;
-    const bool loosening = turning && turn_direction == robot::TurnDirection::kLoosen;
-    return loosening || c.thread->ran_out;
-  }
-
-  void update_threads() noexcept {
-    mjModel* m = model.get();
-    for (Component& c : components) {
-      if (!c.thread) continue;
-      Thread& t = *c.thread;
-      const double tz = data->qpos[t.tz_qpos];
-      const bool was_engaged = t.engaged;
-      if (!on_bit(c) || tz >= t.length + kRunOutClearance) t.ran_out = false;
-      // A screw on the bit rests on the entry, and its chamfer centres it; a free part must be
-      // put on the axis.
-      const double lateral = on_bit(c) ? kEntryLateralTolerance : kThreadLateralTolerance;
-      if (t.engaged && tz >= t.length) {
-        set_thread(t, false);  // run out of the thread: a free body from here on
-        t.ran_out = on_bit(c);
-      } else if (!t.engaged && !kept_out_by_bit(c) && tz >= 0.0 &&
-                 tz <= t.length - kThreadReengageFraction * t.pitch &&
-                 std::hypot(data->qpos[t.tx_qpos], data->qpos[t.ty_qpos]) < lateral &&
-                 std::abs(data->qpos[t.rx_qpos]) < kThreadAngleTolerance &&
-                 std::abs(data->qpos[t.ry_qpos]) < kThreadAngleTolerance) {
-        // Back on its hole axis at the thread start: the thread catches where it is, and the
-        // turn's seat stop moves to the turn at which this start reaches the seat.
-        const double start = tz - t.c1 * data->qpos[t.rz_qpos];
-        m->eq_data[mjNEQDATA * t.eq_thread] = start;
-        const double span = m->jnt_range[2 * t.rz_joint + 1] - m->jnt_range[2 * t.rz_joint];
-        m->jnt_range[2 * t.rz_joint] = -start / t.c1;
-        m->jnt_range[2 * t.rz_joint + 1] = -start / t.c1 + span;
-        t.catch_offset = {data->qpos[t.tx_qpos], data->qpos[t.ty_qpos], data->qpos[t.rx_qpos],
-                          data->qpos[t.ry_qpos]};
-        t.catch_rz = data->qpos[t.rz_qpos];
-        set_thread(t, true);
-      }
-      if (t.engaged) {
-        const double turned_in = std::abs(data->qpos[t.rz_qpos] - t.catch_rz);
-        const double left = std::max(0.0, 1.0 - turned_in / (2.0 * std::numbers::pi));
-        for (std::size_t k = 0; k < 4; ++k) {
-          m->eq_data[mjNEQDATA * t.eq_locks[k]] = left * t.catch_offset[k];
-        }
-      }
-      // A screw on the bit changes how the bit holds it when its thread lets go or catches.
-      if (t.engaged != was_engaged && on_bit(c)) {
-        couple_bit(tools[static_cast<std::size_t>(mounted)], static_cast<std::size_t>(held));
-      }
-    }
-  }
-
-  void set_thread(Thread& t, bool engaged) noexcept {
-    mjModel* m = model.get();
-    t.engaged = engaged;
-    m->eq_active[t.eq_thread] = engaged ? 1 : 0;
-    for (const int eq : t.eq_locks) m->eq_active[eq] = engaged ? 1 : 0;
-    m->jnt_limited[t.tz_joint] = engaged ? 1 : 0;
-    m->jnt_limited[t.rz_joint] = engaged ? 1 : 0;
-    m->dof_frictionloss[t.rz_dof] = engaged ? t.friction : 0.0;
-  }
-
-  void update_retention() noexcept {
-    for (Component& c : components) {
-      if (c.eq_retain < 0) continue;
-      const std::size_t index = static_cast<std::size_t>(&c - components.data());
-      const ComponentLayout& info = layout.components[index];
-      const Pose X_HC = relative_pose(c.retain_holder_body, c.body);
-      const Vector3 a_H = c.X_HC_seated.linear() * info.retention_axis_C;
-      if (c.retained) {
-        // Axial part of the weld's translational constraint force (world frame rows).
-        Vector3 f = Vector3::Zero();
-        int row = 0;
-        for (int r = 0; r < data->nefc && row < 3; ++r) {
-          if (data->efc_type[r] == mjCNSTR_EQUALITY && data->efc_id[r] == c.eq_retain) {
-            f[row++] = data->efc_force[r];
-          }
-        }
-        const Vector3 a_W = body_pose(c.retain_holder_body).linear() * a_H;
-        if (std::abs(f.dot(a_W)) > info.retention_force_n) {
-          set_weld(c.eq_retain, false, nullptr);
-          c.retained = false;
-          c.retention_armed = false;
-        }
-      } else {
-        const Vector3 d = X_HC.translation() - c.X_HC_seated.translation();
-        const double axial = d.dot(a_H);
-        if (axial > kRetentionRearm) c.retention_armed = true;
-        const double lateral = (d - axial * a_H).norm();
-        const double angle =
-            Eigen::AngleAxisd(c.X_HC_seated.linear().transpose() * X_HC.linear()).angle();
-        if (c.retention_armed && lateral < kRetentionLateralTolerance &&
-            std::abs(axial) < kRetentionAxialTolerance && angle < kRetentionAngleTolerance) {
-          set_weld(c.eq_retain, true, &c.X_HC_seated);  // clicks into its seat
-          c.retained = true;
-        }
-      }
-    }
-  }
-
-  void update_camera() {
-    if (step_count % camera_period_steps != 0) return;
-    if (config.faults.camera.drop_probability > 0.0 &&
-        unit_uniform(rng) < config.faults.camera.drop_probability) {
-      return;
-    }
-    const mjModel* m = model.get();
-    Pose X_WC = pose_of(data->cam_xpos + 3 * camera, data->cam_xmat + 9 * camera);
-    X_WC.linear() =
-        X_WC.linear() * Eigen::AngleAxisd(std::numbers::pi, Vector3::UnitX()).toRotationMatrix();
-    const Pose X_CW = X_WC.inverse();
-    const robot::CameraIntrinsics& K = layout.camera;
-    frame.points.clear();
-    for (std::size_t i = 0; i < components.size(); ++i) {
-      const Pose X_WB = body_pose(components[i].body);
-      const auto& markers = layout.components[i].markers_C;
-      for (std::size_t k = 0; k < markers.size(); ++k) {
-        const Vector3 p_WM = X_WB * markers[k];
-        const Vector3 p_CM = X_CW * p_WM;
-        if (p_CM.z() < 0.02) continue;
-        Eigen::Vector2d uv = project(K, p_CM);
-        if (!in_image(K, uv)) continue;
-        // Occlusion: the first surface on the ray from the camera must be the marker's own.
-        const Vector3 ray = p_WM - X_WC.translation();
-        const double range = ray.norm();
-        const Vector3 dir = ray / range;
-        int geom = -1;
-        const double hit = mj_ray(m, data.get(), X_WC.translation().data(), dir.data(), nullptr, 1,
-                                  link6_body, &geom);
-        const bool own = geom >= 0 && m->geom_bodyid[geom] == components[i].body;
-        if (hit >= 0.0 && hit < range - (own ? 0.003 : 0.001)) continue;
-        if (config.faults.camera.pixel_noise_px > 0.0) {
-          uv.x() += config.faults.camera.pixel_noise_px * unit_normal(rng);
-          uv.y() += config.faults.camera.pixel_noise_px * unit_normal(rng);
-        }
-        frame.points.push_back({static_cast<int>(i), static_cast<int>(k), uv, p_CM.z()});
-      }
-    }
-    frame.time_s = data->time;
-    frame.X_WC = X_WC;
-    frame.sequence = ++frames_taken;
-    have_frame = true;
-  }
-};
-
-// --- ground truth ------------------------------------------------------------------------------
-class SimulatedRobot::Truth final : public GroundTruth {
- public:
-  explicit Truth(const Impl& s) : s_(s) {}
-
-  int component_index(const std::string& name) const override {
-    const auto it = std::find(s_.names.begin(), s_.names.end(), name);
-    if (it == s_.names.end()) throw InputError({}, "no component named '" + name + "'", name);
-    return static_cast<int>(it - s_.names.begin());
-  }
-  Pose component_pose(int component) const override {
-    return s_.body_pose(s_.components.at(static_cast<std::size_t>(component)).body);
-  }
-  bool thread_engaged(int component) const override {
-    const auto& c = s_.components.at(static_cast<std::size_t>(component));
-    return c.thread && c.thread->engaged;
-  }
-  double thread_travel_m(int component) const override {
-    const auto& c = s_.components.at(static_cast<std::size_t>(component));
-    return c.thread ? s_.data->qpos[c.thread->tz_qpos] : 0.0;
-  }
-  double thread_turn_rad(int component) const override {
-    const auto& c = s_.components.at(static_cast<std::size_t>(component));
-    return c.thread ? s_.data->qpos[c.thread->rz_qpos] : 0.0;
-  }
-  bool retained(int component) const override {
-    return s_.components.at(static_cast<std::size_t>(component)).retained;
-  }
-  double contact_force_n() const noexcept override {
-    const mjModel* m = s_.model.get();
-    double mass = m->body_mass[s_.flange_body];
-    if (s_.mounted >= 0) {
-      mass += m->body_subtreemass[s_.tools[static_cast<std::size_t>(s_.mounted)].body];
-    }
-    if (s_.held >= 0) mass += m->body_mass[s_.components[static_cast<std::size_t>(s_.held)].body];
-    const Vector3 g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
-    const Vector3 f_W = s_.site_pose(s_.ft_site).linear() * s_.filtered_wrench.head<3>();
-    return (f_W - mass * g).norm();
-  }
-  Pose site_pose(const std::string& site) const override {
-    return s_.site_pose(require_id(s_.model.get(), mjOBJ_SITE, site));
-  }
-  std::vector<std::string> contacts_of(const std::string& body) const override {
-    const mjModel* m = s_.model.get();
-    const mjData* d = s_.data.get();
-    const int b = require_id(m, mjOBJ_BODY, body);
-    std::vector<std::string> out;
-    for (int k = 0; k < d->ncon; ++k) {
-      const mjContact& c = d->contact[k];
-      if (m->geom_bodyid[c.geom1] != b && m->geom_bodyid[c.geom2] != b) continue;
-      const char* a = mj_id2name(m, mjOBJ_GEOM, c.geom1);
-      const char* z = mj_id2name(m, mjOBJ_GEOM, c.geom2);
-      out.push_back(std::string(a ? a : "?") + " - " + (z ? z : "?"));
-    }
-    return out;
-  }
-
- private:
-  const Impl& s_;
-};
+}
 
 SimulatedRobot::SimulatedRobot(const CellDescription& cell, SimConfig config)
     : impl_(std::make_unique<Impl>()), truth_(std::make_unique<Truth>(*impl_)) {
@@ -926,140 +236,10 @@ bool SimulatedRobot::read_camera(robot::CameraFrame& out) const {
   return true;
 }
 
-std::optional<robot::RgbdImage> SimulatedRobot::capture_rgbd() {
-  Impl& s = *impl_;
-  if (s.renderer_failed) return std::nullopt;
-  if (!s.renderer) {
-    try {
-      s.renderer = std::make_unique<RgbdRenderer>(s.model.get(), s.layout.camera);
-    } catch (const RenderError& e) {
-      spdlog::warn("RGB-D rendering unavailable: {}", e.what());
-      s.renderer_failed = true;
-      return std::nullopt;
-    }
-  }
-  robot::RgbdImage image = s.renderer->render(s.model.get(), s.data.get(), s.camera);
-  image.time_s = s.data->time;
-  return image;
-}
-
 robot::CommandResult SimulatedRobot::command_joint_velocity(const robot::VectorX& qd) noexcept {
   if (qd.size() != 6 || !qd.allFinite()) return robot::CommandResult::kRejected;
   impl_->qd_command = qd;
   return robot::CommandResult::kAccepted;
-}
-
-robot::CommandResult SimulatedRobot::command_tool(const robot::ToolCommand& command) {
-  Impl& s = *impl_;
-  auto reject = [&](std::string why) {
-    s.message = std::move(why);
-    s.activity = ToolActivity::kFailed;
-    return robot::CommandResult::kRejected;
-  };
-  Impl::Tool* tool = s.mounted >= 0 ? &s.tools[static_cast<std::size_t>(s.mounted)] : nullptr;
-  s.message.clear();
-  switch (command.action) {
-    case robot::ToolAction::kAttach: {
-      if (tool != nullptr) return reject("a tool is already mounted");
-      auto it = std::find_if(s.tools.begin(), s.tools.end(),
-                             [&](const Impl::Tool& t) { return t.layout.name == command.tool; });
-      if (it == s.tools.end()) return reject("no tool named '" + command.tool + "'");
-      const Pose X_WF = s.site_pose(s.flange_site);
-      const Pose X_WK = s.site_pose(it->coupling_site);
-      if (translation_distance(X_WF, X_WK) > kMountPositionTolerance ||
-          rotation_angle(X_WF, X_WK) > kMountAngleTolerance) {
-        return reject("the flange is not at the tool's coupling");
-      }
-      s.model->eq_active[it->eq_mount] = 1;
-      s.mounted = static_cast<int>(it - s.tools.begin());
-      s.activity = ToolActivity::kDone;
-      return robot::CommandResult::kAccepted;
-    }
-    case robot::ToolAction::kRelease:
-      if (tool == nullptr) return reject("no tool mounted");
-      s.model->eq_active[tool->eq_mount] = 0;
-      s.mounted = -1;
-      s.turning = false;
-      s.activity = ToolActivity::kDone;
-      return robot::CommandResult::kAccepted;
-    case robot::ToolAction::kOpenGripper:
-    case robot::ToolAction::kCloseGripper: {
-      if (tool == nullptr || tool->layout.type != ToolType::kGripper) {
-        return reject("no gripper mounted");
-      }
-      const bool close = command.action == robot::ToolAction::kCloseGripper;
-      if (!close && s.held >= 0) {
-        s.set_weld(tool->eq_grasp[static_cast<std::size_t>(s.held)], false, nullptr);
-        s.held = -1;
-      }
-      s.gripper_closed = close;
-      s.slipped = false;
-      s.finger_still_time = 0.0;
-      s.activity = close ? ToolActivity::kBusy : ToolActivity::kDone;
-      return robot::CommandResult::kAccepted;
-    }
-    case robot::ToolAction::kTurn:
-      if (tool == nullptr || tool->layout.type != ToolType::kScrewdriver) {
-        return reject("no screwdriver mounted");
-      }
-      if (!(command.speed_rad_s > 0.0) || !(command.torque_limit_nm > 0.0)) {
-        return reject("turn needs a positive speed and torque limit");
-      }
-      s.turning = true;
-      s.turn_direction = command.direction;
-      // Bit z points into the screw, the thread axis out of it: loosening turns positively
-      // about the thread axis, so negatively about the bit.
-      s.turn_sign = command.direction == robot::TurnDirection::kLoosen ? -1.0 : 1.0;
-      s.turn_speed = command.speed_rad_s;
-      s.turn_torque_limit = std::min(command.torque_limit_nm, tool->layout.max_torque_nm);
-      s.turn_angle_goal = command.angle_rad;
-      s.turn_start_angle = s.data->qpos[tool->bit_spin_qpos];
-      s.stall_time = 0.0;
-      s.stalled = false;
-      s.bit_integral = 0.0;
-      s.activity = ToolActivity::kBusy;
-      return robot::CommandResult::kAccepted;
-    case robot::ToolAction::kStopTurn:
-      if (tool == nullptr || tool->layout.type != ToolType::kScrewdriver) {
-        return reject("no screwdriver mounted");
-      }
-      s.turning = false;
-      s.activity = ToolActivity::kDone;
-      return robot::CommandResult::kAccepted;
-    case robot::ToolAction::kDisengage:
-      if (tool == nullptr || tool->layout.type != ToolType::kScrewdriver) {
-        return reject("no screwdriver mounted");
-      }
-      if (s.held >= 0) s.uncouple_bit(*tool, static_cast<std::size_t>(s.held));
-      s.held = -1;
-      s.turning = false;
-      s.activity = ToolActivity::kDone;
-      return robot::CommandResult::kAccepted;
-  }
-  return reject("unknown tool action");
-}
-
-robot::ToolStatus SimulatedRobot::tool_status() const {
-  const Impl& s = *impl_;
-  robot::ToolStatus status;
-  status.activity = s.activity;
-  status.message = s.message;
-  status.held_component = s.held;
-  if (s.mounted < 0) return status;
-  const Impl::Tool& tool = s.tools[static_cast<std::size_t>(s.mounted)];
-  status.mounted_tool = tool.layout.name;
-  status.X_FT = tool.layout.X_KT;
-  if (tool.layout.type == ToolType::kGripper) {
-    status.gripper_closed = s.gripper_closed;
-    status.gripper_opening_m =
-        s.data->qpos[tool.finger_qpos[0]] + s.data->qpos[tool.finger_qpos[1]];
-  } else {
-    status.bit_engaged = s.held >= 0;
-    status.bit_angle_rad = std::abs(s.data->qpos[tool.bit_spin_qpos] - s.turn_start_angle);
-    status.bit_torque_nm = s.bit_torque;
-    status.bit_stalled = s.stalled;
-  }
-  return status;
 }
 
 void SimulatedRobot::step() {
@@ -1102,282 +282,6 @@ const GroundTruth& SimulatedRobot::truth() const noexcept { return *truth_; }
 void SimulatedRobot::set_faults(const SimFaults& faults) {
   impl_->config.faults = faults;
   impl_->apply_faults();
-}
-
-// --- snapshot and restore ----------------------------------------------------------------------
-namespace {
-
-constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 4";
-
-// Appends fields to a byte string; SnapshotReader reads them back in the same order.
-class SnapshotWriter {
- public:
-  template <class T>
-  void value(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  template <class T>
-  void array(const T* p, int n) {
-    value(n);
-    out_.append(reinterpret_cast<const char*>(p), sizeof(T) * static_cast<std::size_t>(n));
-  }
-  void text(const std::string& t) {
-    value(t.size());
-    out_.append(t);
-  }
-  // Fields that steer the reading (sizes, flags, the format tag).
-  template <class T>
-  void control(const T& v) {
-    value(v);
-  }
-  void control_text(const std::string& t) { text(t); }
-  void vector(const VectorX& v) { array(v.data(), static_cast<int>(v.size())); }
-  void pose(const Pose& X) { array(X.data(), 16); }
-  void wrench(const Wrench& F) { array(F.data(), 6); }
-  [[nodiscard]] std::string take() { return std::move(out_); }
-
- private:
-  std::string out_;
-};
-
-// Reads what SnapshotWriter wrote. With `apply` false it only checks that every field is there
-// with the sizes this robot has, and changes nothing.
-class SnapshotReader {
- public:
-  SnapshotReader(const std::string& in, bool apply) : in_(in), apply_(apply) {}
-
-  template <class T>
-  void value(T& v) {
-    const T read = raw<T>();
-    if (apply_) v = read;
-  }
-  template <class T>
-  void array(T* p, int n) {
-    if (raw<int>() != n) fail("an array of another size");
-    bytes(p, sizeof(T) * static_cast<std::size_t>(n));
-  }
-  void text(std::string& t) {
-    const auto size = raw<std::size_t>();
-    if (size > in_.size() - pos_) fail("truncated");
-    if (apply_) t.assign(in_, pos_, size);
-    pos_ += size;
-  }
-  void vector(VectorX& v) {
-    if (raw<int>() != v.size()) fail("a vector of another size");
-    bytes(v.data(), sizeof(double) * static_cast<std::size_t>(v.size()));
-  }
-  void pose(Pose& X) { array(X.data(), 16); }
-  void wrench(Wrench& F) { array(F.data(), 6); }
-  // Read whether applying or not: the reading depends on them.
-  template <class T>
-  void control(T& v) {
-    v = raw<T>();
-  }
-  void control_text(std::string& t) {
-    const bool apply = apply_;
-    apply_ = true;
-    text(t);
-    apply_ = apply;
-  }
-  void finish() const {
-    if (pos_ != in_.size()) fail("trailing bytes");
-  }
-
- private:
-  template <class T>
-  T raw() {
-    static_assert(std::is_trivially_copyable_v<T>);
-    T v;
-    if (sizeof v > in_.size() - pos_) fail("truncated");
-    std::memcpy(&v, in_.data() + pos_, sizeof v);
-    pos_ += sizeof v;
-    return v;
-  }
-  void bytes(void* p, std::size_t n) {
-    if (n > in_.size() - pos_) fail("truncated");
-    if (apply_) std::memcpy(p, in_.data() + pos_, n);
-    pos_ += n;
-  }
-  [[noreturn]] static void fail(const std::string& why) {
-    throw ScenarioError("simulator snapshot does not fit this cell: " + why);
-  }
-
-  const std::string& in_;
-  std::size_t pos_ = 0;
-  bool apply_;
-};
-
-}  // namespace
-
-// Every evolving field, once, in one order, for both directions (`S` is Impl or const Impl).
-template <class Archive, class S>
-void transfer_state(Archive& ar, S& s) {
-  const mjModel* m = s.model.get();
-  mjData* d = s.data.get();
-  std::string magic(kSnapshotMagic);
-  ar.control_text(magic);
-  if (magic != kSnapshotMagic) throw ScenarioError("not a simulator snapshot of this version");
-  // Sizes first, so a snapshot of another cell is refused before anything is read into place.
-  for (int size : {m->nq, m->nv, m->na, m->nu, m->neq, m->njnt, m->nbody, m->nmocap,
-                   static_cast<int>(s.components.size()), static_cast<int>(s.tools.size())}) {
-    int recorded = size;
-    ar.control(recorded);
-    if (recorded != size) throw ScenarioError("simulator snapshot of another cell");
-  }
-  // MuJoCo: state and inputs of the next step, and the state before the last one.
-  ar.value(d->time);
-  ar.array(d->qpos, m->nq);
-  ar.array(d->qvel, m->nv);
-  ar.array(d->act, m->na);
-  ar.array(d->ctrl, m->nu);
-  ar.array(d->qacc_warmstart, m->nv);
-  ar.array(d->qfrc_applied, m->nv);
-  ar.array(d->xfrc_applied, 6 * m->nbody);
-  ar.array(d->mocap_pos, 3 * m->nmocap);
-  ar.array(d->mocap_quat, 4 * m->nmocap);
-  ar.value(s.stepped);
-  ar.value(s.before_step.time);
-  ar.array(s.before_step.qpos.data(), m->nq);
-  ar.array(s.before_step.qvel.data(), m->nv);
-  ar.array(s.before_step.act.data(), m->na);
-  ar.array(s.before_step.qacc_warmstart.data(), m->nv);
-  // The model fields written at run time (see the header).
-  ar.array(s.model->eq_active, m->neq);
-  ar.array(s.model->eq_data, mjNEQDATA * m->neq);
-  ar.array(s.model->jnt_limited, m->njnt);
-  ar.array(s.model->jnt_range, 2 * m->njnt);
-  ar.array(s.model->dof_frictionloss, m->nv);
-  // Arm, cascade and sensors.
-  ar.vector(s.q);
-  ar.vector(s.qd);
-  ar.vector(s.tau);
-  ar.vector(s.qd_command);
-  ar.wrench(s.wrench);
-  ar.wrench(s.filtered_wrench);
-  ar.value(s.wrench_filtered);
-  ar.value(s.step_count);
-  ar.value(s.have_frame);
-  ar.value(s.frames_taken);
-  ar.value(s.frame.time_s);
-  ar.value(s.frame.sequence);
-  ar.pose(s.frame.X_WC);
-  std::size_t points = s.frame.points.size();
-  ar.control(points);
-  if (points > 4096) throw ScenarioError("simulator snapshot with an implausible camera frame");
-  std::vector<robot::ImagePoint> frame_points(s.frame.points.begin(), s.frame.points.end());
-  frame_points.resize(points);
-  for (robot::ImagePoint& p : frame_points) {
-    ar.value(p.component);
-    ar.value(p.marker);
-    ar.array(p.uv.data(), 2);
-    ar.value(p.depth_m);
-  }
-  if constexpr (!std::is_const_v<S>)
-    s.frame.points.assign(frame_points.begin(), frame_points.end());
-  // Tools, threads, welds, retention.
-  ar.value(s.mounted);
-  ar.value(s.activity);
-  ar.text(s.message);
-  ar.value(s.gripper_closed);
-  ar.value(s.finger_still_time);
-  ar.value(s.settle_opening);
-  ar.value(s.held);
-  ar.value(s.held_since);
-  ar.value(s.slipped);
-  ar.value(s.turning);
-  ar.value(s.turn_sign);
-  ar.value(s.turn_speed);
-  ar.value(s.turn_torque_limit);
-  ar.value(s.turn_angle_goal);
-  ar.value(s.turn_start_angle);
-  ar.value(s.bit_integral);
-  ar.value(s.bit_torque);
-  ar.value(s.stall_time);
-  ar.value(s.stalled);
-  ar.value(s.turn_direction);
-  for (auto& c : s.components) {
-    bool threaded = c.thread.has_value();
-    ar.control(threaded);
-    if (threaded != c.thread.has_value()) throw ScenarioError("simulator snapshot of another cell");
-    if (c.thread) {
-      ar.value(c.thread->engaged);
-      ar.value(c.thread->ran_out);
-      ar.value(c.thread->friction);
-      for (auto& offset : c.thread->catch_offset) ar.value(offset);
-      ar.value(c.thread->catch_rz);
-    }
-    ar.value(c.retained);
-    ar.value(c.retention_armed);
-  }
-}
-
-SimSnapshot SimulatedRobot::snapshot() const {
-  const Impl& s = *impl_;
-  SnapshotWriter writer;
-  transfer_state(writer, s);
-  // The cascade's memory, then the random generators in their standard text form (exact).
-  const JointCascade::State cascade = s.cascade.state();
-  for (const VectorX* v :
-       {&cascade.v_ff, &cascade.q_ref, &cascade.position_integral, &cascade.velocity_integral}) {
-    writer.vector(*v);
-  }
-  std::ostringstream random;
-  random << s.rng << ' ' << s.unit_normal << ' ' << s.unit_uniform;
-  writer.text(random.str());
-  return {writer.take()};
-}
-
-void SimulatedRobot::restore(const SimSnapshot& snapshot) {
-  Impl& s = *impl_;
-  JointCascade::State cascade = s.cascade.state();
-  std::string random;
-  const auto read = [&](bool apply) {
-    SnapshotReader reader(snapshot.bytes, apply);
-    transfer_state(reader, s);
-    for (VectorX* v :
-         {&cascade.v_ff, &cascade.q_ref, &cascade.position_integral, &cascade.velocity_integral}) {
-      reader.vector(*v);
-    }
-    reader.control_text(random);
-    reader.finish();
-  };
-  read(false);  // throws before anything changes
-  std::istringstream random_in(random);
-  std::mt19937_64 rng;
-  std::normal_distribution<double> unit_normal;
-  std::uniform_real_distribution<double> unit_uniform;
-  random_in >> rng >> unit_normal >> unit_uniform;
-  if (!random_in) throw ScenarioError("simulator snapshot with an unreadable random state");
-  read(true);
-  s.cascade.set_state(cascade);
-  s.rng = rng;
-  s.unit_normal = unit_normal;
-  s.unit_uniform = unit_uniform;
-
-  // mjData's derived quantities (poses, contacts) are those of the state before the last step,
-  // as mj_step leaves them: recompute them from it, then put the current state back.
-  const mjModel* m = s.model.get();
-  mjData* d = s.data.get();
-  if (!s.stepped) {
-    mj_forward(m, d);
-    return;
-  }
-  const double time = d->time;
-  const std::vector<double> qpos(d->qpos, d->qpos + m->nq), qvel(d->qvel, d->qvel + m->nv),
-      act(d->act, d->act + m->na), warmstart(d->qacc_warmstart, d->qacc_warmstart + m->nv);
-  d->time = s.before_step.time;
-  std::copy(s.before_step.qpos.begin(), s.before_step.qpos.end(), d->qpos);
-  std::copy(s.before_step.qvel.begin(), s.before_step.qvel.end(), d->qvel);
-  std::copy(s.before_step.act.begin(), s.before_step.act.end(), d->act);
-  std::copy(s.before_step.qacc_warmstart.begin(), s.before_step.qacc_warmstart.end(),
-            d->qacc_warmstart);
-  mj_forward(m, d);
-  d->time = time;
-  std::copy(qpos.begin(), qpos.end(), d->qpos);
-  std::copy(qvel.begin(), qvel.end(), d->qvel);
-  std::copy(act.begin(), act.end(), d->act);
-  std::copy(warmstart.begin(), warmstart.end(), d->qacc_warmstart);
 }
 
 }  // namespace maintbot::sim
