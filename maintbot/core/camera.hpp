@@ -24,6 +24,11 @@ struct CameraIntrinsics {
   return {K.fx * p_C.x() / p_C.z() + K.cx, K.fy * p_C.y() / p_C.z() + K.cy};
 }
 
+// Normalized image coordinates (x/z, y/z) of p_C (z > 0 is the caller's to ensure).
+[[nodiscard]] inline Eigen::Vector2d project_normalized(const Vector3& p_C) {
+  return {p_C.x() / p_C.z(), p_C.y() / p_C.z()};
+}
+
 // Normalized image coordinates (x/z, y/z) of the pixel (u, v).
 [[nodiscard]] inline Eigen::Vector2d normalize(const CameraIntrinsics& K,
                                                const Eigen::Vector2d& uv) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "maintbot/core/camera.hpp"
+
 namespace maintbot::execution {
 
 using skills::ControlMode;
@@ -60,7 +62,7 @@ std::vector<ServoMarker> servo_markers(const model::Assembly& assembly,
       const Vector3 p = X_CamW * world.objects[c].X_WC * markers[k];
       if (p.z() <= 0.0) continue;
       ServoMarker m{static_cast<int>(c), static_cast<int>(k), {}};
-      m.desired.s = Eigen::Vector2d(p.x() / p.z(), p.y() / p.z());
+      m.desired.s = project_normalized(p);
       m.desired.depth = p.z();
       out.push_back(m);
     }

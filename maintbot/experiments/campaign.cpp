@@ -16,6 +16,7 @@
 
 #include "maintbot/control/admittance_controller.hpp"
 #include "maintbot/control/ibvs_controller.hpp"
+#include "maintbot/core/camera.hpp"
 #include "maintbot/execution/profile.hpp"
 #include "maintbot/experiments/variant.hpp"
 
@@ -277,7 +278,7 @@ std::vector<IbvsRun> ibvs_experiment(const std::string& profile_name, std::uint6
     for (const Vector3& p : p_W) {
       const Vector3 c = X_WC.inverse() * p;
       control::PointFeature pf;
-      pf.s = Eigen::Vector2d(c.x() / c.z(), c.y() / c.z());
+      pf.s = project_normalized(c);
       if (noisy) pf.s += Eigen::Vector2d(noise(rng), noise(rng));
       pf.depth = c.z();
       f.push_back(pf);

@@ -173,15 +173,13 @@ void Assembly::validate() const {
     }
     const Vector3 na = (X_WA() * a.X_AC).linear() * fa.n_C;
     const Vector3 nb = (X_WA() * b.X_AC).linear() * fb.n_C;
-    const double cos_tol = std::cos(kModelAngleTolerance);
-    if (k.type == ContactType::kPlanar && na.dot(nb) > -cos_tol) {
-      fail(fmt::format("planes '{}.{}' and '{}.{}' are not congruent (normals must be opposite)",
-                       a.name, fa.name, b.name, fb.name));
-    }
-    if ((k.type == ContactType::kConcentric || k.type == ContactType::kScrewed) &&
-        std::abs(na.dot(nb)) < cos_tol) {
-      fail(fmt::format("axes '{}.{}' and '{}.{}' are not parallel", a.name, fa.name, b.name,
-                       fb.name));
+    if (!contact_aligned(k.type, na, nb)) {
+      fail(k.type == ContactType::kPlanar
+               ? fmt::format("planes '{}.{}' and '{}.{}' are not congruent (normals must be "
+                             "opposite)",
+                             a.name, fa.name, b.name, fb.name)
+               : fmt::format("axes '{}.{}' and '{}.{}' are not parallel", a.name, fa.name, b.name,
+                             fb.name));
     }
   }
 
@@ -239,6 +237,24 @@ Vector3 Assembly::feature_point_W(std::size_t c, std::size_t f) const {
 
 Vector3 Assembly::feature_direction_W(std::size_t c, std::size_t f) const {
   return X_WC(c).linear() * component(c).features.at(f).n_C;
+}
+
+double contact_alignment(ContactType type, const Vector3& n_a, const Vector3& n_b) noexcept {
+  switch (type) {
+    case ContactType::kPlanar:
+      return -n_a.dot(n_b);
+    case ContactType::kConcentric:
+    case ContactType::kScrewed:
+      return std::abs(n_a.dot(n_b));
+    case ContactType::kPoint:
+      break;
+  }
+  return 1.0;
+}
+
+bool contact_aligned(ContactType type, const Vector3& n_a, const Vector3& n_b,
+                     double margin) noexcept {
+  return contact_alignment(type, n_a, n_b) >= std::cos(kModelAngleTolerance) + margin;
 }
 
 }  // namespace maintbot::model

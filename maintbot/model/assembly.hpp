@@ -117,8 +117,8 @@ struct Camera {
 
 // How far the real world may deviate from the CAD prior (used to randomize trials).
 struct Uncertainty {
-  double position = 0.003;   // m, per axis (uniform ±)
-  double rotation = 0.035;   // rad, about z (uniform ±)
+  double position = 0.003;  // m, per axis (uniform ±)
+  double rotation = 0.035;  // rad, about z (uniform ±)
 };
 
 // Everything the loader reads, as plain mutable data. Programs (generators, tests) fill it and
@@ -178,5 +178,14 @@ class Assembly {
 // Angular tolerance for "congruent" (anti-parallel plane normals) and "concentric" (parallel
 // axes) contacts in the model: 1 degree.
 inline constexpr double kModelAngleTolerance = 0.0174533;
+
+// How well a contact's feature directions (world or any one frame) agree with its relation, as
+// the cosine of the angle between them: congruent planes have opposite normals (-n_a·n_b),
+// concentric and screwed axes are parallel either way (|n_a·n_b|); a point contact always agrees.
+[[nodiscard]] double contact_alignment(ContactType type, const Vector3& n_a,
+                                       const Vector3& n_b) noexcept;
+// Within kModelAngleTolerance, with `margin` added to the cosine it must reach.
+[[nodiscard]] bool contact_aligned(ContactType type, const Vector3& n_a, const Vector3& n_b,
+                                   double margin = 0.0) noexcept;
 
 }  // namespace maintbot::model

@@ -47,15 +47,10 @@ FusedAssembly fuse(const model::Assembly& prior, std::span<const Observation> ob
       const Vector3 nb = cb.X_AC.linear() * cb.features.at(contact.feature_b).n_C;
       // The tests of model::Assembly's validation, which the fused data must pass (with a
       // hair of margin against rounding in the work piece's frame).
-      const double cosine = na.dot(nb);
-      const double cos_tol = std::cos(model::kModelAngleTolerance) + 1e-9;
-      const bool planar = contact.type == model::ContactType::kPlanar;
-      const bool axial = contact.type == model::ContactType::kConcentric ||
-                         contact.type == model::ContactType::kScrewed;
-      if ((planar && cosine > -cos_tol) || (axial && std::abs(cosine) < cos_tol)) {
-        const double c = std::clamp(cosine, -1.0, 1.0);
-        fused.broken.push_back({k, contact.name, contact.component_a, contact.component_b,
-                                std::acos(planar ? -c : std::abs(c))});
+      if (!model::contact_aligned(contact.type, na, nb, 1e-9)) {
+        const double c = std::clamp(model::contact_alignment(contact.type, na, nb), -1.0, 1.0);
+        fused.broken.push_back(
+            {k, contact.name, contact.component_a, contact.component_b, std::acos(c)});
         continue;
       }
     }

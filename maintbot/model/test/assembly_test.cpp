@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 namespace maintbot::model {
 namespace {
 
@@ -87,6 +90,27 @@ TEST(Assembly, PlanarContactNeedsOppositeNormalsWithinOneDegree) {
   d.components[1].features[0].n_C = Eigen::AngleAxisd(2.0 * M_PI / 180, Vector3::UnitX()) *
                                     -Vector3::UnitZ();
   EXPECT_THROW(Assembly{d}, InputError);
+}
+
+TEST(ContactAlignment, CongruentPlanesFaceEachOtherAndAxesAreParallelEitherWay) {
+  // The one check the loader and perception's fusion share: the cosine of the angle by which
+  // the feature directions agree with the relation, against the model's 1 degree.
+  const Vector3 up = Vector3::UnitZ();
+  const auto tilted = [](double deg) {
+    const double a = deg * std::numbers::pi / 180.0;
+    return Vector3(std::sin(a), 0.0, std::cos(a));
+  };
+  EXPECT_DOUBLE_EQ(contact_alignment(ContactType::kPlanar, up, -up), 1.0);
+  EXPECT_DOUBLE_EQ(contact_alignment(ContactType::kPlanar, up, up), -1.0);  // same side: apart
+  EXPECT_NEAR(contact_alignment(ContactType::kScrewed, up, -tilted(30.0)), std::sqrt(3.0) / 2.0,
+              1e-12);
+  EXPECT_TRUE(contact_aligned(ContactType::kConcentric, up, -up));  // an axis has no sign
+  EXPECT_TRUE(contact_aligned(ContactType::kPlanar, up, -tilted(0.9)));
+  EXPECT_FALSE(contact_aligned(ContactType::kPlanar, up, -tilted(1.1)));
+  EXPECT_FALSE(contact_aligned(ContactType::kConcentric, up, tilted(1.1)));
+  EXPECT_TRUE(contact_aligned(ContactType::kPoint, up, tilted(90.0)));  // no direction to agree
+  // A margin on the cosine tightens the check: 0.9 degrees passes bare, not with 1e-4.
+  EXPECT_FALSE(contact_aligned(ContactType::kPlanar, up, -tilted(0.9), 1e-4));
 }
 
 }  // namespace
