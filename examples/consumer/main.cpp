@@ -10,6 +10,7 @@
 
 #include "maintbot/execution/profile.hpp"
 #include "maintbot/execution/robot_executor.hpp"
+#include "maintbot/execution/task.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/planning/task_planner.hpp"
 #include "maintbot/robot/robot_interface.hpp"
@@ -75,7 +76,7 @@ class KinematicArm final : public robot::RobotInterface {
 int main() {
   const std::filesystem::path data = CONSUMER_DATA_DIR;
   const model::Assembly valve = model::load_assembly(data / "scenarios/valve/assembly.yaml");
-  const planning::TaskPlan plan = planning::TaskPlanner().plan(valve);
+  const planning::TaskPlan plan = execution::plan_task(valve, {}, {});
   if (!plan.complete()) {
     std::fprintf(stderr, "the valve could not be planned\n");
     return 1;
