@@ -257,6 +257,14 @@ StageObservers stage_observers(const internal::TrialContext& t, TrialJournal* jo
   return {observer_for(TrialStage::kDisassembly), observer_for(TrialStage::kAssembly)};
 }
 
+// A simulation that went unstable (sim::SimulatedRobot's guard) ends the trial as a device failure
+// with the simulator's reason, in the stage it happened.
+void end_unstable(TrialRecord& record, const sim::SimulationError& e, std::string_view stage) {
+  record.success = false;
+  record.failure_cause = "device";
+  record.reason = fmt::format("{}: {}", stage, e.what());
+}
+
 // The stages in order: world, cell, survey, belief, plan, faults, run, score.
 TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& options,
                            TrialJournal* journal, const TrialResume* resume, TrialReplay* replay) {
@@ -275,7 +283,12 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   // Survey and belief. A resumed trial has what perception decided from the journal; it takes
   // the survey's views again (deterministic: the same motion, frames and map) but does not
   // localize.
-  if (!internal::survey_and_score(t, resume != nullptr)) return std::move(t.record);
+  try {
+    if (!internal::survey_and_score(t, resume != nullptr)) return std::move(t.record);
+  } catch (const sim::SimulationError& e) {
+    end_unstable(record, e, "survey");
+    return std::move(t.record);
+  }
   const double perception_motion_s = record.perception.motion_time_s;
   if (!internal::form_belief(t, resume != nullptr)) return std::move(t.record);
 
@@ -348,7 +361,16 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
                                                    ended, live, transfers.get(), replay);
   task.set_observers(observers.disassembly, observers.assembly,
                      [&executor](TrialStage stage) { executor.set_stage(stage); });
-  const execution::TaskResult run = task.run(&executor);
+  execution::TaskResult run;
+  try {
+    run = task.run(&executor);
+  } catch (const sim::SimulationError& e) {
+    end_unstable(record, e, "run");
+    record.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    if (journal) journal->finished(record);
+    return std::move(t.record);
+  }
   executor.hand_over(task.world());
   add_events(prior, run.disassembly, 0.0, record);
   add_events(prior, run.assembly, 0.0, record);

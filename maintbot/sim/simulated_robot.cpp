@@ -3,6 +3,8 @@
 // (detail/simulated_robot_impl.hpp lists them).
 #include "maintbot/sim/simulated_robot.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -15,6 +17,39 @@
 #include "maintbot/sim/detail/simulated_robot_impl.hpp"
 
 namespace maintbot::sim {
+namespace {
+
+// The trial guard's first line (issue 17). MuJoCo 2.2.2 answers a diverged step (a NaN or an
+// exploding acceleration) by resetting mjData with a warning, and the arm would then go on from
+// its start as if nothing had happened, for as long as the run's time-outs allow. A diverged
+// step, a state that is not finite or a body faster than any motion in the cell ends the run
+// with a SimulationError instead, decided on simulated quantities only.
+constexpr double kMaxSpeed = 200.0;  // m/s or rad/s of any joint; the bit turns at 6 rad/s
+
+int diverged_steps(const mjData* d) {
+  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number +
+         d->warning[mjWARN_BADQACC].number;
+}
+
+void check_stable(const mjModel* m, const mjData* d, int diverged_before, double t_before) {
+  if (diverged_steps(d) != diverged_before) {
+    throw SimulationError(fmt::format(
+        "the simulation went unstable at t = {:.3f} s (MuJoCo found the state or its "
+        "acceleration not finite and reset it)",
+        t_before));
+  }
+  for (int i = 0; i < m->nv; ++i) {
+    if (!std::isfinite(d->qvel[i]) || std::abs(d->qvel[i]) > kMaxSpeed) {
+      throw SimulationError(
+          fmt::format("the simulation went unstable at t = {:.3f} s: degree of freedom {} moves "
+                      "at {} (limit {} m/s or rad/s)",
+                      t_before, i, d->qvel[i], kMaxSpeed));
+    }
+  }
+}
+
+}  // namespace
+
 namespace {
 
 using robot::VectorX;
@@ -250,8 +285,11 @@ void SimulatedRobot::step() {
     s.data->ctrl[s.arm_actuator[i]] = s.tau[static_cast<Eigen::Index>(i)];
   s.control_tools();
   s.remember_step_input();
+  const double t_before = s.data->time;
+  const int diverged_before = diverged_steps(s.data.get());
   mj_step(s.model.get(), s.data.get());
   ++s.step_count;
+  check_stable(s.model.get(), s.data.get(), diverged_before, t_before);
   s.read_arm();
   s.update_force_torque();
   if (s.mounted >= 0) {
