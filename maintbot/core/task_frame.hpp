@@ -2,24 +2,18 @@
 // for the skill primitives that name it and the controller that acts in it.
 #pragma once
 
+#include <array>
 #include <string_view>
+
+#include "maintbot/core/enum_names.hpp"
 
 namespace maintbot {
 
 enum class TaskFrame { kWorld, kTcp, kTool, kRgbd };
 
 [[nodiscard]] constexpr std::string_view to_string(TaskFrame frame) {
-  switch (frame) {
-    case TaskFrame::kWorld:
-      return "world";
-    case TaskFrame::kTcp:
-      return "tcp";
-    case TaskFrame::kTool:
-      return "tool";
-    case TaskFrame::kRgbd:
-      return "rgbd";
-  }
-  return "?";
+  constexpr std::array<std::string_view, 4> kNames{"world", "tcp", "tool", "rgbd"};
+  return name_of(frame, kNames);
 }
 
 }  // namespace maintbot

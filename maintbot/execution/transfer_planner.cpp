@@ -5,20 +5,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "maintbot/core/enum_names.hpp"
 #include "maintbot/core/error.hpp"
 
 namespace maintbot::execution {
 
 std::string_view to_string(TransferMethod method) {
-  switch (method) {
-    case TransferMethod::kStraight:
-      return "straight";
-    case TransferMethod::kSampling:
-      return "rrt_connect";
-    case TransferMethod::kGlobalSearch:
-      return "global_search";
-  }
-  return "straight";
+  static constexpr std::array<std::string_view, 3> kNames{"straight", "rrt_connect",
+                                                          "global_search"};
+  return name_of(method, kNames);
 }
 
 TransferMethod parse_transfer_method(std::string_view name) {
