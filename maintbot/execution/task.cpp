@@ -72,9 +72,7 @@ TaskRun::TaskRun(const model::Assembly& assembly, const planning::TaskPlan& plan
                 with_robot(options_.profile, robot, options_.tool_coupling_offsets),
                 options_.tool_coupling_offsets),
       world_(options_.world ? *options_.world
-                            : skills::WorldState::nominal(assembly, robot.tcp_pose())) {
-  options_.profile = executor_.profile();
-}
+                            : skills::WorldState::nominal(assembly, robot.tcp_pose())) {}
 
 void TaskRun::set_observers(skills::ApObserver disassembly, skills::ApObserver assembly,
                             std::function<void(TaskStage)> stage_started) {
@@ -89,7 +87,7 @@ TaskResult TaskRun::run(skills::Executor* through) {
   TaskResult result;
   skills::Executor& executor = through != nullptr ? *through : executor_;
   const model::Assembly found = model_as_found(assembly_, options_.observed);
-  const skills::Interpreter interpreter(found, options_.profile.skills);
+  const skills::Interpreter interpreter(found, executor_.profile().skills);
   const planning::TaskPlanner planner(options_.planner);
   const skills::Replanner replanner =
       [&](const skills::WorldState& w,

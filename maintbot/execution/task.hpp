@@ -77,7 +77,8 @@ class TaskRun {
 
   [[nodiscard]] RobotExecutor& executor() { return executor_; }
   [[nodiscard]] skills::WorldState& world() { return world_; }
-  [[nodiscard]] const ExecutionProfile& profile() const { return options_.profile; }
+  // The options' profile with what the robot told: its home pose, the camera in each tool's TCP.
+  [[nodiscard]] const ExecutionProfile& profile() const { return executor_.profile(); }
   // Replaces the options' hooks (observers that need executor(), such as a journal's).
   void set_observers(skills::ApObserver disassembly, skills::ApObserver assembly,
                      std::function<void(TaskStage)> stage_started = {});
