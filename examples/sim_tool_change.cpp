@@ -110,7 +110,7 @@ int main() {
   arm.run_for(0.2);
   const Vector3 p = arm.truth().component_pose(screw).translation();
   std::printf("t=%.2f s  screw_1 on the bit at (%.3f, %.3f, %.3f) m, held=%d, F/T z %.2f N\n",
-              arm.time_s(), p.x(), p.y(), p.z(), arm.tool_status().held_component == screw,
+              arm.time_s(), p.x(), p.y(), p.z(), arm.truth().held_component() == screw,
               arm.wrist_wrench().z());
-  return arm.tool_status().held_component == screw ? 0 : 1;
+  return arm.truth().held_component() == screw ? 0 : 1;
 }

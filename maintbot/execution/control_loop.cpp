@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "maintbot/execution/grip.hpp"
 #include "maintbot/execution/mode_clock.hpp"
 #include "maintbot/execution/robot_executor.hpp"
 #include "maintbot/execution/stop_condition.hpp"
@@ -97,7 +98,12 @@ Signal RobotExecutor::run_move(const SkillPrimitive& ap, const control::Setpoint
   read_state();
   CycleReadings r;
   r.p_start = kin.forward(joints_.q, X_LT).translation();
-  const int held_at_start = robot_.tool_status().held_component;
+  // A part in the fingers at the start: watch their width for it slipping out.
+  const robot::ToolStatus tool_at_start = robot_.tool_status();
+  const bool gripping_at_start = held_ && gripper_mounted() && tool_at_start.gripper_closed;
+  const double opening_at_start = tool_at_start.gripper_opening_m;
+  const double grip_force =
+      gripping_at_start ? assembly_.tools()[*mounted_tool_index()].grip_force : 0.0;
   std::uint64_t last_sequence = 0;
   double features_missing_since = -1.0;
   control::ControllerInput in;
@@ -185,8 +191,10 @@ Signal RobotExecutor::run_move(const SkillPrimitive& ap, const control::Setpoint
         return tool.bit_stalled ? Signal::kTorqueLimit : Signal::kToolChangerFault;
       }
     }
-    if (held_at_start >= 0 && tool.held_component < 0 && ap.tau.cmd != ToolCmd::kOpen) {
-      detail = "the held component slipped out";
+    if (gripping_at_start && ap.tau.cmd != ToolCmd::kOpen &&
+        grip_lost(tool, opening_at_start, grip_force)) {
+      held_.reset();
+      detail = "the held component slipped out (the fingers closed on it)";
       return Signal::kGraspLost;
     }
     if (success_holds(success, all_of, r, hm, settle_frames)) return Signal::kNone;

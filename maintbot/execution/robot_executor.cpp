@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "maintbot/execution/grip.hpp"
 #include "maintbot/execution/setpoints.hpp"
 
 namespace maintbot::execution {
@@ -111,12 +112,38 @@ std::optional<std::size_t> RobotExecutor::mounted_tool_index() const {
   return assembly_.find_tool(name);
 }
 
-std::optional<std::size_t> RobotExecutor::held_index() const {
-  const int held = robot_.tool_status().held_component;
-  if (held < 0 || held >= static_cast<int>(component_of_robot_.size())) return std::nullopt;
-  const int c = component_of_robot_[static_cast<std::size_t>(held)];
-  if (c < 0) return std::nullopt;
-  return static_cast<std::size_t>(c);
+std::optional<std::size_t> RobotExecutor::held_index() const { return held_; }
+
+bool RobotExecutor::gripper_mounted() const {
+  const std::optional<std::size_t> tool = mounted_tool_index();
+  return tool && assembly_.tools()[*tool].kind == model::ToolKind::kGripper;
+}
+
+// What the arm holds after `ap`: the interpreter's belief before it, changed by what the tool
+// did as its sensors tell (the fingers' width and squeeze), as the nominal executor assumes it
+// (skills/dry_run.cpp) when everything goes to plan.
+void RobotExecutor::update_held(const SkillPrimitive& ap, Signal signal) {
+  switch (ap.tau.cmd) {
+    case ToolCmd::kClose:
+      if (gripper_mounted()) {
+        const double force = assembly_.tools()[*mounted_tool_index()].grip_force;
+        held_ = grips_part(robot_.tool_status(), force) ? ap.component : std::nullopt;
+      } else if (signal == Signal::kNone) {
+        held_ = ap.component;  // the bit took the screw's head
+      }
+      break;
+    case ToolCmd::kOpen:
+      held_.reset();
+      break;
+    case ToolCmd::kUnscrew:
+    case ToolCmd::kScrew:
+      // A turn that ran its angle, or stalled at the clutch, loaded the bit: it sits in the
+      // screw's head (and carries the screw once it is out of its thread) until it lets go.
+      if (signal == Signal::kNone || signal == Signal::kTorqueLimit) held_ = ap.component;
+      break;
+    default:
+      break;
+  }
 }
 
 bool RobotExecutor::issue_tool(const SkillPrimitive& ap, std::string& detail) {
@@ -132,6 +159,7 @@ bool RobotExecutor::issue_tool(const SkillPrimitive& ap, std::string& detail) {
 ApResult RobotExecutor::execute(const SkillPrimitive& ap, const skills::WorldState& world) {
   ApResult result;
   world_ = &world;
+  held_ = world.robot.held_object;
   wrench_filter_.reset();
   read_state();
   const robot::Kinematics& kin = robot_.kinematics();
@@ -151,9 +179,7 @@ ApResult RobotExecutor::execute(const SkillPrimitive& ap, const skills::WorldSta
   // near or in contact (a wrist that turned while the bit sits in a screw head or the fingers
   // hold a part would drag it along) and while the gripper holds a part (the part turns with it).
   const std::optional<std::size_t> mounted = mounted_tool_index();
-  const bool gripper_holding = mounted &&
-                               assembly_.tools()[*mounted].kind == model::ToolKind::kGripper &&
-                               robot_.tool_status().held_component >= 0;
+  const bool gripper_holding = held_ && gripper_mounted();
   if (ap.kind == ApKind::kGetTool || ap.kind == ApKind::kPutTool || !mounted) {
     phi_ = 0.0;
   } else if ((ap.kind == ApKind::kRoughPos || ap.kind == ApKind::kRelease) && !gripper_holding) {
@@ -190,6 +216,7 @@ ApResult RobotExecutor::execute(const SkillPrimitive& ap, const skills::WorldSta
   result.detail = detail;
   result.X_WT = rotated_about_own_z(robot_.tcp_pose(), -phi_);
   result.mounted_tool = mounted_tool_index();
+  if (signal != Signal::kGraspLost) update_held(ap, signal);
   result.held_object = held_index();
   if (ap.tau.cmd == ToolCmd::kClose && !result.held_object && signal == Signal::kNone) {
     result.outcome = skills::ApOutcome::kFailed;

@@ -161,6 +161,8 @@ class RobotExecutor final : public skills::Executor {
   void step_period(const Eigen::Matrix<double, 6, 1>& qd);
   [[nodiscard]] std::optional<std::size_t> mounted_tool_index() const;
   [[nodiscard]] std::optional<std::size_t> held_index() const;
+  [[nodiscard]] bool gripper_mounted() const;
+  void update_held(const skills::SkillPrimitive& ap, skills::ApResult::Signal signal);
   [[nodiscard]] bool issue_tool(const skills::SkillPrimitive& ap, std::string& detail);
   // Rotation about the TCP axis, among the mounted tool's symmetries (a parallel gripper turned
   // by π grips the same; a screwdriver bit by any angle), that puts the goal deepest inside the
@@ -216,6 +218,9 @@ class RobotExecutor final : public skills::Executor {
   robot::VectorX q_home_;  // the configuration at start-up, a second IK seed
   std::shared_ptr<TransferPlanner> transfer_planner_;
   const skills::WorldState* world_ = nullptr;  // of the AP being executed
+  // What the arm holds (gripper or bit): the interpreter's belief at the AP's start, updated
+  // from the tool's sensors (update_held, and a slip seen in the control loop).
+  std::optional<std::size_t> held_;
 
   // Fine positioning: every marker that may guide the servo, with its desired image point, and
   // which of them the controller's move holds now.

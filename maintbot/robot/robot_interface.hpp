@@ -95,10 +95,11 @@ struct ToolStatus {
   Pose X_FT = Pose::Identity();                 // TCP of the mounted tool in the flange frame F
   ToolActivity activity = ToolActivity::kIdle;  // of the last tool command
   std::string message;                          // why the last command failed, if it did
-  // Gripper.
+  // Gripper: what its drive measures (a real gripper knows how far apart its fingers are and how
+  // hard they push, not what is between them).
   bool gripper_closed = false;
   double gripper_opening_m = 0.0;
-  int held_component = -1;  // held by the gripper or on the screwdriver bit
+  double gripper_force_n = 0.0;  // squeeze per finger (the drive's effort)
   // Screwdriver.
   bool bit_engaged = false;
   double bit_angle_rad = 0.0;  // turned since the last kTurn started

@@ -70,7 +70,7 @@ void add_tool(std::string& world, std::string& equality, std::string& actuators,
       const double s = side[0] == 'l' ? 1.0 : -1.0;
       world += fmt::format(
           R"(<body name="{0}_finger_{1}_body" pos="0 0 {2:.9g}"><joint name="{0}_finger_{1}" type="slide" axis="0 {3:.1f} 0" range="0 {4:.9g}" damping="10" armature="0.05"/>)"
-          R"(<geom name="{0}_pad_{1}" type="box" size="{5:.9g} {6:.9g} {7:.9g}" pos="0 {8:.9g} {7:.9g}" mass="{9:.9g}" class="cell" friction="1.2 0.01 0.001" rgba="0.2 0.2 0.2 1"/></body>)",
+          R"(<geom name="{0}_pad_{1}" type="box" size="{5:.9g} {6:.9g} {7:.9g}" pos="0 {8:.9g} {7:.9g}" mass="{9:.9g}" class="cell" condim="4" friction="1.2 0.01 0.001" rgba="0.2 0.2 0.2 1"/></body>)",
           body, side, base_z, s, travel, kGripperFingerHalf[0], kGripperFingerHalf[1],
           kGripperFingerHalf[2], s * kGripperFingerHalf[1], kGripperFingerMass);
       actuators += fmt::format(
@@ -78,6 +78,11 @@ void add_tool(std::string& world, std::string& equality, std::string& actuators,
           body, side, -tool.grip_force, tool.grip_force);
     }
     world += fmt::format(R"(<site name="{}_tcp" pos="0 0 {:.9g}"/>)", body, kGripperTcpZ);
+    // The fingers move together (a parallel gripper's rack and pinion): without the linkage two
+    // equal squeezes hold a part anywhere along the finger travel, and it drifts off the TCP.
+    equality += fmt::format(
+        R"(<joint name="{0}_finger_link" joint1="{0}_finger_l" joint2="{0}_finger_r" polycoef="0 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.001"/>)",
+        body);
   } else {
     world += fmt::format(
         R"(<body name="{0}_bit" pos="0 0 {1:.9g}">)"
@@ -119,11 +124,6 @@ void add_tool(std::string& world, std::string& equality, std::string& actuators,
 void add_tool_welds(std::string& equality, const model::Tool& tool,
                     const std::vector<ComponentLayout>& components) {
   for (const ComponentLayout& c : components) {
-    if (tool.kind == model::ToolKind::kGripper && c.graspable) {
-      equality += fmt::format(
-          R"(<weld name="grasp_{0}_{1}" body1="tool_{0}" body2="c_{1}" active="false" solref="0.004 1" solimp="0.99 0.999 0.001"/>)",
-          tool.name, c.name);
-    }
     if (tool.kind == model::ToolKind::kScrewdriver && c.drivable) {
       // The bit holds a free screw rigidly (weld) and turns a threaded one about the screw's
       // own axis (joint coupling: the recess transmits the turn, not the bit's small tilt or

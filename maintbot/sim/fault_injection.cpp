@@ -76,7 +76,6 @@ robot::ToolStatus FaultInjectingRobot::tool_status() const {
     status.message = "the bit cammed out of the screw head";
     status.bit_engaged = false;
     status.bit_stalled = false;
-    status.held_component = -1;
   }
   return status;
 }
@@ -96,28 +95,37 @@ void FaultInjectingRobot::step() {
   }
   robot_.step();
   const robot::ToolStatus status = robot_.tool_status();
-  // Grasp slip: arm the cell's slip on the chosen grasp, disarm it once it slipped.
+  // Grasp slip: arm the cell's slip on the chosen grasp; it strikes grasp_slip_after_s after the
+  // pads took the part (the cell's own clock for it) and is disarmed then. The injector may see
+  // the truth (what the pads hold); the run never does.
   const bool gripper = status.mounted_tool.find("gripper") != std::string::npos;
-  if (gripper && held_ < 0 && status.held_component >= 0) {
-    ++grasps_;
-    if (!slip_done_ && grasps_ == faults_.grasp_slip_grasp) {
+  const int held_now = robot_.truth().held_component();
+  const double now = robot_.time_s();
+  if (gripper && held_now >= 0 && held_now != held_) {
+    grasp_time_ = now;
+    if (held_ < 0) ++grasps_;
+    if (!slip_done_ && !slip_armed_ && grasps_ == faults_.grasp_slip_grasp) {
       SimFaults f = base_faults_;
       f.grasp_slip_after_s = faults_.grasp_slip_after_s;
       robot_.set_faults(f);
       slip_armed_ = true;
     }
   }
-  if (slip_armed_ && held_ >= 0 && status.held_component < 0) {
+  if (slip_armed_ && held_now < 0) {
+    robot_.set_faults(base_faults_);  // let go before it struck: this grasp does not slip
+    slip_armed_ = false;
+  }
+  if (slip_armed_ && now - grasp_time_ >= faults_.grasp_slip_after_s) {
     robot_.set_faults(base_faults_);
     slip_armed_ = false;
     slip_done_ = true;
-    events_.push_back({"grasp_slip", robot_.time_s(),
-                       fmt::format("component {} slipped out of the gripper {:.2f} s after the "
-                                   "grasp",
-                                   robot_.component_names()[static_cast<std::size_t>(held_)],
+    events_.push_back({"grasp_slip", now,
+                       fmt::format("the gripper lost its squeeze on component {} {:.2f} s after "
+                                   "the grasp",
+                                   robot_.component_names()[static_cast<std::size_t>(held_now)],
                                    faults_.grasp_slip_after_s)});
   }
-  held_ = status.held_component;
+  held_ = held_now;
   // Cam-out: the bit slips off the head part-way through the turn.
   if (cam_out_watch_ && status.bit_engaged && status.bit_angle_rad >= faults_.cam_out_after_rad) {
     cam_out_watch_ = false;

@@ -78,6 +78,7 @@ class FaultInjectingRobot final : public robot::RobotDecorator {
   // Grasp slip.
   int grasps_ = 0;
   int held_ = -1;
+  double grasp_time_ = 0.0;  // when the pads took the part now held
   bool slip_armed_ = false;
   bool slip_done_ = false;
   // Feature loss.

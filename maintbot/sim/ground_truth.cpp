@@ -34,6 +34,8 @@ double SimulatedRobot::Truth::thread_turn_rad(int component) const {
   return c.thread ? s_.data->qpos[c.thread->rz_qpos] : 0.0;
 }
 
+int SimulatedRobot::Truth::held_component() const noexcept { return s_.held; }
+
 bool SimulatedRobot::Truth::retained(int component) const {
   return s_.components.at(static_cast<std::size_t>(component)).retained;
 }

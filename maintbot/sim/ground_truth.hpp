@@ -23,6 +23,8 @@ class GroundTruth {
   [[nodiscard]] virtual bool thread_engaged(int component) const = 0;
   [[nodiscard]] virtual double thread_travel_m(int component) const = 0;
   [[nodiscard]] virtual double thread_turn_rad(int component) const = 0;
+  // The component between the gripper's pads, or on the screwdriver's bit; -1: none.
+  [[nodiscard]] virtual int held_component() const noexcept = 0;
   // A retained component (a hose in its port) is latched.
   [[nodiscard]] virtual bool retained(int component) const = 0;
   // |f| of the contact on the tool side, for the safety monitor: the F/T's low-passed

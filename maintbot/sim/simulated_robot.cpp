@@ -140,7 +140,6 @@ void SimulatedRobot::Impl::resolve() {
       tool.tip_site = require_id(m, mjOBJ_SITE, body + "_tip");
     }
     for (const ComponentLayout& c : layout.components) {
-      tool.eq_grasp.push_back(find_id(m, mjOBJ_EQUALITY, "grasp_" + t.name + "_" + c.name));
       tool.eq_bit.push_back(find_id(m, mjOBJ_EQUALITY, "bit_" + t.name + "_" + c.name));
       tool.eq_spin.push_back(find_id(m, mjOBJ_EQUALITY, "spin_" + t.name + "_" + c.name));
     }

@@ -46,8 +46,9 @@ struct SimFaults {
   CameraFaults camera;
   // Thread friction of named components (N m); above the screwdriver's torque it cannot loosen.
   std::vector<std::pair<std::string, double>> thread_friction_nm;
-  // A grasp slips: this long after the gripper has closed on a part it loses its hold (the
-  // grasp weld releases and the squeeze drops to a tenth). Negative: never.
+  // A grasp slips: this long after the pads have taken a part the gripper's squeeze drops to
+  // nothing (a pressure drop) until its next command; the part then goes wherever its weight
+  // and its contacts take it. Negative: never.
   double grasp_slip_after_s = -1.0;
 };
 

@@ -17,7 +17,7 @@ namespace {
 
 using robot::VectorX;
 
-constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 4";
+constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 5";
 
 // Appends fields to a byte string; SnapshotReader reads them back in the same order.
 class SnapshotWriter {
@@ -195,6 +195,7 @@ void transfer_state(Archive& ar, S& s) {
   ar.value(s.held);
   ar.value(s.held_since);
   ar.value(s.slipped);
+  ar.value(s.finger_setpoint);
   ar.value(s.turning);
   ar.value(s.turn_sign);
   ar.value(s.turn_speed);

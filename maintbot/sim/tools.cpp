@@ -1,6 +1,7 @@
 // The tools on the simulated arm: the tool changer (attach and release on the flange), the
-// gripper (finger position loop, weld on grasp, slip fault) and the screwdriver (bit speed loop
-// with its clutch, engaging a screw head, coupling the bit to the screw, stall).
+// gripper (fingers closing at a set speed and squeezing with the force limit; a grasp holds by
+// friction alone; slip fault) and the screwdriver (bit speed loop with its clutch, engaging a
+// screw head, coupling the bit to the screw, stall).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -26,26 +27,42 @@ constexpr double kBitAngleTolerance = 0.0524;   // rad
 constexpr double kBitKp = 0.05;                 // N m s/rad
 constexpr double kBitKi = 2.0;                  // N m/rad
 constexpr double kStallTime = 0.15;             // s at the clutch limit without turning
-// Gripper finger position loop.
+// Gripper fingers: a position loop. Closing, its set-point runs in at the closing speed to a
+// target beyond the closed fingers, so the drive saturates at the force limit wherever they stall
+// (on a part, or on each other): the squeeze is the gripper's force limit, as on a
+// force-controlled parallel gripper, and the pads meet a part at the closing speed, not faster.
 constexpr double kFingerKp = 3000.0;          // N/m
 constexpr double kFingerKd = 30.0;            // N s/m
+constexpr double kFingerOvershoot = 0.005;    // m past the saturation point
+constexpr double kFingerCloseSpeed = 0.1;     // m/s per finger
 constexpr double kFingerSettleBand = 0.0003;  // m
 constexpr double kFingerSettleTime = 0.05;    // s
+
+// Where the closing set-point ends: past the closed fingers by what saturates the drive.
+double finger_close_target(const ToolLayout& gripper) {
+  return -(gripper.grip_force_n / kFingerKp + kFingerOvershoot);
+}
 
 }  // namespace
 
 void SimulatedRobot::Impl::control_tools() noexcept {
   for (Tool& tool : tools) {
     if (tool.layout.type == ToolType::kGripper) {
-      const bool slipping = slipped && held < 0;
       const double open_target = 0.5 * tool.layout.max_opening_m;
       const bool closing =
           gripper_closed && mounted >= 0 && &tools[static_cast<std::size_t>(mounted)] == &tool;
-      const double limit = tool.layout.grip_force_n * (slipping ? 0.1 : 1.0);
+      // The slip fault: the squeeze is gone (a pressure drop) until the next gripper command.
+      const double limit = slipped ? 0.0 : tool.layout.grip_force_n;
+      if (closing) {
+        const double close_target = finger_close_target(tool.layout);
+        finger_setpoint = std::max(close_target, finger_setpoint - kFingerCloseSpeed * dt);
+      } else {
+        finger_setpoint = open_target;
+      }
       for (std::size_t k = 0; k < 2; ++k) {
         const double x = data->qpos[tool.finger_qpos[k]];
         const double v = data->qvel[tool.finger_dof[k]];
-        const double target = closing ? 0.0 : open_target;
+        const double target = finger_setpoint;
         data->ctrl[tool.finger_actuator[k]] =
             std::clamp(kFingerKp * (target - x) - kFingerKd * v, -limit, limit);
       }
@@ -63,8 +80,43 @@ void SimulatedRobot::Impl::control_tools() noexcept {
   }
 }
 
+// The graspable component each finger pad touches (-1: none; the truth of what the fingers
+// hold, for the ground truth and the slip fault).
+std::array<int, 2> SimulatedRobot::Impl::pad_contacts(const Tool& tool) const noexcept {
+  std::array<int, 2> touched{-1, -1};
+  for (int c = 0; c < data->ncon; ++c) {
+    const mjContact& con = data->contact[c];
+    for (std::size_t k = 0; k < 2; ++k) {
+      int other = -1;
+      if (con.geom1 == tool.pad_geom[k]) other = con.geom2;
+      if (con.geom2 == tool.pad_geom[k]) other = con.geom1;
+      if (other < 0) continue;
+      const int body = model->geom_bodyid[other];
+      for (std::size_t i = 0; i < components.size(); ++i) {
+        if (components[i].body == body && layout.components[i].graspable) {
+          touched[k] = static_cast<int>(i);
+        }
+      }
+    }
+  }
+  return touched;
+}
+
+int SimulatedRobot::Impl::between_pads(const Tool& tool) const noexcept {
+  const std::array<int, 2> touched = pad_contacts(tool);
+  return touched[0] >= 0 && touched[0] == touched[1] ? touched[0] : -1;
+}
+
+bool SimulatedRobot::Impl::pad_touches(const Tool& tool, int component) const noexcept {
+  const std::array<int, 2> touched = pad_contacts(tool);
+  return touched[0] == component || touched[1] == component;
+}
+
 void SimulatedRobot::Impl::update_gripper(Tool& tool) noexcept {
-  if (!gripper_closed) return;
+  if (!gripper_closed) {
+    held = -1;
+    return;
+  }
   // Settled when the opening has stayed within kFingerSettleBand for kFingerSettleTime (the
   // pads chatter by micrometres on a part that is itself in contact elsewhere).
   const double opening = data->qpos[tool.finger_qpos[0]] + data->qpos[tool.finger_qpos[1]];
@@ -74,35 +126,26 @@ void SimulatedRobot::Impl::update_gripper(Tool& tool) noexcept {
   } else {
     finger_still_time += dt;
   }
-  if (held < 0 && !slipped && finger_still_time >= kFingerSettleTime) {
-    // Weld on grasp: both pads must touch the same graspable component.
-    std::array<int, 2> touched{-1, -1};
-    for (int c = 0; c < data->ncon; ++c) {
-      const mjContact& con = data->contact[c];
-      for (std::size_t k = 0; k < 2; ++k) {
-        int other = -1;
-        if (con.geom1 == tool.pad_geom[k]) other = con.geom2;
-        if (con.geom2 == tool.pad_geom[k]) other = con.geom1;
-        if (other < 0) continue;
-        const int body = model->geom_bodyid[other];
-        for (std::size_t i = 0; i < components.size(); ++i) {
-          if (components[i].body == body && tool.eq_grasp[i] >= 0) touched[k] = static_cast<int>(i);
-        }
-      }
-    }
-    if (touched[0] >= 0 && touched[0] == touched[1]) {
-      held = touched[0];
-      held_since = data->time;
-      const int eq = tool.eq_grasp[static_cast<std::size_t>(held)];
-      const Pose X_12 = relative_pose(tool.body, components[static_cast<std::size_t>(held)].body);
-      set_weld(eq, true, &X_12);
-    }
-    if (activity == ToolActivity::kBusy) activity = ToolActivity::kDone;
+  // Done once the fingers are still with the set-point at its end: the drive has its full
+  // squeeze on whatever stopped them.
+  const double close_target = finger_close_target(tool.layout);
+  if (activity == ToolActivity::kBusy && finger_still_time >= kFingerSettleTime &&
+      finger_setpoint <= close_target + 1e-9) {
+    activity = ToolActivity::kDone;
   }
-  if (held >= 0 && config.faults.grasp_slip_after_s >= 0.0 &&
+  // What the pads hold is whatever friction keeps between them: nothing here decides it. A part
+  // is taken when both pads touch it and counts as held until neither does (a pad may lose
+  // touch for a step while the part rocks).
+  const int between = between_pads(tool);
+  if (held < 0 && between >= 0) {
+    held = between;
+    held_since = data->time;
+  } else if (held >= 0 && !pad_touches(tool, held)) {
+    held = between;
+    held_since = data->time;
+  }
+  if (held >= 0 && !slipped && config.faults.grasp_slip_after_s >= 0.0 &&
       data->time - held_since >= config.faults.grasp_slip_after_s) {
-    set_weld(tool.eq_grasp[static_cast<std::size_t>(held)], false, nullptr);
-    held = -1;
     slipped = true;
   }
 }
@@ -221,9 +264,10 @@ robot::CommandResult SimulatedRobot::command_tool(const robot::ToolCommand& comm
         return reject("no gripper mounted");
       }
       const bool close = command.action == robot::ToolAction::kCloseGripper;
-      if (!close && s.held >= 0) {
-        s.set_weld(tool->eq_grasp[static_cast<std::size_t>(s.held)], false, nullptr);
-        s.held = -1;
+      // Closing starts from where the fingers are.
+      if (close && !s.gripper_closed) {
+        s.finger_setpoint =
+            0.5 * (s.data->qpos[tool->finger_qpos[0]] + s.data->qpos[tool->finger_qpos[1]]);
       }
       s.gripper_closed = close;
       s.slipped = false;
@@ -277,7 +321,6 @@ robot::ToolStatus SimulatedRobot::tool_status() const {
   robot::ToolStatus status;
   status.activity = s.activity;
   status.message = s.message;
-  status.held_component = s.held;
   if (s.mounted < 0) return status;
   const Impl::Tool& tool = s.tools[static_cast<std::size_t>(s.mounted)];
   status.mounted_tool = tool.layout.name;
@@ -286,6 +329,9 @@ robot::ToolStatus SimulatedRobot::tool_status() const {
     status.gripper_closed = s.gripper_closed;
     status.gripper_opening_m =
         s.data->qpos[tool.finger_qpos[0]] + s.data->qpos[tool.finger_qpos[1]];
+    // The fingers' drive effort (a real gripper's motor current): the squeeze once they stall.
+    status.gripper_force_n = 0.5 * (std::abs(s.data->actuator_force[tool.finger_actuator[0]]) +
+                                    std::abs(s.data->actuator_force[tool.finger_actuator[1]]));
   } else {
     status.bit_engaged = s.held >= 0;
     status.bit_angle_rad = std::abs(s.data->qpos[tool.bit_spin_qpos] - s.turn_start_angle);

@@ -112,26 +112,33 @@ const FaultRecord& only_fault(const TrialRecord& r) {
   return r.faults.front();
 }
 
-// The first grasp of the peg lets go while it is pulled out: the stop condition kGraspLost sees
-// it (the held part is gone), the run classifies it as a device failure, waits for the part to
-// come to rest, re-localizes it and grasps it again, and the task completes. (Seed 3: the peg
-// drops back upright. Where it lands tilted in its bore the re-grasp holds it askew and the
-// insertion jams: the campaign's grasp_slip row in the README counts those.)
+// The first grasp of the peg loses its squeeze while the peg is pulled out (a pressure drop; the
+// grasp holds by friction alone, so the peg goes where its weight and the bore take it): the
+// gripper's effort drop ends the move with kGraspLost the same control cycle, the run classifies
+// it as a device failure, waits for the part to come to rest, re-localizes it and grasps it
+// again, and the task completes. Seeds 1 and 2. (Seed 3's peg stays askew in its bore; the
+// re-grasp holds it so and the insertion finds no contact: the campaign's grasp_slip row in the
+// README counts those.)
 TEST(FaultTrial, GraspSlipIsDetectedByGraspLostAndRegrasped) {
-  const TrialRecord r = run_trial(scenario("peg_in_hole"), faulted(FaultKind::kGraspSlip, 3));
-  const FaultRecord& f = only_fault(r);
-  EXPECT_TRUE(f.detected);
-  EXPECT_EQ(f.detected_by, "grasp_lost");
-  EXPECT_EQ(f.cause, "device");
-  EXPECT_EQ(f.target, "peg");
-  EXPECT_NE(f.recovery.find("re-grasp"), std::string::npos) << f.recovery;
-  // Injected in the pull (10-14 s into the run); seen the same control cycle, reported after the
-  // 1 s wait for the dropped part to settle.
-  EXPECT_GT(f.t_injected, 9.0);
-  EXPECT_NEAR(f.t_detected - f.t_injected, 1.0, 0.05);
-  EXPECT_EQ(f.outcome, "recovered") << f.explanation;
-  EXPECT_TRUE(r.success) << r.reason;
-  EXPECT_EQ(r.safety.violations(), 0) << r.safety.first_violation;
+  for (const std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE(seed);
+    const TrialRecord r = run_trial(scenario("peg_in_hole"), faulted(FaultKind::kGraspSlip, seed));
+    const FaultRecord& f = only_fault(r);
+    EXPECT_TRUE(f.detected);
+    EXPECT_EQ(f.detected_by, "grasp_lost");
+    EXPECT_EQ(f.cause, "device");
+    EXPECT_EQ(f.target, "peg");
+    EXPECT_NE(f.recovery.find("re-grasp"), std::string::npos) << f.recovery;
+    // Injected 0.3-1.5 s after the pads took the peg: seen the same control cycle in the pull,
+    // or when the grasp ends if it struck while the fingers were still settling (seed 2: 0.13 s),
+    // and reported after the 1 s wait for the dropped part to settle.
+    EXPECT_GT(f.t_injected, 9.0);
+    EXPECT_GE(f.t_detected - f.t_injected, 1.0 - 1e-6);
+    EXPECT_LT(f.t_detected - f.t_injected, 1.2);
+    EXPECT_EQ(f.outcome, "recovered") << f.explanation;
+    EXPECT_TRUE(r.success) << r.reason;
+    EXPECT_EQ(r.safety.violations(), 0) << r.safety.first_violation;
+  }
 }
 
 // 30 % frame drops and a 2.5 s burst without markers from the first fine positioning: finePos

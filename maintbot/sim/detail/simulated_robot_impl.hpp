@@ -98,7 +98,6 @@ struct SimulatedRobot::Impl {
     std::array<int, 2> finger_dof{-1, -1};
     std::array<int, 2> finger_actuator{-1, -1};
     std::array<int, 2> pad_geom{-1, -1};
-    std::vector<int> eq_grasp;  // per component, -1 where not graspable
     // Screwdriver.
     int bit_body = -1;
     int bit_spin_qpos = -1;
@@ -136,11 +135,14 @@ struct SimulatedRobot::Impl {
   robot::ToolActivity activity = robot::ToolActivity::kIdle;
   std::string message;
   bool gripper_closed = false;
+  double finger_setpoint = 0.0;  // each finger's position set-point (they move together)
   double finger_still_time = 0.0;
   double settle_opening = 0.0;
-  int held = -1;  // component held by the gripper or on the bit
+  // Component between both finger pads (held by friction alone: truth, never a sensor) or on
+  // the bit (held by the bit's weld or thread coupling).
+  int held = -1;
   double held_since = 0.0;
-  bool slipped = false;
+  bool slipped = false;  // the slip fault has struck: no squeeze until the next gripper command
   bool turning = false;
   double turn_sign = 0.0;  // bit velocity sign about the bit z
   double turn_speed = 0.0;
@@ -201,6 +203,9 @@ struct SimulatedRobot::Impl {
   // tools.cpp
   void control_tools() noexcept;  // finger and bit drives, before the physics step
   void update_gripper(Tool& tool) noexcept;
+  [[nodiscard]] std::array<int, 2> pad_contacts(const Tool& tool) const noexcept;
+  [[nodiscard]] int between_pads(const Tool& tool) const noexcept;
+  [[nodiscard]] bool pad_touches(const Tool& tool, int component) const noexcept;
   void couple_bit(Tool& tool, std::size_t i) noexcept;
   void uncouple_bit(Tool& tool, std::size_t i) noexcept;
   void update_screwdriver(Tool& tool) noexcept;
@@ -232,6 +237,7 @@ class SimulatedRobot::Truth final : public GroundTruth {
   bool thread_engaged(int component) const override;
   double thread_travel_m(int component) const override;
   double thread_turn_rad(int component) const override;
+  int held_component() const noexcept override;
   bool retained(int component) const override;
   double contact_force_n() const noexcept override;
   Pose site_pose(const std::string& site) const override;

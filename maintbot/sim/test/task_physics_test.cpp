@@ -133,7 +133,7 @@ TEST(Screw, RunsOutOfTheThreadAndComesAwayOnTheBit) {
   }
   (void)robot.command_joint_velocity(robot::VectorX::Zero(6));
   EXPECT_GT(robot.truth().component_pose(screw).translation().z() - z0, 0.04);
-  EXPECT_EQ(robot.tool_status().held_component, screw);
+  EXPECT_EQ(robot.truth().held_component(), screw);
 }
 
 // Screwing back in: a screw that came out on the bit and is brought back 1 mm off its hole's
@@ -167,13 +167,16 @@ TEST(Screw, BroughtBackOnTheBitCatchesAtTheEntryAndStopsOnItsSeat) {
     }
   };
   move(Vector3(0, 0, 0.02), 500);
-  move(Vector3(0.002, 0, 0), 500);
+  // Across to 1 mm off the axis in x, from wherever the bit has carried the screw (the arm's
+  // follow-out leaves it a few tenths off already).
+  const Vector3 drift = robot.truth().component_pose(screw).translation() - X_seated.translation();
+  move(Vector3(0.001 - drift.x(), -drift.y(), 0) / 0.5, 500);
   ASSERT_FALSE(robot.truth().thread_engaged(screw));
   const Vector3 off = robot.truth().component_pose(screw).translation() - X_seated.translation();
   EXPECT_NEAR(off.x(), 0.001, 3e-4);
   for (int i = 0; i < 3000 && !robot.truth().thread_engaged(screw); ++i) move(Vector3(0, 0, -0.01), 1);
   ASSERT_TRUE(robot.truth().thread_engaged(screw));
-  EXPECT_EQ(robot.tool_status().held_component, screw);
+  EXPECT_EQ(robot.truth().held_component(), screw);
   // Caught at the entry, not at the seat: most of the thread is still to go.
   EXPECT_GT(robot.truth().thread_travel_m(screw), 0.006);
   robot::ToolCommand in = robot::tool_command(ToolAction::kTurn);
@@ -216,7 +219,7 @@ class PegInHole : public ::testing::Test {
     EXPECT_EQ(robot.command_tool(robot::tool_command(ToolAction::kCloseGripper)),
               robot::CommandResult::kAccepted);
     robot.run_for(0.5);
-    EXPECT_EQ(robot.tool_status().held_component, peg);
+    EXPECT_EQ(robot.truth().held_component(), peg);
     // Out of the hole, then above it tilted about the world x axis through the peg's bottom.
     const Vector3 up(0, 0, 0.06);
     EXPECT_LT(test::move_tcp(robot, Pose(Eigen::Translation3d(up)) * X_WG, 3.0), 2e-3);
@@ -287,7 +290,7 @@ TEST(Hose, NeedsAPullAboveItsRetention) {
   ASSERT_EQ(robot.command_tool(robot::tool_command(ToolAction::kCloseGripper)),
             robot::CommandResult::kAccepted);
   robot.run_for(0.5);
-  ASSERT_EQ(robot.tool_status().held_component, hose);
+  ASSERT_EQ(robot.truth().held_component(), hose);
   ASSERT_TRUE(robot.truth().retained(hose));
   const Vector3 f0 = test::force_W(robot);
   double peak_pull = 0.0;
