@@ -6,6 +6,7 @@
 
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,11 @@ class JsonReader {
     const nlohmann::json& v = at(key);
     if (!v.is_boolean()) throw error(key, "is not true or false");
     return v.get<bool>();
+  }
+  // A boolean the writer leaves out where it does not apply.
+  [[nodiscard]] std::optional<bool> optional_boolean(const char* key) const {
+    if (!j_.contains(key)) return std::nullopt;
+    return boolean(key);
   }
   [[nodiscard]] std::string string(const char* key) const {
     const nlohmann::json& v = at(key);

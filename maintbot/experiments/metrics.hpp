@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,9 @@ struct ComponentCheck {
   double position_error = 0.0;  // m, final pose vs. the assembled target
   double angle_error = 0.0;     // rad
   bool within_tolerance = false;
+  // Where it applies: a screwed component engaged in its thread down to its seat, a retained one
+  // (a hose) latched. Unset for the rest.
+  std::optional<bool> fastened;
 };
 
 // What perception made of one component, against the simulator's ground truth.
@@ -121,8 +125,8 @@ struct TrialRecord {
   int mp_count = 0;         // |MP| executed (disassembly + assembly)
   int ap_count = 0;         // skill primitives executed
   double planning_time_ms = 0.0;
-  double wall_time_s = 0.0;  // how long the trial took to simulate
-  std::string variant;       // the world's deviation from the prior, if any
+  double wall_time_s = 0.0;       // how long the trial took to simulate
+  std::string variant;            // the world's deviation from the prior, if any
   std::vector<std::string> plan;  // components in the disassembly plan's order
   PerceptionRecord perception;
   PathRecord paths;

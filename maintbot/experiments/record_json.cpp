@@ -45,10 +45,12 @@ json trial_to_json(const TrialRecord& t) {
                        {"first_violation", sr.first_violation}};
   json final_state = json::array();
   for (const auto& c : t.final_state) {
-    final_state.push_back({{"component", c.component},
-                           {"position_error", c.position_error},
-                           {"angle_error", c.angle_error},
-                           {"within_tolerance", c.within_tolerance}});
+    json check = {{"component", c.component},
+                  {"position_error", c.position_error},
+                  {"angle_error", c.angle_error},
+                  {"within_tolerance", c.within_tolerance}};
+    if (c.fastened) check["fastened"] = *c.fastened;
+    final_state.push_back(std::move(check));
   }
   json components = json::array();
   for (const auto& c : t.perception.components) {
@@ -142,7 +144,8 @@ TrialRecord trial_from_json(const JsonReader& r) {
   });
   for_each_object(r, "final_state", [&](const JsonReader& c) {
     t.final_state.push_back({c.string("component"), c.number("position_error"),
-                             c.number("angle_error"), c.boolean("within_tolerance")});
+                             c.number("angle_error"), c.boolean("within_tolerance"),
+                             c.optional_boolean("fastened")});
   });
   for_each_object(r, "faults", [&](const JsonReader& f) {
     FaultRecord fault;

@@ -8,6 +8,32 @@
 #include "maintbot/experiments/trial_stages.hpp"
 
 namespace maintbot::experiments::internal {
+namespace {
+
+// A screw counts as down on its seat when its thread has this little left to turn in.
+constexpr double kSeatTolerance = 0.0005;  // m
+
+// Whether component `c` of the assembly in the cell is fastened as the model has it: a part
+// screwed into another engaged in its thread down to its seat, a hose latched in its port;
+// nullopt for a part neither screwed nor retained.
+std::optional<bool> fastened(const model::Assembly& assembly, std::size_t c,
+                             const sim::GroundTruth& truth) {
+  const model::Component& component = assembly.component(c);
+  const int index = truth.component_index(component.name);
+  for (const std::size_t k : assembly.contacts_of(c)) {
+    const model::Contact& contact = assembly.contact(k);
+    if (contact.type == model::ContactType::kScrewed &&
+        assembly.component(contact.other(c)).is_base()) {
+      return truth.thread_engaged(index) && truth.thread_travel_m(index) <= kSeatTolerance;
+    }
+    if (contact.retention_force > 0.0 && component.kind == model::ComponentKind::kHose) {
+      return truth.retained(index);
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 void score_run(TrialContext& t, const execution::TaskResult& run,
                const execution::TransferPlanner* transfers, double perception_motion_s) {
@@ -43,7 +69,8 @@ void score_run(TrialContext& t, const execution::TaskResult& run,
         component_error(c.shape, X_true, t.truth->X_WC(*in_world));
     check.within_tolerance = check.position_error <= t.options.position_tolerance &&
                              check.angle_error <= t.options.angle_tolerance;
-    all_back = all_back && check.within_tolerance;
+    check.fastened = fastened(*t.truth, *in_world, truth);
+    all_back = all_back && check.within_tolerance && check.fastened.value_or(true);
     record.final_state.push_back(check);
   }
   record.success = run.success && all_back;
@@ -57,7 +84,15 @@ void score_run(TrialContext& t, const execution::TaskResult& run,
     record.failure_cause = first_cause(run.disassembly);
     if (record.failure_cause.empty()) record.failure_cause = first_cause(run.assembly);
     if (record.failure_cause.empty()) record.failure_cause = "sense_and_control";
-    record.reason = !run.success ? run.reason : "a component is not back within tolerance";
+    if (!run.success) {
+      record.reason = run.reason;
+    } else {
+      const bool loose = std::any_of(
+          record.final_state.begin(), record.final_state.end(),
+          [](const ComponentCheck& c) { return c.within_tolerance && !c.fastened.value_or(true); });
+      record.reason = loose ? "a component is back but not fastened (screwed down or latched)"
+                            : "a component is not back within tolerance";
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 // t_exe.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,20 +11,22 @@
 #include <sstream>
 #include <string>
 
-#include <unistd.h>
-
 #include "maintbot/cli/commands.hpp"
 #include "maintbot/report/report.hpp"
 
 namespace maintbot::cli {
 namespace {
 
-// Every component of the trial's final state is back within the trial's tolerance, and 2 mm.
-void expect_all_back(const nlohmann::json& trial) {
+// Every component of the trial's final state is back within the trial's tolerance, and 2 mm;
+// screws down on their seats and the hose latched (`fastened`, where it applies).
+void expect_all_back(const nlohmann::json& trial, bool fastened = true) {
   ASSERT_FALSE(trial["final_state"].empty());
   for (const auto& c : trial["final_state"]) {
     EXPECT_TRUE(c["within_tolerance"].get<bool>()) << c.dump();
     EXPECT_LT(c["position_error"].get<double>(), 0.002) << c.dump();
+    if (fastened && c.contains("fastened")) {
+      EXPECT_TRUE(c["fastened"].get<bool>()) << c.dump();
+    }
   }
 }
 
@@ -31,9 +34,9 @@ TEST(RunCli, OneTrialWritesAReportWhoseModeTimesAddUp) {
   const auto dir = std::filesystem::temp_directory_path() / "maintbot_run_cli_test";
   std::filesystem::remove_all(dir);
   std::ostringstream out, err;
-  const int code = run_cli({"run", "peg_in_hole", "--trials", "1", "--seed", "3", "--out",
-                            dir.string(), "--json"},
-                           out, err);
+  const int code = run_cli(
+      {"run", "peg_in_hole", "--trials", "1", "--seed", "3", "--out", dir.string(), "--json"}, out,
+      err);
   // The peg is taken out and put back in the simulated cell: the task succeeds (exit 0) and the
   // final state is right (issue 7's end-to-end test; the sim is deterministic for a seed).
   EXPECT_EQ(code, kSuccess) << err.str();
@@ -64,9 +67,9 @@ TEST(RunCli, TheCapIsUnscrewedInWristStrokesStoredAndScrewedBackOn) {
                    ("maintbot_run_cli_cap_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::ostringstream out, err;
-  const int code = run_cli({"run", "cooling_lubricant", "--trials", "1", "--seed", "1", "--out",
-                            dir.string()},
-                           out, err);
+  const int code =
+      run_cli({"run", "cooling_lubricant", "--trials", "1", "--seed", "1", "--out", dir.string()},
+              out, err);
   EXPECT_EQ(code, kSuccess) << err.str();
   std::ifstream in(dir / "report.json");
   const nlohmann::json file = nlohmann::json::parse(in);
@@ -81,7 +84,7 @@ TEST(RunCli, TheCapIsUnscrewedInWristStrokesStoredAndScrewedBackOn) {
 
 // One fast trial of a scenario (and variant) that must take everything out and put it back.
 nlohmann::json run_one_trial(const std::string& scenario, const std::string& variant,
-                             const std::string& seed) {
+                             const std::string& seed, int expected_code = kSuccess) {
   const auto dir =
       std::filesystem::temp_directory_path() /
       ("maintbot_run_cli_" + scenario + "_" + variant + "_" + std::to_string(::getpid()));
@@ -90,7 +93,7 @@ nlohmann::json run_one_trial(const std::string& scenario, const std::string& var
   const int code = run_cli({"run", scenario, "--trials", "1", "--seed", seed, "--variant", variant,
                             "--out", dir.string()},
                            out, err);
-  EXPECT_EQ(code, kSuccess) << err.str();
+  EXPECT_EQ(code, expected_code) << err.str();
   std::ifstream in(dir / "report.json");
   const nlohmann::json file = nlohmann::json::parse(in);
   std::filesystem::remove_all(dir);
@@ -115,12 +118,25 @@ TEST(RunCli, TheValveIsExchangedAndItsHosePluggedBackIn) {
 
 // Issue 8's variant: screw_1 gone and the block turned 6 degrees about screw_2. Perception finds
 // the screw absent and the block displaced; the plan leaves the screw out; the block and its hose
-// go back where they were found, not where the CAD prior has them.
-TEST(RunCli, AValveWithAScrewMissingAndTheBlockTurnedIsDoneAsFound) {
-  const nlohmann::json t = run_one_trial("valve", "missing_screw", "1");
-  EXPECT_TRUE(t["success"].get<bool>()) << t["reason"];
+// go back where they were found, not where the CAD prior has them, and the screw down on its
+// seat. The hose does not latch: the block, held by its one screw, ends 0.7-0.8 mm from where it
+// was found (the grasp is by friction now) and the plug, placed from the block's believed pose,
+// misses the latch's 0.5 mm (seeds 1-4 alike). The final-state check says so: this is the
+// honest result until a look after placing corrects the belief (issue 17).
+TEST(RunCli, AValveWithAScrewMissingAndTheBlockTurnedIsDoneAsFoundButTheHoseDoesNotLatch) {
+  const nlohmann::json t = run_one_trial("valve", "missing_screw", "1", kTaskFailed);
+  EXPECT_FALSE(t["success"].get<bool>());
+  EXPECT_EQ(t["reason"], "a component is back but not fastened (screwed down or latched)");
   EXPECT_EQ(t["plan"], nlohmann::json({"hose", "screw_2", "valve"}));
-  expect_all_back(t);
+  expect_all_back(t, false);
+  for (const auto& c : t["final_state"]) {
+    if (c["component"] == "screw_2") {
+      EXPECT_TRUE(c["fastened"].get<bool>()) << c.dump();
+    }
+    if (c["component"] == "hose") {
+      EXPECT_FALSE(c["fastened"].get<bool>()) << c.dump();
+    }
+  }
 }
 
 TEST(RunCli, UnknownProfileIsBadInput) {

@@ -42,8 +42,9 @@ experiments::TrialRecord full_trial(int index, bool success) {
   t.perception.components.push_back({"cover", "absent", false, 0.0, 0.0});
   t.paths = {"rrt_connect", 3, 1, 150.25, {16.5, 45.0, 88.75}};
   t.events.push_back({"peg", "sense_and_control", "features_lost", "no marker", "fall back", 12.5});
-  t.final_state.push_back({"peg", 3.1e-4, 2.0e-3, true});
-  t.final_state.push_back({"cover", 4.1e-3, 0.2, false});
+  t.final_state.push_back({"peg", 3.1e-4, 2.0e-3, true, std::nullopt});
+  t.final_state.push_back({"cover", 4.1e-3, 0.2, false, std::nullopt});
+  t.final_state.push_back({"screw_1", 2.0e-4, 1.0e-3, true, false});  // back, not screwed down
   experiments::FaultRecord f;
   f.fault = "frame_drops";
   f.expected_class = "sense_and_control";
