@@ -257,9 +257,22 @@ StageObservers stage_observers(const internal::TrialContext& t, TrialJournal* jo
   return {observer_for(TrialStage::kDisassembly), observer_for(TrialStage::kAssembly)};
 }
 
-// A simulation that went unstable (sim::SimulatedRobot's guard) ends the trial as a device failure
-// with the simulator's reason, in the stage it happened.
-void end_unstable(TrialRecord& record, const sim::SimulationError& e, std::string_view stage) {
+// Every primitive that starts or ends is progress for the trial guard.
+void guard_progress(skills::ApObserver& observer, TrialGuardRobot& guard) {
+  observer.started = [&guard, next = std::move(observer.started)](const skills::ApStart& s) {
+    guard.progressed();
+    if (next) next(s);
+  };
+  observer.ended = [&guard, next = std::move(observer.ended)](const skills::ApRecord& ap,
+                                                              const skills::WorldState& w) {
+    guard.progressed();
+    if (next) next(ap, w);
+  };
+}
+
+// A simulation that went unstable (sim::SimulatedRobot's guard) or a run the trial guard found
+// stuck ends the trial as a device failure with the reason, in the stage it happened.
+void end_unstable(TrialRecord& record, const std::runtime_error& e, std::string_view stage) {
   record.success = false;
   record.failure_cause = "device";
   record.reason = fmt::format("{}: {}", stage, e.what());
@@ -338,6 +351,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   monitor_limits.max_data_age = t.profile.controller.safety.max_wrench_age;
   monitor_limits.joints = t.profile.controller.joints;
   sim::FaultInjectingRobot monitored(robot, faults.sim, faults.timed, monitor_limits);
+  TrialGuardRobot guarded(monitored, options.guard);
 
   // Run: the task through the interpreter and the executor on the monitored robot.
   execution::RunOptions run_options;
@@ -346,7 +360,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   run_options.planner = t.planner;
   run_options.observed = t.seen;
   run_options.world = std::move(t.belief);
-  execution::TaskRun task(prior, plan, monitored, std::move(run_options));
+  execution::TaskRun task(prior, plan, guarded, std::move(run_options));
   execution::RobotExecutor& live = task.executor();
   live.set_relocalizer(internal::relocalizer(t));
   const std::shared_ptr<execution::TransferPlanner> transfers = internal::transfer_planner(t);
@@ -357,14 +371,21 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   }
   ResumingExecutor executor(live, robot, transfers.get(), resume, journal);
   std::size_t ended = 0;
-  const StageObservers observers = stage_observers(t, journal, resume ? resume->done.size() : 0,
-                                                   ended, live, transfers.get(), replay);
+  StageObservers observers = stage_observers(t, journal, resume ? resume->done.size() : 0, ended,
+                                             live, transfers.get(), replay);
+  guard_progress(observers.disassembly, guarded);
+  guard_progress(observers.assembly, guarded);
   task.set_observers(observers.disassembly, observers.assembly,
                      [&executor](TrialStage stage) { executor.set_stage(stage); });
   execution::TaskResult run;
   try {
     run = task.run(&executor);
-  } catch (const sim::SimulationError& e) {
+  } catch (const std::runtime_error& e) {
+    // The simulation went unstable or the trial guard found the run stuck.
+    if (dynamic_cast<const sim::SimulationError*>(&e) == nullptr &&
+        dynamic_cast<const TrialGuardError*>(&e) == nullptr) {
+      throw;
+    }
     end_unstable(record, e, "run");
     record.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

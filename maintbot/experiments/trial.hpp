@@ -15,6 +15,7 @@
 #include "maintbot/execution/task.hpp"
 #include "maintbot/execution/transfer_planner.hpp"
 #include "maintbot/experiments/faults.hpp"
+#include "maintbot/experiments/trial_guard.hpp"
 #include "maintbot/experiments/metrics.hpp"
 #include "maintbot/model/assembly.hpp"
 #include "maintbot/perception/localization.hpp"
@@ -59,6 +60,8 @@ struct TrialOptions {
   // Record the trial for its replay (issue 22): every body's pose at 30 Hz of simulated time and
   // the timeline of primitives, in TrialRecord::replay.
   bool record_replay = false;
+  // The trial guard's limits (trial_guard.hpp): a stuck run ends as a device failure.
+  TrialGuardLimits guard;
 };
 
 // The variant a trial runs in: options.variant, or missing_part when that fault is injected.
