@@ -116,7 +116,7 @@ execution::RobotExecutor::CarriedState executor_from_json(const json& j) {
 
 // Every field of TrialOptions is journaled: a resume rebuilds the trial from them. A field added
 // to the struct changes its size and stops the build here until it is added below.
-static_assert(sizeof(experiments::TrialOptions) == 256,
+static_assert(sizeof(experiments::TrialOptions) == 272,
               "TrialOptions changed: journal the new field in options_to_json/options_from_json");
 
 json options_to_json(const experiments::TrialOptions& o) {
@@ -147,7 +147,9 @@ json options_to_json(const experiments::TrialOptions& o) {
           {"angle_tolerance", o.angle_tolerance},
           {"randomize", o.randomize},
           {"faults", faults},
-          {"record_replay", o.record_replay}};
+          {"record_replay", o.record_replay},
+          {"guard_no_progress_s", o.guard.no_progress_s},
+          {"guard_wall_s", o.guard.wall_s}};
 }
 
 experiments::TrialOptions options_from_json(const json& j) {
@@ -175,6 +177,9 @@ experiments::TrialOptions options_from_json(const json& j) {
   o.execute = j.at("execute").get<bool>();
   // Journals written before replays existed did not record.
   o.record_replay = j.value("record_replay", false);
+  // Journals written before the trial guard have its defaults.
+  o.guard.no_progress_s = j.value("guard_no_progress_s", o.guard.no_progress_s);
+  o.guard.wall_s = j.value("guard_wall_s", o.guard.wall_s);
   o.position_tolerance = j.at("position_tolerance").get<double>();
   o.angle_tolerance = j.at("angle_tolerance").get<double>();
   o.randomize = j.at("randomize").get<bool>();
