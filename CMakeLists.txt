@@ -32,7 +32,7 @@ if(MAINTBOT_BUILD_TESTS)
 endif()
 
 # Modules in data-flow order (DESIGN.md); each declares its own dependencies.
-set(MAINTBOT_MODULES core model planning skills control robot sim perception motion execution experiments report journal video
+set(MAINTBOT_MODULES core model cad planning skills control robot sim perception motion execution experiments report journal video
                      cli)
 foreach(module IN LISTS MAINTBOT_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/maintbot/${module}/CMakeLists.txt)

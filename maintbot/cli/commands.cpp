@@ -1,6 +1,6 @@
 // The command line's parser and dispatcher: each subcommand runs in a file of its own
 // (validate_command.cpp, plan_command.cpp, program_command.cpp, run_command.cpp for run and
-// resume, merge_command.cpp); errors are mapped to exit codes here only.
+// resume, merge_command.cpp, import_command.cpp); errors are mapped to exit codes here only.
 #include "maintbot/cli/commands.hpp"
 
 #include <CLI/CLI.hpp>
@@ -119,6 +119,21 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   resume->add_option("journal", resume_path, "the run's journal (.sqlite)")->required();
   resume->add_option("--out", out_dir, "folder for report.json and report.html");
   resume->add_flag("--json", json, "print the report JSON on stdout");
+  CLI::App* import = app.add_subcommand(
+      "import", "a STEP or IGES assembly to a scenario folder with an import report");
+  internal::ImportRequest import_request;
+  double density = 0.0;
+  import->add_option("file", import_request.file, "the CAD file (.step, .stp, .iges, .igs)")
+      ->required();
+  import->add_option("--out", import_request.out_dir,
+                     "the scenario folder to write (default out/<file name>)");
+  import->add_option("--density", density, "kg/m³ for every solid (default: per material, "
+                                           "steel 7850 without one)")
+      ->check(CLI::PositiveNumber);
+  import->add_option("--units", import_request.units,
+                     "read the file's lengths in mm, m or in instead of its declared unit")
+      ->check(CLI::IsMember({"mm", "m", "in"}));
+  import->add_flag("--json", json, "print the import report as one JSON document on stdout");
   plan->add_option("scenario", file, "scenario name or folder, or an assembly.yaml")->required();
   plan->add_flag("--json", json, "print one JSON document on stdout");
 
@@ -150,6 +165,11 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (resume->parsed()) return internal::resume_command(resume_path, out_dir, json, out, err);
     if (merge->parsed()) return internal::merge_command(merge_dirs, out_dir, json, out, err);
     if (plan->parsed()) return internal::plan_command(file, json, out, err);
+    if (import->parsed()) {
+      import_request.json = json;
+      if (import->count("--density") > 0) import_request.density_kg_m3 = density;
+      return internal::import_command(import_request, out, err);
+    }
   } catch (const InputError& e) {
     err << e.what() << "\n";
     return kBadInput;

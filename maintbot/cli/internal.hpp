@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iosfwd>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,17 @@ struct RunRequest {
 // `maintbot resume <journal>`.
 [[nodiscard]] int resume_command(const std::string& path, const std::string& out_dir, bool json,
                                  std::ostream& out, std::ostream& err);
+
+// `maintbot import <file> [--out DIR] [--density KG_M3] [--units mm|m|in] [--json]`.
+struct ImportRequest {
+  std::string file;
+  std::string out_dir;  // "": out/<file stem>
+  std::optional<double> density_kg_m3;
+  std::string units;  // "": the file's own
+  bool json = false;
+};
+[[nodiscard]] int import_command(const ImportRequest& request, std::ostream& out,
+                                 std::ostream& err);
 
 // `maintbot merge DIR... --out DIR`.
 [[nodiscard]] int merge_command(const std::vector<std::string>& shard_dirs,

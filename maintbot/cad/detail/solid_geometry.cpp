@@ -1,0 +1,267 @@
+#include "maintbot/cad/detail/solid_geometry.hpp"
+
+#include <BRepAdaptor_Curve.hxx>
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepBndLib.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
+#include <BRepClass_FaceClassifier.hxx>
+#include <BRepGProp.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Tool.hxx>
+#include <GProp_GProps.hxx>
+#include <GeomLib_IsPlanarSurface.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Edge.hxx>
+#include <gp_Cylinder.hxx>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "maintbot/model/assembly.hpp"
+
+namespace maintbot::cad::internal {
+namespace {
+
+Vector3 vec(const gp_XYZ& p) { return {p.X(), p.Y(), p.Z()}; }
+
+struct Cylinder {
+  Vector3 point, direction;
+  double radius = 0.0;
+  double residual = 0.0;
+};
+
+// Axis from the normals (all square to it), then a circle through the points projected on the
+// plane square to it (Kåsa's algebraic fit); nullopt when the samples are no cylinder.
+std::optional<Cylinder> fit_cylinder(const std::vector<FaceSample>& samples) {
+  if (samples.size() < 6) return std::nullopt;
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  for (const FaceSample& s : samples) M += s.n * s.n.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(M / static_cast<double>(samples.size()));
+  // A cylinder's normals fill a plane: one eigenvalue zero, the next clearly not (a narrow strip
+  // of a cylinder is as good as a plane and is left unrecognised).
+  if (eig.eigenvalues()[1] < 1e-3) return std::nullopt;
+  const Vector3 a = eig.eigenvectors().col(0).normalized();
+  for (const FaceSample& s : samples) {
+    if (std::abs(s.n.dot(a)) > kAnalyticTolerance) return std::nullopt;
+  }
+  const Vector3 e1 = any_orthogonal(a).normalized();
+  const Vector3 e2 = a.cross(e1);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Vector3 b = Vector3::Zero();
+  const Vector3 origin = samples.front().p;
+  for (const FaceSample& s : samples) {
+    const Vector3 d = s.p - origin;
+    const double x = d.dot(e1), y = d.dot(e2);
+    const Vector3 row(x, y, 1.0);
+    A += row * row.transpose();
+    b -= row * (x * x + y * y);
+  }
+  const Vector3 sol = A.fullPivLu().solve(b);
+  const double cx = -0.5 * sol[0], cy = -0.5 * sol[1];
+  const double r2 = cx * cx + cy * cy - sol[2];
+  if (!(r2 > 0.0) || !sol.allFinite()) return std::nullopt;
+  Cylinder c{origin + cx * e1 + cy * e2, a, std::sqrt(r2), 0.0};
+  for (const FaceSample& s : samples) {
+    const Vector3 d = s.p - c.point;
+    c.residual = std::max(c.residual, std::abs((d - d.dot(a) * a).norm() - c.radius));
+  }
+  if (c.residual > std::max(kAnalyticTolerance, kRelativeFitTolerance * c.radius)) {
+    return std::nullopt;
+  }
+  return c;
+}
+
+// Axial extent of a face on an axis: from its edges (a linear function has its extremes on the
+// boundary of a face that wraps the axis).
+std::pair<double, double> axial_extent(const TopoDS_Face& face, const Vector3& p, const Vector3& d) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
+    const TopoDS_Edge edge = TopoDS::Edge(e.Current());
+    if (BRep_Tool::Degenerated(edge)) continue;
+    const BRepAdaptor_Curve curve(edge);
+    for (int k = 0; k <= 8; ++k) {
+      const double u = curve.FirstParameter() + (curve.LastParameter() - curve.FirstParameter()) * k / 8.0;
+      const double t = (vec(curve.Value(u).XYZ()) - p).dot(d);
+      lo = std::min(lo, t), hi = std::max(hi, t);
+    }
+  }
+  return {lo, hi};
+}
+
+bool coaxial(const CylinderFeature& a, const Vector3& p, const Vector3& d, double tolerance) {
+  if (std::abs(a.direction.dot(d)) < std::cos(model::kModelAngleTolerance)) return false;
+  for (const Vector3& q : {a.at(a.t_min), a.at(a.t_max)}) {
+    const Vector3 r = q - p;
+    if ((r - r.dot(d) * d).norm() > tolerance) return false;
+  }
+  return true;
+}
+
+// Faces of one cylinder (split at seams or by a converter) become one feature.
+void add_cylinder_face(std::vector<CylinderFeature>& features, CylinderFeature face, double area) {
+  for (CylinderFeature& f : features) {
+    if (f.convex != face.convex || std::abs(f.radius - face.radius) > 10 * kAnalyticTolerance ||
+        !coaxial(face, f.point, f.direction, 10 * kAnalyticTolerance)) {
+      continue;
+    }
+    const double s = face.direction.dot(f.direction) > 0 ? 1.0 : -1.0;
+    const double offset = (face.point - f.point).dot(f.direction);
+    double lo = offset + s * face.t_min, hi = offset + s * face.t_max;
+    if (lo > hi) std::swap(lo, hi);
+    if (lo > f.t_max + 10 * kAnalyticTolerance || hi < f.t_min - 10 * kAnalyticTolerance) continue;
+    const double old_area = f.coverage * 2 * std::numbers::pi * f.radius * (f.t_max - f.t_min);
+    f.t_min = std::min(f.t_min, lo), f.t_max = std::max(f.t_max, hi);
+    f.coverage = (old_area + area) / (2 * std::numbers::pi * f.radius * (f.t_max - f.t_min));
+    f.faces.insert(f.faces.end(), face.faces.begin(), face.faces.end());
+    f.from_bspline |= face.from_bspline;
+    f.fit_residual = std::max(f.fit_residual, face.fit_residual);
+    return;
+  }
+  face.coverage = area / (2 * std::numbers::pi * face.radius * (face.t_max - face.t_min));
+  features.push_back(std::move(face));
+}
+
+bool is_free_form(GeomAbs_SurfaceType type) {
+  return type == GeomAbs_BSplineSurface || type == GeomAbs_BezierSurface ||
+         type == GeomAbs_SurfaceOfRevolution || type == GeomAbs_SurfaceOfExtrusion ||
+         type == GeomAbs_OffsetSurface || type == GeomAbs_OtherSurface;
+}
+
+}  // namespace
+
+std::vector<FaceSample> sample_face(const TopoDS_Face& face, int n) {
+  const BRepAdaptor_Surface surface(face);
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  const double du = (u1 - u0) / n, dv = (v1 - v0) / n;
+  const bool reversed = face.Orientation() == TopAbs_REVERSED;
+  const double tol = BRep_Tool::Tolerance(face);
+  BRepClass_FaceClassifier classifier;
+  std::vector<FaceSample> out;
+  out.reserve(static_cast<std::size_t>(n * n));
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double u = u0 + (i + 0.5) * du, v = v0 + (j + 0.5) * dv;
+      classifier.Perform(face, gp_Pnt2d(u, v), tol);
+      if (classifier.State() != TopAbs_IN) continue;
+      gp_Pnt p;
+      gp_Vec su, sv;
+      surface.D1(u, v, p, su, sv);
+      const gp_Vec n_raw = su.Crossed(sv);
+      const double jacobian = n_raw.Magnitude();
+      if (jacobian < 1e-12) continue;
+      Vector3 normal = vec(n_raw.XYZ()) / jacobian;
+      if (reversed) normal = -normal;
+      out.push_back({vec(p.XYZ()), normal, jacobian * du * dv});
+    }
+  }
+  return out;
+}
+
+SolidGeometry analyse_solid(const TopoDS_Shape& solid, SolidFaces& faces) {
+  SolidGeometry g;
+  GProp_GProps volume;
+  BRepGProp::VolumeProperties(solid, volume);
+  g.volume = volume.Mass();
+  g.inverted = g.volume < 0.0;
+  g.volume = std::abs(g.volume);
+  g.centre_of_mass = vec(volume.CentreOfMass().XYZ());
+  const gp_Mat I = volume.MatrixOfInertia();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) g.inertia(r, c) = std::abs(volume.Mass()) > 0 ? I.Value(r + 1, c + 1) : 0.0;
+  }
+  if (g.inverted) g.inertia = -g.inertia;
+
+  Bnd_Box box;
+  BRepBndLib::AddOptimal(solid, box, false, false);
+  double x0, y0, z0, x1, y1, z1;
+  box.Get(x0, y0, z0, x1, y1, z1);
+  g.box_min = {x0, y0, z0}, g.box_max = {x1, y1, z1};
+
+  for (TopExp_Explorer e(solid, TopAbs_FACE); e.More(); e.Next()) {
+    const TopoDS_Face face = TopoDS::Face(e.Current());
+    const int index = static_cast<int>(faces.faces.size());
+    faces.faces.push_back(face);
+    Bnd_Box face_box;
+    BRepBndLib::Add(face, face_box);
+    faces.boxes.push_back(face_box);
+    faces.samples.emplace_back();
+
+    GProp_GProps surface;
+    BRepGProp::SurfaceProperties(face, surface);
+    const double area = surface.Mass();
+    if (!(area > 1e-9)) continue;
+    const BRepAdaptor_Surface adaptor(face);
+    const GeomAbs_SurfaceType type = adaptor.GetType();
+    const bool free_form = is_free_form(type);
+    bool planar = type == GeomAbs_Plane;
+    if (free_form) planar = GeomLib_IsPlanarSurface(BRep_Tool::Surface(face), kAnalyticTolerance).IsPlanar();
+    if (planar) {
+      std::vector<FaceSample> samples = sample_face(face, kFaceSamples);
+      if (samples.empty()) continue;
+      Vector3 n = Vector3::Zero();
+      for (const FaceSample& s : samples) n += s.weight * s.n;
+      g.planes.push_back({index, vec(surface.CentreOfMass().XYZ()), n.normalized(), area,
+                          BRep_Tool::Tolerance(face), free_form});
+      g.bspline_planes += free_form ? 1 : 0;
+      faces.samples.back() = std::move(samples);
+      continue;
+    }
+    if (type != GeomAbs_Cylinder && !free_form) continue;
+    const std::vector<FaceSample> samples = sample_face(face, 12);
+    if (samples.empty()) continue;
+    CylinderFeature f;
+    f.faces = {index};
+    if (type == GeomAbs_Cylinder) {
+      const gp_Cylinder c = adaptor.Cylinder();
+      f.point = vec(c.Location().XYZ());
+      f.direction = vec(c.Axis().Direction().XYZ());
+      f.radius = c.Radius();
+    } else {
+      const std::optional<Cylinder> c = fit_cylinder(samples);
+      if (!c) continue;
+      f.point = c->point, f.direction = c->direction, f.radius = c->radius;
+      f.from_bspline = true;
+      f.fit_residual = c->residual;
+      ++g.bspline_cylinders;
+      g.worst_fit = std::max(g.worst_fit, c->residual);
+    }
+    double outward = 0.0;
+    for (const FaceSample& s : samples) {
+      const Vector3 r = s.p - f.point;
+      outward += s.weight * s.n.dot((r - r.dot(f.direction) * f.direction).normalized());
+    }
+    f.convex = outward > 0.0;
+    std::tie(f.t_min, f.t_max) = axial_extent(face, f.point, f.direction);
+    if (!(f.t_max - f.t_min > kAnalyticTolerance)) continue;
+    add_cylinder_face(g.cylinders, std::move(f), area);
+  }
+  std::erase_if(g.cylinders, [](const CylinderFeature& f) { return f.coverage < kMinCylinderCoverage; });
+  if (!g.cylinders.empty()) {
+    const CylinderFeature& first = g.cylinders.front();
+    const bool one_axis = std::all_of(g.cylinders.begin(), g.cylinders.end(), [&](const auto& c) {
+      return coaxial(c, first.point, first.direction, 10 * kAnalyticTolerance);
+    });
+    if (one_axis) g.axis = std::pair{first.point, first.direction};
+  }
+  return g;
+}
+
+std::pair<Vector3, Vector3> extent_in_frame(const TopoDS_Shape& solid, const Eigen::Matrix3d& R_FS) {
+  gp_Trsf to_S;  // F coordinates to S coordinates: R_FSᵀ
+  const Eigen::Matrix3d R = R_FS.transpose();
+  to_S.SetValues(R(0, 0), R(0, 1), R(0, 2), 0, R(1, 0), R(1, 1), R(1, 2), 0, R(2, 0), R(2, 1),
+                 R(2, 2), 0);
+  const TopoDS_Shape moved = BRepBuilderAPI_Transform(solid, to_S, false).Shape();
+  Bnd_Box box;
+  BRepBndLib::AddOptimal(moved, box, false, false);
+  double x0, y0, z0, x1, y1, z1;
+  box.Get(x0, y0, z0, x1, y1, z1);
+  return {{x0, y0, z0}, {x1, y1, z1}};
+}
+
+}  // namespace maintbot::cad::internal

@@ -1,0 +1,77 @@
+// CAD in (issue 19): a STEP or IGES assembly read through Open CASCADE becomes the relational
+// model of model/assembly.hpp. Every solid instance is a component with its exact volume, centre
+// of mass and inertia; contacts are extracted from the B-rep (coplanar opposite faces, coaxial
+// cylinders, threads, touching edges); fasteners are recognised by shape, name and ISO 261.
+// The report says what was found, what was guessed and what is left to the user.
+// Tolerances and rules: docs/cad-import.md. Open CASCADE stays behind this header.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "maintbot/cad/overrides.hpp"
+#include "maintbot/model/assembly.hpp"
+
+namespace maintbot::cad {
+
+enum class LengthUnit { kMillimetre, kMetre, kInch };
+
+// "mm", "m", "in"; nullopt for anything else.
+[[nodiscard]] std::optional<LengthUnit> parse_length_unit(std::string_view text);
+[[nodiscard]] double metres_per(LengthUnit unit);
+
+struct ImportOptions {
+  // kg/m³ for every solid, instead of the per-material default (steel, 7850, without one).
+  std::optional<double> density_kg_m3;
+  // Reinterprets the file's lengths in this unit instead of the one the file declares.
+  std::optional<LengthUnit> units;
+  Overrides overrides;
+};
+
+// What the import measured for one solid, in SI units and the assembly frame of the model.
+struct SolidReport {
+  std::string component;   // the unique name it got in the model
+  std::string source;      // its path in the file's assembly tree ("root/left/1001")
+  std::string material;    // the file's material name, "" if none
+  double volume_m3 = 0.0;
+  double density_kg_m3 = 0.0;
+  double mass_kg = 0.0;
+  Vector3 centre_of_mass_A = Vector3::Zero();
+  Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();  // about the centre of mass, A axes
+  std::string shape_note;  // how the model's shape approximates the B-rep
+  int bspline_planes = 0;     // B-spline faces recognised as planes
+  int bspline_cylinders = 0;  // B-spline faces recognised as cylinders (fit)
+  double worst_cylinder_fit_m = 0.0;  // largest residual of those fits
+};
+
+// One line of the report: a finding, a guess or a question for the user, with its subject.
+struct ReportItem {
+  std::string subject;  // component or contact name, or "" for the whole file
+  std::string text;
+};
+
+struct ImportReport {
+  std::string file;
+  std::string format;      // "STEP" or "IGES"
+  std::string file_units;  // as the file declares them ("MILLIMETRE", "INCH", ...)
+  double metres_per_file_unit = 0.001;
+  std::vector<SolidReport> solids;
+  std::vector<ReportItem> found;    // contacts and fasteners extracted from the geometry
+  std::vector<ReportItem> guessed;  // values the import chose (pitch, density, tool, storage ...)
+  std::vector<ReportItem> to_decide;  // what the user must still check or give
+  std::vector<std::string> overrides_applied;
+};
+
+struct ImportResult {
+  model::AssemblyData data;  // valid: model::Assembly accepts it
+  ImportReport report;
+};
+
+// Throws InputError naming the file for anything that is not a readable CAD assembly of closed
+// solids (an unknown extension, a file the reader rejects, no solid, an open shell).
+[[nodiscard]] ImportResult import_cad(const std::filesystem::path& file,
+                                      const ImportOptions& options = {});
+
+}  // namespace maintbot::cad
