@@ -44,13 +44,16 @@ std::size_t ModelBuilder::feature(std::size_t i, const std::string& key,
   return part.features[key] = c.features.size() - 1;
 }
 
-void ModelBuilder::add_contact(model::Contact k, const std::string& stem) {
+void ModelBuilder::add_contact(model::Contact k, const std::string& stem, ContactReport measured) {
   k.name = stem;
   const auto taken = [&](const std::string& n) {
     return std::any_of(result_.data.contacts.begin(), result_.data.contacts.end(),
                        [&](const model::Contact& c) { return c.name == n; });
   };
   for (int n = 2; taken(k.name); ++n) k.name = fmt::format("{}_{}", stem, n);
+  measured.contact = k.name;
+  measured.type = k.type;
+  result_.report.contacts.push_back(measured);
   result_.data.contacts.push_back(std::move(k));
 }
 
@@ -94,7 +97,11 @@ void ModelBuilder::add_planar_contacts() {
     k.feature_b = feature(g.b, fmt::format("plane:{}", g.plane_b), "plane",
                           model::FeatureType::kPlane, centroid, pb.normal);
     const std::string stem = fmt::format("{}_{}_plane", solids_[g.a].name, solids_[g.b].name);
-    add_contact(k, stem);
+    ContactReport m;
+    m.overlap_area_m2 = g.area * 1e-6;
+    m.direction_A = pa.normal;
+    m.from_bspline = pa.from_bspline || pb.from_bspline;
+    add_contact(k, stem, m);
     found(result_.data.contacts.back().name,
           fmt::format("planar: opposite coplanar faces, {:.1f} mm² of overlap{}", g.area,
                       pa.from_bspline || pb.from_bspline ? " (a B-spline face taken as a plane)"
@@ -122,11 +129,16 @@ void ModelBuilder::add_coaxial_contacts() {
                                    model::FeatureType::kAxis, cb.at(0.5 * (cb.t_min + cb.t_max)),
                                    d, cb.radius);
     model::Contact k;
+    ContactReport m;
+    m.clearance_m = t.clearance * 1e-3;
+    m.axial_overlap_m = t.overlap * 1e-3;
+    m.direction_A = d;
+    m.from_bspline = cs.from_bspline || cb.from_bspline;
     if (!thread) {
       k.type = model::ContactType::kConcentric;
       k.component_a = t.shaft, k.feature_a = fs;
       k.component_b = t.bore, k.feature_b = fb;
-      add_contact(k, fmt::format("{}_{}_axis", solids_[t.shaft].name, solids_[t.bore].name));
+      add_contact(k, fmt::format("{}_{}_axis", solids_[t.shaft].name, solids_[t.bore].name), m);
       found(result_.data.contacts.back().name,
             fmt::format("concentric: a {:.2f} mm shaft in a {:.2f} mm bore, radial clearance "
                         "{:.3f} mm, {:.1f} mm long",
@@ -175,7 +187,7 @@ void ModelBuilder::add_coaxial_contacts() {
       k.thread_length = t.overlap * 1e-3;
     }
     if (o) applied(turner, "pitch / thread length");
-    add_contact(k, name_stem);
+    add_contact(k, name_stem, m);
     found(result_.data.contacts.back().name,
           fmt::format("screwed: {} '{}' {} '{}', {:.1f} mm of thread engaged (radial clearance "
                       "{:.3f} mm){}",
@@ -195,7 +207,9 @@ void ModelBuilder::add_point_contacts() {
                           t.p, t.n_a);
     k.feature_b = feature(t.b, fmt::format("point:{}", n), "point", model::FeatureType::kPoint,
                           t.p, -t.n_a);
-    add_contact(k, fmt::format("{}_{}_point", solids_[t.a].name, solids_[t.b].name));
+    ContactReport m;
+    m.direction_A = t.n_a;
+    add_contact(k, fmt::format("{}_{}_point", solids_[t.a].name, solids_[t.b].name), m);
     found(result_.data.contacts.back().name, "point: the solids touch only along an edge or at a point");
     if (!t.normal_from_face) {
       guessed(result_.data.contacts.back().name,

@@ -46,6 +46,17 @@ struct SolidReport {
   double worst_cylinder_fit_m = 0.0;  // largest residual of those fits
 };
 
+// What the geometry says about one extracted contact (0 where it does not apply).
+struct ContactReport {
+  std::string contact;
+  model::ContactType type = model::ContactType::kPlanar;
+  double overlap_area_m2 = 0.0;  // planar: area of the faces' overlap
+  double clearance_m = 0.0;      // concentric, screwed: bore radius − shaft radius
+  double axial_overlap_m = 0.0;  // concentric, screwed: length the cylinders share
+  Vector3 direction_A = Vector3::Zero();  // planar: a's outward normal; axes: the axis
+  bool from_bspline = false;     // a feature came from a B-spline face
+};
+
 // One line of the report: a finding, a guess or a question for the user, with its subject.
 struct ReportItem {
   std::string subject;  // component or contact name, or "" for the whole file
@@ -58,6 +69,7 @@ struct ImportReport {
   std::string file_units;  // as the file declares them ("MILLIMETRE", "INCH", ...)
   double metres_per_file_unit = 0.001;
   std::vector<SolidReport> solids;
+  std::vector<ContactReport> contacts;
   std::vector<ReportItem> found;    // contacts and fasteners extracted from the geometry
   std::vector<ReportItem> guessed;  // values the import chose (pitch, density, tool, storage ...)
   std::vector<ReportItem> to_decide;  // what the user must still check or give

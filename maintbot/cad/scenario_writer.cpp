@@ -140,7 +140,8 @@ nlohmann::json report_json(const ImportResult& result) {
                       {"worst_cylinder_fit_m", s.worst_cylinder_fit_m}});
   }
   nlohmann::json contacts = nlohmann::json::array();
-  for (const model::Contact& k : result.data.contacts) {
+  for (std::size_t i = 0; i < result.data.contacts.size(); ++i) {
+    const model::Contact& k = result.data.contacts[i];
     nlohmann::json c{{"name", k.name},
                      {"type", model::to_string(k.type)},
                      {"a", result.data.components[k.component_a].name},
@@ -148,6 +149,17 @@ nlohmann::json report_json(const ImportResult& result) {
     if (k.type == model::ContactType::kScrewed) {
       c["pitch"] = k.pitch;
       c["thread_length"] = k.thread_length;
+    }
+    if (i < r.contacts.size()) {
+      const ContactReport& m = r.contacts[i];
+      const Vector3& d = m.direction_A;
+      c["direction"] = {d.x(), d.y(), d.z()};
+      c["from_bspline"] = m.from_bspline;
+      if (k.type == model::ContactType::kPlanar) c["overlap_area_m2"] = m.overlap_area_m2;
+      if (k.type == model::ContactType::kConcentric || k.type == model::ContactType::kScrewed) {
+        c["clearance_m"] = m.clearance_m;
+        c["axial_overlap_m"] = m.axial_overlap_m;
+      }
     }
     contacts.push_back(c);
   }

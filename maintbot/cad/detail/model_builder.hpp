@@ -53,7 +53,7 @@ class ModelBuilder {
   std::size_t feature(std::size_t i, const std::string& key, const std::string& name_stem,
                       model::FeatureType type, const Vector3& p_F, const Vector3& n_F,
                       double radius_mm = 0.0);
-  void add_contact(model::Contact k, const std::string& stem);
+  void add_contact(model::Contact k, const std::string& stem, ContactReport measured);
 
   void applied(std::size_t i, std::string_view what);
   void found(std::string subject, std::string text) {

@@ -191,13 +191,15 @@ CadFile read_cad_file(const fs::path& file) {
       STEPCAFControl_Reader reader;
       reader.SetNameMode(true);
       reader.SetMatMode(true);
-      if (reader.ReadFile(file.c_str()) != IFSelect_RetDone) {
+      const IFSelect_ReturnStatus status = reader.ReadFile(file.c_str());
+      if (status == IFSelect_RetVoid) fail(file, "empty assembly: the STEP file holds no data");
+      if (status != IFSelect_RetDone) {
         fail(file, "not a readable STEP file (the STEP reader rejected it)");
       }
       TColStd_SequenceOfAsciiString lengths, angles, solid_angles;
       reader.ChangeReader().FileUnits(lengths, angles, solid_angles);
       if (!lengths.IsEmpty()) out.file_units = lengths.First().ToCString();
-      if (!reader.Transfer(doc)) fail(file, "the STEP file holds nothing OCCT can transfer");
+      if (!reader.Transfer(doc)) fail(file, "empty assembly: the STEP file holds no shape");
     } else {
       IGESCAFControl_Reader reader;
       reader.SetNameMode(true);
@@ -208,7 +210,7 @@ CadFile read_cad_file(const fs::path& file) {
       if (!model.IsNull() && !model->GlobalSection().UnitName().IsNull()) {
         out.file_units = model->GlobalSection().UnitName()->ToCString();
       }
-      if (!reader.Transfer(doc)) fail(file, "the IGES file holds nothing OCCT can transfer");
+      if (!reader.Transfer(doc)) fail(file, "empty assembly: the IGES file holds no shape");
     }
   } catch (const Standard_Failure& e) {
     fail(file, fmt::format("the CAD reader failed: {}", e.GetMessageString()));

@@ -1,0 +1,63 @@
+// Sample STEP files written once per test binary into a temporary folder, imported, written as a
+// scenario and loaded back as the CLI would (the model's own loader), for the cad tests.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <unistd.h>
+
+#include "maintbot/cad/import.hpp"
+#include "maintbot/cad/samples.hpp"
+#include "maintbot/cad/scenario_writer.hpp"
+#include "maintbot/model/loader.hpp"
+
+namespace maintbot::cad::test {
+
+inline std::filesystem::path temp_dir() {
+  static const std::filesystem::path dir = [] {
+    const auto d = std::filesystem::temp_directory_path() /
+                   ("maintbot_cad_test_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+inline std::filesystem::path sample_file(Sample sample, const std::string& name) {
+  const std::filesystem::path file = temp_dir() / (name + ".step");
+  if (!std::filesystem::exists(file)) write_sample_step(sample, file);
+  return file;
+}
+
+struct Imported {
+  ImportResult result;
+  model::Assembly assembly;  // loaded from the written assembly.yaml
+  std::filesystem::path dir;
+};
+
+inline Imported import_and_load(Sample sample, const std::string& name,
+                                const ImportOptions& options = {}) {
+  ImportResult result = import_cad(sample_file(sample, name), options);
+  const std::filesystem::path dir = temp_dir() / (name + "_scenario");
+  const ScenarioFiles files = write_scenario(result, dir);
+  model::Assembly assembly = model::load_assembly(files.assembly);
+  return {std::move(result), std::move(assembly), dir};
+}
+
+inline const ContactReport& measured(const ImportResult& r, const std::string& contact) {
+  for (const ContactReport& c : r.report.contacts) {
+    if (c.contact == contact) return c;
+  }
+  throw std::runtime_error("no contact " + contact);
+}
+
+inline std::size_t count_type(const model::Assembly& a, model::ContactType type) {
+  std::size_t n = 0;
+  for (const model::Contact& k : a.contacts()) n += k.type == type ? 1 : 0;
+  return n;
+}
+
+}  // namespace maintbot::cad::test
