@@ -185,7 +185,8 @@ void ModelBuilder::place_components() {
                                                          : model::ComponentKind::kPart;
       applied(i, fmt::format("tool {}", model::to_string(*o->tool)));
     } else if (p.fastener && p.fastener != FastenerName::kNut) {
-      guessed(s.name, "tool: the screwdriver (the model's one turning tool); check it fits the head");
+      guessed(s.name, "tool: kind screw, so the screwdriver (the model's one turning tool) turns "
+                      "it where it turns; check the bit fits its head");
     }
 
     SolidReport r;

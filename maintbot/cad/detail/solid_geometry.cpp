@@ -4,7 +4,9 @@
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
-#include <BRepClass_FaceClassifier.hxx>
+#include <BRepTopAdaptor_FClass2d.hxx>
+#include <ElSLib.hxx>
+#include <ShapeAnalysis_Surface.hxx>
 #include <BRepGProp.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
@@ -133,21 +135,63 @@ bool is_free_form(GeomAbs_SurfaceType type) {
 
 }  // namespace
 
+struct FaceClassifier::Impl {
+  explicit Impl(const TopoDS_Face& face)
+      : adaptor(face), polygon(face, BRep_Tool::Tolerance(face)) {
+    if (adaptor.GetType() == GeomAbs_Plane) {
+      plane = adaptor.Plane();
+    } else {
+      projector = new ShapeAnalysis_Surface(BRep_Tool::Surface(face));
+    }
+  }
+  BRepAdaptor_Surface adaptor;
+  BRepTopAdaptor_FClass2d polygon;
+  std::optional<gp_Pln> plane;
+  Handle(ShapeAnalysis_Surface) projector;
+};
+
+FaceClassifier::FaceClassifier(const TopoDS_Face& face) : impl_(std::make_unique<Impl>(face)) {}
+FaceClassifier::~FaceClassifier() = default;
+
+bool FaceClassifier::contains(const Vector3& p) const {
+  const gp_Pnt q(p.x(), p.y(), p.z());
+  gp_Pnt2d uv;
+  if (impl_->plane) {
+    double u = 0, v = 0;
+    ElSLib::Parameters(*impl_->plane, q, u, v);
+    uv.SetCoord(u, v);
+  } else {
+    uv = impl_->projector->ValueOfUV(q, kAnalyticTolerance);
+  }
+  const TopAbs_State state = impl_->polygon.Perform(uv);
+  return state == TopAbs_IN || state == TopAbs_ON;
+}
+
+const std::vector<FaceSample>& SolidFaces::samples_of(int face) {
+  auto& s = samples[static_cast<std::size_t>(face)];
+  if (s.empty()) s = sample_face(faces[static_cast<std::size_t>(face)], kFaceSamples);
+  return s;
+}
+
+const FaceClassifier& SolidFaces::classifier_of(int face) {
+  auto& c = classifiers[static_cast<std::size_t>(face)];
+  if (!c) c = std::make_unique<FaceClassifier>(faces[static_cast<std::size_t>(face)]);
+  return *c;
+}
+
 std::vector<FaceSample> sample_face(const TopoDS_Face& face, int n) {
   const BRepAdaptor_Surface surface(face);
   double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
   BRepTools::UVBounds(face, u0, u1, v0, v1);
   const double du = (u1 - u0) / n, dv = (v1 - v0) / n;
   const bool reversed = face.Orientation() == TopAbs_REVERSED;
-  const double tol = BRep_Tool::Tolerance(face);
-  BRepClass_FaceClassifier classifier;
+  const BRepTopAdaptor_FClass2d classifier(face, BRep_Tool::Tolerance(face));
   std::vector<FaceSample> out;
   out.reserve(static_cast<std::size_t>(n * n));
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       const double u = u0 + (i + 0.5) * du, v = v0 + (j + 0.5) * dv;
-      classifier.Perform(face, gp_Pnt2d(u, v), tol);
-      if (classifier.State() != TopAbs_IN) continue;
+      if (classifier.Perform(gp_Pnt2d(u, v)) != TopAbs_IN) continue;
       gp_Pnt p;
       gp_Vec su, sv;
       surface.D1(u, v, p, su, sv);
@@ -190,6 +234,7 @@ SolidGeometry analyse_solid(const TopoDS_Shape& solid, SolidFaces& faces) {
     BRepBndLib::Add(face, face_box);
     faces.boxes.push_back(face_box);
     faces.samples.emplace_back();
+    faces.classifiers.emplace_back();
 
     GProp_GProps surface;
     BRepGProp::SurfaceProperties(face, surface);
@@ -201,14 +246,19 @@ SolidGeometry analyse_solid(const TopoDS_Shape& solid, SolidFaces& faces) {
     bool planar = type == GeomAbs_Plane;
     if (free_form) planar = GeomLib_IsPlanarSurface(BRep_Tool::Surface(face), kAnalyticTolerance).IsPlanar();
     if (planar) {
-      std::vector<FaceSample> samples = sample_face(face, kFaceSamples);
-      if (samples.empty()) continue;
-      Vector3 n = Vector3::Zero();
-      for (const FaceSample& s : samples) n += s.weight * s.n;
-      g.planes.push_back({index, vec(surface.CentreOfMass().XYZ()), n.normalized(), area,
+      // A plane's normal is the same at every parameter, inside the face or not.
+      double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+      BRepTools::UVBounds(face, u0, u1, v0, v1);
+      gp_Pnt p;
+      gp_Vec su, sv;
+      adaptor.D1(0.5 * (u0 + u1), 0.5 * (v0 + v1), p, su, sv);
+      Vector3 n = vec(su.Crossed(sv).XYZ());
+      if (!(n.norm() > 1e-12)) continue;
+      n.normalize();
+      if (face.Orientation() == TopAbs_REVERSED) n = -n;
+      g.planes.push_back({index, vec(surface.CentreOfMass().XYZ()), n, area,
                           BRep_Tool::Tolerance(face), free_form});
       g.bspline_planes += free_form ? 1 : 0;
-      faces.samples.back() = std::move(samples);
       continue;
     }
     if (type != GeomAbs_Cylinder && !free_form) continue;

@@ -9,6 +9,7 @@
 #include <TopoDS_Shape.hxx>
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -65,10 +66,30 @@ struct SolidGeometry {
   bool inverted = false;   // the file's solid was inside out (negative volume)
 };
 
+// Whether points lie in a face: projected to its parameters (analytically on a plane) and tested
+// against a polygon of its wires (BRepTopAdaptor_FClass2d), built once for many queries.
+class FaceClassifier {
+ public:
+  explicit FaceClassifier(const TopoDS_Face& face);
+  ~FaceClassifier();
+  FaceClassifier(const FaceClassifier&) = delete;
+  FaceClassifier& operator=(const FaceClassifier&) = delete;
+  [[nodiscard]] bool contains(const Vector3& p) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 struct SolidFaces {
   std::vector<TopoDS_Face> faces;
   std::vector<Bnd_Box> boxes;
-  std::vector<std::vector<FaceSample>> samples;  // planar faces only (empty otherwise)
+  // Made when a face is first compared with another (find_touches).
+  std::vector<std::vector<FaceSample>> samples;
+  std::vector<std::unique_ptr<FaceClassifier>> classifiers;
+
+  const std::vector<FaceSample>& samples_of(int face);
+  const FaceClassifier& classifier_of(int face);
 };
 
 [[nodiscard]] SolidGeometry analyse_solid(const TopoDS_Shape& solid, SolidFaces& faces);

@@ -1,7 +1,6 @@
 #include "maintbot/cad/detail/touches.hpp"
 
 #include <BRepAdaptor_Surface.hxx>
-#include <BRepClass_FaceClassifier.hxx>
 #include <BRepExtrema_DistShapeShape.hxx>
 #include <BRep_Tool.hxx>
 #include <TopoDS.hxx>
@@ -24,10 +23,9 @@ bool boxes_meet(const SolidGeometry& a, const SolidGeometry& b, double gap) {
 // Overlap of two opposite coplanar faces: the smaller face's samples that lie in the other (a
 // quadrature on its parameter grid, kFaceSamples² points).
 void planar_touches(std::size_t a, std::size_t b, const SolidGeometry& ga, const SolidGeometry& gb,
-                    const SolidFaces& fa, const SolidFaces& fb, const TouchTolerances& tol,
+                    SolidFaces& fa, SolidFaces& fb, const TouchTolerances& tol,
                     std::vector<PlanarTouch>& out) {
   const double cos_angle = std::cos(model::kModelAngleTolerance);
-  BRepClass_FaceClassifier classifier;
   for (std::size_t i = 0; i < ga.planes.size(); ++i) {
     const PlanarFace& pa = ga.planes[i];
     for (std::size_t j = 0; j < gb.planes.size(); ++j) {
@@ -40,15 +38,12 @@ void planar_touches(std::size_t a, std::size_t b, const SolidGeometry& ga, const
       if (box_a.IsOut(fb.boxes[static_cast<std::size_t>(pb.face)])) continue;
       // The smaller face's samples, tested against the larger face.
       const bool a_smaller = pa.area <= pb.area;
-      const TopoDS_Face& other = a_smaller ? fb.faces[static_cast<std::size_t>(pb.face)]
-                                           : fa.faces[static_cast<std::size_t>(pa.face)];
+      const FaceClassifier& other = a_smaller ? fb.classifier_of(pb.face) : fa.classifier_of(pa.face);
       const std::vector<FaceSample>& samples =
-          a_smaller ? fa.samples[static_cast<std::size_t>(pa.face)]
-                    : fb.samples[static_cast<std::size_t>(pb.face)];
+          a_smaller ? fa.samples_of(pa.face) : fb.samples_of(pb.face);
       PlanarTouch t{a, b, i, j, 0.0, Vector3::Zero()};
       for (const FaceSample& s : samples) {
-        classifier.Perform(other, gp_Pnt(s.p.x(), s.p.y(), s.p.z()), gap);
-        if (classifier.State() != TopAbs_IN && classifier.State() != TopAbs_ON) continue;
+        if (!other.contains(s.p)) continue;
         t.area += s.weight;
         t.centroid += s.weight * s.p;
       }
@@ -129,7 +124,7 @@ std::optional<PointTouch> point_touch(std::size_t a, std::size_t b, const TopoDS
 
 Touches find_touches(const std::vector<TopoDS_Shape>& solids,
                      const std::vector<SolidGeometry>& geometry,
-                     const std::vector<SolidFaces>& faces, const TouchTolerances& tolerances) {
+                     std::vector<SolidFaces>& faces, const TouchTolerances& tolerances) {
   Touches out;
   for (std::size_t a = 0; a < solids.size(); ++a) {
     for (std::size_t b = a + 1; b < solids.size(); ++b) {

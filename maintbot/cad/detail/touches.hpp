@@ -49,7 +49,7 @@ struct Touches {
 
 [[nodiscard]] Touches find_touches(const std::vector<TopoDS_Shape>& solids,
                                    const std::vector<SolidGeometry>& geometry,
-                                   const std::vector<SolidFaces>& faces,
+                                   std::vector<SolidFaces>& faces,
                                    const TouchTolerances& tolerances = {});
 
 }  // namespace maintbot::cad::internal
