@@ -23,13 +23,6 @@ Eigen::Matrix3d frame_with_z(const Vector3& z) {
   return R;
 }
 
-// Largest component positive: the sign of an axis that has no preferred sense.
-Vector3 canonical(const Vector3& d) {
-  Eigen::Index i = 0;
-  d.cwiseAbs().maxCoeff(&i);
-  return d[i] < 0 ? Vector3(-d) : d;
-}
-
 }  // namespace
 
 ModelBuilder::ModelBuilder(const std::vector<MeasuredSolid>& solids, const Touches& touches,
@@ -71,8 +64,9 @@ void ModelBuilder::choose_bases() {
   }
   if (any_override) return;
   parts_[largest].base = true;
-  guessed(solids_[largest].name, "the base (belongs to the machine, never removed): the largest "
-                                 "solid by volume");
+  guessed(solids_[largest].name,
+          "the base (belongs to the machine, never removed): the largest "
+          "solid by volume");
 }
 
 std::optional<std::size_t> ModelBuilder::shank_of(std::size_t s) const {
@@ -105,9 +99,11 @@ void ModelBuilder::classify_fasteners() {
     const Eigen::Matrix3d R = frame_with_z(c.direction);
     const auto [lo, hi] = extent_(s, R);
     const Vector3 q = R.transpose() * c.point;
-    const double radial = std::max({q.x() - lo.x(), hi.x() - q.x(), q.y() - lo.y(), hi.y() - q.y()});
+    const double radial =
+        std::max({q.x() - lo.x(), hi.x() - q.x(), q.y() - lo.y(), hi.y() - q.y()});
     const bool head = radial > 1.2 * c.radius;
-    const std::optional<NamedThread> name_thread = thread_from_name(solids_[s].name + " " + solids_[s].source);
+    const std::optional<NamedThread> name_thread =
+        thread_from_name(solids_[s].name + " " + solids_[s].source);
     std::optional<IsoThread> iso = iso_coarse_by_nominal(2 * c.radius, kIsoDiameterTolerance);
     bool any_engaged = false;
     for (const CoaxialTouch& t : touches_.coaxial) any_engaged |= t.shaft == s && engaged(t);
@@ -120,9 +116,10 @@ void ModelBuilder::classify_fasteners() {
     const double side = (g.centre_of_mass - c.at(mid)).dot(c.direction);
     p.z = side >= 0 ? c.direction : Vector3(-c.direction);
     if (name_thread) {
-      p.thread = IsoThread{name_thread->nominal_diameter_mm,
-                           name_thread->pitch_mm.value_or(
-                               iso_coarse_by_nominal(name_thread->nominal_diameter_mm, 1e-9)->pitch_mm)};
+      p.thread =
+          IsoThread{name_thread->nominal_diameter_mm,
+                    name_thread->pitch_mm.value_or(
+                        iso_coarse_by_nominal(name_thread->nominal_diameter_mm, 1e-9)->pitch_mm)};
       p.pitch_from_name = name_thread->pitch_mm.has_value();
     } else if (iso) {
       p.thread = *iso;
@@ -164,8 +161,9 @@ void ModelBuilder::classify_fasteners() {
   for (std::size_t s = 0; s < solids_.size(); ++s) {
     const FastenerName named = fastener_from_name(solids_[s].name + " " + solids_[s].source);
     if (named != FastenerName::kNone && !parts_[s].fastener && !parts_[s].base) {
-      to_decide(solids_[s].name, "its name says fastener but no shank in a coaxial bore (or, for "
-                                 "a nut, no screw engaged in it) was found: modelled as a part");
+      to_decide(solids_[s].name,
+                "its name says fastener but no shank in a coaxial bore (or, for "
+                "a nut, no screw engaged in it) was found: modelled as a part");
     }
   }
 }
@@ -185,8 +183,9 @@ void ModelBuilder::place_components() {
                                                          : model::ComponentKind::kPart;
       applied(i, fmt::format("tool {}", model::to_string(*o->tool)));
     } else if (p.fastener && p.fastener != FastenerName::kNut) {
-      guessed(s.name, "tool: kind screw, so the screwdriver (the model's one turning tool) turns "
-                      "it where it turns; check the bit fits its head");
+      guessed(s.name,
+              "tool: kind screw, so the screwdriver (the model's one turning tool) turns "
+              "it where it turns; check the bit fits its head");
     }
 
     SolidReport r;
@@ -202,9 +201,10 @@ void ModelBuilder::place_components() {
     } else if (const auto m = density_of_material(s.material)) {
       density = *m;
     } else {
-      guessed(s.name, fmt::format("density {:g} kg/m³ (steel){}", density,
-                                  s.material.empty() ? ": the file names no material"
-                                                     : fmt::format(": material '{}' unknown", s.material)));
+      guessed(s.name,
+              fmt::format("density {:g} kg/m³ (steel){}", density,
+                          s.material.empty() ? ": the file names no material"
+                                             : fmt::format(": material '{}' unknown", s.material)));
     }
     r.density_kg_m3 = density;
     r.mass_kg = density * r.volume_m3;

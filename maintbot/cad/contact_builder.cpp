@@ -11,12 +11,6 @@
 namespace maintbot::cad::internal {
 namespace {
 
-Vector3 canonical(const Vector3& d) {
-  Eigen::Index i = 0;
-  d.cwiseAbs().maxCoeff(&i);
-  return d[i] < 0 ? Vector3(-d) : d;
-}
-
 // Where the import puts the assembly and the removed parts (guesses the report names).
 constexpr double kAssemblyX = 0.45;      // m, the assembly's centre in front of the arm
 constexpr double kStorageRowY = -0.30;   // m, the first storage row
@@ -103,9 +97,9 @@ void ModelBuilder::add_planar_contacts() {
     m.from_bspline = pa.from_bspline || pb.from_bspline;
     add_contact(k, stem, m);
     found(result_.data.contacts.back().name,
-          fmt::format("planar: opposite coplanar faces, {:.1f} mm² of overlap{}", g.area,
-                      pa.from_bspline || pb.from_bspline ? " (a B-spline face taken as a plane)"
-                                                         : ""));
+          fmt::format(
+              "planar: opposite coplanar faces, {:.1f} mm² of overlap{}", g.area,
+              pa.from_bspline || pb.from_bspline ? " (a B-spline face taken as a plane)" : ""));
   }
 }
 
@@ -120,14 +114,16 @@ void ModelBuilder::add_coaxial_contacts() {
     // The direction an axis feature points: the way its fastener leaves; no preferred sense
     // for a plain shaft in a bore.
     const Vector3 d = nut ? holder.z : shaft.fastener ? shaft.z : canonical(cs.direction);
-    const std::size_t fs = feature(t.shaft, fmt::format("cylinder:{}", t.shaft_cylinder),
-                                   shaft.fastener ? "shaft" : "axis", model::FeatureType::kAxis,
-                                   cs.at(0.5 * (cs.t_min + cs.t_max)), shaft.fastener ? shaft.z : d,
-                                   cs.radius);
-    const std::size_t fb = feature(t.bore, fmt::format("cylinder:{}", t.bore_cylinder),
-                                   nut ? "thread" : thread ? "thread" : "bore",
-                                   model::FeatureType::kAxis, cb.at(0.5 * (cb.t_min + cb.t_max)),
-                                   d, cb.radius);
+    const std::size_t fs =
+        feature(t.shaft, fmt::format("cylinder:{}", t.shaft_cylinder),
+                shaft.fastener ? "shaft" : "axis", model::FeatureType::kAxis,
+                cs.at(0.5 * (cs.t_min + cs.t_max)), shaft.fastener ? shaft.z : d, cs.radius);
+    const std::size_t fb =
+        feature(t.bore, fmt::format("cylinder:{}", t.bore_cylinder),
+                nut      ? "thread"
+                : thread ? "thread"
+                         : "bore",
+                model::FeatureType::kAxis, cb.at(0.5 * (cb.t_min + cb.t_max)), d, cb.radius);
     model::Contact k;
     ContactReport m;
     m.clearance_m = t.clearance * 1e-3;
@@ -153,7 +149,8 @@ void ModelBuilder::add_coaxial_contacts() {
     k.component_b = other, k.feature_b = nut ? fs : fb;
     const Part& f = parts_[turner];
     const ComponentOverride* o = override_of(turner);
-    if (!o || !o->pitch_m) o = override_of(other) && override_of(other)->pitch_m ? override_of(other) : o;
+    if (!o || !o->pitch_m)
+      o = override_of(other) && override_of(other)->pitch_m ? override_of(other) : o;
     const std::string name_stem = fmt::format("{}_thread", solids_[turner].name);
     std::string pitch_note;
     if (o && o->pitch_m) {
@@ -161,8 +158,7 @@ void ModelBuilder::add_coaxial_contacts() {
       pitch_note = "pitch from the overrides";
     } else if (f.thread) {
       k.pitch = f.thread->pitch_mm * 1e-3;
-      pitch_note = f.pitch_from_name || parts_[other].pitch_from_name ? "pitch from the name"
-                                                                       : "";
+      pitch_note = f.pitch_from_name || parts_[other].pitch_from_name ? "pitch from the name" : "";
       if (pitch_note.empty()) {
         guessed(name_stem, fmt::format("pitch {:g} mm: ISO 261 coarse for M{:g} (the file gives "
                                        "no pitch)",
@@ -172,7 +168,8 @@ void ModelBuilder::add_coaxial_contacts() {
       const double d_mm = 2 * cs.radius;
       IsoThread nearest = iso_coarse_threads().front();
       for (const IsoThread& iso : iso_coarse_threads()) {
-        if (std::abs(iso.nominal_diameter_mm - d_mm) < std::abs(nearest.nominal_diameter_mm - d_mm)) {
+        if (std::abs(iso.nominal_diameter_mm - d_mm) <
+            std::abs(nearest.nominal_diameter_mm - d_mm)) {
           nearest = iso;
         }
       }
@@ -203,14 +200,15 @@ void ModelBuilder::add_point_contacts() {
     model::Contact k;
     k.type = model::ContactType::kPoint;
     k.component_a = t.a, k.component_b = t.b;
-    k.feature_a = feature(t.a, fmt::format("point:{}", n), "point", model::FeatureType::kPoint,
-                          t.p, t.n_a);
-    k.feature_b = feature(t.b, fmt::format("point:{}", n), "point", model::FeatureType::kPoint,
-                          t.p, -t.n_a);
+    k.feature_a =
+        feature(t.a, fmt::format("point:{}", n), "point", model::FeatureType::kPoint, t.p, t.n_a);
+    k.feature_b =
+        feature(t.b, fmt::format("point:{}", n), "point", model::FeatureType::kPoint, t.p, -t.n_a);
     ContactReport m;
     m.direction_A = t.n_a;
     add_contact(k, fmt::format("{}_{}_point", solids_[t.a].name, solids_[t.b].name), m);
-    found(result_.data.contacts.back().name, "point: the solids touch only along an edge or at a point");
+    found(result_.data.contacts.back().name,
+          "point: the solids touch only along an edge or at a point");
     if (!t.normal_from_face) {
       guessed(result_.data.contacts.back().name,
               "normal: edge on edge, taken along the line between the centres of mass");
@@ -248,9 +246,9 @@ void ModelBuilder::place_assembly_and_storage() {
     const Vector3 o_F = parts_[i].origin_F;
     Pose X_WS = Pose::Identity();
     X_WS.linear() = result_.data.X_WA.linear() * c.X_AC.linear();  // as it sits in the assembly
-    X_WS.translation() =
-        Vector3(x + 1e-3 * (o_F.x() - g.box_min.x()),
-                y - 0.5 * size.y() + 1e-3 * (o_F.y() - g.box_min.y()), 1e-3 * (o_F.z() - g.box_min.z()));
+    X_WS.translation() = Vector3(x + 1e-3 * (o_F.x() - g.box_min.x()),
+                                 y - 0.5 * size.y() + 1e-3 * (o_F.y() - g.box_min.y()),
+                                 1e-3 * (o_F.z() - g.box_min.z()));
     c.X_WS = X_WS;
     x += size.x() + kStorageGap;
     row_depth = std::max(row_depth, size.y());
@@ -261,24 +259,28 @@ void ModelBuilder::place_assembly_and_storage() {
 }
 
 void ModelBuilder::add_tools() {
-  model::Tool gripper;
-  gripper.name = "gripper";
-  gripper.kind = model::ToolKind::kGripper;
-  gripper.X_WR = pose_from_xyz_rpy({0.10, 0.42, 0.05}, {deg_to_rad(180), 0, deg_to_rad(-103)});
-  gripper.mass = 0.80;
+  // The default cell's rack (scenarios/panel): slot x and yaw, mass.
+  const auto rack_tool = [](const char* name, model::ToolKind kind, double x, double yaw_deg,
+                            double mass) {
+    model::Tool t;
+    t.name = name;
+    t.kind = kind;
+    t.X_WR = pose_from_xyz_rpy({x, 0.42, 0.05}, {deg_to_rad(180), 0, deg_to_rad(yaw_deg)});
+    t.mass = mass;
+    return t;
+  };
+  model::Tool gripper = rack_tool("gripper", model::ToolKind::kGripper, 0.10, -103, 0.80);
   gripper.max_opening = 0.10;
   gripper.grip_force = 60;
-  model::Tool driver;
-  driver.name = "screwdriver";
-  driver.kind = model::ToolKind::kScrewdriver;
-  driver.X_WR = pose_from_xyz_rpy({0.22, 0.42, 0.05}, {deg_to_rad(180), 0, deg_to_rad(-118)});
-  driver.mass = 0.60;
+  model::Tool driver = rack_tool("screwdriver", model::ToolKind::kScrewdriver, 0.22, -118, 0.60);
   driver.max_torque = 3.0;
   result_.data.tools = {gripper, driver};
-  guessed("", "tools: the default cell's gripper (100 mm opening, 60 N) and screwdriver (3 N·m) "
-              "in their rack slots");
-  to_decide("", "grasp frames and visual-servoing markers are not generated: add them for "
-                "`maintbot run`");
+  guessed("",
+          "tools: the default cell's gripper (100 mm opening, 60 N) and screwdriver (3 N·m) "
+          "in their rack slots");
+  to_decide("",
+            "grasp frames and visual-servoing markers are not generated: add them for "
+            "`maintbot run`");
 }
 
 }  // namespace maintbot::cad::internal

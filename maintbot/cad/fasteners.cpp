@@ -9,14 +9,12 @@ namespace maintbot::cad {
 namespace {
 
 // ISO 261 (ISO 724 basic dimensions), the coarse pitch of each preferred and second-choice size.
-constexpr std::array<IsoThread, 32> kCoarse{{{1.0, 0.25},  {1.2, 0.25}, {1.4, 0.3},  {1.6, 0.35},
-                                              {2.0, 0.4},   {2.5, 0.45}, {3.0, 0.5},  {3.5, 0.6},
-                                              {4.0, 0.7},   {5.0, 0.8},  {6.0, 1.0},  {8.0, 1.25},
-                                              {10.0, 1.5},  {12.0, 1.75}, {14.0, 2.0}, {16.0, 2.0},
-                                              {18.0, 2.5},  {20.0, 2.5}, {22.0, 2.5}, {24.0, 3.0},
-                                              {27.0, 3.0},  {30.0, 3.5}, {33.0, 3.5}, {36.0, 4.0},
-                                              {39.0, 4.0},  {42.0, 4.5}, {45.0, 4.5}, {48.0, 5.0},
-                                              {52.0, 5.0},  {56.0, 5.5}, {60.0, 5.5}, {64.0, 6.0}}};
+constexpr std::array<IsoThread, 32> kCoarse{
+    {{1.0, 0.25}, {1.2, 0.25}, {1.4, 0.3},  {1.6, 0.35}, {2.0, 0.4},  {2.5, 0.45}, {3.0, 0.5},
+     {3.5, 0.6},  {4.0, 0.7},  {5.0, 0.8},  {6.0, 1.0},  {8.0, 1.25}, {10.0, 1.5}, {12.0, 1.75},
+     {14.0, 2.0}, {16.0, 2.0}, {18.0, 2.5}, {20.0, 2.5}, {22.0, 2.5}, {24.0, 3.0}, {27.0, 3.0},
+     {30.0, 3.5}, {33.0, 3.5}, {36.0, 4.0}, {39.0, 4.0}, {42.0, 4.5}, {45.0, 4.5}, {48.0, 5.0},
+     {52.0, 5.0}, {56.0, 5.5}, {60.0, 5.5}, {64.0, 6.0}}};
 
 std::string lower(std::string_view s) {
   std::string out(s);
@@ -38,8 +36,8 @@ std::optional<IsoThread> closest(double diameter_mm, double tolerance_mm, Diamet
 // A decimal number at s[i...]; advances i.
 std::optional<double> number_at(const std::string& s, std::size_t& i) {
   const std::size_t start = i;
-  while (i < s.size() && (std::isdigit(static_cast<unsigned char>(s[i])) || s[i] == '.' ||
-                          s[i] == ',')) {
+  while (i < s.size() &&
+         (std::isdigit(static_cast<unsigned char>(s[i])) || s[i] == '.' || s[i] == ',')) {
     ++i;
   }
   if (i == start) return std::nullopt;
@@ -66,7 +64,8 @@ FastenerName fastener_from_name(std::string_view name) {
 std::span<const IsoThread> iso_coarse_threads() { return kCoarse; }
 
 std::optional<IsoThread> iso_coarse_by_nominal(double diameter_mm, double tolerance_mm) {
-  return closest(diameter_mm, tolerance_mm, [](const IsoThread& t) { return t.nominal_diameter_mm; });
+  return closest(diameter_mm, tolerance_mm,
+                 [](const IsoThread& t) { return t.nominal_diameter_mm; });
 }
 
 std::optional<IsoThread> iso_coarse_by_tap_drill(double diameter_mm, double tolerance_mm) {

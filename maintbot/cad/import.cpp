@@ -1,7 +1,8 @@
 #include "maintbot/cad/import.hpp"
 
-#include <BRepBuilderAPI_Transform.hxx>
 #include <fmt/format.h>
+
+#include <BRepBuilderAPI_Transform.hxx>
 
 #include "maintbot/cad/detail/assembly_builder.hpp"
 #include "maintbot/cad/detail/occt_reader.hpp"
@@ -77,8 +78,9 @@ ImportResult import_cad(const std::filesystem::path& file, const ImportOptions& 
                        fmt::format("solid '{}' has no volume", cad.solids[i].path), unique[i]);
     }
     if (geometry.back().inverted) {
-      report.found.push_back({unique[i], "the file's solid is inside out (negative volume); "
-                                         "its volume is taken positive"});
+      report.found.push_back({unique[i],
+                              "the file's solid is inside out (negative volume); "
+                              "its volume is taken positive"});
     }
     measured.push_back({unique[i], cad.solids[i].path, cad.solids[i].material, geometry.back()});
   }
@@ -86,7 +88,8 @@ ImportResult import_cad(const std::filesystem::path& file, const ImportOptions& 
   const internal::ExtentInFrame extent = [&](std::size_t i, const Eigen::Matrix3d& R) {
     return internal::extent_in_frame(shapes[i], R);
   };
-  ImportResult result = internal::build_assembly(measured, touches, extent, options, std::move(report));
+  ImportResult result =
+      internal::build_assembly(measured, touches, extent, options, std::move(report));
   result.data.name = file.stem().string();
   result.data.description = fmt::format("imported from {}", file.filename().string());
   // The model's own validation: what the import wrote must load as it is.

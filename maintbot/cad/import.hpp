@@ -32,17 +32,17 @@ struct ImportOptions {
 
 // What the import measured for one solid, in SI units and the assembly frame of the model.
 struct SolidReport {
-  std::string component;   // the unique name it got in the model
-  std::string source;      // its path in the file's assembly tree ("root/left/1001")
-  std::string material;    // the file's material name, "" if none
+  std::string component;  // the unique name it got in the model
+  std::string source;     // its path in the file's assembly tree ("root/left/1001")
+  std::string material;   // the file's material name, "" if none
   double volume_m3 = 0.0;
   double density_kg_m3 = 0.0;
   double mass_kg = 0.0;
   Vector3 centre_of_mass_A = Vector3::Zero();
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();  // about the centre of mass, A axes
-  std::string shape_note;  // how the model's shape approximates the B-rep
-  int bspline_planes = 0;     // B-spline faces recognised as planes
-  int bspline_cylinders = 0;  // B-spline faces recognised as cylinders (fit)
+  std::string shape_note;             // how the model's shape approximates the B-rep
+  int bspline_planes = 0;             // B-spline faces recognised as planes
+  int bspline_cylinders = 0;          // B-spline faces recognised as cylinders (fit)
   double worst_cylinder_fit_m = 0.0;  // largest residual of those fits
 };
 
@@ -50,11 +50,11 @@ struct SolidReport {
 struct ContactReport {
   std::string contact;
   model::ContactType type = model::ContactType::kPlanar;
-  double overlap_area_m2 = 0.0;  // planar: area of the faces' overlap
-  double clearance_m = 0.0;      // concentric, screwed: bore radius − shaft radius
-  double axial_overlap_m = 0.0;  // concentric, screwed: length the cylinders share
+  double overlap_area_m2 = 0.0;           // planar: area of the faces' overlap
+  double clearance_m = 0.0;               // concentric, screwed: bore radius − shaft radius
+  double axial_overlap_m = 0.0;           // concentric, screwed: length the cylinders share
   Vector3 direction_A = Vector3::Zero();  // planar: a's outward normal; axes: the axis
-  bool from_bspline = false;     // a feature came from a B-spline face
+  bool from_bspline = false;              // a feature came from a B-spline face
 };
 
 // One line of the report: a finding, a guess or a question for the user, with its subject.
@@ -70,8 +70,8 @@ struct ImportReport {
   double metres_per_file_unit = 0.001;
   std::vector<SolidReport> solids;
   std::vector<ContactReport> contacts;
-  std::vector<ReportItem> found;    // contacts and fasteners extracted from the geometry
-  std::vector<ReportItem> guessed;  // values the import chose (pitch, density, tool, storage ...)
+  std::vector<ReportItem> found;      // contacts and fasteners extracted from the geometry
+  std::vector<ReportItem> guessed;    // values the import chose (pitch, density, tool, storage ...)
   std::vector<ReportItem> to_decide;  // what the user must still check or give
   std::vector<std::string> overrides_applied;
 };

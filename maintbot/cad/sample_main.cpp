@@ -8,7 +8,8 @@
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s <housing|shaft|bracket|converted|open|grid> <file.step> [solids]\n",
+    std::fprintf(stderr,
+                 "usage: %s <housing|shaft|bracket|converted|open|grid> <file.step> [solids]\n",
                  argv[0]);
     return 2;
   }

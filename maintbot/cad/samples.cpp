@@ -1,5 +1,7 @@
 #include "maintbot/cad/samples.hpp"
 
+#include <fmt/format.h>
+
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
@@ -10,6 +12,8 @@
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
+#include <IGESCAFControl_Writer.hxx>
+#include <IGESControl_Controller.hxx>
 #include <Interface_Static.hxx>
 #include <STEPCAFControl_Writer.hxx>
 #include <TDataStd_Name.hxx>
@@ -19,16 +23,14 @@
 #include <XCAFApp_Application.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
-#include <fmt/format.h>
-#include <gp_Ax2.hxx>
-
-#include "maintbot/cad/detail/occt_reader.hpp"
-
 #include <cmath>
+#include <gp_Ax2.hxx>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "maintbot/cad/detail/occt_reader.hpp"
 
 namespace maintbot::cad {
 namespace {
@@ -41,8 +43,12 @@ TopoDS_Shape cylinder(const gp_Pnt& base, const gp_Dir& axis, double r, double h
   return BRepPrimAPI_MakeCylinder(gp_Ax2(base, axis), r, h).Shape();
 }
 
-TopoDS_Shape cut(const TopoDS_Shape& a, const TopoDS_Shape& b) { return BRepAlgoAPI_Cut(a, b).Shape(); }
-TopoDS_Shape fuse(const TopoDS_Shape& a, const TopoDS_Shape& b) { return BRepAlgoAPI_Fuse(a, b).Shape(); }
+TopoDS_Shape cut(const TopoDS_Shape& a, const TopoDS_Shape& b) {
+  return BRepAlgoAPI_Cut(a, b).Shape();
+}
+TopoDS_Shape fuse(const TopoDS_Shape& a, const TopoDS_Shape& b) {
+  return BRepAlgoAPI_Fuse(a, b).Shape();
+}
 
 // The solid of a Boolean result (which comes as a compound).
 TopoDS_Shape solid_of(const TopoDS_Shape& shape) {
@@ -88,7 +94,8 @@ class Document {
     pending_.push_back({l, offset, name});
     return l;
   }
-  void place(const TDF_Label& parent, const TDF_Label& part, const gp_Vec& offset, const char* name) {
+  void place(const TDF_Label& parent, const TDF_Label& part, const gp_Vec& offset,
+             const char* name) {
     gp_Trsf t;
     t.SetTranslation(offset);
     const TDF_Label inst = tool_->AddComponent(parent, part, TopLoc_Location(t));
@@ -100,17 +107,29 @@ class Document {
   void write(const std::filesystem::path& file, const char* unit) {
     for (const Pending& p : pending_) place(root_, p.label, p.offset, p.name.c_str());
     tool_->UpdateAssemblies();
+    if (file.extension() == ".igs" || file.extension() == ".iges") return write_iges(file);
     internal::silence_occt();
     STEPCAFControl_Writer writer;
     writer.SetNameMode(true);
     Interface_Static::SetCVal("write.step.unit", unit);
-    const bool ok = writer.Transfer(doc_, STEPControl_AsIs) &&
-                    writer.Write(file.c_str()) == IFSelect_RetDone;
+    const bool ok =
+        writer.Transfer(doc_, STEPControl_AsIs) && writer.Write(file.c_str()) == IFSelect_RetDone;
     Interface_Static::SetCVal("write.step.unit", "MM");
     if (!ok) throw std::runtime_error("cannot write the sample STEP file " + file.string());
   }
 
  private:
+  // IGES as solids (MSBO, brep mode 1), not as loose trimmed surfaces.
+  void write_iges(const std::filesystem::path& file) {
+    internal::silence_occt();
+    IGESControl_Controller::Init();
+    Interface_Static::SetCVal("write.iges.brep.mode", "BRep");
+    IGESCAFControl_Writer writer;
+    writer.SetNameMode(true);
+    const bool ok = writer.Transfer(doc_) && writer.Write(file.c_str());
+    if (!ok) throw std::runtime_error("cannot write the sample IGES file " + file.string());
+  }
+
   struct Pending {
     TDF_Label label;
     gp_Vec offset;
@@ -124,7 +143,8 @@ class Document {
 
 // An M5 socket-head-like screw: 16 mm shank (r 2.5), head r 4.25 × 5 mm; local z up, shank from 0.
 TopoDS_Shape m5_screw() {
-  return solid_of(fuse(cylinder(gp_Pnt(0, 0, 0), kZ, 2.5, 16), cylinder(gp_Pnt(0, 0, 16), kZ, 4.25, 5)));
+  return solid_of(
+      fuse(cylinder(gp_Pnt(0, 0, 0), kZ, 2.5, 16), cylinder(gp_Pnt(0, 0, 16), kZ, 4.25, 5)));
 }
 
 // Housing 200 × 100 × 40 with four M5 holes 15 mm deep (tapped at the nominal diameter), the
@@ -204,7 +224,8 @@ void shaft_gear(const std::filesystem::path& file) {
 
 void bracket_bolt_nut(const std::filesystem::path& file) {
   Document doc;
-  const TopoDS_Shape base = solid_of(cut(box(-50, -30, 0, 100, 60, 10), cylinder(gp_Pnt(0, 0, -1), kZ, 4.5, 12)));
+  const TopoDS_Shape base =
+      solid_of(cut(box(-50, -30, 0, 100, 60, 10), cylinder(gp_Pnt(0, 0, -1), kZ, 4.5, 12)));
   const TopoDS_Shape bracket =
       solid_of(cut(box(-30, -30, 10, 60, 60, 8), cylinder(gp_Pnt(0, 0, 9), kZ, 4.5, 10)));
   // M8 hexagon bolt: shank r 4 × 35 mm, head 13 mm across flats × 5.3 mm; nut 13 × 6.5 mm.
@@ -213,7 +234,8 @@ void bracket_bolt_nut(const std::filesystem::path& file) {
     up.SetTranslation(gp_Vec(0, 0, 35));
     return hex_prism(13, 5.3).Moved(TopLoc_Location(up));
   }()));
-  const TopoDS_Shape nut = solid_of(cut(hex_prism(13, 6.5), cylinder(gp_Pnt(0, 0, -1), kZ, 4, 8.5)));
+  const TopoDS_Shape nut =
+      solid_of(cut(hex_prism(13, 6.5), cylinder(gp_Pnt(0, 0, -1), kZ, 4, 8.5)));
   doc.place(doc.part(base, "base plate"), gp_Vec(), "base plate");
   doc.place(doc.part(bracket, "bracket"), gp_Vec(), "bracket");
   doc.place(doc.part(bolt, "hexagon bolt ISO 4017 M8x40"), gp_Vec(0, 0, -17), "bolt");
@@ -241,9 +263,11 @@ void grid(const std::filesystem::path& file, int solids) {
   const int rows = (cells + columns - 1) / columns;
   TopoDS_Shape base = box(0, 0, 0, 30.0 * columns, 30.0 * rows, 20);
   for (int c = 0; c < cells; ++c) {
-    base = cut(base, cylinder(gp_Pnt(30.0 * (c % columns) + 15, 30.0 * (c / columns) + 15, 5), kZ, 2.5, 16));
+    base = cut(base, cylinder(gp_Pnt(30.0 * (c % columns) + 15, 30.0 * (c / columns) + 15, 5), kZ,
+                              2.5, 16));
   }
-  const TopoDS_Shape plate = solid_of(cut(box(-12, -12, 0, 24, 24, 6), cylinder(gp_Pnt(0, 0, -1), kZ, 2.75, 8)));
+  const TopoDS_Shape plate =
+      solid_of(cut(box(-12, -12, 0, 24, 24, 6), cylinder(gp_Pnt(0, 0, -1), kZ, 2.75, 8)));
   Document doc;
   doc.place(doc.part(solid_of(base), "base"), gp_Vec(), "base");
   const TDF_Label plate_part = doc.part(plate, "plate");

@@ -23,7 +23,8 @@ enum class Sample {
 // "grid"); nullopt if unknown.
 [[nodiscard]] std::optional<Sample> sample_from_name(std::string_view name);
 
-// `solids`: about how many solids kGrid has (ignored by the others).
+// `solids`: about how many solids kGrid has (ignored by the others). A file named .igs or .iges
+// is written as IGES (solids as MSBO) instead.
 void write_sample_step(Sample sample, const std::filesystem::path& file, int solids = 100);
 
 }  // namespace maintbot::cad

@@ -39,15 +39,15 @@ std::string pose(const Pose& X) {
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
 std::string shape(const model::Shape& s) {
-  if (s.type == model::ShapeType::kBox) return fmt::format("{{type: box, size: {}}}", vec(s.box_size));
+  if (s.type == model::ShapeType::kBox)
+    return fmt::format("{{type: box, size: {}}}", vec(s.box_size));
   return fmt::format("{{type: cylinder, radius: {}, length: {}}}", num(s.radius), num(s.length));
 }
 
 std::string feature(const model::Feature& f) {
-  std::string out = fmt::format("{{name: {}, type: {}, point: {}, {}: {}", f.name,
-                                model::to_string(f.type), vec(f.p_CF),
-                                f.type == model::FeatureType::kAxis ? "direction" : "normal",
-                                vec(f.n_C, 12));
+  std::string out = fmt::format(
+      "{{name: {}, type: {}, point: {}, {}: {}", f.name, model::to_string(f.type), vec(f.p_CF),
+      f.type == model::FeatureType::kAxis ? "direction" : "normal", vec(f.n_C, 12));
   if (f.radius > 0.0) out += fmt::format(", radius: {}", num(f.radius));
   return out + "}";
 }
@@ -75,8 +75,9 @@ std::string assembly_yaml(const model::AssemblyData& data) {
   y += fmt::format("name: {}\ndescription: {}\nassembly_pose: {}\n", quoted(data.name),
                    quoted(data.description), pose(data.X_WA));
   const CameraIntrinsics& cam = data.camera.intrinsics;
-  y += fmt::format("camera: {{width: {}, height: {}, fx: {}, fy: {}, cx: {}, cy: {}, rate_hz: {}}}\n",
-                   cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, data.camera.rate_hz);
+  y += fmt::format(
+      "camera: {{width: {}, height: {}, fx: {}, fy: {}, cx: {}, cy: {}, rate_hz: {}}}\n", cam.width,
+      cam.height, cam.fx, cam.fy, cam.cx, cam.cy, data.camera.rate_hz);
   y += fmt::format("uncertainty: {{position_m: {}, rotation_deg: {}}}\n\ntools:\n",
                    num(data.uncertainty.position), num(rad_to_deg(data.uncertainty.rotation), 6));
   for (const model::Tool& t : data.tools) {
@@ -131,8 +132,8 @@ nlohmann::json report_json(const ImportResult& result) {
                       {"volume_m3", s.volume_m3},
                       {"density_kg_m3", s.density_kg_m3},
                       {"mass_kg", s.mass_kg},
-                      {"centre_of_mass", {s.centre_of_mass_A.x(), s.centre_of_mass_A.y(),
-                                          s.centre_of_mass_A.z()}},
+                      {"centre_of_mass",
+                       {s.centre_of_mass_A.x(), s.centre_of_mass_A.y(), s.centre_of_mass_A.z()}},
                       {"inertia_kg_m2", inertia},
                       {"shape", s.shape_note},
                       {"bspline_planes", s.bspline_planes},
@@ -180,19 +181,19 @@ std::string report_text(const ImportResult& result) {
   const ImportReport& r = result.report;
   std::string t = fmt::format("import of {} ({}, {} = {} m): {} solids, {} contacts\n", r.file,
                               r.format, r.file_units.empty() ? "units not given" : r.file_units,
-                              r.metres_per_file_unit, r.solids.size(),
-                              result.data.contacts.size());
+                              r.metres_per_file_unit, r.solids.size(), result.data.contacts.size());
   t += "solids:\n";
   for (const SolidReport& s : r.solids) {
-    t += fmt::format("  {:<20} {:>10.3f} cm³ {:>9.4f} kg at {:g} kg/m³  centre ({:.4f}, {:.4f}, "
-                     "{:.4f}) m  [{}]\n",
-                     s.component, s.volume_m3 * 1e6, s.mass_kg, s.density_kg_m3,
-                     s.centre_of_mass_A.x(), s.centre_of_mass_A.y(), s.centre_of_mass_A.z(),
-                     s.source);
+    t += fmt::format(
+        "  {:<20} {:>10.3f} cm³ {:>9.4f} kg at {:g} kg/m³  centre ({:.4f}, {:.4f}, "
+        "{:.4f}) m  [{}]\n",
+        s.component, s.volume_m3 * 1e6, s.mass_kg, s.density_kg_m3, s.centre_of_mass_A.x(),
+        s.centre_of_mass_A.y(), s.centre_of_mass_A.z(), s.source);
     if (s.bspline_planes + s.bspline_cylinders > 0) {
-      t += fmt::format("  {:<20} {} B-spline faces taken as planes, {} as cylinders (fit within "
-                       "{:.2g} mm)\n",
-                       "", s.bspline_planes, s.bspline_cylinders, s.worst_cylinder_fit_m * 1e3);
+      t += fmt::format(
+          "  {:<20} {} B-spline faces taken as planes, {} as cylinders (fit within "
+          "{:.2g} mm)\n",
+          "", s.bspline_planes, s.bspline_cylinders, s.worst_cylinder_fit_m * 1e3);
     }
   }
   for (const auto& [title, list] : {std::pair{"found", &r.found}, std::pair{"guessed", &r.guessed},

@@ -14,7 +14,8 @@ namespace maintbot::cli::internal {
 int import_command(const ImportRequest& request, std::ostream& out, std::ostream& err) {
   namespace fs = std::filesystem;
   const fs::path file(request.file);
-  const fs::path dir = request.out_dir.empty() ? fs::path("out") / file.stem() : fs::path(request.out_dir);
+  const fs::path dir =
+      request.out_dir.empty() ? fs::path("out") / file.stem() : fs::path(request.out_dir);
   cad::ImportOptions options;
   options.density_kg_m3 = request.density_kg_m3;
   if (!request.units.empty()) {

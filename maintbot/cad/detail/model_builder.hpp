@@ -15,6 +15,13 @@ namespace maintbot::cad::internal {
 
 inline constexpr double kDefaultDensity = 7850.0;  // kg/m³, steel
 
+// Largest component positive: the sign of an axis that has no preferred sense.
+[[nodiscard]] inline Vector3 canonical(const Vector3& d) {
+  Eigen::Index i = 0;
+  d.cwiseAbs().maxCoeff(&i);
+  return d[i] < 0 ? Vector3(-d) : d;
+}
+
 class ModelBuilder {
  public:
   ModelBuilder(const std::vector<MeasuredSolid>& solids, const Touches& touches,
@@ -25,13 +32,13 @@ class ModelBuilder {
   struct Part {
     bool base = false;
     std::optional<FastenerName> fastener;
-    std::size_t shank = 0;                // cylinder index (screws and bolts)
-    std::optional<std::size_t> bolt;      // what a nut is on
+    std::size_t shank = 0;            // cylinder index (screws and bolts)
+    std::optional<std::size_t> bolt;  // what a nut is on
     std::optional<IsoThread> thread;
     bool pitch_from_name = false;
-    Vector3 z = Vector3::UnitZ();          // the way a fastener leaves (file frame)
-    std::string how;                       // how it was recognised
-    Vector3 origin_F = Vector3::Zero();    // component frame origin, mm, file frame
+    Vector3 z = Vector3::UnitZ();        // the way a fastener leaves (file frame)
+    std::string how;                     // how it was recognised
+    Vector3 origin_F = Vector3::Zero();  // component frame origin, mm, file frame
     std::map<std::string, std::size_t, std::less<>> features;  // by geometric key
   };
 

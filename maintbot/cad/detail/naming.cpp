@@ -59,12 +59,12 @@ std::optional<double> density_of_material(std::string_view material) {
   std::string m(material);
   for (char& c : m) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   // First match wins: "stainless steel" before "steel".
-  static constexpr std::array<std::pair<std::string_view, double>, 20> kDensities{{
-      {"stainless", 8000}, {"edelstahl", 8000}, {"cast iron", 7200}, {"grauguss", 7200},
-      {"steel", 7850},     {"stahl", 7850},     {"alumin", 2700},    {"brass", 8500},
-      {"messing", 8500},   {"bronze", 8800},    {"copper", 8960},    {"kupfer", 8960},
-      {"titan", 4430},     {"abs", 1050},       {"nylon", 1140},     {"polyamid", 1140},
-      {"pom", 1410},       {"acetal", 1410},    {"rubber", 1100},    {"pla", 1240}}};
+  static constexpr std::array<std::pair<std::string_view, double>, 20> kDensities{
+      {{"stainless", 8000}, {"edelstahl", 8000}, {"cast iron", 7200}, {"grauguss", 7200},
+       {"steel", 7850},     {"stahl", 7850},     {"alumin", 2700},    {"brass", 8500},
+       {"messing", 8500},   {"bronze", 8800},    {"copper", 8960},    {"kupfer", 8960},
+       {"titan", 4430},     {"abs", 1050},       {"nylon", 1140},     {"polyamid", 1140},
+       {"pom", 1410},       {"acetal", 1410},    {"rubber", 1100},    {"pla", 1240}}};
   for (const auto& [name, density] : kDensities) {
     if (m.find(name) != std::string::npos) return density;
   }

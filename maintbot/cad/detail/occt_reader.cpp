@@ -1,5 +1,7 @@
 #include "maintbot/cad/detail/occt_reader.hpp"
 
+#include <fmt/format.h>
+
 #include <BRepBuilderAPI_MakeSolid.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepCheck_Shell.hxx>
@@ -25,8 +27,6 @@
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_Material.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cctype>
 

@@ -4,21 +4,20 @@
 #pragma once
 
 #include <TopoDS_Shape.hxx>
-#include <gp_Trsf.hxx>
-
 #include <filesystem>
+#include <gp_Trsf.hxx>
 #include <string>
 #include <vector>
 
 namespace maintbot::cad::internal {
 
 struct SolidInstance {
-  std::string name;      // the instance's (else the product's) name, "" if the file has none
-  std::string path;      // names along the tree, "/"-separated
+  std::string name;             // the instance's (else the product's) name, "" if the file has none
+  std::string path;             // names along the tree, "/"-separated
   std::vector<int> index_path;  // 1-based position at every level (a stable tiebreak)
-  std::string material;  // the file's material name for it, "" if none
-  TopoDS_Shape solid;    // a closed solid, placed, in mm
-  gp_Trsf placement;     // its part frame in the file frame (mm)
+  std::string material;         // the file's material name for it, "" if none
+  TopoDS_Shape solid;           // a closed solid, placed, in mm
+  gp_Trsf placement;            // its part frame in the file frame (mm)
 };
 
 struct CadFile {

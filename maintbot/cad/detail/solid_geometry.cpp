@@ -4,23 +4,22 @@
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
-#include <BRepTopAdaptor_FClass2d.hxx>
-#include <ElSLib.hxx>
-#include <ShapeAnalysis_Surface.hxx>
 #include <BRepGProp.hxx>
 #include <BRepTools.hxx>
+#include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Tool.hxx>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <ElSLib.hxx>
 #include <GProp_GProps.hxx>
 #include <GeomLib_IsPlanarSurface.hxx>
+#include <ShapeAnalysis_Surface.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
-#include <gp_Cylinder.hxx>
-
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <gp_Cylinder.hxx>
 #include <numbers>
 
 #include "maintbot/model/assembly.hpp"
@@ -79,14 +78,16 @@ std::optional<Cylinder> fit_cylinder(const std::vector<FaceSample>& samples) {
 
 // Axial extent of a face on an axis: from its edges (a linear function has its extremes on the
 // boundary of a face that wraps the axis).
-std::pair<double, double> axial_extent(const TopoDS_Face& face, const Vector3& p, const Vector3& d) {
+std::pair<double, double> axial_extent(const TopoDS_Face& face, const Vector3& p,
+                                       const Vector3& d) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
     const TopoDS_Edge edge = TopoDS::Edge(e.Current());
     if (BRep_Tool::Degenerated(edge)) continue;
     const BRepAdaptor_Curve curve(edge);
     for (int k = 0; k <= 8; ++k) {
-      const double u = curve.FirstParameter() + (curve.LastParameter() - curve.FirstParameter()) * k / 8.0;
+      const double u =
+          curve.FirstParameter() + (curve.LastParameter() - curve.FirstParameter()) * k / 8.0;
       const double t = (vec(curve.Value(u).XYZ()) - p).dot(d);
       lo = std::min(lo, t), hi = std::max(hi, t);
     }
@@ -216,7 +217,8 @@ SolidGeometry analyse_solid(const TopoDS_Shape& solid, SolidFaces& faces) {
   g.centre_of_mass = vec(volume.CentreOfMass().XYZ());
   const gp_Mat I = volume.MatrixOfInertia();
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) g.inertia(r, c) = std::abs(volume.Mass()) > 0 ? I.Value(r + 1, c + 1) : 0.0;
+    for (int c = 0; c < 3; ++c)
+      g.inertia(r, c) = std::abs(volume.Mass()) > 0 ? I.Value(r + 1, c + 1) : 0.0;
   }
   if (g.inverted) g.inertia = -g.inertia;
 
@@ -244,7 +246,8 @@ SolidGeometry analyse_solid(const TopoDS_Shape& solid, SolidFaces& faces) {
     const GeomAbs_SurfaceType type = adaptor.GetType();
     const bool free_form = is_free_form(type);
     bool planar = type == GeomAbs_Plane;
-    if (free_form) planar = GeomLib_IsPlanarSurface(BRep_Tool::Surface(face), kAnalyticTolerance).IsPlanar();
+    if (free_form)
+      planar = GeomLib_IsPlanarSurface(BRep_Tool::Surface(face), kAnalyticTolerance).IsPlanar();
     if (planar) {
       // A plane's normal is the same at every parameter, inside the face or not.
       double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
@@ -290,7 +293,8 @@ SolidGeometry analyse_solid(const TopoDS_Shape& solid, SolidFaces& faces) {
     if (!(f.t_max - f.t_min > kAnalyticTolerance)) continue;
     add_cylinder_face(g.cylinders, std::move(f), area);
   }
-  std::erase_if(g.cylinders, [](const CylinderFeature& f) { return f.coverage < kMinCylinderCoverage; });
+  std::erase_if(g.cylinders,
+                [](const CylinderFeature& f) { return f.coverage < kMinCylinderCoverage; });
   if (!g.cylinders.empty()) {
     const CylinderFeature& first = g.cylinders.front();
     const bool one_axis = std::all_of(g.cylinders.begin(), g.cylinders.end(), [&](const auto& c) {
@@ -301,7 +305,8 @@ SolidGeometry analyse_solid(const TopoDS_Shape& solid, SolidFaces& faces) {
   return g;
 }
 
-std::pair<Vector3, Vector3> extent_in_frame(const TopoDS_Shape& solid, const Eigen::Matrix3d& R_FS) {
+std::pair<Vector3, Vector3> extent_in_frame(const TopoDS_Shape& solid,
+                                            const Eigen::Matrix3d& R_FS) {
   gp_Trsf to_S;  // F coordinates to S coordinates: R_FSᵀ
   const Eigen::Matrix3d R = R_FS.transpose();
   to_S.SetValues(R(0, 0), R(0, 1), R(0, 2), 0, R(1, 0), R(1, 1), R(1, 2), 0, R(2, 0), R(2, 1),

@@ -5,10 +5,9 @@
 #pragma once
 
 #include <Bnd_Box.hxx>
+#include <Eigen/Core>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
-
-#include <Eigen/Core>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -19,10 +18,10 @@
 namespace maintbot::cad::internal {
 
 // Tolerances of the recognition, in mm (docs/cad-import.md).
-inline constexpr double kAnalyticTolerance = 1e-3;   // plane flatness, cylinder fit residual
+inline constexpr double kAnalyticTolerance = 1e-3;     // plane flatness, cylinder fit residual
 inline constexpr double kRelativeFitTolerance = 1e-4;  // of the radius, for large cylinders
-inline constexpr double kMinCylinderCoverage = 0.5;  // of the full turn: fillets are not axes
-inline constexpr int kFaceSamples = 40;              // per parameter direction
+inline constexpr double kMinCylinderCoverage = 0.5;    // of the full turn: fillets are not axes
+inline constexpr int kFaceSamples = 40;                // per parameter direction
 
 struct FaceSample {
   Vector3 p = Vector3::Zero();
@@ -44,7 +43,7 @@ struct CylinderFeature {
   Vector3 point = Vector3::Zero();  // on the axis
   Vector3 direction = Vector3::UnitZ();
   double radius = 0.0;
-  bool convex = true;  // a shaft (material inside), else a bore
+  bool convex = true;               // a shaft (material inside), else a bore
   double t_min = 0.0, t_max = 0.0;  // axial extent, along direction from point
   double coverage = 0.0;            // fraction of the full turn the faces cover
   bool from_bspline = false;
@@ -58,7 +57,7 @@ struct SolidGeometry {
   Vector3 centre_of_mass = Vector3::Zero();
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // mm⁵ (unit density), about the centre
   std::vector<PlanarFace> planes;
-  std::vector<CylinderFeature> cylinders;  // those covering at least kMinCylinderCoverage
+  std::vector<CylinderFeature> cylinders;           // those covering at least kMinCylinderCoverage
   std::optional<std::pair<Vector3, Vector3>> axis;  // point, direction: every cylinder coaxial
   Vector3 box_min = Vector3::Zero(), box_max = Vector3::Zero();  // file frame
   int bspline_planes = 0, bspline_cylinders = 0;

@@ -4,7 +4,6 @@
 #include <BRepExtrema_DistShapeShape.hxx>
 #include <BRep_Tool.hxx>
 #include <TopoDS.hxx>
-
 #include <algorithm>
 #include <cmath>
 
@@ -38,7 +37,8 @@ void planar_touches(std::size_t a, std::size_t b, const SolidGeometry& ga, const
       if (box_a.IsOut(fb.boxes[static_cast<std::size_t>(pb.face)])) continue;
       // The smaller face's samples, tested against the larger face.
       const bool a_smaller = pa.area <= pb.area;
-      const FaceClassifier& other = a_smaller ? fb.classifier_of(pb.face) : fa.classifier_of(pa.face);
+      const FaceClassifier& other =
+          a_smaller ? fb.classifier_of(pb.face) : fa.classifier_of(pa.face);
       const std::vector<FaceSample>& samples =
           a_smaller ? fa.samples_of(pa.face) : fb.samples_of(pb.face);
       PlanarTouch t{a, b, i, j, 0.0, Vector3::Zero()};
@@ -123,8 +123,8 @@ std::optional<PointTouch> point_touch(std::size_t a, std::size_t b, const TopoDS
 }  // namespace
 
 Touches find_touches(const std::vector<TopoDS_Shape>& solids,
-                     const std::vector<SolidGeometry>& geometry,
-                     std::vector<SolidFaces>& faces, const TouchTolerances& tolerances) {
+                     const std::vector<SolidGeometry>& geometry, std::vector<SolidFaces>& faces,
+                     const TouchTolerances& tolerances) {
   Touches out;
   for (std::size_t a = 0; a < solids.size(); ++a) {
     for (std::size_t b = a + 1; b < solids.size(); ++b) {

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <TopoDS_Shape.hxx>
-
 #include <vector>
 
 #include "maintbot/cad/detail/solid_geometry.hpp"
@@ -12,25 +11,25 @@
 namespace maintbot::cad::internal {
 
 struct TouchTolerances {
-  double gap = 0.01;            // mm: coplanar, coaxial, touching (plus the faces' tolerances)
-  double min_overlap = 1.0;     // mm²: a smaller planar overlap is a point (edge) contact
-  double max_clearance = 0.5;   // mm, or max_clearance_ratio of the shaft radius if larger
+  double gap = 0.01;           // mm: coplanar, coaxial, touching (plus the faces' tolerances)
+  double min_overlap = 1.0;    // mm²: a smaller planar overlap is a point (edge) contact
+  double max_clearance = 0.5;  // mm, or max_clearance_ratio of the shaft radius if larger
   double max_clearance_ratio = 0.1;
   double max_interference_ratio = 0.2;  // of the shaft radius: a thread modelled at its core
 };
 
 struct PlanarTouch {
-  std::size_t a = 0, b = 0;          // solids
+  std::size_t a = 0, b = 0;              // solids
   std::size_t plane_a = 0, plane_b = 0;  // indices into their SolidGeometry::planes
-  double area = 0.0;                  // mm² of overlap
-  Vector3 centroid = Vector3::Zero();  // of the overlap
+  double area = 0.0;                     // mm² of overlap
+  Vector3 centroid = Vector3::Zero();    // of the overlap
 };
 
 struct CoaxialTouch {
-  std::size_t shaft = 0, bore = 0;          // solids
+  std::size_t shaft = 0, bore = 0;  // solids
   std::size_t shaft_cylinder = 0, bore_cylinder = 0;
-  double clearance = 0.0;  // mm, radial (negative: the shaft is larger than the bore)
-  double overlap = 0.0;    // mm of axial overlap
+  double clearance = 0.0;           // mm, radial (negative: the shaft is larger than the bore)
+  double overlap = 0.0;             // mm of axial overlap
   double t_min = 0.0, t_max = 0.0;  // the overlap along the shaft cylinder's axis
 };
 

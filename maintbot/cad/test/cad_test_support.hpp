@@ -3,11 +3,11 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <map>
 #include <string>
-#include <unistd.h>
 
 #include "maintbot/cad/import.hpp"
 #include "maintbot/cad/samples.hpp"

@@ -11,9 +11,9 @@
 namespace maintbot::cad {
 namespace {
 
-using ::testing::HasSubstr;
 using test::import_and_load;
 using test::temp_dir;
+using ::testing::HasSubstr;
 
 std::string import_error(const std::filesystem::path& file) {
   try {
@@ -49,6 +49,28 @@ TEST(CadImportInput, BadFilesAreRefusedNamingTheFile) {
   EXPECT_THAT(import_error(temp_dir() / "missing.step"), HasSubstr("cannot read the file"));
 }
 
+// IGES: the same housing, plate and screws as solids; IGES keeps no assembly structure, so only
+// the geometry is compared.
+TEST(CadImportInput, IgesHousingGivesTheSameContacts) {
+  const auto file = temp_dir() / "housing.igs";
+  write_sample_step(Sample::kHousingPlate, file);
+  const ImportResult iges = import_cad(file);
+  const ImportResult step = import_cad(test::sample_file(Sample::kHousingPlate, "housing"));
+  EXPECT_EQ(iges.report.format, "IGES");
+  ASSERT_EQ(iges.report.solids.size(), 6u);
+  double v_iges = 0, v_step = 0;
+  for (const SolidReport& s : iges.report.solids) v_iges += s.volume_m3;
+  for (const SolidReport& s : step.report.solids) v_step += s.volume_m3;
+  EXPECT_NEAR(v_iges, v_step, 1e-6 * v_step);
+  for (const model::ContactType t : {model::ContactType::kScrewed, model::ContactType::kConcentric,
+                                     model::ContactType::kPlanar}) {
+    std::size_t n_iges = 0, n_step = 0;
+    for (const auto& k : iges.data.contacts) n_iges += k.type == t ? 1 : 0;
+    for (const auto& k : step.data.contacts) n_step += k.type == t ? 1 : 0;
+    EXPECT_EQ(n_iges, n_step) << model::to_string(t);
+  }
+}
+
 // A user's decisions in import-overrides.yaml survive the re-import: pitch, thread length,
 // storage, density, the base, the tool.
 TEST(CadImportInput, OverridesAreAppliedOnReimport) {
@@ -73,8 +95,9 @@ TEST(CadImportInput, OverridesAreAppliedOnReimport) {
   EXPECT_EQ(a.component(*a.find_component("screw_2")).kind, model::ComponentKind::kPart);
   EXPECT_GE(r.report.overrides_applied.size(), 4u);
   // An override for a component the file does not have is reported, not silently dropped.
-  EXPECT_TRUE(std::any_of(r.report.to_decide.begin(), r.report.to_decide.end(),
-                          [](const ReportItem& i) { return i.text.find("ghost") != std::string::npos; }));
+  EXPECT_TRUE(
+      std::any_of(r.report.to_decide.begin(), r.report.to_decide.end(),
+                  [](const ReportItem& i) { return i.text.find("ghost") != std::string::npos; }));
 }
 
 TEST(CadImportInput, MalformedOverridesSayWhere) {

@@ -69,7 +69,7 @@ TEST(CadImport, HousingPlateFourScrewsInRealHoles) {
       return c.type == model::ContactType::kScrewed && c.component_a == i;
     });
     EXPECT_EQ(a.component(k.component_b).name, "housing");
-    EXPECT_DOUBLE_EQ(k.pitch, 0.0008);  // ISO 261 coarse M5
+    EXPECT_DOUBLE_EQ(k.pitch, 0.0008);          // ISO 261 coarse M5
     EXPECT_NEAR(k.thread_length, 0.010, 1e-9);  // shank 30..46 mm, hole 25..40 mm
     // Out of the thread, towards the head.
     EXPECT_NEAR(a.feature_direction_W(i, k.feature_a).z(), 1.0, 1e-12);
@@ -109,7 +109,8 @@ TEST(CadImport, ShaftAlongXWithGearAndRetainingRing) {
   // The shaft's centre: its cylinder and collar weighted by volume, on the lifted axis.
   const SolidReport& shaft = result.report.solids[*a.find_component("shaft")];
   const double v_shaft = kPi * 100 * 200, v_collar = kPi * (225 - 100) * 10;
-  EXPECT_NEAR(shaft.centre_of_mass_A.x(), 1e-3 * (v_shaft * 100 + v_collar * 85) / (v_shaft + v_collar), 1e-8);
+  EXPECT_NEAR(shaft.centre_of_mass_A.x(),
+              1e-3 * (v_shaft * 100 + v_collar * 85) / (v_shaft + v_collar), 1e-8);
   EXPECT_NEAR(shaft.centre_of_mass_A.z(), 0.030, 1e-9);
 
   EXPECT_EQ(count_type(a, model::ContactType::kConcentric), 2u);
@@ -128,7 +129,8 @@ TEST(CadImport, ShaftAlongXWithGearAndRetainingRing) {
   }
   // The ring comes off first, along +x (the collar side is blocked), then the gear.
   const planning::TaskPlan plan = planning::TaskPlanner().plan(a);
-  EXPECT_LT(first_step(a, plan.disassembly, "retaining_ring"), first_step(a, plan.disassembly, "gear"));
+  EXPECT_LT(first_step(a, plan.disassembly, "retaining_ring"),
+            first_step(a, plan.disassembly, "gear"));
   for (const char* c : {"retaining_ring", "gear"}) {
     const planning::PlanStep& s = step_of(a, plan.disassembly, c);
     EXPECT_EQ(s.mp, planning::Mp::kPull) << c;
@@ -151,7 +153,7 @@ TEST(CadImport, BracketFastenedWithBoltAndNut) {
                     [](const auto& c) { return c.type == model::ContactType::kScrewed; });
   EXPECT_EQ(thread.component_a, nut);  // the nut turns on the bolt
   EXPECT_EQ(thread.component_b, bolt);
-  EXPECT_DOUBLE_EQ(thread.pitch, 0.00125);   // ISO 261 coarse M8 (the name says M8)
+  EXPECT_DOUBLE_EQ(thread.pitch, 0.00125);          // ISO 261 coarse M8 (the name says M8)
   EXPECT_NEAR(thread.thread_length, 0.0065, 1e-9);  // the nut's height
   EXPECT_NEAR(a.feature_direction_W(nut, thread.feature_a).z(), -1.0, 1e-12);  // towards the tip
   EXPECT_EQ(count_type(a, model::ContactType::kConcentric), 2u);
@@ -172,8 +174,9 @@ TEST(CadImport, BracketFastenedWithBoltAndNut) {
   EXPECT_NEAR(step_of(a, plan.disassembly, "bolt").direction_W.z(), 1.0, 1e-9);
   // The report says the nut's tool is a guess.
   EXPECT_TRUE(std::any_of(result.report.guessed.begin(), result.report.guessed.end(),
-                          [](const ReportItem& i) { return i.subject == "nut" &&
-                                                          i.text.find("socket") != std::string::npos; }));
+                          [](const ReportItem& i) {
+                            return i.subject == "nut" && i.text.find("socket") != std::string::npos;
+                          }));
 }
 
 // (d) The housing of (a) as a converter writes it: every face a B-spline surface, lengths in
@@ -194,7 +197,8 @@ TEST(CadImport, BsplineInchFileWithRepeatedNumberNames) {
     EXPECT_LT(s.worst_cylinder_fit_m, 1e-6) << s.component;
     // The same solids as the analytic file's (GProp integrates B-splines to within 1 %).
     const std::size_t j = i < 2 ? i : *plain_a.find_component("screw_1");
-    EXPECT_NEAR(s.volume_m3, plain.report.solids[j].volume_m3, 0.01 * plain.report.solids[j].volume_m3);
+    EXPECT_NEAR(s.volume_m3, plain.report.solids[j].volume_m3,
+                0.01 * plain.report.solids[j].volume_m3);
   }
   // Screws named only by number, found by shape: the same contacts as the analytic file.
   for (const char* s : {"1001_3_1", "1001_3_2", "1001_4_1", "1001_4_2"}) {

@@ -2,12 +2,12 @@
 // exits 2 naming the file; --json prints one document on stdout.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <unistd.h>
 
 #include "cli_test_support.hpp"
 #include "maintbot/cad/samples.hpp"
@@ -16,13 +16,14 @@ namespace maintbot::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using test::Result;
 using test::run;
+using ::testing::HasSubstr;
 
 fs::path work_dir() {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("maintbot_import_cli_" + std::to_string(::getpid()));
+    const fs::path d =
+        fs::temp_directory_path() / ("maintbot_import_cli_" + std::to_string(::getpid()));
     fs::create_directories(d);
     return d;
   }();
@@ -45,8 +46,8 @@ TEST(ImportCli, ImportThenPlanTheHousing) {
   EXPECT_EQ(report["solids"].size(), 6u);
   EXPECT_EQ(report["contacts"].size(), 13u);
   EXPECT_FALSE(report["guessed"].empty());
-  for (const char* f : {"assembly.yaml", "import-report.json", "import-report.txt",
-                        "import-overrides.yaml"}) {
+  for (const char* f :
+       {"assembly.yaml", "import-report.json", "import-report.txt", "import-overrides.yaml"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   EXPECT_EQ(run({"validate", out.string()}).code, kSuccess);

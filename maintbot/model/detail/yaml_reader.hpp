@@ -86,15 +86,15 @@ class YamlReader {
 
   [[nodiscard]] double non_negative(const YAML::Node& node, std::string_view what) const {
     const double v = finite_number(node, what);
-    if (v < 0.0) fail(node, fmt::format("{}: must not be negative (got {})", what, v),
-                      std::string(what));
+    if (v < 0.0)
+      fail(node, fmt::format("{}: must not be negative (got {})", what, v), std::string(what));
     return v;
   }
 
   [[nodiscard]] double positive(const YAML::Node& node, std::string_view what) const {
     const double v = finite_number(node, what);
-    if (!(v > 0.0)) fail(node, fmt::format("{}: must be positive (got {})", what, v),
-                         std::string(what));
+    if (!(v > 0.0))
+      fail(node, fmt::format("{}: must be positive (got {})", what, v), std::string(what));
     return v;
   }
 
@@ -158,8 +158,8 @@ class YamlReader {
   }
 
   template <typename Enum, std::size_t N>
-  [[nodiscard]] Enum choice(const YAML::Node& node, const std::pair<std::string_view, Enum> (
-                                                        &options)[N],
+  [[nodiscard]] Enum choice(const YAML::Node& node,
+                            const std::pair<std::string_view, Enum> (&options)[N],
                             std::string_view what) const {
     const std::string value = string(node, what);
     std::string list;
