@@ -33,7 +33,7 @@ endif()
 
 # Modules in data-flow order (DESIGN.md); each declares its own dependencies.
 set(MAINTBOT_MODULES core model planning skills control robot sim perception motion execution experiments report journal video
-                     cli)
+                     ros2 cli)
 foreach(module IN LISTS MAINTBOT_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/maintbot/${module}/CMakeLists.txt)
     add_subdirectory(maintbot/${module})
@@ -57,7 +57,7 @@ set(MAINTBOT_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/maintbot)
 install(DIRECTORY maintbot/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/maintbot
         FILES_MATCHING PATTERN "*.hpp"
         PATTERN "test" EXCLUDE PATTERN "detail" EXCLUDE PATTERN "viewer" EXCLUDE PATTERN "cli" EXCLUDE
-        PATTERN "video" EXCLUDE)
+        PATTERN "video" EXCLUDE PATTERN "ros2" EXCLUDE)
 install(DIRECTORY scenarios robots DESTINATION ${MAINTBOT_DATA_INSTALL_DIR})
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(EXPORT maintbotTargets NAMESPACE maintbot::

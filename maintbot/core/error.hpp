@@ -42,4 +42,11 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The robot device failed while running (a driver's connection is gone, a peer stopped
+// answering): the run cannot go on, and a trial records it as a device failure.
+class DeviceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace maintbot
