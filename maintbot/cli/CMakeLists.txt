@@ -1,9 +1,10 @@
 # The command-line tool: the only place that catches every error and maps it to an exit code.
 add_library(maintbot_cli_lib STATIC commands.cpp run_command.cpp merge_command.cpp progress.cpp trial_store.cpp
-                                   video_output.cpp validate_command.cpp plan_command.cpp program_command.cpp)
+                                   video_output.cpp validate_command.cpp plan_command.cpp program_command.cpp
+                                   serve_cell_command.cpp)
 add_library(maintbot::cli ALIAS maintbot_cli_lib)
 target_include_directories(maintbot_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(maintbot_cli_lib PUBLIC maintbot::model maintbot::planning maintbot::skills maintbot::experiments maintbot::report maintbot::journal maintbot::video nlohmann_json::nlohmann_json
+target_link_libraries(maintbot_cli_lib PUBLIC maintbot::model maintbot::planning maintbot::skills maintbot::experiments maintbot::report maintbot::journal maintbot::video maintbot::ros2 nlohmann_json::nlohmann_json
                                        PRIVATE CLI11::CLI11 fmt::fmt spdlog::spdlog)
 maintbot_project_options(maintbot_cli_lib)
 

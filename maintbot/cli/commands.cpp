@@ -105,6 +105,34 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                   "failed (default), all, or N: the first N trials of every scenario");
   run->add_option("--video-speed", request.video_speed,
                   "simulated seconds per second of video (default 1: real time)");
+  run->add_option("--robot", request.robot,
+                  "ros2:<namespace>: run against the cell 'maintbot serve-cell' serves there "
+                  "(docs/ros2.md); default: the embedded cell")
+      ->check([](const std::string& v) {
+        return v.rfind("ros2:", 0) == 0 && v.size() > 5
+                   ? std::string()
+                   : std::string("expected ros2:<namespace> (the embedded arm is the default)");
+      });
+  run->add_option("--ros2-interface", request.ros2_interface,
+                  "IPv4 address of the interface DDS binds to (default: loopback only)");
+  CLI::App* serve = app.add_subcommand(
+      "serve-cell", "serve one trial's simulated cell on ROS 2 topics (DDS) until a run ends");
+  internal::ServeCellRequest serve_request;
+  serve->add_option("scenario", serve_request.scenario, "scenario folder or name")->required();
+  serve->add_option("--namespace", serve_request.ns, "ROS 2 namespace of the topics");
+  serve->add_option("--seed", serve_request.seed, "the run's --seed");
+  serve->add_option("--trial", serve_request.trial, "which trial of that run (from 0)")
+      ->check(CLI::Range(0, 999));
+  serve->add_option("--profile", serve_request.profile, "paper or fast, as the run's")
+      ->check(CLI::IsMember({"paper", "fast"}));
+  serve->add_option("--variant", serve_request.variant, "none or missing_screw, as the run's")
+      ->check(CLI::IsMember({"none", "missing_screw"}));
+  serve->add_option("--interface", serve_request.interface_address,
+                    "IPv4 address of the interface DDS binds to (default: loopback only)");
+  serve->add_option("--wait", serve_request.wait_s,
+                    "seconds to wait for a run to connect (default 0: for ever)")
+      ->check(CLI::Range(0.0, 1e6));
+  serve->add_flag("--json", serve_request.json, "print the session's summary as JSON on stdout");
   CLI::App* merge =
       app.add_subcommand("merge", "merge the outputs of a campaign's shards into one report");
   std::vector<std::string> merge_dirs;
@@ -147,6 +175,9 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       request.json = json;
       return internal::run_command(request, out, err);
     }
+    if (serve->parsed()) {
+      return internal::serve_cell_command(serve_request, out, err);
+    }
     if (resume->parsed()) return internal::resume_command(resume_path, out_dir, json, out, err);
     if (merge->parsed()) return internal::merge_command(merge_dirs, out_dir, json, out, err);
     if (plan->parsed()) return internal::plan_command(file, json, out, err);
@@ -156,6 +187,9 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   } catch (const ScenarioError& e) {
     err << "maintbot: " << e.what() << "\n";
     return kBadInput;
+  } catch (const DeviceError& e) {
+    err << "maintbot: robot device: " << e.what() << "\n";
+    return kTaskFailed;
   } catch (const std::exception& e) {
     err << "maintbot: internal error: " << e.what() << "\n";
     return kTaskFailed;

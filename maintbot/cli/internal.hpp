@@ -54,8 +54,28 @@ struct RunRequest {
   std::string video_dir;  // --video DIR: MP4s of the trials --video-trials chooses
   std::string video_trials = "failed";
   double video_speed = 1.0;
+  std::string robot;            // --robot: empty (the embedded cell) or ros2:<namespace>
+  std::string ros2_interface;   // --ros2-interface: the address DDS binds to (loopback if empty)
 };
 [[nodiscard]] int run_command(const RunRequest& request, std::ostream& out, std::ostream& err);
+
+// `maintbot serve-cell`: one trial's simulated cell served over ROS 2 (docs/ros2.md).
+struct ServeCellRequest {
+  std::string scenario;
+  std::string ns = "maintbot";
+  std::uint64_t seed = 1;
+  int trial = 0;
+  std::string profile = "fast";
+  std::string variant = "none";
+  std::string interface_address;
+  double wait_s = 0.0;  // for the run to connect; 0: for ever
+  bool json = false;
+};
+[[nodiscard]] int serve_cell_command(const ServeCellRequest& request, std::ostream& out,
+                                     std::ostream& err);
+
+// The DDS domain of ROS 2: $ROS_DOMAIN_ID, else 0 (InputError when it is not 0..232).
+[[nodiscard]] int ros2_domain_id();
 
 // `maintbot resume <journal>`.
 [[nodiscard]] int resume_command(const std::string& path, const std::string& out_dir, bool json,

@@ -18,12 +18,14 @@
 #include "maintbot/core/error.hpp"
 #include "maintbot/experiments/campaign.hpp"
 #include "maintbot/experiments/record_json.hpp"
+#include "maintbot/experiments/remote_trial.hpp"
 #include "maintbot/experiments/shard.hpp"
 #include "maintbot/journal/journal.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/report/read.hpp"
 #include "maintbot/report/replay.hpp"
 #include "maintbot/report/report.hpp"
+#include "maintbot/ros2/dds_robot.hpp"
 
 namespace maintbot::cli::internal {
 namespace {
@@ -76,6 +78,58 @@ std::optional<experiments::TrialRecord> continue_journal(const fs::path& file,
   spdlog::info("continuing the journaled trial {} after {} completed primitives", file.string(),
                point.resume.done.size());
   return experiments::run_trial(prior, point.options, journal.get(), &point.resume);
+}
+
+// `--robot ros2:NS`: every trial against the cell `maintbot serve-cell` serves on NS, which must
+// have drawn the same trial. What a trial over the wire cannot do yet is refused before it runs.
+void run_over_ros2(const RunRequest& request, const std::vector<model::Assembly>& scenarios,
+                   experiments::CampaignOptions& options) {
+  const std::string ns = request.robot.substr(5);
+  const auto refuse = [](const std::string& why) { throw InputError({}, why, "--robot"); };
+  if (scenarios.size() != 1 || request.trials != 1) {
+    refuse("--robot ros2: runs one trial of one scenario against the one cell serve-cell serves");
+  }
+  if (!request.journal_path.empty() || !request.shard.empty() || !request.video_dir.empty()) {
+    refuse("--robot ros2: no --journal, --shard or --video (the cell is in another process)");
+  }
+  experiments::TrialOptions probe;
+  probe.perception = options.perception;
+  for (const auto& k : options.fault_classes) {
+    if (k) probe.faults.push_back({});
+  }
+  if (!options.scenario_faults.front().empty()) probe.faults.push_back({});
+  if (std::string why = experiments::remote_trial_unsupported(probe); !why.empty()) {
+    refuse("--robot ros2: a trial over ros2 " + why);
+  }
+  ros2::WireOptions wire;
+  wire.ns = ns;
+  wire.domain_id = ros2_domain_id();
+  wire.interface_address = request.ros2_interface;
+  options.workers = 1;
+  options.record_replays = false;
+  options.run_trial = [&scenarios, wire](std::size_t s, const experiments::TrialOptions& t) {
+    ros2::DdsRobot robot(wire);
+    const ros2::CellInfo& cell = robot.cell();
+    if (cell.scenario != scenarios[s].name() || cell.seed != t.seed || cell.trial != t.index ||
+        cell.profile != t.profile || cell.perception != experiments::to_string(t.perception)) {
+      throw InputError(
+          {},
+          fmt::format("the cell on '{}' serves '{}' trial {} (seed {}, profile {}, perception {}); "
+                      "this run asks for '{}' trial {} (seed {}, profile {}, perception {})",
+                      wire.ns, cell.scenario, cell.trial, cell.seed, cell.profile,
+                      cell.perception, scenarios[s].name(), t.index, t.seed, t.profile,
+                      experiments::to_string(t.perception)),
+          "--robot");
+    }
+    spdlog::info("running '{}' trial {} against the cell on rt/{}/", cell.scenario, t.index,
+                 wire.ns);
+    const experiments::RemoteCell remote{
+        robot, cell.tool_offsets_X_KT, [&robot, &t] {
+          return experiments::trial_from_json(robot.request_score({{"trial", t.index}}),
+                                              "the cell's score");
+        }};
+    return experiments::run_remote_trial(scenarios[s], t, remote);
+  };
 }
 
 }  // namespace
@@ -165,6 +219,7 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
                                       {files[s], request.seed, request.trials}, scenarios[s]);
     };
   }
+  if (!request.robot.empty()) run_over_ros2(request, scenarios, options);
   const experiments::CampaignResult campaign = experiments::run_campaign(scenarios, options);
   return report_campaign(campaign, request.out_dir, request.json, out, err);
 }

@@ -1,6 +1,7 @@
 maintbot_module(experiments
   SOURCES metrics.cpp
           survey.cpp variant.cpp faults.cpp trial.cpp trial_stages.cpp trial_score.cpp trial_replay.cpp
+          remote_trial.cpp
           campaign.cpp shard.cpp
           record_json.cpp
   DEPS maintbot::execution maintbot::skills maintbot::control maintbot::robot maintbot::perception maintbot::motion

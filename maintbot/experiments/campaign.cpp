@@ -160,6 +160,8 @@ CampaignResult run_campaign(const std::vector<model::Assembly>& scenarios,
         if (earlier) {
           reused = true;
           records[static_cast<std::size_t>(n)] = std::move(*earlier);
+        } else if (options.run_trial) {
+          records[static_cast<std::size_t>(n)] = options.run_trial(s, t);
         } else {
           const std::unique_ptr<TrialJournal> journal =
               options.journal ? options.journal(s, t) : nullptr;

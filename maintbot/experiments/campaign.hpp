@@ -59,6 +59,9 @@ struct CampaignOptions {
   // Called from the worker threads; a journal serves one trial.
   std::function<std::unique_ptr<TrialJournal>(std::size_t scenario, const TrialOptions& trial)>
       journal;
+  // Runs a trial somewhere else than on an in-process cell (a cell served over ROS 2,
+  // remote_trial.hpp); null: run_trial. Called from the worker threads.
+  std::function<TrialRecord(std::size_t scenario, const TrialOptions& trial)> run_trial;
 };
 
 // Everything that decides a campaign's trials besides its scenarios' models, in one canonical

@@ -71,20 +71,6 @@ Pose yaw_and_shift(double dx, double dy, double yaw) {
   return pose_from_xyz_rpy(Vector3(dx, dy, 0.0), Vector3(0.0, 0.0, yaw));
 }
 
-void add_events(const model::Assembly& a, const skills::RunResult& run, double t0,
-                TrialRecord& record) {
-  for (const skills::FailureRecord& f : run.failures) {
-    FailureEvent e;
-    e.component = f.component ? a.component(*f.component).name : "";
-    e.cause = std::string(skills::to_string(f.cause));
-    e.signal = std::string(skills::to_string(f.signal));
-    e.detail = f.detail;
-    e.recovery = f.recovery;
-    e.t = f.t - t0;
-    record.events.push_back(e);
-  }
-}
-
 // Feeds the interpreter the journaled results of a resumed trial (checking that it decides the
 // recorded primitives), then restores the cell and the executor to where the journal left them
 // and hands over to the live executor.
@@ -333,11 +319,8 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
       if (o.status != skills::ObjectStatus::kAbsent) o.X_WC = faults.X_error * o.X_WC;
     }
   }
-  control::SafetyMonitorLimits monitor_limits;
-  monitor_limits.max_contact_force = t.profile.controller.safety.max_contact_force;
-  monitor_limits.max_data_age = t.profile.controller.safety.max_wrench_age;
-  monitor_limits.joints = t.profile.controller.joints;
-  sim::FaultInjectingRobot monitored(robot, faults.sim, faults.timed, monitor_limits);
+  sim::FaultInjectingRobot monitored(robot, faults.sim, faults.timed,
+                                     internal::monitor_limits(t));
 
   // Run: the task through the interpreter and the executor on the monitored robot.
   execution::RunOptions run_options;
@@ -372,11 +355,12 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
     return std::move(t.record);
   }
   executor.hand_over(task.world());
-  add_events(prior, run.disassembly, 0.0, record);
-  add_events(prior, run.assembly, 0.0, record);
+  internal::add_events(prior, run.disassembly, record);
+  internal::add_events(prior, run.assembly, record);
 
   // Score.
-  internal::score_run(t, run, transfers.get(), perception_motion_s);
+  internal::score_run(t, run, transfers.get(), perception_motion_s,
+                      internal::check_final_state(t));
   internal::score_faults(t, run, faults, monitored, live, plan, t_exec0);
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

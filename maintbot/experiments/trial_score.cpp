@@ -9,8 +9,28 @@
 
 namespace maintbot::experiments::internal {
 
+std::vector<ComponentCheck> check_final_state(const TrialContext& t) {
+  const sim::GroundTruth& truth = t.robot->truth();
+  std::vector<ComponentCheck> checks;
+  for (std::size_t i = 0; i < t.prior.components().size(); ++i) {
+    const model::Component& c = t.prior.component(i);
+    const std::optional<std::size_t> in_world = t.truth->find_component(c.name);
+    if (c.is_base() || !in_world) continue;  // what is not there cannot come back
+    ComponentCheck check;
+    check.component = c.name;
+    const Pose X_true = truth.component_pose(truth.component_index(c.name));
+    std::tie(check.position_error, check.angle_error) =
+        component_error(c.shape, X_true, t.truth->X_WC(*in_world));
+    check.within_tolerance = check.position_error <= t.options.position_tolerance &&
+                             check.angle_error <= t.options.angle_tolerance;
+    checks.push_back(check);
+  }
+  return checks;
+}
+
 void score_run(TrialContext& t, const execution::TaskResult& run,
-               const execution::TransferPlanner* transfers, double perception_motion_s) {
+               const execution::TransferPlanner* transfers, double perception_motion_s,
+               std::vector<ComponentCheck> final_state) {
   TrialRecord& record = t.record;
   record.times = run.times;
   record.times.path += perception_motion_s;  // moving between views is position-controlled
@@ -29,23 +49,9 @@ void score_run(TrialContext& t, const execution::TaskResult& run,
     record.paths.method = "straight";
   }
 
-  // Final state against the real assembly.
-  const sim::GroundTruth& truth = t.robot->truth();
-  bool all_back = true;
-  for (std::size_t i = 0; i < t.prior.components().size(); ++i) {
-    const model::Component& c = t.prior.component(i);
-    const std::optional<std::size_t> in_world = t.truth->find_component(c.name);
-    if (c.is_base() || !in_world) continue;  // what is not there cannot come back
-    ComponentCheck check;
-    check.component = c.name;
-    const Pose X_true = truth.component_pose(truth.component_index(c.name));
-    std::tie(check.position_error, check.angle_error) =
-        component_error(c.shape, X_true, t.truth->X_WC(*in_world));
-    check.within_tolerance = check.position_error <= t.options.position_tolerance &&
-                             check.angle_error <= t.options.angle_tolerance;
-    all_back = all_back && check.within_tolerance;
-    record.final_state.push_back(check);
-  }
+  const bool all_back = std::all_of(final_state.begin(), final_state.end(),
+                                    [](const ComponentCheck& c) { return c.within_tolerance; });
+  record.final_state = std::move(final_state);
   record.success = run.success && all_back;
   if (!record.success) {
     const auto first_cause = [&](const skills::RunResult& r) -> std::string {
@@ -59,6 +65,30 @@ void score_run(TrialContext& t, const execution::TaskResult& run,
     if (record.failure_cause.empty()) record.failure_cause = "sense_and_control";
     record.reason = !run.success ? run.reason : "a component is not back within tolerance";
   }
+}
+
+SafetyRecord safety_record(const control::SafetyReport& safety, double t_exec0) {
+  SafetyRecord record;
+  record.cycles = safety.cycles;
+  using Inv = control::SafetyInvariant;
+  const auto count = [&](Inv i) { return safety.violations[static_cast<std::size_t>(i)]; };
+  record.contact_force = count(Inv::kContactForce);
+  record.joint_position = count(Inv::kJointPosition);
+  record.joint_velocity = count(Inv::kJointVelocity);
+  record.non_finite_command = count(Inv::kNonFiniteCommand);
+  record.stale_not_stopped = count(Inv::kStaleNotStopped);
+  record.peak_contact_force = safety.peak_contact_force;
+  record.max_velocity_ratio = safety.max_velocity_ratio;
+  record.min_position_margin = safety.min_position_margin;
+  record.stale_episodes = safety.stale_episodes;
+  record.longest_stop_s = safety.longest_stop_s;
+  if (safety.has_violation) {
+    const control::SafetyViolation& v = safety.first;
+    record.first_violation = fmt::format(
+        "{} at {:.3f} s{}: {:.3f} against {:.3f}", control::to_string(v.invariant), v.t - t_exec0,
+        v.joint >= 0 ? fmt::format(" (joint {})", v.joint + 1) : "", v.value, v.limit);
+  }
+  return record;
 }
 
 void score_faults(TrialContext& t, const execution::TaskResult& run, FaultSetup& faults,
@@ -88,26 +118,7 @@ void score_faults(TrialContext& t, const execution::TaskResult& run, FaultSetup&
   evidence.spikes_rejected = executor.spikes_rejected();
   evidence.first_spike_t = executor.first_spike_t();
   record.ft_spikes_rejected = evidence.spikes_rejected;
-  const control::SafetyReport& safety = monitored.safety();
-  record.safety.cycles = safety.cycles;
-  using Inv = control::SafetyInvariant;
-  const auto count = [&](Inv i) { return safety.violations[static_cast<std::size_t>(i)]; };
-  record.safety.contact_force = count(Inv::kContactForce);
-  record.safety.joint_position = count(Inv::kJointPosition);
-  record.safety.joint_velocity = count(Inv::kJointVelocity);
-  record.safety.non_finite_command = count(Inv::kNonFiniteCommand);
-  record.safety.stale_not_stopped = count(Inv::kStaleNotStopped);
-  record.safety.peak_contact_force = safety.peak_contact_force;
-  record.safety.max_velocity_ratio = safety.max_velocity_ratio;
-  record.safety.min_position_margin = safety.min_position_margin;
-  record.safety.stale_episodes = safety.stale_episodes;
-  record.safety.longest_stop_s = safety.longest_stop_s;
-  if (safety.has_violation) {
-    const control::SafetyViolation& v = safety.first;
-    record.safety.first_violation = fmt::format(
-        "{} at {:.3f} s{}: {:.3f} against {:.3f}", control::to_string(v.invariant), v.t - t_exec0,
-        v.joint >= 0 ? fmt::format(" (joint {})", v.joint + 1) : "", v.value, v.limit);
-  }
+  record.safety = safety_record(monitored.safety(), t_exec0);
   evidence.safety = record.safety;
   evidence.success = record.success;
   evidence.reason = record.reason;

@@ -64,6 +64,7 @@ void build_cell(TrialContext& t) {
   t.config.faults.force_torque.torque_noise_nm = 0.1 * options.ft_noise;
   t.config.faults.camera.pixel_noise_px = options.pixel_noise;
   t.robot = std::make_unique<sim::SimulatedRobot>(t.cell, t.config);
+  t.arm = t.robot.get();
   t.chain.emplace(sim::load_arm_kinematics(options.arm_mjcf));
   t.profile = execution::make_profile(options.profile);
   for (const model::Tool& tool : t.prior.tools()) {
@@ -150,7 +151,7 @@ bool form_belief(TrialContext& t, bool resumed) {
   if (t.options.perception == PerceptionMode::kRendered && !resumed) {
     t.world.X_WA_perceived = X_correction * t.prior.X_WA();
   }
-  skills::WorldState world = skills::WorldState::nominal(t.prior, t.robot->tcp_pose());
+  skills::WorldState world = skills::WorldState::nominal(t.prior, t.arm->tcp_pose());
   for (const perception::Observation& o : observations) {
     skills::ObjectState& object = world.objects[o.component];
     switch (o.status) {
@@ -185,6 +186,27 @@ bool form_belief(TrialContext& t, bool resumed) {
   // 0.1 mm tolerance would turn a perceived bore and its screw's thread into two).
   t.planner.tolerances.coaxial_m = 0.003;
   return true;
+}
+
+void add_events(const model::Assembly& a, const skills::RunResult& run, TrialRecord& record) {
+  for (const skills::FailureRecord& f : run.failures) {
+    FailureEvent e;
+    e.component = f.component ? a.component(*f.component).name : "";
+    e.cause = std::string(skills::to_string(f.cause));
+    e.signal = std::string(skills::to_string(f.signal));
+    e.detail = f.detail;
+    e.recovery = f.recovery;
+    e.t = f.t;
+    record.events.push_back(e);
+  }
+}
+
+control::SafetyMonitorLimits monitor_limits(const TrialContext& t) {
+  control::SafetyMonitorLimits limits;
+  limits.max_contact_force = t.profile.controller.safety.max_contact_force;
+  limits.max_data_age = t.profile.controller.safety.max_wrench_age;
+  limits.joints = t.profile.controller.joints;
+  return limits;
 }
 
 execution::RobotExecutor::Relocalizer relocalizer(const TrialContext& t) {

@@ -41,6 +41,9 @@ struct TrialContext {
   sim::CellDescription cell;
   sim::SimConfig config;
   std::unique_ptr<sim::SimulatedRobot> robot;
+  // The robot the run drives: the simulated one here, or one reaching a cell in another process
+  // (remote_trial.hpp), where `robot` stays empty.
+  robot::RobotInterface* arm = nullptr;
   std::optional<robot::SerialChain> chain;
   execution::ExecutionProfile profile;
   std::vector<Pose> X_KT;  // per tool of the prior, from the cell's layout
@@ -77,9 +80,22 @@ void build_cell(TrialContext& t);
 // Planned transfers on the survey's map (null for straight transfers).
 [[nodiscard]] std::shared_ptr<execution::TransferPlanner> transfer_planner(TrialContext& t);
 
-// Score: the final state against the real assembly, the timings and path queries.
+// The interpreter's failures of a run as the record's events.
+void add_events(const model::Assembly& a, const skills::RunResult& run, TrialRecord& record);
+
+// The safety monitor's limits from the trial's profile.
+[[nodiscard]] control::SafetyMonitorLimits monitor_limits(const TrialContext& t);
+
+// Score, where the truth is: every component's final pose against the real assembly.
+[[nodiscard]] std::vector<ComponentCheck> check_final_state(const TrialContext& t);
+
+// Score: the timings and path queries, and success from the run and `final_state`.
 void score_run(TrialContext& t, const execution::TaskResult& run,
-               const execution::TransferPlanner* transfers, double perception_motion_s);
+               const execution::TransferPlanner* transfers, double perception_motion_s,
+               std::vector<ComponentCheck> final_state);
+
+// Score: what the safety monitor saw (its first violation timed from t_exec0).
+[[nodiscard]] SafetyRecord safety_record(const control::SafetyReport& safety, double t_exec0);
 
 // Score: what the faults did and what the safety monitor saw.
 void score_faults(TrialContext& t, const execution::TaskResult& run, FaultSetup& faults,
