@@ -4,15 +4,16 @@
 #     sim-private header (maintbot/sim/detail/), tests of other modules included; sim's public
 #     headers include neither.
 #  2. Nothing past the sensors: execution, skills, control, perception, motion, planning, model,
-#     robot and core include no sim header at all outside their tests, so the simulator's ground
-#     truth (sim/ground_truth.hpp) cannot reach them; only experiments, the CLI and tests see it.
+#     robot, core and ros2 include no sim header at all outside their tests, so the simulator's
+#     ground truth (sim/ground_truth.hpp) cannot reach them; only experiments, the CLI and tests
+#     see it.
 if(NOT DEFINED SOURCE_DIR)
   message(FATAL_ERROR "CheckSeams.cmake needs -DSOURCE_DIR=...")
 endif()
 set(violations "")
 file(GLOB_RECURSE sources RELATIVE ${SOURCE_DIR} ${SOURCE_DIR}/maintbot/*.hpp
      ${SOURCE_DIR}/maintbot/*.cpp ${SOURCE_DIR}/examples/*.cpp ${SOURCE_DIR}/benchmarks/*.cpp)
-set(sensor_side execution skills control perception motion planning model robot core)
+set(sensor_side execution skills control perception motion planning model robot core ros2)
 foreach(file IN LISTS sources)
   file(STRINGS ${SOURCE_DIR}/${file} includes REGEX "^[ \t]*#[ \t]*include")
   set(CMAKE_MATCH_1 "")
