@@ -105,14 +105,7 @@ TrialRecord run_remote_trial(const model::Assembly& prior, const TrialOptions& o
   }
   const planning::TaskPlan plan = execution::plan_task(prior, t.seen, t.planner);
   record.planning_time_ms = plan.planning_time_ms;
-  for (const planning::PlanStep& s : plan.disassembly.steps) {
-    if (record.plan.empty() || record.plan.back() != prior.component(s.component).name) {
-      record.plan.push_back(prior.component(s.component).name);
-    }
-  }
-  if (!plan.complete()) {
-    record.failure_cause = "planning";
-    record.reason = planning::describe_blockage(prior, plan);
+  if (!internal::record_plan(prior, plan, record)) {
     (void)merge_cell_score();
     return finish();
   }

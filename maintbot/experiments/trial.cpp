@@ -283,14 +283,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   // A resumed trial reports the planning time of the run it continues.
   record.planning_time_ms = resume ? resume->planning_time_ms : plan.planning_time_ms;
   if (journal) journal->begin({options, t.world, plan.disassembly, record.planning_time_ms});
-  for (const planning::PlanStep& s : plan.disassembly.steps) {
-    if (record.plan.empty() || record.plan.back() != prior.component(s.component).name) {
-      record.plan.push_back(prior.component(s.component).name);
-    }
-  }
-  if (!plan.complete()) {
-    record.failure_cause = "planning";
-    record.reason = planning::describe_blockage(prior, plan);
+  if (!internal::record_plan(prior, plan, record)) {
     if (journal) journal->finished(record);
     return std::move(t.record);
   }

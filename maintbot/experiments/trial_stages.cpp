@@ -188,6 +188,19 @@ bool form_belief(TrialContext& t, bool resumed) {
   return true;
 }
 
+bool record_plan(const model::Assembly& prior, const planning::TaskPlan& plan,
+                 TrialRecord& record) {
+  for (const planning::PlanStep& s : plan.disassembly.steps) {
+    if (record.plan.empty() || record.plan.back() != prior.component(s.component).name) {
+      record.plan.push_back(prior.component(s.component).name);
+    }
+  }
+  if (plan.complete()) return true;
+  record.failure_cause = "planning";
+  record.reason = planning::describe_blockage(prior, plan);
+  return false;
+}
+
 void add_events(const model::Assembly& a, const skills::RunResult& run, TrialRecord& record) {
   for (const skills::FailureRecord& f : run.failures) {
     FailureEvent e;

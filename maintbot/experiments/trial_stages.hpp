@@ -80,6 +80,11 @@ void build_cell(TrialContext& t);
 // Planned transfers on the survey's map (null for straight transfers).
 [[nodiscard]] std::shared_ptr<execution::TransferPlanner> transfer_planner(TrialContext& t);
 
+// Plan: the record's component order from the plan; false (a planning failure recorded, with
+// what blocks) when the plan is not complete.
+[[nodiscard]] bool record_plan(const model::Assembly& prior, const planning::TaskPlan& plan,
+                               TrialRecord& record);
+
 // The interpreter's failures of a run as the record's events.
 void add_events(const model::Assembly& a, const skills::RunResult& run, TrialRecord& record);
 

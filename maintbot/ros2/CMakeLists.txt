@@ -55,7 +55,7 @@ target_link_libraries(maintbot_ros2_msgs PUBLIC fastrtps fastcdr)
 set_target_properties(maintbot_ros2_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 maintbot_module(ros2 NO_EXPORT
-  SOURCES participant.cpp cell_info.cpp tool_messages.cpp dds_robot.cpp cell_server.cpp
+  SOURCES participant.cpp cell_info.cpp tool_messages.cpp frames.cpp dds_robot.cpp cell_server.cpp
   DEPS maintbot::robot maintbot::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS maintbot_ros2_msgs fmt::fmt spdlog::spdlog Threads::Threads)
 maintbot_module_tests(ros2 DEPS maintbot_ros2_msgs)

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -12,6 +14,7 @@
 #include <variant>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/ros2/detail/frames.hpp"
 #include "maintbot/ros2/detail/messages.hpp"
 #include "maintbot/ros2/detail/participant.hpp"
 #include "maintbot/ros2/tool_messages.hpp"
@@ -57,6 +60,9 @@ struct CellServer::Wire {
     tool_result = participant.writer<StringType>(name(topics::kToolResult), Qos::kReliable);
     score = participant.writer<StringType>(name(topics::kScore), Qos::kReliable);
     clock = participant.writer<ClockType>(topics::kClock, Qos::kReliable);
+    camera_info = participant.writer<CameraInfoType>(name(topics::kCameraInfo), Qos::kSensorData);
+    tf = participant.writer<TfType>(topics::kTf, Qos::kReliable);
+    tf_static = participant.writer<TfType>(topics::kTfStatic, Qos::kLatched);
     participant.reader<StepRequestType>(name(topics::kStepRequest), Qos::kReliable, step_inbox);
     participant.reader<StringType>(name(topics::kToolCommand), Qos::kReliable, tool_inbox);
     participant.reader<StringType>(name(topics::kScoreRequest), Qos::kReliable, score_inbox);
@@ -74,14 +80,7 @@ struct CellServer::Wire {
 
   // The robot's readers of our state: matched before we answer its first request.
   [[nodiscard]] bool writers_matched() const {
-    for (dds::DataWriter* w : {cell_step, joints, wrench, tool_result, score}) {
-      dds::PublicationMatchedStatus status;
-      if (w->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK ||
-          status.current_count < 1) {
-        return false;
-      }
-    }
-    return true;
+    return all_matched({cell_step, joints, wrench, tool_result, score});
   }
 
   Inbox<StepRequestMsg> step_inbox;
@@ -95,6 +94,9 @@ struct CellServer::Wire {
   dds::DataWriter* tool_result = nullptr;
   dds::DataWriter* score = nullptr;
   dds::DataWriter* clock = nullptr;
+  dds::DataWriter* camera_info = nullptr;
+  dds::DataWriter* tf = nullptr;
+  dds::DataWriter* tf_static = nullptr;
 
   std::mutex mutex;
   std::condition_variable arrived;
@@ -111,6 +113,15 @@ CellServer::CellServer(robot::RobotInterface& robot, const CellInfo& info,
     : robot_(robot), options_(options), wire_(std::make_unique<Wire>(options_)) {
   StringMsg m = string_message(cell_info_to_json(info).dump());
   write(wire_->info, &m, "the cell info");
+  if (info.chain) {
+    chain_.emplace(*info.chain);
+    TfMsg frames = static_frames(*chain_);
+    write(wire_->tf_static, &frames, "tf_static");
+  }
+  intrinsics_ = info.intrinsics;
+  // The camera's rate: 20 Hz of simulated time.
+  camera_every_ = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(0.05 / info.control_period_s)));
 }
 
 CellServer::~CellServer() = default;
@@ -175,6 +186,14 @@ void CellServer::publish_state() {
   ClockMsg clock;
   clock.clock(stamp);
   write(wire_->clock, &clock, "the clock");
+  if (steps_ % camera_every_ == 0) {
+    CameraInfoMsg K = camera_info(intrinsics_, stamp);
+    write(wire_->camera_info, &K, "the camera info");
+    if (chain_) {
+      TfMsg frames = moving_frames(*chain_, state_.q, robot_.tool_status().X_FT, stamp);
+      write(wire_->tf, &frames, "tf");
+    }
+  }
 }
 
 void CellServer::serve(const std::function<nlohmann::json(const nlohmann::json&)>& score,

@@ -1,13 +1,14 @@
 // A robot cell on the wire (maintbot serve-cell, docs/ros2.md): wraps any RobotInterface (the
 // simulated cell) and serves one session to a DdsRobot in lockstep. It publishes the latched
-// CellInfo, then after every step the ROS 2 state topics (joint_states, the wrist wrench,
-// rt/clock) and maintbot's cell_step; it steps one control period when the step's request and
+// CellInfo and tf_static, then after every step the ROS 2 state topics (joint_states, the wrist
+// wrench, rt/clock; CameraInfo and tf at 20 Hz) and maintbot's cell_step; it steps one control period when the step's request and
 // the velocity command it names have arrived, applies tool commands between steps and answers
 // each, and ends the session with the score its caller computes.
 #pragma once
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "maintbot/robot/robot_interface.hpp"
@@ -42,6 +43,9 @@ class CellServer {
   std::uint64_t steps_ = 0;
   robot::JointState state_;
   robot::CameraFrame camera_;
+  std::optional<robot::SerialChain> chain_;  // for the TF frames
+  robot::CameraIntrinsics intrinsics_;
+  std::uint64_t camera_every_ = 50;  // steps between CameraInfo and TF samples
 };
 
 }  // namespace maintbot::ros2

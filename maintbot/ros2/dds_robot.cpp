@@ -108,14 +108,7 @@ struct DdsRobot::Wire {
   }
 
   [[nodiscard]] bool writers_matched() const {
-    for (dds::DataWriter* w : {velocity, step_request, tool_command, score_request}) {
-      dds::PublicationMatchedStatus status;
-      if (w->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK ||
-          status.current_count < 1) {
-        return false;
-      }
-    }
-    return true;
+    return all_matched({velocity, step_request, tool_command, score_request});
   }
 
   Inbox<StringMsg> info_inbox;

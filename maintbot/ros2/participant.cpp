@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
@@ -35,8 +37,14 @@ Stamp to_stamp(double time_s) {
 
 namespace {
 
-void intraprocess_off() {
+// Once per process: intra-process delivery off, and Fast DDS's own log on stderr only (its
+// default consumer writes infos to stdout, where --json documents go).
+void configure_fast_dds() {
   static const bool done = [] {
+    auto consumer = std::make_unique<dds::StdoutErrConsumer>();
+    consumer->stderr_threshold(dds::Log::Kind::Info);
+    dds::Log::ClearConsumers();
+    dds::Log::RegisterConsumer(std::move(consumer));
     eprosima::fastrtps::LibrarySettingsAttributes settings;
     settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
     eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
@@ -48,7 +56,7 @@ void intraprocess_off() {
 }  // namespace
 
 Participant::Participant(const WireOptions& options, const std::string& name) {
-  intraprocess_off();
+  configure_fast_dds();
   const std::string address =
       options.interface_address.empty() ? "127.0.0.1" : options.interface_address;
   if (options.ns.empty() || options.ns.find('/') != std::string::npos) {
@@ -145,6 +153,17 @@ dds::DataReader* Participant::make_reader(dds::Topic* topic, Qos qos,
       subscriber_->create_datareader(topic, q, &inbox, dds::StatusMask::data_available());
   if (r == nullptr) throw DeviceError("DDS: cannot create a reader on " + topic->get_name());
   return r;
+}
+
+bool all_matched(std::initializer_list<dds::DataWriter*> writers) {
+  for (dds::DataWriter* w : writers) {
+    dds::PublicationMatchedStatus status;
+    if (w->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK ||
+        status.current_count < 1) {
+      return false;
+    }
+  }
+  return true;
 }
 
 void write(dds::DataWriter* writer, void* message, const char* what) {

@@ -12,6 +12,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <functional>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <vector>
@@ -73,6 +74,9 @@ class Participant {
   dds::Subscriber* subscriber_ = nullptr;
   std::vector<dds::Topic*> topics_;
 };
+
+// Whether every writer has matched at least one reader.
+[[nodiscard]] bool all_matched(std::initializer_list<dds::DataWriter*> writers);
 
 // Writes `message`; throws DeviceError naming `what` when DDS refuses.
 void write(dds::DataWriter* writer, void* message, const char* what);

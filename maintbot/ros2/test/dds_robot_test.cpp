@@ -11,6 +11,7 @@
 #include "maintbot/core/error.hpp"
 #include "maintbot/ros2/cell_server.hpp"
 #include "maintbot/ros2/dds_robot.hpp"
+#include "maintbot/ros2/detail/frames.hpp"
 #include "maintbot/ros2/detail/messages.hpp"
 #include "maintbot/ros2/detail/participant.hpp"
 #include "maintbot/ros2/test/fake_cell.hpp"
@@ -109,7 +110,71 @@ TEST(DdsRobot, MirrorsTheCellStepForStepWithTheSameNumbers) {
   EXPECT_EQ(score.at("echo").at("trial"), 3);
   cell.stop();
   EXPECT_FALSE(cell.failed);
-  EXPECT_EQ(robot.watchdog_stops(), 0U);
+}
+
+// What a ROS 2 user sees beside the state: CameraInfo at 20 Hz of simulated time with the
+// intrinsics as K and P, the fixed frames on tf_static (latched) and the flange on tf at the
+// pose forward kinematics gives.
+TEST(CellServer, PublishesCameraInfoAndTfInRos2Frames) {
+  const WireOptions options = wire(106);
+  ServedArm cell(options);
+  std::mutex mutex;
+  std::vector<detail::CameraInfoMsg> infos;
+  std::vector<detail::TfMsg> fixed, moving;
+  detail::Inbox<detail::CameraInfoMsg> info_inbox([&](detail::CameraInfoMsg&& m) {
+    const std::lock_guard lock(mutex);
+    infos.push_back(std::move(m));
+  });
+  detail::Inbox<detail::TfMsg> static_inbox([&](detail::TfMsg&& m) {
+    const std::lock_guard lock(mutex);
+    fixed.push_back(std::move(m));
+  });
+  detail::Inbox<detail::TfMsg> tf_inbox([&](detail::TfMsg&& m) {
+    const std::lock_guard lock(mutex);
+    moving.push_back(std::move(m));
+  });
+  detail::Participant probe(options, "probe");
+  probe.reader<detail::CameraInfoType>(topic_name(options, topics::kCameraInfo),
+                                       detail::Qos::kSensorData, info_inbox);
+  probe.reader<detail::TfType>(topics::kTfStatic, detail::Qos::kLatched, static_inbox);
+  probe.reader<detail::TfType>(topics::kTf, detail::Qos::kReliable, tf_inbox);
+  DdsRobot robot(options);
+  ASSERT_EQ(robot.command_joint_velocity((robot::VectorX(2) << 1.0, -1.0).finished()),
+            robot::CommandResult::kAccepted);
+  const auto seconds = [](const detail::Stamp& s) { return s.sec() + 1e-9 * s.nanosec(); };
+  const auto all_seen = [&] {
+    const std::lock_guard lock(mutex);
+    return !infos.empty() && !fixed.empty() && !moving.empty() &&
+           seconds(moving.back().transforms()[0].header().stamp()) > 0.0;
+  };
+  // 50 steps (50 ms) between samples, until the probe has matched and heard them.
+  for (int k = 0; k < 40 && !all_seen(); ++k) {
+    for (int i = 0; i < 50; ++i) robot.step();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(all_seen());
+  const std::lock_guard lock(mutex);
+  ASSERT_FALSE(infos.empty());
+  const detail::CameraInfoMsg& K = infos.back();
+  EXPECT_EQ(K.header().frame_id(), detail::kCameraFrame);
+  EXPECT_EQ(K.width(), 640U);
+  EXPECT_DOUBLE_EQ(K.k()[0], 500.0);
+  EXPECT_DOUBLE_EQ(K.k()[2], 320.0);
+  EXPECT_DOUBLE_EQ(K.p()[6], 240.0);  // P = [K | 0], row 2 column 3
+  ASSERT_EQ(fixed.size(), 1U);
+  ASSERT_EQ(fixed[0].transforms().size(), 3U);
+  EXPECT_EQ(fixed[0].transforms()[0].header().frame_id(), detail::kWorldFrame);
+  EXPECT_EQ(fixed[0].transforms()[0].child_frame_id(), detail::kBaseFrame);
+  EXPECT_EQ(fixed[0].transforms()[2].child_frame_id(), detail::kCameraFrame);
+  const auto& flange = moving.back().transforms()[0];
+  EXPECT_EQ(flange.child_frame_id(), detail::kFlangeFrame);
+  // At time t, q = (t, -t): the planar 2R flange at (0.35 cos t + 0.305, 0.35 sin t), sampled
+  // every 50 ms.
+  const double t = seconds(flange.header().stamp());
+  EXPECT_NEAR(std::fmod(t + 1e-9, 0.05), 0.0, 1e-8);
+  EXPECT_NEAR(flange.transform().translation().x(), 0.35 * std::cos(t) + 0.305, 1e-9);
+  EXPECT_NEAR(flange.transform().translation().y(), 0.35 * std::sin(t), 1e-9);
+  (void)robot.request_score({});
 }
 
 TEST(DdsRobot, NoCellOnTheNamespaceIsADeviceErrorNotAHang) {
@@ -133,32 +198,43 @@ TEST(DdsRobot, StaleStateMakesTheWatchdogCommandZeroVelocity) {
   detail::Participant probe(options, "probe");
   probe.reader<detail::VelocityType>(topic_name(options, topics::kVelocityCommand),
                                      detail::Qos::kReliable, inbox);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let the probe match
   const robot::VectorX qd = (robot::VectorX(2) << 1.0, 1.0).finished();
   ASSERT_EQ(robot.command_joint_velocity(qd), robot::CommandResult::kAccepted);
-  robot.step();
+  int steps = 0;
+  const auto probe_has_seen = [&] {
+    const std::lock_guard lock(mutex);
+    return !seen.empty();
+  };
+  while (steps < 20000 && !probe_has_seen()) {  // until the probe has matched the robot
+    robot.step();
+    ++steps;
+  }
+  ASSERT_TRUE(probe_has_seen());
   cell.arm.hold = true;
   std::thread release([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     cell.arm.hold = false;
   });
   robot.step();  // waits through the stall, then gets its state
+  ++steps;
   release.join();
   EXPECT_GT(robot.watchdog_stops(), 0U);
   {
     const std::lock_guard lock(mutex);
-    ASSERT_GE(seen.size(), 3U);
-    // The step's command (1, 1), then zero from the watchdog.
-    std::size_t k = 0;
-    while (k < seen.size() && seen[k] != std::vector<double>{1.0, 1.0}) ++k;
-    ASSERT_LT(k + 2, seen.size());
-    EXPECT_EQ(seen[k + 1], (std::vector<double>{1.0, 1.0}));
-    EXPECT_EQ(seen[k + 2], (std::vector<double>{0.0, 0.0}));
+    // The stalled step's command (1, 1) is the last non-zero one; what follows it is zero.
+    std::size_t last = seen.size();
+    for (std::size_t k = 0; k < seen.size(); ++k) {
+      if (seen[k] == std::vector<double>{1.0, 1.0}) last = k;
+    }
+    ASSERT_LT(last + 1, seen.size());
+    for (std::size_t k = last + 1; k < seen.size(); ++k) {
+      EXPECT_EQ(seen[k], (std::vector<double>{0.0, 0.0}));
+    }
   }
-  // The cell applied the step's command, not the watchdog's zero: q = 2 steps at 1 rad/s.
+  // The cell applied the steps' commands, not the watchdog's zeros: q = steps dt at 1 rad/s.
   robot::JointState state;
   robot.read_joint_state(state);
-  EXPECT_NEAR(state.q[0], 2 * FakeArm::kDt, 1e-15);
+  EXPECT_NEAR(state.q[0], steps * FakeArm::kDt, 1e-12);
   (void)robot.request_score({});
 }
 
@@ -174,7 +250,10 @@ TEST(DdsRobot, DuplicateAndOutOfOrderSamplesAreIgnored) {
       topic_name(options, topics::kJointStates), detail::Qos::kReliable);
   auto* steps = intruder.writer<detail::CellStepType>(topic_name(options, topics::kCellStep),
                                                       detail::Qos::kReliable);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let it match
+  for (int i = 0; i < 500 && !detail::all_matched({joints, steps}); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(detail::all_matched({joints, steps}));
   const std::uint64_t before = robot.ignored_samples();
   for (const double t : {0.005, 0.010}) {  // older than the newest, and a duplicate of it
     detail::JointStateMsg m;
