@@ -129,8 +129,9 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ->check(CLI::IsMember({"none", "missing_screw"}));
   serve->add_option("--interface", serve_request.interface_address,
                     "IPv4 address of the interface DDS binds to (default: loopback only)");
-  serve->add_option("--wait", serve_request.wait_s,
-                    "seconds to wait for a run to connect (default 0: for ever)")
+  serve
+      ->add_option("--wait", serve_request.wait_s,
+                   "seconds to wait for a run to connect (default 0: for ever)")
       ->check(CLI::Range(0.0, 1e6));
   serve->add_flag("--json", serve_request.json, "print the session's summary as JSON on stdout");
   CLI::App* merge =

@@ -54,8 +54,8 @@ struct RunRequest {
   std::string video_dir;  // --video DIR: MP4s of the trials --video-trials chooses
   std::string video_trials = "failed";
   double video_speed = 1.0;
-  std::string robot;            // --robot: empty (the embedded cell) or ros2:<namespace>
-  std::string ros2_interface;   // --ros2-interface: the address DDS binds to (loopback if empty)
+  std::string robot;           // --robot: empty (the embedded cell) or ros2:<namespace>
+  std::string ros2_interface;  // --ros2-interface: the address DDS binds to (loopback if empty)
 };
 [[nodiscard]] int run_command(const RunRequest& request, std::ostream& out, std::ostream& err);
 

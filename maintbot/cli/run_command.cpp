@@ -116,18 +116,18 @@ void run_over_ros2(const RunRequest& request, const std::vector<model::Assembly>
           {},
           fmt::format("the cell on '{}' serves '{}' trial {} (seed {}, profile {}, perception {}); "
                       "this run asks for '{}' trial {} (seed {}, profile {}, perception {})",
-                      wire.ns, cell.scenario, cell.trial, cell.seed, cell.profile,
-                      cell.perception, scenarios[s].name(), t.index, t.seed, t.profile,
+                      wire.ns, cell.scenario, cell.trial, cell.seed, cell.profile, cell.perception,
+                      scenarios[s].name(), t.index, t.seed, t.profile,
                       experiments::to_string(t.perception)),
           "--robot");
     }
     spdlog::info("running '{}' trial {} against the cell on rt/{}/", cell.scenario, t.index,
                  wire.ns);
-    const experiments::RemoteCell remote{
-        robot, cell.tool_offsets_X_KT, [&robot, &t] {
-          return experiments::trial_from_json(robot.request_score({{"trial", t.index}}),
-                                              "the cell's score");
-        }};
+    const experiments::RemoteCell remote{robot, cell.tool_offsets_X_KT, [&robot, &t] {
+                                           return experiments::trial_from_json(
+                                               robot.request_score({{"trial", t.index}}),
+                                               "the cell's score");
+                                         }};
     return experiments::run_remote_trial(scenarios[s], t, remote);
   };
 }

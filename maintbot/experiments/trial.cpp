@@ -312,8 +312,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
       if (o.status != skills::ObjectStatus::kAbsent) o.X_WC = faults.X_error * o.X_WC;
     }
   }
-  sim::FaultInjectingRobot monitored(robot, faults.sim, faults.timed,
-                                     internal::monitor_limits(t));
+  sim::FaultInjectingRobot monitored(robot, faults.sim, faults.timed, internal::monitor_limits(t));
 
   // Run: the task through the interpreter and the executor on the monitored robot.
   execution::RunOptions run_options;
@@ -352,8 +351,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   internal::add_events(prior, run.assembly, record);
 
   // Score.
-  internal::score_run(t, run, transfers.get(), perception_motion_s,
-                      internal::check_final_state(t));
+  internal::score_run(t, run, transfers.get(), perception_motion_s, internal::check_final_state(t));
   internal::score_faults(t, run, faults, monitored, live, plan, t_exec0);
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

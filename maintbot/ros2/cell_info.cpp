@@ -58,7 +58,7 @@ nlohmann::json cell_info_to_json(const CellInfo& info) {
   j["joint_names"] = info.joint_names;
   j["component_names"] = info.component_names;
   const robot::CameraIntrinsics& K = info.intrinsics;
-  j["intrinsics"] = {{"fx", K.fx}, {"fy", K.fy}, {"cx", K.cx},
+  j["intrinsics"] = {{"fx", K.fx}, {"fy", K.fy},       {"cx", K.cx},
                      {"cy", K.cy}, {"width", K.width}, {"height", K.height}};
   if (info.chain) {
     const robot::SerialChain& c = *info.chain;
@@ -69,16 +69,16 @@ nlohmann::json cell_info_to_json(const CellInfo& info) {
                         {"axis_J", {joint.axis_J.x(), joint.axis_J.y(), joint.axis_J.z()}},
                         {"prismatic", joint.type == robot::JointType::kPrismatic}});
     }
-    j["chain"] = {{"X_WB", pose_to_json(c.base())},
-                  {"joints", joints},
-                  {"lower", vector_to_json(c.limits().lower)},
-                  {"upper", vector_to_json(c.limits().upper)},
-                  {"velocity", vector_to_json(c.limits().velocity)},
-                  {"effort", vector_to_json(c.limits().effort)},
-                  {"X_LFlange", pose_to_json(c.frame_on_last_link(robot::ArmFrame::kFlange))},
-                  {"X_LCamera", pose_to_json(c.frame_on_last_link(robot::ArmFrame::kCamera))},
-                  {"X_LForceTorque",
-                   pose_to_json(c.frame_on_last_link(robot::ArmFrame::kForceTorque))}};
+    j["chain"] = {
+        {"X_WB", pose_to_json(c.base())},
+        {"joints", joints},
+        {"lower", vector_to_json(c.limits().lower)},
+        {"upper", vector_to_json(c.limits().upper)},
+        {"velocity", vector_to_json(c.limits().velocity)},
+        {"effort", vector_to_json(c.limits().effort)},
+        {"X_LFlange", pose_to_json(c.frame_on_last_link(robot::ArmFrame::kFlange))},
+        {"X_LCamera", pose_to_json(c.frame_on_last_link(robot::ArmFrame::kCamera))},
+        {"X_LForceTorque", pose_to_json(c.frame_on_last_link(robot::ArmFrame::kForceTorque))}};
   }
   j["tool_offsets_X_KT"] = nlohmann::json::array();
   for (const Pose& X : info.tool_offsets_X_KT) j["tool_offsets_X_KT"].push_back(pose_to_json(X));
@@ -110,8 +110,8 @@ CellInfo cell_info_from_json(const nlohmann::json& j) {
     const auto axis = get<std::vector<double>>(joint, "axis_J");
     if (axis.size() != 3) throw InputError({}, "cell info: axis_J needs 3 numbers", "axis_J");
     cj.axis_J = Vector3(axis[0], axis[1], axis[2]);
-    cj.type = get<bool>(joint, "prismatic") ? robot::JointType::kPrismatic
-                                            : robot::JointType::kRevolute;
+    cj.type =
+        get<bool>(joint, "prismatic") ? robot::JointType::kPrismatic : robot::JointType::kRevolute;
     joints.push_back(cj);
   }
   robot::JointLimits limits{vector_from_json(c, "lower"), vector_from_json(c, "upper"),

@@ -201,21 +201,21 @@ void CellServer::serve(const std::function<nlohmann::json(const nlohmann::json&)
   bool contact = false;
   const auto timeout = [&] {
     const double s = contact ? options_.reply_timeout_s : first_contact_timeout_s;
-    return s > 0.0 ? Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double>(s))
-                   : Clock::time_point::max();
+    return s > 0.0
+               ? Clock::now() +
+                     std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s))
+               : Clock::time_point::max();
   };
   while (true) {
     std::optional<Request> request;
     {
       std::unique_lock lock(wire_->mutex);
-      if (!wire_->arrived.wait_until(lock, timeout(),
-                                     [&] { return !wire_->requests.empty(); })) {
+      if (!wire_->arrived.wait_until(lock, timeout(), [&] { return !wire_->requests.empty(); })) {
         throw DeviceError(
             contact ? fmt::format("ros2: the robot on '{}' went silent for {:.0f} s (robot gone?)",
                                   options_.ns, options_.reply_timeout_s)
-                    : fmt::format("ros2: no robot connected to '{}' within {:.0f} s",
-                                  options_.ns, first_contact_timeout_s));
+                    : fmt::format("ros2: no robot connected to '{}' within {:.0f} s", options_.ns,
+                                  first_contact_timeout_s));
       }
       request = std::move(wire_->requests.front());
       wire_->requests.pop_front();

@@ -1,15 +1,15 @@
 // A robot cell on the wire (maintbot serve-cell, docs/ros2.md): wraps any RobotInterface (the
 // simulated cell) and serves one session to a DdsRobot in lockstep. It publishes the latched
 // CellInfo and tf_static, then after every step the ROS 2 state topics (joint_states, the wrist
-// wrench, rt/clock; CameraInfo and tf at 20 Hz) and maintbot's cell_step; it steps one control period when the step's request and
-// the velocity command it names have arrived, applies tool commands between steps and answers
-// each, and ends the session with the score its caller computes.
+// wrench, rt/clock; CameraInfo and tf at 20 Hz) and maintbot's cell_step; it steps one control
+// period when the step's request and the velocity command it names have arrived, applies tool
+// commands between steps and answers each, and ends the session with the score its caller computes.
 #pragma once
 
 #include <functional>
 #include <memory>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "maintbot/robot/robot_interface.hpp"
 #include "maintbot/ros2/cell_info.hpp"

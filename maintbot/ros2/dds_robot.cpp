@@ -140,8 +140,8 @@ struct DdsRobot::Wire {
 namespace {
 
 Clock::time_point after(double seconds) {
-  return Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                            std::chrono::duration<double>(seconds));
+  return Clock::now() +
+         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
 }
 
 }  // namespace
@@ -151,10 +151,10 @@ DdsRobot::DdsRobot(WireOptions options)
   // The cell: its latched info, then our writers matched with its readers.
   const Clock::time_point deadline = after(options_.discovery_timeout_s);
   if (!wire_->wait_until(deadline, [&] { return wire_->info.has_value(); })) {
-    throw DeviceError(fmt::format(
-        "ros2: no maintbot cell on namespace '{}' (domain {}) within {:.0f} s; is "
-        "'maintbot serve-cell ... --namespace {}' running?",
-        options_.ns, options_.domain_id, options_.discovery_timeout_s, options_.ns));
+    throw DeviceError(
+        fmt::format("ros2: no maintbot cell on namespace '{}' (domain {}) within {:.0f} s; is "
+                    "'maintbot serve-cell ... --namespace {}' running?",
+                    options_.ns, options_.domain_id, options_.discovery_timeout_s, options_.ns));
   }
   try {
     const std::lock_guard lock(wire_->mutex);
@@ -164,8 +164,8 @@ DdsRobot::DdsRobot(WireOptions options)
   }
   while (!wire_->writers_matched()) {
     if (Clock::now() > deadline) {
-      throw DeviceError(fmt::format("ros2: the cell on '{}' does not subscribe to our commands",
-                                    options_.ns));
+      throw DeviceError(
+          fmt::format("ros2: the cell on '{}' does not subscribe to our commands", options_.ns));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
@@ -237,9 +237,10 @@ robot::CommandResult DdsRobot::command_tool(const robot::ToolCommand& command) {
     return false;
   };
   if (!wire_->wait_until(after(options_.reply_timeout_s), answered)) {
-    throw DeviceError(fmt::format("ros2: the cell on '{}' did not answer tool command {} within "
-                                  "{:.0f} s (cell gone?)",
-                                  options_.ns, id, options_.reply_timeout_s));
+    throw DeviceError(
+        fmt::format("ros2: the cell on '{}' did not answer tool command {} within "
+                    "{:.0f} s (cell gone?)",
+                    options_.ns, id, options_.reply_timeout_s));
   }
   {
     const std::lock_guard lock(wire_->mutex);
@@ -326,8 +327,8 @@ bool DdsRobot::take_state(std::uint64_t step) {
     }
     camera_.points.clear();
     for (const auto& f : s.features()) {
-      camera_.points.push_back({f.component_index(), f.marker(), Eigen::Vector2d(f.u(), f.v()),
-                                f.depth()});
+      camera_.points.push_back(
+          {f.component_index(), f.marker(), Eigen::Vector2d(f.u(), f.v()), f.depth()});
     }
   }
   return true;

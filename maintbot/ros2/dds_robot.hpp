@@ -60,9 +60,7 @@ class DdsRobot final : public robot::RobotInterface {
   [[nodiscard]] std::uint64_t ignored_samples() const noexcept;
 
  protected:
-  [[nodiscard]] const robot::VectorX& joint_positions() const noexcept override {
-    return state_.q;
-  }
+  [[nodiscard]] const robot::VectorX& joint_positions() const noexcept override { return state_.q; }
 
  private:
   struct Wire;

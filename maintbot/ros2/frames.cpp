@@ -1,6 +1,6 @@
-#include <Eigen/Geometry>
-
 #include "maintbot/ros2/detail/frames.hpp"
+
+#include <Eigen/Geometry>
 
 namespace maintbot::ros2::detail {
 
@@ -41,9 +41,8 @@ TfMsg static_frames(const robot::SerialChain& chain) {
   const Stamp zero = to_stamp(0.0);
   TfMsg m;
   m.transforms().push_back(transform(chain.base(), kWorldFrame, kBaseFrame, zero));
-  m.transforms().push_back(
-      transform(X_FL * chain.frame_on_last_link(robot::ArmFrame::kForceTorque), kFlangeFrame,
-                kForceTorqueFrame, zero));
+  m.transforms().push_back(transform(X_FL * chain.frame_on_last_link(robot::ArmFrame::kForceTorque),
+                                     kFlangeFrame, kForceTorqueFrame, zero));
   m.transforms().push_back(transform(X_FL * chain.frame_on_last_link(robot::ArmFrame::kCamera),
                                      kFlangeFrame, kCameraFrame, zero));
   return m;

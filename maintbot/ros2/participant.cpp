@@ -5,16 +5,15 @@
 // still serialize every sample, as two processes do.
 #include "maintbot/ros2/detail/participant.hpp"
 
-#include <fmt/format.h>
-
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/log/Log.hpp>
-#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <fmt/format.h>
 
 #include <cmath>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 
 #include "maintbot/core/error.hpp"
 #include "maintbot/ros2/detail/messages.hpp"
@@ -60,8 +59,8 @@ Participant::Participant(const WireOptions& options, const std::string& name) {
   const std::string address =
       options.interface_address.empty() ? "127.0.0.1" : options.interface_address;
   if (options.ns.empty() || options.ns.find('/') != std::string::npos) {
-    throw InputError({}, fmt::format("ros2 namespace '{}': one non-empty name without '/'",
-                                     options.ns));
+    throw InputError(
+        {}, fmt::format("ros2 namespace '{}': one non-empty name without '/'", options.ns));
   }
   if (options.domain_id < 0 || options.domain_id > 232) {
     throw InputError({}, fmt::format("DDS domain {}: expected 0..232", options.domain_id));
@@ -85,8 +84,8 @@ Participant::Participant(const WireOptions& options, const std::string& name) {
   participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<dds::DomainId_t>(options.domain_id), qos);
   if (participant_ == nullptr) {
-    throw DeviceError(fmt::format("DDS: no participant on {} in domain {}", address,
-                                  options.domain_id));
+    throw DeviceError(
+        fmt::format("DDS: no participant on {} in domain {}", address, options.domain_id));
   }
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

@@ -7,9 +7,9 @@
 namespace maintbot::ros2 {
 
 struct WireOptions {
-  std::string ns = "maintbot";    // ROS 2 namespace of the cell's topics, without slashes
-  int domain_id = 0;              // ROS_DOMAIN_ID
-  std::string interface_address;  // IPv4 address of the interface to use; empty: 127.0.0.1 only
+  std::string ns = "maintbot";        // ROS 2 namespace of the cell's topics, without slashes
+  int domain_id = 0;                  // ROS_DOMAIN_ID
+  std::string interface_address;      // IPv4 address of the interface to use; empty: 127.0.0.1 only
   double discovery_timeout_s = 10.0;  // DdsRobot: no cell on the namespace within this → error
   double reply_timeout_s = 5.0;       // no answer from the peer within this: it is gone
   // DdsRobot: with no state for this long after a step was requested, it commands zero velocity

@@ -3,8 +3,8 @@
 // transport). The run over the wire must give the in-process run's success and times (within
 // 1 %; the lockstep makes them equal), and a cell killed mid-run must end the run as a device
 // failure within seconds. Each test process has its own namespace and DDS domain.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -80,9 +80,7 @@ class Ros2Cli : public ::testing::Test {
     setenv("ROS_DOMAIN_ID", std::to_string(120 + getpid() % 100).c_str(), 1);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  std::string ns(const std::string& what) const {
-    return what + "_" + std::to_string(getpid());
-  }
+  std::string ns(const std::string& what) const { return what + "_" + std::to_string(getpid()); }
   fs::path dir_;
 };
 
@@ -96,13 +94,12 @@ nlohmann::json only_trial(const test::Result& r) {
 TEST_F(Ros2Cli, PegInHoleOverDdsMatchesTheInProcessRun) {
   for (const std::string seed : {"1", "2"}) {
     const std::string name = ns("peg" + seed);
-    ServedCell cell({"peg_in_hole", "--namespace", name, "--seed", seed, "--wait", "120",
-                     "--json"},
+    ServedCell cell({"peg_in_hole", "--namespace", name, "--seed", seed, "--wait", "120", "--json"},
                     dir_ / ("cell" + seed));
     ASSERT_TRUE(cell.started());
-    const std::vector<std::string> common{"run",   "peg_in_hole", "--trials",      "1",
-                                          "--seed", seed,         "--perception", "noise_model",
-                                          "--progress", "none",   "--json"};
+    const std::vector<std::string> common{
+        "run",          "peg_in_hole", "--trials",   "1",    "--seed", seed,
+        "--perception", "noise_model", "--progress", "none", "--json"};
     std::vector<std::string> over_dds = common;
     over_dds.insert(over_dds.end(),
                     {"--robot", "ros2:" + name, "--out", (dir_ / ("dds" + seed)).string()});
@@ -145,9 +142,9 @@ TEST_F(Ros2Cli, ACellKilledMidRunIsADeviceFailure) {
     std::this_thread::sleep_for(std::chrono::seconds(4));
     cell.kill_now();
   });
-  const test::Result r = test::run({"run", "peg_in_hole", "--trials", "1", "--perception",
-                                    "noise_model", "--progress", "none", "--json", "--robot",
-                                    "ros2:" + name, "--out", (dir_ / "out").string()});
+  const test::Result r =
+      test::run({"run", "peg_in_hole", "--trials", "1", "--perception", "noise_model", "--progress",
+                 "none", "--json", "--robot", "ros2:" + name, "--out", (dir_ / "out").string()});
   killer.join();
   EXPECT_EQ(r.code, 1) << r.err;
   const nlohmann::json t = only_trial(r);
@@ -158,8 +155,8 @@ TEST_F(Ros2Cli, ACellKilledMidRunIsADeviceFailure) {
 
 TEST_F(Ros2Cli, WhatCannotCrossTheWireIsBadInput) {
   const auto code = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args{"run", "peg_in_hole", "--trials", "1", "--out",
-                                  (dir_ / "bad").string()};
+    std::vector<std::string> args{"run", "peg_in_hole", "--trials",
+                                  "1",   "--out",       (dir_ / "bad").string()};
     args.insert(args.end(), extra.begin(), extra.end());
     return test::run(args).code;
   };

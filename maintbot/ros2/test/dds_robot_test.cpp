@@ -1,6 +1,8 @@
 // DdsRobot and CellServer over real DDS on loopback (intra-process delivery off, so every sample
 // is serialized as between two processes). Each test has its own DDS domain, so parallel test
 // processes do not hear each other.
+#include "maintbot/ros2/dds_robot.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,7 +12,6 @@
 
 #include "maintbot/core/error.hpp"
 #include "maintbot/ros2/cell_server.hpp"
-#include "maintbot/ros2/dds_robot.hpp"
 #include "maintbot/ros2/detail/frames.hpp"
 #include "maintbot/ros2/detail/messages.hpp"
 #include "maintbot/ros2/detail/participant.hpp"
@@ -87,9 +88,10 @@ TEST(DdsRobot, MirrorsTheCellStepForStepWithTheSameNumbers) {
   EXPECT_DOUBLE_EQ(robot.time_s(), cell.arm.time_s());
   EXPECT_DOUBLE_EQ(robot.wrist_wrench()[2], 10.0 + cell.arm.time_s());
   EXPECT_DOUBLE_EQ(robot.wrist_wrench_time_s(), cell.arm.time_s());
-  EXPECT_NEAR(robot.tcp_pose().translation().x(),
-              cell.arm.kinematics().forward(cell.arm.q(), robot::ArmFrame::kFlange).translation().x(),
-              1e-15);
+  EXPECT_NEAR(
+      robot.tcp_pose().translation().x(),
+      cell.arm.kinematics().forward(cell.arm.q(), robot::ArmFrame::kFlange).translation().x(),
+      1e-15);
   robot::CameraFrame frame;
   ASSERT_TRUE(robot.read_camera(frame));
   EXPECT_EQ(frame.sequence, 200U);
@@ -246,8 +248,8 @@ TEST(DdsRobot, DuplicateAndOutOfOrderSamplesAreIgnored) {
   DdsRobot robot(options);
   for (int k = 0; k < 10; ++k) robot.step();
   detail::Participant intruder(options, "intruder");
-  auto* joints = intruder.writer<detail::JointStateType>(
-      topic_name(options, topics::kJointStates), detail::Qos::kReliable);
+  auto* joints = intruder.writer<detail::JointStateType>(topic_name(options, topics::kJointStates),
+                                                         detail::Qos::kReliable);
   auto* steps = intruder.writer<detail::CellStepType>(topic_name(options, topics::kCellStep),
                                                       detail::Qos::kReliable);
   for (int i = 0; i < 500 && !detail::all_matched({joints, steps}); ++i) {

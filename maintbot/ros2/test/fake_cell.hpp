@@ -34,9 +34,7 @@ class FakeArm final : public robot::RobotInterface {
   }
   const robot::Kinematics& kinematics() const noexcept override { return chain_; }
   std::span<const std::string> component_names() const noexcept override { return names_; }
-  const robot::CameraIntrinsics& camera_intrinsics() const noexcept override {
-    return intrinsics_;
-  }
+  const robot::CameraIntrinsics& camera_intrinsics() const noexcept override { return intrinsics_; }
   double control_period_s() const noexcept override { return kDt; }
   double time_s() const noexcept override { return t_; }
   void read_joint_state(robot::JointState& out) const override {

@@ -18,7 +18,8 @@ TEST(CellInfo, RoundTripsTheChainSoItsKinematicsAgreeToTheBit) {
   CellInfo info = describe_cell(arm);
   info.scenario = "peg_in_hole";
   info.seed = 7;
-  const Pose X_KT = pose_from_xyz_rpy(Vector3(0.1, -0.2, 0.05), Vector3(0.3, -1.1, std::numbers::pi / 7));
+  const Pose X_KT =
+      pose_from_xyz_rpy(Vector3(0.1, -0.2, 0.05), Vector3(0.3, -1.1, std::numbers::pi / 7));
   info.tool_offsets_X_KT = {X_KT};
   const CellInfo back = cell_info_from_json(nlohmann::json::parse(cell_info_to_json(info).dump()));
   EXPECT_EQ(back.scenario, "peg_in_hole");
