@@ -54,6 +54,19 @@ struct DdsRobot::Wire {
         }),
         tool_inbox([this](StringMsg&& m) { keep([&] { tool_results.push_back(m.data()); }); }),
         score_inbox([this](StringMsg&& m) { keep([&] { score = std::move(m.data()); }); }),
+        operator_inbox([this](StringMsg&& m) {
+          keep([&] {
+            if (m.data() == "pause") {
+              paused = true;
+            } else if (m.data() == "resume") {
+              paused = false;
+            } else if (m.data() == "abort") {
+              aborted = true;
+            } else {
+              ++ignored;
+            }
+          });
+        }),
         participant(options, "maintbot_dds_robot_" + options.ns) {
     const auto name = [&](const char* t) { return topic_name(options, t); };
     velocity = participant.writer<VelocityType>(name(topics::kVelocityCommand), Qos::kReliable);
@@ -66,6 +79,7 @@ struct DdsRobot::Wire {
     participant.reader<WrenchType>(name(topics::kWrench), Qos::kReliable, wrench_inbox);
     participant.reader<StringType>(name(topics::kToolResult), Qos::kReliable, tool_inbox);
     participant.reader<StringType>(name(topics::kScore), Qos::kReliable, score_inbox);
+    participant.reader<StringType>(name(topics::kOperator), Qos::kReliable, operator_inbox);
   }
 
   template <class F>
@@ -117,6 +131,7 @@ struct DdsRobot::Wire {
   Inbox<WrenchMsg> wrench_inbox;
   Inbox<StringMsg> tool_inbox;
   Inbox<StringMsg> score_inbox;
+  Inbox<StringMsg> operator_inbox;
   dds::DataWriter* velocity = nullptr;
   dds::DataWriter* step_request = nullptr;
   dds::DataWriter* tool_command = nullptr;
@@ -133,6 +148,8 @@ struct DdsRobot::Wire {
   std::uint64_t ignored = 0;
   std::uint64_t velocity_commands = 0;  // Float64MultiArray samples written
   std::uint64_t watchdog_stops = 0;
+  bool paused = false;   // by the operator
+  bool aborted = false;  // by the operator; for good
   // Last: destroyed first, so no listener runs into members already gone.
   Participant participant;
 };
@@ -256,7 +273,29 @@ robot::CommandResult DdsRobot::command_tool(const robot::ToolCommand& command) {
   }
 }
 
+void DdsRobot::hold_while_paused() {
+  bool stopped = false;
+  while (true) {
+    {
+      const std::lock_guard lock(wire_->mutex);
+      if (wire_->aborted) {
+        throw DeviceError(fmt::format("ros2: aborted by the operator on {}",
+                                      topic_name(options_, topics::kOperator)));
+      }
+      if (!wire_->paused) return;
+    }
+    if (!stopped) {
+      wire_->send_velocity(robot::VectorX::Zero(command_.size()));
+      stopped = true;
+    }
+    // Keeps the cell from taking the pause for a robot gone (it answers with its state again).
+    wire_->send_step_request(kSyncStep);
+    (void)wire_->wait_until(after(0.5), [&] { return wire_->aborted || !wire_->paused; });
+  }
+}
+
 void DdsRobot::step() {
+  hold_while_paused();
   wire_->send_velocity(command_);
   wire_->send_step_request(step_);
   const std::uint64_t next = step_ + 1;
@@ -356,6 +395,16 @@ std::uint64_t DdsRobot::watchdog_stops() const noexcept {
 std::uint64_t DdsRobot::ignored_samples() const noexcept {
   const std::lock_guard lock(wire_->mutex);
   return wire_->ignored;
+}
+
+bool DdsRobot::paused_by_operator() const noexcept {
+  const std::lock_guard lock(wire_->mutex);
+  return wire_->paused;
+}
+
+bool DdsRobot::aborted_by_operator() const noexcept {
+  const std::lock_guard lock(wire_->mutex);
+  return wire_->aborted;
 }
 
 }  // namespace maintbot::ros2

@@ -10,6 +10,10 @@
 // (duplicates, reordering); when no state has come one watchdog period after a step was asked
 // for, zero velocity is commanded; a cell that stays silent for reply_timeout_s throws
 // DeviceError, as does a cell that cannot be found within discovery_timeout_s.
+//
+// The operator (topic maintbot/operator, std_msgs/String): "pause" stops the arm (zero velocity)
+// and holds step() until "resume" (in lockstep simulated time stands still meanwhile); "abort"
+// makes the next step() a DeviceError.
 #pragma once
 
 #include <cstdint>
@@ -58,12 +62,18 @@ class DdsRobot final : public robot::RobotInterface {
   // Zero-velocity commands the watchdog sent; samples ignored as duplicates or out of order.
   [[nodiscard]] std::uint64_t watchdog_stops() const noexcept;
   [[nodiscard]] std::uint64_t ignored_samples() const noexcept;
+  // What the operator said last: paused (until resumed), aborted (for good).
+  [[nodiscard]] bool paused_by_operator() const noexcept;
+  [[nodiscard]] bool aborted_by_operator() const noexcept;
 
  protected:
   [[nodiscard]] const robot::VectorX& joint_positions() const noexcept override { return state_.q; }
 
  private:
   struct Wire;
+  // While the operator has paused: zero velocity once, the cell kept waiting, nothing stepped;
+  // DeviceError once the operator aborts.
+  void hold_while_paused();
   // Takes the complete state of step `step` from the wire (false: not all of it is there).
   [[nodiscard]] bool take_state(std::uint64_t step);
 

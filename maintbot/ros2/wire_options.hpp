@@ -32,6 +32,7 @@ inline constexpr const char* kCellStep = "maintbot/cell_step";
 inline constexpr const char* kStepRequest = "maintbot/step_request";
 inline constexpr const char* kScoreRequest = "maintbot/score_request";
 inline constexpr const char* kScore = "maintbot/score";
+inline constexpr const char* kOperator = "maintbot/operator";  // "pause", "resume", "abort"
 inline constexpr const char* kCameraInfo = "camera/camera_info";
 inline constexpr const char* kClock = "rt/clock";  // global, as ROS 2's /clock
 inline constexpr const char* kTf = "rt/tf";

@@ -179,6 +179,58 @@ TEST(CellServer, PublishesCameraInfoAndTfInRos2Frames) {
   (void)robot.request_score({});
 }
 
+// The operator: a paused robot's step() waits with the arm stopped and the cell's time standing
+// still; after "resume" it takes exactly one control period; "abort" is a DeviceError.
+TEST(DdsRobot, TheOperatorPausesResumesAndAborts) {
+  const WireOptions options = wire(107);
+  ServedArm cell(options);
+  DdsRobot robot(options);
+  detail::Participant console(options, "operator");
+  auto* say = console.writer<detail::StringType>(topic_name(options, topics::kOperator),
+                                                 detail::Qos::kReliable);
+  for (int i = 0; i < 500 && !detail::all_matched({say}); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(detail::all_matched({say}));
+  const auto tell = [&](const std::string& what) {
+    detail::StringMsg m = detail::string_message(what);
+    detail::write(say, &m, "operator");
+  };
+  ASSERT_EQ(robot.command_joint_velocity((robot::VectorX(2) << 1.0, 0.0).finished()),
+            robot::CommandResult::kAccepted);
+  robot.step();
+  tell("pause");
+  for (int i = 0; i < 500 && !robot.paused_by_operator(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(robot.paused_by_operator());
+  std::atomic<bool> stepped{false};
+  std::thread stepping([&] {
+    robot.step();
+    stepped = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // longer than the keep-alive
+  EXPECT_FALSE(stepped.load());
+  EXPECT_DOUBLE_EQ(cell.arm.time_s(), FakeArm::kDt);  // the cell did not step while paused
+  tell("resume");
+  stepping.join();
+  EXPECT_DOUBLE_EQ(robot.time_s(), 2 * FakeArm::kDt);
+  robot::JointState state;
+  robot.read_joint_state(state);
+  EXPECT_NEAR(state.q[0], 2 * FakeArm::kDt, 1e-15);  // the pause's zero never reached a step
+  tell("abort");
+  for (int i = 0; i < 500 && !robot.aborted_by_operator(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  try {
+    robot.step();
+    FAIL() << "an aborted robot stepped";
+  } catch (const DeviceError& e) {
+    EXPECT_NE(std::string(e.what()).find("aborted by the operator"), std::string::npos);
+  }
+  (void)robot.request_score({});
+}
+
 TEST(DdsRobot, NoCellOnTheNamespaceIsADeviceErrorNotAHang) {
   WireOptions options = wire(102);
   options.discovery_timeout_s = 1.0;
