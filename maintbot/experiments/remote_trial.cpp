@@ -115,13 +115,7 @@ TrialRecord run_remote_trial(const model::Assembly& prior, const TrialOptions& o
     (void)merge_cell_score();
     return finish();
   }
-  execution::RunOptions run_options;
-  run_options.profile = t.profile;
-  run_options.tool_coupling_offsets = t.X_KT;
-  run_options.planner = t.planner;
-  run_options.observed = t.seen;
-  run_options.world = std::move(t.belief);
-  execution::TaskRun task(prior, plan, cell.robot, std::move(run_options));
+  execution::TaskRun task(prior, plan, cell.robot, internal::task_options(t));
   // No re-localization: the in-process stand-in reads the truth, which stays in the cell.
   const std::shared_ptr<execution::TransferPlanner> transfers = internal::transfer_planner(t);
   if (transfers) {

@@ -315,13 +315,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   sim::FaultInjectingRobot monitored(robot, faults.sim, faults.timed, internal::monitor_limits(t));
 
   // Run: the task through the interpreter and the executor on the monitored robot.
-  execution::RunOptions run_options;
-  run_options.profile = t.profile;
-  run_options.tool_coupling_offsets = t.X_KT;
-  run_options.planner = t.planner;
-  run_options.observed = t.seen;
-  run_options.world = std::move(t.belief);
-  execution::TaskRun task(prior, plan, monitored, std::move(run_options));
+  execution::TaskRun task(prior, plan, monitored, internal::task_options(t));
   execution::RobotExecutor& live = task.executor();
   live.set_relocalizer(internal::relocalizer(t));
   const std::shared_ptr<execution::TransferPlanner> transfers = internal::transfer_planner(t);

@@ -201,6 +201,16 @@ bool record_plan(const model::Assembly& prior, const planning::TaskPlan& plan,
   return false;
 }
 
+execution::RunOptions task_options(TrialContext& t) {
+  execution::RunOptions options;
+  options.profile = t.profile;
+  options.tool_coupling_offsets = t.X_KT;
+  options.planner = t.planner;
+  options.observed = t.seen;
+  options.world = std::move(t.belief);
+  return options;
+}
+
 void add_events(const model::Assembly& a, const skills::RunResult& run, TrialRecord& record) {
   for (const skills::FailureRecord& f : run.failures) {
     FailureEvent e;

@@ -85,6 +85,10 @@ void build_cell(TrialContext& t);
 [[nodiscard]] bool record_plan(const model::Assembly& prior, const planning::TaskPlan& plan,
                                TrialRecord& record);
 
+// Run: the task's options from the trial (profile, tool offsets, planner, what was observed;
+// the belief is moved into them).
+[[nodiscard]] execution::RunOptions task_options(TrialContext& t);
+
 // The interpreter's failures of a run as the record's events.
 void add_events(const model::Assembly& a, const skills::RunResult& run, TrialRecord& record);
 
