@@ -112,7 +112,7 @@ nlohmann::json tool_status_to_json(const robot::ToolStatus& s) {
           {"message", s.message},
           {"gripper_closed", s.gripper_closed},
           {"gripper_opening_m", s.gripper_opening_m},
-          {"held_component", s.held_component},
+          {"gripper_force_n", s.gripper_force_n},
           {"bit_engaged", s.bit_engaged},
           {"bit_angle_rad", s.bit_angle_rad},
           {"bit_torque_nm", s.bit_torque_nm},
@@ -127,7 +127,7 @@ robot::ToolStatus tool_status_from_json(const nlohmann::json& j) {
   s.message = field<std::string>(j, "message");
   s.gripper_closed = field<bool>(j, "gripper_closed");
   s.gripper_opening_m = field<double>(j, "gripper_opening_m");
-  s.held_component = field<int>(j, "held_component");
+  s.gripper_force_n = field<double>(j, "gripper_force_n");
   s.bit_engaged = field<bool>(j, "bit_engaged");
   s.bit_angle_rad = field<double>(j, "bit_angle_rad");
   s.bit_torque_nm = field<double>(j, "bit_torque_nm");

@@ -62,11 +62,13 @@ TEST(ToolMessages, CommandAndStatusRoundTripAndUnknownActionsAreRefused) {
   s.activity = robot::ToolActivity::kFailed;
   s.message = "no part between the fingers";
   s.gripper_opening_m = 0.0123456789012345;
+  s.gripper_force_n = 18.75;
   s.X_FT = pose_from_xyz_rpy(Vector3(0, 0, 0.12), Vector3(0, 0, 0.4));
   const robot::ToolStatus t = tool_status_from_json(tool_status_to_json(s));
   EXPECT_EQ(t.activity, robot::ToolActivity::kFailed);
   EXPECT_EQ(t.message, s.message);
   EXPECT_EQ(t.gripper_opening_m, s.gripper_opening_m);
+  EXPECT_EQ(t.gripper_force_n, 18.75);  // the executor's grasp decisions read it
   EXPECT_EQ(t.X_FT.matrix(), s.X_FT.matrix());
 
   nlohmann::json j = tool_command_to_json(c);
