@@ -194,7 +194,7 @@ Signal RobotExecutor::run_move(const SkillPrimitive& ap, const control::Setpoint
     if (gripping_at_start && ap.tau.cmd != ToolCmd::kOpen &&
         grip_lost(tool, opening_at_start, grip_force)) {
       held_.reset();
-      detail = "the held component slipped out (the fingers closed on it)";
+      detail = "the held component slipped out (the fingers closed further or lost their squeeze)";
       return Signal::kGraspLost;
     }
     if (success_holds(success, all_of, r, hm, settle_frames)) return Signal::kNone;
