@@ -102,16 +102,6 @@ std::array<int, 2> SimulatedRobot::Impl::pad_contacts(const Tool& tool) const no
   return touched;
 }
 
-int SimulatedRobot::Impl::between_pads(const Tool& tool) const noexcept {
-  const std::array<int, 2> touched = pad_contacts(tool);
-  return touched[0] >= 0 && touched[0] == touched[1] ? touched[0] : -1;
-}
-
-bool SimulatedRobot::Impl::pad_touches(const Tool& tool, int component) const noexcept {
-  const std::array<int, 2> touched = pad_contacts(tool);
-  return touched[0] == component || touched[1] == component;
-}
-
 void SimulatedRobot::Impl::update_gripper(Tool& tool) noexcept {
   if (!gripper_closed) {
     held = -1;
@@ -136,11 +126,12 @@ void SimulatedRobot::Impl::update_gripper(Tool& tool) noexcept {
   // What the pads hold is whatever friction keeps between them: nothing here decides it. A part
   // is taken when both pads touch it and counts as held until neither does (a pad may lose
   // touch for a step while the part rocks).
-  const int between = between_pads(tool);
+  const std::array<int, 2> touched = pad_contacts(tool);
+  const int between = touched[0] >= 0 && touched[0] == touched[1] ? touched[0] : -1;
   if (held < 0 && between >= 0) {
     held = between;
     held_since = data->time;
-  } else if (held >= 0 && !pad_touches(tool, held)) {
+  } else if (held >= 0 && touched[0] != held && touched[1] != held) {
     held = between;
     held_since = data->time;
   }

@@ -204,8 +204,6 @@ struct SimulatedRobot::Impl {
   void control_tools() noexcept;  // finger and bit drives, before the physics step
   void update_gripper(Tool& tool) noexcept;
   [[nodiscard]] std::array<int, 2> pad_contacts(const Tool& tool) const noexcept;
-  [[nodiscard]] int between_pads(const Tool& tool) const noexcept;
-  [[nodiscard]] bool pad_touches(const Tool& tool, int component) const noexcept;
   void couple_bit(Tool& tool, std::size_t i) noexcept;
   void uncouple_bit(Tool& tool, std::size_t i) noexcept;
   void update_screwdriver(Tool& tool) noexcept;
