@@ -2,7 +2,7 @@ find_package(mujoco REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 
 maintbot_module(sim
-  SOURCES mujoco_support.cpp arm_kinematics.cpp joint_cascade.cpp cell.cpp cell_tools.cpp
+  SOURCES mujoco_support.cpp arm_kinematics.cpp joint_cascade.cpp cell.cpp cell_bores.cpp cell_tools.cpp
           simulated_robot.cpp tools.cpp threads.cpp sensors.cpp snapshot.cpp ground_truth.cpp
           egl_context.cpp rgbd_renderer.cpp video_renderer.cpp fault_injection.cpp replay_recorder.cpp
   DEPS maintbot::robot maintbot::model maintbot::control

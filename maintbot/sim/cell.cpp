@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/sim/detail/cell_bores.hpp"
 #include "maintbot/sim/detail/cell_tools.hpp"
 #include "maintbot/sim/detail/mjcf_text.hpp"
 #include "maintbot/sim/detail/mujoco_support.hpp"
@@ -140,120 +141,6 @@ std::optional<Retention> retention_of(const Assembly& a, std::size_t c) {
   return std::nullopt;
 }
 
-// A peg bore in a base: the base's axis feature in a concentric contact with a peg.
-struct Bore {
-  Vector3 p_C;
-  double radius = 0.0;
-  double bottom_z = 0.0;  // in C
-  double chamfer = 0.0;
-};
-
-std::vector<Bore> bores_of(const Assembly& a, std::size_t base) {
-  std::vector<Bore> bores;
-  const Component& c = a.component(base);
-  for (const std::size_t k : a.contacts_of(base)) {
-    const model::Contact& contact = a.contact(k);
-    const std::size_t other = contact.other(base);
-    if (contact.type != ContactType::kConcentric ||
-        a.component(other).kind != ComponentKind::kPeg) {
-      continue;
-    }
-    const std::size_t feature = contact.component_a == base ? contact.feature_a : contact.feature_b;
-    const model::Feature& axis = c.features[feature];
-    if (c.shape.type != model::ShapeType::kBox || axis.n_C.z() < 0.999 || axis.radius <= 0.0) {
-      throw InputError(contact.where,
-                       "the simulated cell bores peg holes only along +z of a box base, with a "
-                       "radius",
-                       contact.name);
-    }
-    Bore bore{axis.p_CF, axis.radius, -half_height(c.shape) + 0.005, axis.chamfer};
-    // The hole bottom is the base's plane the peg stands on, if the model has that contact.
-    for (const std::size_t j : a.contacts_of(base)) {
-      const model::Contact& floor = a.contact(j);
-      if (floor.type != ContactType::kPlanar || floor.other(base) != other) continue;
-      const std::size_t f = floor.component_a == base ? floor.feature_a : floor.feature_b;
-      bore.bottom_z = c.features[f].p_CF.z();
-    }
-    bores.push_back(bore);
-  }
-  return bores;
-}
-
-// A box base with an octagonal bore: a floor slab under the bore, a square frame around the
-// bore's square opening of half-width r, and four corner blocks turned 45 degrees whose inner
-// faces complete the octagon circumscribing the bore circle (every face at distance r from the
-// axis, so the clearance is exact on all eight faces). A chamfer w makes the top w of the bore an
-// octagon of radius r + w, with eight slabs tilted 45 degrees as the lead-in from r + w at the top
-// face down to r.
-std::string bored_box_geoms(const std::string& body, const Component& c, const Bore& bore,
-                            const std::string& cls) {
-  const Vector3 half = 0.5 * c.shape.box_size;
-  const double top = half.z();
-  const double r = bore.radius;
-  const double w = bore.chamfer;
-  const double x0 = bore.p_C.x();
-  const double y0 = bore.p_C.y();
-  std::string xml;
-  xml += fmt::format(
-      R"(<geom name="{}_floor" type="box" size="{:.9g} {:.9g} {:.9g}" pos="0 0 {:.9g}" {}/>)", body,
-      half.x(), half.y(), 0.5 * (bore.bottom_z + half.z()), 0.5 * (bore.bottom_z - half.z()), cls);
-  // Named boxes of the given half-extents and centre, turned by yaw about z and then by tilt
-  // about the box's own y.
-  const auto box = [&](const std::string& name, const Vector3& h, const Vector3& p, double yaw,
-                       double tilt) {
-    if ((h.array() <= 0.0).any()) return;
-    Pose X = Pose::Identity();
-    X.translation() = p;
-    X.linear() =
-        (Eigen::AngleAxisd(yaw, Vector3::UnitZ()) * Eigen::AngleAxisd(tilt, Vector3::UnitY()))
-            .toRotationMatrix();
-    xml += fmt::format(R"(<geom name="{}_{}" type="box" size="{:.9g} {:.9g} {:.9g}" {} {}/>)", body,
-                       name, h.x(), h.y(), h.z(), pose_attributes(X), cls);
-  };
-  // The walls of an octagonal opening of radius rho between heights z0 and z1.
-  const auto octagon = [&](const std::string& tag, double rho, double z0, double z1) {
-    const double hz = 0.5 * (z1 - z0);
-    const double z = 0.5 * (z0 + z1);
-    box(tag + "wall_px", {0.5 * (half.x() - x0 - rho), half.y(), hz},
-        {0.5 * (x0 + rho + half.x()), 0.0, z}, 0.0, 0.0);
-    box(tag + "wall_nx", {0.5 * (half.x() + x0 - rho), half.y(), hz},
-        {0.5 * (x0 - rho - half.x()), 0.0, z}, 0.0, 0.0);
-    box(tag + "wall_py", {rho, 0.5 * (half.y() - y0 - rho), hz},
-        {x0, 0.5 * (y0 + rho + half.y()), z}, 0.0, 0.0);
-    box(tag + "wall_ny", {rho, 0.5 * (half.y() + y0 - rho), hz},
-        {x0, 0.5 * (y0 - rho - half.y()), z}, 0.0, 0.0);
-    const double thickness_half = 0.5 * (std::numbers::sqrt2 - 1.0) * rho;
-    const double tangent_half = (std::numbers::sqrt2 - 1.0) * rho;
-    for (int k = 0; k < 4; ++k) {
-      const double angle = std::numbers::pi / 4.0 + k * std::numbers::pi / 2.0;
-      const double d = rho + thickness_half;
-      box(fmt::format("{}corner{}", tag, k), {thickness_half, tangent_half, hz},
-          {x0 + d * std::cos(angle), y0 + d * std::sin(angle), z}, angle, 0.0);
-    }
-  };
-  octagon("", r, bore.bottom_z, top - w);
-  if (w > 0.0) {
-    octagon("mouth_", r + w, top - w, top);
-    // Lead-in slabs: the inner face of each runs from (r, top - w) to (r + w, top) in the
-    // face's radial-vertical plane; 1.2 times the depth needed to fill the triangle behind it,
-    // and wide enough to meet its neighbours at the mouth's corners.
-    const double along_half = 0.5 * std::numbers::sqrt2 * w;
-    const double depth_half = 0.6 * w / std::numbers::sqrt2;
-    const double tangent_half = std::tan(std::numbers::pi / 8.0) * (r + w);
-    for (int k = 0; k < 8; ++k) {
-      const double angle = k * std::numbers::pi / 4.0;
-      // Mid-point of the face, moved half a slab depth into the material (outwards, downwards).
-      const double radial = r + 0.5 * w + depth_half / std::numbers::sqrt2;
-      const double z = top - 0.5 * w - depth_half / std::numbers::sqrt2;
-      // The slab's x is the radial direction tilted up by 45 degrees: turned about its own y.
-      box(fmt::format("lead_in{}", k), {along_half, tangent_half, depth_half},
-          {x0 + radial * std::cos(angle), y0 + radial * std::sin(angle), z}, angle,
-          -std::numbers::pi / 4.0);
-    }
-  }
-  return xml;
-}
-
 std::string inertial(const Component& c, double z_center) {
   const Vector3 I = shape_inertia(c.shape, c.mass);
   return fmt::format(R"(<inertial pos="0 0 {:.9g}" mass="{:.9g}" diaginertia="{}"/>)", z_center,
@@ -306,13 +193,80 @@ std::string component_geoms(const Assembly& a, std::size_t i, const std::string&
     }
     return xml;
   }
-  if (c.shape.type == model::ShapeType::kCylinder && !c.is_base() && !thread_of(a, i)) {
+  const bool free_round =
+      c.shape.type == model::ShapeType::kCylinder && !c.is_base() && !thread_of(a, i);
+  if (const std::vector<Bore> bores = bores_of(a, i); !bores.empty()) {
+    return bored_geoms(body, c, bores, free_round ? free_cylinder_class(c) : cls);
+  }
+  if (free_round) {
     // (A threaded cap's turn is the thread's, a base does not move.)
     const std::string round = free_cylinder_class(c);
     return shape_geom(body + "_geom", c.shape, -h, h, 0.0, round) +
            side_spine(body + "_side", c.shape.radius, -h, h, round);
   }
   return shape_geom(body + "_geom", c.shape, -h, h, 0.0, cls);
+}
+
+// A storage holder where the component's colliding geometry would not reach the table. A round
+// part stored lying (its axis level) rests in a V of two slabs, touching it 45 degrees either side
+// of its lowest line and meeting under it, on a post: it cannot roll, and the slabs stay below the
+// axis' height so fingers that take the part across its axis pass them. Otherwise a post under
+// the part's middle: half as wide as a box part (the fingers that take it by its sides reach past
+// the post), a small square under a round one.
+std::string storage_holder(const Component& c) {
+  const Pose& X_WS = *c.X_WS;
+  const std::string cls = R"(class="cell" rgba="0.35 0.35 0.4 1")";
+  const bool round = c.shape.type == model::ShapeType::kCylinder;
+  const Vector3 axis_W = X_WS.linear().col(2);
+  if (round && std::abs(axis_W.z()) < 0.05) {
+    const double R = c.shape.radius;
+    const Vector3 centre = X_WS.translation();
+    const Vector3 across = Vector3::UnitZ().cross(axis_W).normalized();
+    const double v_bottom = centre.z() - R * std::numbers::sqrt2 * 0.95;
+    if (v_bottom < 0.002) {
+      throw InputError(c.where,
+                       fmt::format("{} is stored lying on its side {:.1f} mm above the table: the "
+                                   "cell's V holder needs its axis at least {:.1f} mm high",
+                                   c.name, 1e3 * centre.z(), 1e3 * (centre.z() - v_bottom + 0.002)),
+                       c.name);
+    }
+    std::string xml;
+    const double half_along = 0.4 * c.shape.length;
+    const double half_thickness = 0.0025;
+    for (const double side : {1.0, -1.0}) {
+      // Tangent point 45 degrees off the lowest line; the slab runs from a tenth of R above it
+      // down its face to the V's bottom, its face through the tangent point.
+      const Vector3 radial = (side * across - Vector3::UnitZ()).normalized();
+      const Vector3 down_face = (-side * across - Vector3::UnitZ()).normalized();
+      const Vector3 tangent = centre + R * radial;
+      const double from = -0.1 * R;
+      const double to = 0.9 * R;
+      const Vector3 middle = tangent + 0.5 * (from + to) * down_face + half_thickness * radial;
+      Pose X = Pose::Identity();
+      X.linear().col(0) = down_face.cross(radial);  // along the part's axis
+      X.linear().col(1) = down_face;
+      X.linear().col(2) = radial;
+      X.translation() = middle;
+      xml +=
+          fmt::format(R"(<geom name="holder_{}_{}" type="box" size="{:.9g} {:.9g} {:.9g}" {} {}/>)",
+                      c.name, side > 0.0 ? "v1" : "v2", half_along, 0.5 * (to - from),
+                      half_thickness, pose_attributes(X), cls);
+    }
+    xml += fmt::format(
+        R"(<geom name="holder_{}" type="box" size="0.004 0.004 {:.9g}" pos="{:.9g} {:.9g} {:.9g}" {}/>)",
+        c.name, 0.5 * v_bottom, centre.x(), centre.y(), 0.5 * v_bottom, cls);
+    return xml;
+  }
+  const double support_z = (X_WS * Vector3(0.0, 0.0, colliding_bottom_z(c))).z();
+  if (support_z <= 0.002) return "";
+  const double small = std::max(1.5 * c.shape.radius, 0.008);
+  const double half_x = round ? small : 0.25 * c.shape.box_size.x();
+  const double half_y = round ? small : 0.25 * c.shape.box_size.y();
+  return fmt::format(
+      R"(<geom name="holder_{}" type="box" size="{:.9g} {:.9g} {:.9g}" pos="{:.9g} {:.9g} {:.9g}" euler="0 0 {:.9g}" class="cell" rgba="0.35 0.35 0.4 1"/>)",
+      c.name, half_x, half_y, 0.5 * support_z, X_WS.translation().x(), X_WS.translation().y(),
+      0.5 * support_z,
+      std::atan2(X_WS.linear()(1, 0), X_WS.linear()(0, 0)) * 180.0 / std::numbers::pi);
 }
 
 std::string header(const std::string& name, const robot::CameraIntrinsics& cam) {
@@ -365,12 +319,7 @@ CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) 
     if (c.is_base()) {
       info.role = ComponentRole::kStatic;
       world += fmt::format(R"(<body name="{}" {}>)", body, pose_attributes(X_WC));
-      const std::vector<Bore> bores = bores_of(a, i);
-      if (bores.size() > 1) {
-        throw InputError(c.where, "the simulated cell bores at most one peg hole a base", c.name);
-      }
-      world += bores.empty() ? component_geoms(a, i, body)
-                             : bored_box_geoms(body, c, bores.front(), R"(class="cell")");
+      world += component_geoms(a, i, body);
       world += "</body>\n";
     } else if (const auto thread = thread_of(a, i)) {
       info.role = ComponentRole::kThreaded;
@@ -431,23 +380,7 @@ CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) 
       }
       world += "</body>\n";
     }
-    // A storage holder where the component's colliding geometry would not reach the table.
-    if (c.X_WS && !c.is_base()) {
-      const double support_z = (*c.X_WS * Vector3(0.0, 0.0, colliding_bottom_z(c))).z();
-      if (support_z > 0.002) {
-        // A post under the part's middle: half as wide as a box part (the fingers that take it
-        // by its sides reach past the post), a small square under a round one.
-        const double round = std::max(1.5 * c.shape.radius, 0.008);
-        const bool box = c.shape.type == model::ShapeType::kBox;
-        const double half_x = box ? 0.25 * c.shape.box_size.x() : round;
-        const double half_y = box ? 0.25 * c.shape.box_size.y() : round;
-        world += fmt::format(
-            R"(<geom name="holder_{}" type="box" size="{:.9g} {:.9g} {:.9g}" pos="{:.9g} {:.9g} {:.9g}" euler="0 0 {:.9g}" class="cell" rgba="0.35 0.35 0.4 1"/>)",
-            c.name, half_x, half_y, 0.5 * support_z, c.X_WS->translation().x(),
-            c.X_WS->translation().y(), 0.5 * support_z,
-            std::atan2(c.X_WS->linear()(1, 0), c.X_WS->linear()(0, 0)) * 180.0 / std::numbers::pi);
-      }
-    }
+    if (c.X_WS && !c.is_base()) world += storage_holder(c);
     layout.components.push_back(std::move(info));
   }
 

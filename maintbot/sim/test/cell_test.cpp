@@ -38,7 +38,8 @@ TEST_P(ScenarioCell, StartsAtTheModelPosesAndSettlesInPlace) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllScenarios, ScenarioCell,
-                         ::testing::Values("peg_in_hole", "panel", "cooling_lubricant", "valve"));
+                         ::testing::Values("peg_in_hole", "panel", "cooling_lubricant", "valve",
+                                           "shaft_gear"));
 
 // Tools parked in the rack stay there (the rails carry them) and the F/T reads no tool load.
 TEST(ToolRack, ParkedToolsRestInTheirSlots) {

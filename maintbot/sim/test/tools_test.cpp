@@ -48,7 +48,11 @@ TEST(ForceTorque, ReadsTheMountedToolWeightWithinTwoPercent) {
 // tool body's centre of mass, must read as f and r × f with r from the sensor site to that point,
 // in the sensor frame, within 3 % (MuJoCo's own torque sensor read 1.6 N·m for this 1.0 N·m;
 // the simulated sensor now derives the load from the mount weld, see mechanical_load()).
-TEST(ForceTorque, TorqueIsAboutTheSensorPoint) {
+// A push of 20 N sideways on a body of the mounted tool reads as that force and its moment
+// about the sensor point, within 3 %: on the tool's housing, and on a finger, 0.1 m below the
+// sensor and carried by the finger's slide joint (the load a part pulled sideways off a shaft
+// puts on the fingers that hold it).
+void expect_push_reads_about_the_sensor_point(const char* body_name) {
   SimConfig config;
   config.initial_tool = "gripper";
   SimulatedRobot robot(test::scenario_cell("valve"), config);
@@ -66,17 +70,17 @@ TEST(ForceTorque, TorqueIsAboutTheSensorPoint) {
   const mjModel* m = MujocoAccess::model(robot);
   // The test pushes on the tool the way a contact would; the robot offers no such input.
   auto* d = const_cast<mjData*>(MujocoAccess::data(robot));
-  const int tool = mj_name2id(m, mjOBJ_BODY, "tool_gripper");
+  const int body = mj_name2id(m, mjOBJ_BODY, body_name);
   const int site = mj_name2id(m, mjOBJ_SITE, "ft");
-  ASSERT_GE(tool, 0);
+  ASSERT_GE(body, 0);
   ASSERT_GE(site, 0);
   const Vector3 f_W(20.0, 0.0, 0.0);
-  for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * tool + k] = f_W[k];
+  for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * body + k] = f_W[k];
   robot.run_for(0.3);
   const Wrench after = mean_wrench(0.3);
-  const Vector3 r_W = Vector3(d->xipos[3 * tool], d->xipos[3 * tool + 1], d->xipos[3 * tool + 2]) -
-                      Vector3(d->site_xpos[3 * site], d->site_xpos[3 * site + 1],
-                              d->site_xpos[3 * site + 2]);
+  const Vector3 r_W =
+      Vector3(d->xipos[3 * body], d->xipos[3 * body + 1], d->xipos[3 * body + 2]) -
+      Vector3(d->site_xpos[3 * site], d->site_xpos[3 * site + 1], d->site_xpos[3 * site + 2]);
   Eigen::Matrix3d R_WS;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) R_WS(i, j) = d->site_xmat[9 * site + 3 * i + j];
@@ -84,9 +88,17 @@ TEST(ForceTorque, TorqueIsAboutTheSensorPoint) {
   const Vector3 f_S = R_WS.transpose() * f_W;
   const Vector3 tau_S = R_WS.transpose() * r_W.cross(f_W);
   const Wrench delta = after - before;
-  EXPECT_LT((delta.head<3>() - f_S).norm(), 0.03 * f_W.norm());
-  EXPECT_LT((delta.tail<3>() - tau_S).norm(), 0.03 * tau_S.norm());
-  RecordProperty("torque_Nm", std::to_string(delta.tail<3>().norm()));
+  EXPECT_LT((delta.head<3>() - f_S).norm(), 0.03 * f_W.norm()) << body_name;
+  EXPECT_LT((delta.tail<3>() - tau_S).norm(), 0.03 * tau_S.norm())
+      << body_name << ": read " << delta.tail<3>().transpose() << " N m for " << tau_S.transpose();
+}
+
+TEST(ForceTorque, TorqueIsAboutTheSensorPoint) {
+  expect_push_reads_about_the_sensor_point("tool_gripper");
+}
+
+TEST(ForceTorque, APushOnAFingerReadsItsMomentAboutTheSensorPoint) {
+  expect_push_reads_about_the_sensor_point("tool_gripper_finger_l_body");
 }
 
 // Configured noise and bias show up with their statistics: bias as the mean offset, noise as the
