@@ -62,20 +62,23 @@ void SwitchingController::reset() noexcept {
 }
 
 Pose SwitchingController::task_frame_pose(const Pose& X_WT) const noexcept {
+  Pose X_WF = X_WT;
   switch (move_.frame) {
-    case TaskFrame::kWorld: {
-      Pose X_WK = Pose::Identity();
-      X_WK.translation() = X_WT.translation();
-      return X_WK;
-    }
+    case TaskFrame::kWorld:
+      X_WF = Pose::Identity();
+      X_WF.translation() = X_WT.translation();
+      break;
     case TaskFrame::kTcp:
-      return X_WT;
+      break;
     case TaskFrame::kTool:
-      return X_WT * params_.X_TL;
+      X_WF = X_WT * params_.X_TL;
+      break;
     case TaskFrame::kRgbd:
-      return X_WT * params_.X_TC;
+      X_WF = X_WT * params_.X_TC;
+      break;
   }
-  return X_WT;
+  X_WF.linear() = X_WF.linear() * move_.R_FK;
+  return X_WF;
 }
 
 void SwitchingController::stop(ControllerOutput& out) noexcept {

@@ -36,6 +36,9 @@ struct Setpoint {
   std::array<AxisControl, 6> axes{AxisControl::kPosition, AxisControl::kPosition,
                                   AxisControl::kPosition, AxisControl::kPosition,
                                   AxisControl::kPosition, AxisControl::kPosition};
+  // K's axes in the named frame: the identity, or turned so that K z is a work direction off the
+  // tool axis (a part pulled off a shaft sideways to a gripper that holds it from above).
+  Rotation R_FK = Rotation::Identity();
   Pose X_WG = Pose::Identity();     // goal pose of the TCP for the pos axes
   Wrench F_des_K = Wrench::Zero();  // F_des of eq. (15), in K, for the ftc axes
   FeatureSet desired_features;      // f_des of eq. (16) for the vsc axes

@@ -48,6 +48,7 @@ control::Setpoint setpoint_of(const skills::HybridMove& hm, double phi) {
   for (std::size_t i = 0; i < 6; ++i) s.axes[i] = to_axis_control(hm.control[i]);
   s.X_WG = rotated_about_own_z(hm.X_WG, phi);
   s.F_des_K = hm.F_des;
+  s.R_FK = hm.R_FK;
   return s;
 }
 

@@ -16,8 +16,9 @@ bool predicate_holds(const Predicate& p, const CycleReadings& r, const control::
   switch (p.kind) {
     case PredicateKind::kPoseReached: {
       const Vector6 e_W = pose_error(r.X_WT, goal.X_WG);
-      const Rotation R_WK = goal.frame == TaskFrame::kWorld ? Rotation(Rotation::Identity())
-                                                            : Rotation(r.X_WT.linear());
+      const Rotation R_WK = (goal.frame == TaskFrame::kWorld ? Rotation(Rotation::Identity())
+                                                             : Rotation(r.X_WT.linear())) *
+                            goal.R_FK;
       Vector6 e_K;
       e_K << R_WK.transpose() * e_W.head<3>(), R_WK.transpose() * e_W.tail<3>();
       for (std::size_t i = 0; i < 6; ++i) {

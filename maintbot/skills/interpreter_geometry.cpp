@@ -101,6 +101,10 @@ Pose Session::work_grasp(std::size_t c) const {
   return world_.objects[c].X_WC * interpreter_.grasp_frame(c);
 }
 
+Pose Session::nominal_grasp(std::size_t c) const {
+  return assembly_.X_WC(c) * interpreter_.grasp_frame(c);
+}
+
 // The pre-pose of the work on the component's current belief. In assembly the component
 // comes down through any bore above its thread first.
 Pose Session::pre_pose(const PlanStep& step) const {

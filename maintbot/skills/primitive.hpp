@@ -43,6 +43,9 @@ using AxisModes = std::array<ControlMode, 6>;  // x y z α β γ of the task fra
 struct HybridMove {
   TaskFrame frame = TaskFrame::kWorld;
   AxisModes control{};  // all kNone
+  // The task frame's axes in the frame TF names: the identity, or turned so that its z is the
+  // work direction where that is not the tool axis (control::Setpoint::R_FK).
+  Rotation R_FK = Rotation::Identity();
   Pose X_WG = Pose::Identity();  // pos set-point: goal pose of the TCP in the world
   Wrench F_des = Wrench::Zero();  // ftc set-point, in the task frame
   // Relative motion set-point for pos axes when the frame is tcp/tool: the TCP moves by X_TD

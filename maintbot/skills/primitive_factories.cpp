@@ -23,6 +23,15 @@ void follow_thread(SkillPrimitive& ap) {
   ap.hm.held[static_cast<std::size_t>(kZ)] = true;
 }
 
+void along_work(SkillPrimitive& ap, const Pose& X_WG_nominal, const Vector3& into_W) {
+  const Vector3 into_G = X_WG_nominal.linear().transpose() * into_W.normalized();
+  if (into_G.z() > 1.0 - 1e-9) {
+    ap.hm.R_FK = Rotation::Identity();
+    return;
+  }
+  ap.hm.R_FK = Eigen::Quaterniond::FromTwoVectors(Vector3::UnitZ(), into_G).toRotationMatrix();
+}
+
 AxisModes force_along_z() {
   AxisModes m = all_axes(ControlMode::kPos);
   m[kZ] = ControlMode::kFtc;

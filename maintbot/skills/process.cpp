@@ -52,6 +52,7 @@ bool Session::process(const PlanStep& step, std::size_t tool, std::optional<Step
     grasp.hm.frame = TaskFrame::kTool;
     grasp.hm.control = all_axes(ControlMode::kPos);
     comply_across_axis(grasp);
+    along_work(grasp, nominal_grasp(c), into);
     if (!run(grasp)) return false;
     if (step.mp == Mp::kTwist && !turn_strokes(step, tool, ToolCmd::kTurnOut, c, rule, failure)) {
       return false;
@@ -66,6 +67,7 @@ bool Session::process(const PlanStep& step, std::size_t tool, std::optional<Step
       lift.hm.speed = params_.contact_speed;
       comply_across_axis(lift);
     }
+    along_work(lift, nominal_grasp(c), into);
     return run(lift);
   }
 
@@ -92,6 +94,7 @@ bool Session::process(const PlanStep& step, std::size_t tool, std::optional<Step
     SkillPrimitive insert =
         contact(ApKind::kProcess, "insert", X_target, params_.insert_force, 0.0, c, rule);
     comply_across_axis(insert);
+    along_work(insert, nominal_grasp(c), into);
     insert.lambda.success = {force_above(kZ, 0.8 * params_.insert_force),
                              travelled(params_.standoff + step.travel - 0.001)};
     insert.lambda.all_of = true;
@@ -99,10 +102,10 @@ bool Session::process(const PlanStep& step, std::size_t tool, std::optional<Step
     insert.lambda.timeout = params_.timeout_contact + 10.0 * step.travel / 0.01;
     if (!run(insert)) return false;
   } else {
-    if (!run(contact(ApKind::kProcess, "place", X_start, params_.place_force,
-                     params_.standoff + 0.01, c, rule))) {
-      return false;
-    }
+    SkillPrimitive place = contact(ApKind::kProcess, "place", X_start, params_.place_force,
+                                   params_.standoff + 0.01, c, rule);
+    along_work(place, nominal_grasp(c), into);
+    if (!run(std::move(place))) return false;
     if (step.mp == Mp::kTwist && !turn_strokes(step, tool, ToolCmd::kTurnIn, c, rule, failure)) {
       return false;
     }

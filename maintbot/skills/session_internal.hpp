@@ -32,6 +32,12 @@ void comply_across_axis(SkillPrimitive& ap);
 // The gripper turns a part on its thread: the TCP is held along the axis too (the screwdriver's
 // spring-loaded bit is not: it follows the screw on its spring).
 void follow_thread(SkillPrimitive& ap);
+// Turns the task frame of `ap` (a tcp or tool frame) so that its z is the work direction: the
+// axis along which the part moves and across which it complies. into_W is the plan's direction
+// (the nominal assembly's) and X_WG_nominal the grasp on the nominal assembly, so the turn is
+// taken in the part's own frame and follows the part as perceived. The identity when the work
+// runs along the tool axis (a vertical pull or insertion with the tool pointing down).
+void along_work(SkillPrimitive& ap, const Pose& X_WG_nominal, const Vector3& into_W);
 [[nodiscard]] AxisModes force_along_z();
 [[nodiscard]] Predicate pose_reached(const SkillParameters& p);
 [[nodiscard]] Predicate force_above(int axis, double threshold);
@@ -131,6 +137,9 @@ class Session {
 
   // --- interpreter_geometry.cpp ------------------------------------------------------------------
   [[nodiscard]] Pose work_grasp(std::size_t c) const;
+  // The grasp on component c where the nominal assembly has it (the frame the plan's directions
+  // are given in).
+  [[nodiscard]] Pose nominal_grasp(std::size_t c) const;
   [[nodiscard]] Pose pre_pose(const PlanStep& step) const;
   [[nodiscard]] Vector3 step_direction_into(const PlanStep& step) const;
   [[nodiscard]] Pose work_start(const PlanStep& step) const;

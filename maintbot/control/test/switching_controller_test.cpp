@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <optional>
 
 #include "maintbot/control/test/arm_kinematics.hpp"
@@ -35,9 +36,11 @@ class Cell {
     }
   }
 
-  void add_surface(double distance_ahead, double stiffness) {
+  // A surface `distance_ahead` along the initial tool axis `axis_T` (z by default), normal to it.
+  void add_surface(double distance_ahead, double stiffness,
+                   const Vector3& axis_T = Vector3::UnitZ()) {
     const Pose X_WT = arm_.forward(q_);
-    normal_ = X_WT.linear().col(2);
+    normal_ = X_WT.linear() * axis_T;
     surface_point_ = X_WT.translation() + distance_ahead * *normal_;
     stiffness_ = stiffness;
   }
@@ -131,6 +134,40 @@ TEST(SwitchingController, SetpointHoldsForceAlongZWhileXYTrackPosition) {
     cell.apply(out.qd);
   }
   EXPECT_LT(max_force, SafetyLimits{}.max_contact_force);
+}
+
+// A task frame turned off the tool axis (Setpoint::R_FK, a part pulled sideways): K z is the
+// tool's x, force-controlled at 10 N against a 5 kN/m surface 5 mm along it; the other axes hold
+// position. The force settles within 2 % along K z (F_K is the wrench in the turned frame), the
+// TCP moves only along tool x, by the surface distance plus F_des/c = 2 mm.
+TEST(SwitchingController, TurnedTaskFrameHoldsForceAlongTheWorkAxis) {
+  constexpr double kT = 0.02;
+  Cell cell(kT);
+  cell.add_surface(0.005, 5000.0, Vector3::UnitX());
+  SwitchingController controller = make_controller(kT);
+  Setpoint move;
+  move.frame = TaskFrame::kTcp;
+  move.R_FK = Eigen::AngleAxisd(0.5 * std::numbers::pi, Vector3::UnitY()).toRotationMatrix();
+  move.axes[2] = AxisControl::kForce;
+  move.F_des_K(2) = 10.0;
+  const Pose X_WT0 = cell.tcp();
+  move.X_WG = X_WT0;
+  controller.set_move(move);
+  ControllerOutput out;
+  for (int k = 0; k < static_cast<int>(12.0 / kT); ++k) {
+    const ControllerInput in = cell.input();
+    ASSERT_FALSE(is_stop(controller.update(in, out))) << to_string(out.status) << " at " << k;
+    cell.apply(out.qd);
+  }
+  const ControllerInput in = cell.input();
+  (void)controller.update(in, out);
+  EXPECT_NEAR(out.F_K(2), 10.0, 0.2);
+  EXPECT_NEAR(out.F_K(0), 0.0, 0.05);  // the surface pushes along tool x only
+  const Vector3 p_T0T = X_WT0.inverse() * in.X_WT.translation();
+  EXPECT_NEAR(p_T0T.x(), 0.007, 5e-4);
+  EXPECT_NEAR(p_T0T.y(), 0.0, 5e-4);
+  EXPECT_NEAR(p_T0T.z(), 0.0, 5e-4);
+  EXPECT_LT(rotation_angle(in.X_WT, X_WT0), 1e-3);
 }
 
 struct SwitchRun {
