@@ -1,21 +1,85 @@
 #include "maintbot/robot/inverse_kinematics.hpp"
 
+#include <Eigen/SVD>
+#include <algorithm>
+
 namespace maintbot::robot {
+namespace {
+
+// dq_0 of IkStep's null-space motion at q.
+VectorX secondary_motion(const JointLimits& limits, const IkStep& step, const VectorX& q) {
+  const VectorX range = limits.upper - limits.lower;
+  const VectorX q_p = std::ssize(step.preferred_q) == q.size()
+                          ? VectorX(Eigen::Map<const VectorX>(step.preferred_q.data(), q.size()))
+                          : VectorX(0.5 * (limits.upper + limits.lower));
+  const VectorX weight = (0.5 * range).cwiseAbs2().cwiseInverse();
+  VectorX dq0 = step.posture_gain * (weight / weight.maxCoeff()).cwiseProduct(q_p - q);
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const double to_upper = std::max(limits.upper[i] - q[i], 1e-9);
+    const double to_lower = std::max(q[i] - limits.lower[i], 1e-9);
+    const double grad = range[i] * range[i] * (2.0 * q[i] - limits.upper[i] - limits.lower[i]) /
+                        (4.0 * to_upper * to_upper * to_lower * to_lower);
+    dq0[i] -= step.limit_gain * std::clamp(grad, -1.0, 1.0);
+  }
+  return dq0;
+}
+
+// The step of a redundant chain: the joints the plain step pushes into a limit they sit on are
+// left out of J (the others, having a null space to spare, take over their share of the task),
+// then dq_0 is added, projected onto the exact null space of that J (from its SVD: a damped
+// projector would leak a little of dq_0 into the task and hold the error above its tolerance).
+VectorX redundant_step(Matrix6X& J, const Vector6& e, const JointLimits& limits, const IkStep& step,
+                       const VectorX& q, const VectorX& dq_plain) {
+  constexpr double kAtLimit = 1e-9;
+  constexpr double kSingular = 1e-6;  // relative singular value below which a direction is free
+  const VectorX dq0 = secondary_motion(limits, step, q);
+  bool locked = false;
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const double push = dq_plain[i] + dq0[i];
+    if ((q[i] >= limits.upper[i] - kAtLimit && push > 0.0) ||
+        (q[i] <= limits.lower[i] + kAtLimit && push < 0.0)) {
+      J.col(i).setZero();
+      locked = true;
+    }
+  }
+  const VectorX dq =
+      locked ? VectorX(
+                   J.transpose() *
+                   (J * J.transpose() + step.damping_squared * Matrix6::Identity()).ldlt().solve(e))
+             : dq_plain;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+  const VectorX& sigma = svd.singularValues();
+  const double floor = kSingular * std::max(sigma.size() > 0 ? sigma[0] : 0.0, 1e-12);
+  Eigen::Index rank = 0;
+  while (rank < sigma.size() && sigma[rank] > floor) ++rank;
+  const auto null = svd.matrixV().rightCols(q.size() - rank);
+  return dq + null * (null.transpose() * dq0);
+}
+
+}  // namespace
 
 IkResult solve_ik(const Kinematics& kinematics, const Pose& X_LF, VectorX q,
                   const IkErrorTerm& error, const IkDone& done, const IkStep& step) {
   const JointLimits& limits = kinematics.limits();
   Matrix6X J(6, kinematics.dof());
+  const bool redundant = kinematics.dof() > 6;
   IkResult result;
+  VectorX q_done;  // a redundant chain's last iterate that held `done`
+  int settling = 0;
   for (; result.iterations < step.max_iterations; ++result.iterations) {
     const Vector6 e = error(kinematics.forward(q, X_LF));
-    if (done(e)) {
-      result.converged = true;
+    const bool holds = done(e);
+    if (holds) result.converged = true;
+    if (holds && (!redundant || settling++ >= step.settling_iterations)) break;
+    if (result.converged && !holds) {  // the self-motion left the tolerance: the last one held
+      q = q_done;
       break;
     }
+    if (holds) q_done = q;
     kinematics.jacobian(q, X_LF, J);
     const Matrix6 JJt = J * J.transpose() + step.damping_squared * Matrix6::Identity();
     VectorX dq = J.transpose() * JJt.ldlt().solve(e);
+    if (kinematics.dof() > 6) dq = redundant_step(J, e, limits, step, q, dq);
     const double largest = dq.cwiseAbs().maxCoeff();
     if (largest > step.max_step_rad) dq *= step.max_step_rad / largest;
     q = step.clamp_to_limits ? VectorX((q + dq).cwiseMax(limits.lower).cwiseMin(limits.upper))

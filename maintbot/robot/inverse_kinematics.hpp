@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <limits>
+#include <span>
 
 #include "maintbot/core/pose.hpp"
 #include "maintbot/robot/kinematics.hpp"
@@ -19,6 +20,19 @@ struct IkStep {
   double damping_squared = 1e-4;  // lambda^2 of (J J^T + lambda^2 I)
   double max_step_rad = std::numeric_limits<double>::infinity();  // per joint and iteration
   bool clamp_to_limits = true;  // every iterate inside the joint limits
+  // Redundancy, for chains of more than six joints only (a six-axis arm has no null space to
+  // use, and its solutions stay as they were): each step adds a motion in the null space of J,
+  //   dq += (I - J^+ J) dq_0,  dq_0 = k_p W (q_p - q) - k_l grad H(q),
+  // that draws q towards the preferred posture q_p (the middle of the joint ranges when empty;
+  // W = diag(1 / half range^2), normalised to 1 for the narrowest joint) and away from the limits
+  // with the Chan-Dubey criterion H = sum range^2 / (4 (upper - q)(q - lower)), whose gradient is
+  // cut to 1 per joint.
+  // Once `done` holds, a redundant chain goes on moving in the null space for up to this many
+  // steps while `done` keeps holding (and ends at the last iterate where it did).
+  int settling_iterations = 30;
+  double posture_gain = 0.05;
+  double limit_gain = 0.3;
+  std::span<const double> preferred_q{};  // q_p, dof() values (or none)
 };
 
 struct IkResult {
