@@ -22,7 +22,7 @@ namespace control = maintbot::control;
 // 256 consecutive states of a slow joint-space motion, with camera features and a contact wrench.
 std::vector<control::ControllerInput> make_inputs() {
   const control::testing::ArmKinematics arm;
-  control::JointVector q;
+  control::JointVector q(control::kNumJoints);
   q << 0.3, 0.7, 0.2, 1.1, -0.4, 0.9;
   const Pose X_WT0 = arm.forward(q);
   const std::array<Vector3, 4> points = control::testing::marker_square(X_WT0);
@@ -30,7 +30,7 @@ std::vector<control::ControllerInput> make_inputs() {
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     control::ControllerInput& in = inputs[k];
     const double t = 0.001 * static_cast<double>(k);
-    in.q = q + control::JointVector::Constant(0.05 * t);
+    in.q = q + control::JointVector::Constant(control::kNumJoints, 0.05 * t);
     in.time = t;
     in.joint_state_stamp = t;
     in.wrench_stamp = t;
@@ -96,7 +96,7 @@ void BM_DifferentialIk(benchmark::State& state) {
   ik.configure(control::DifferentialIkParams{}, control::JointLimits{}, 0.001);
   Twist V;
   V << 0.05, -0.02, 0.03, 0.1, 0.05, -0.2;
-  control::JointVector qd;
+  control::JointVector qd(control::kNumJoints);
   std::size_t k = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(ik.update(inputs[k].J, inputs[k].q, V, qd));

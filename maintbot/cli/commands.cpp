@@ -106,12 +106,11 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   run->add_option("--video-speed", request.video_speed,
                   "simulated seconds per second of video (default 1: real time)");
   run->add_option("--robot", request.robot,
-                  "ros2:<namespace>: run against the cell 'maintbot serve-cell' serves there "
-                  "(docs/ros2.md); default: the embedded cell")
+                  "the arm of the embedded cell: robots/NAME, NAME, arm.urdf or arm.xml "
+                  "(default robots/lwa4p); or ros2:<namespace>: run against the cell 'maintbot "
+                  "serve-cell' serves there (docs/ros2.md)")
       ->check([](const std::string& v) {
-        return v.rfind("ros2:", 0) == 0 && v.size() > 5
-                   ? std::string()
-                   : std::string("expected ros2:<namespace> (the embedded arm is the default)");
+        return v == "ros2:" ? std::string("expected ros2:<namespace>") : std::string();
       });
   run->add_option("--ros2-interface", request.ros2_interface,
                   "IPv4 address of the interface DDS binds to (default: loopback only)");
@@ -127,6 +126,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ->check(CLI::IsMember({"paper", "fast"}));
   serve->add_option("--variant", serve_request.variant, "none or missing_screw, as the run's")
       ->check(CLI::IsMember({"none", "missing_screw"}));
+  serve->add_option("--robot", serve_request.robot,
+                    "the arm: robots/NAME, NAME, arm.urdf or arm.xml (default robots/lwa4p)");
   serve->add_option("--interface", serve_request.interface_address,
                     "IPv4 address of the interface DDS binds to (default: loopback only)");
   serve

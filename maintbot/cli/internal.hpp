@@ -55,7 +55,8 @@ struct RunRequest {
   std::string video_dir;  // --video DIR: MP4s of the trials --video-trials chooses
   std::string video_trials = "failed";
   double video_speed = 1.0;
-  std::string robot;           // --robot: empty (the embedded cell) or ros2:<namespace>
+  std::string robot;  // --robot: empty (the embedded LWA4p), an arm (robots/NAME, a .urdf or
+                      // .xml file) or ros2:<namespace>
   std::string ros2_interface;  // --ros2-interface: the address DDS binds to (loopback if empty)
 };
 [[nodiscard]] int run_command(const RunRequest& request, std::ostream& out, std::ostream& err);
@@ -68,6 +69,7 @@ struct ServeCellRequest {
   int trial = 0;
   std::string profile = "fast";
   std::string variant = "none";
+  std::string robot;  // the arm (sim::resolve_arm_file); empty: the LWA4p
   std::string interface_address;
   double wait_s = 0.0;  // for the run to connect; 0: for ever
   bool json = false;

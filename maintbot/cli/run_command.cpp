@@ -26,6 +26,7 @@
 #include "maintbot/report/replay.hpp"
 #include "maintbot/report/report.hpp"
 #include "maintbot/ros2/dds_robot.hpp"
+#include "maintbot/sim/arm_kinematics.hpp"
 
 namespace maintbot::cli::internal {
 namespace {
@@ -167,7 +168,9 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
   options.perception = experiments::parse_perception_mode(request.perception);
   options.transfers = execution::parse_transfer_method(request.path_planner);
   options.variant = request.variant == "none" ? "" : request.variant;
-  options.arm_mjcf = default_arm_file().string();
+  const bool over_ros2 = request.robot.starts_with("ros2:");
+  options.arm_mjcf = request.robot.empty() || over_ros2 ? default_arm_file().string()
+                                                        : sim::resolve_arm_file(request.robot);
   if (!request.shard.empty()) options.shard = experiments::parse_shard(request.shard);
   const VideoRequest video{request.video_dir, request.video_trials, request.video_speed};
   check_video_request(video);
@@ -219,7 +222,7 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
                                       {files[s], request.seed, request.trials}, scenarios[s]);
     };
   }
-  if (!request.robot.empty()) run_over_ros2(request, scenarios, options);
+  if (over_ros2) run_over_ros2(request, scenarios, options);
   const experiments::CampaignResult campaign = experiments::run_campaign(scenarios, options);
   return report_campaign(campaign, request.out_dir, request.json, out, err);
 }

@@ -15,6 +15,7 @@
 #include "maintbot/experiments/record_json.hpp"
 #include "maintbot/experiments/remote_trial.hpp"
 #include "maintbot/ros2/cell_server.hpp"
+#include "maintbot/sim/arm_kinematics.hpp"
 
 namespace maintbot::cli::internal {
 
@@ -36,7 +37,8 @@ int serve_cell_command(const ServeCellRequest& request, std::ostream& out, std::
   options.profile = request.profile;
   options.index = request.trial;
   options.seed = request.seed + static_cast<std::uint64_t>(request.trial);
-  options.arm_mjcf = default_arm_file().string();
+  options.arm_mjcf =
+      request.robot.empty() ? default_arm_file().string() : sim::resolve_arm_file(request.robot);
   options.perception = experiments::PerceptionMode::kNoiseModel;
   options.variant = request.variant == "none" ? "" : request.variant;
   ros2::WireOptions wire;

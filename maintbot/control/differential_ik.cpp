@@ -32,8 +32,8 @@ void DifferentialIk::solve(const JointMatrix* J_free, const Twist& V, double lam
                            JointVector& x) noexcept {
   if (J_free != nullptr) svd_.compute(*J_free, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const auto& sigma = svd_.singularValues();
-  Vector6 projected = Vector6::Zero();
-  for (int i = 0; i < kNumJoints; ++i) {
+  JointVector projected = JointVector::Zero(svd_.cols());
+  for (Eigen::Index i = 0; i < sigma.size(); ++i) {
     const double s = sigma(i);
     const double denominator = s * s + lambda2;
     if (denominator > 0.0 && s > 0.0) projected(i) = s / denominator * svd_.matrixU().col(i).dot(V);
@@ -43,10 +43,12 @@ void DifferentialIk::solve(const JointMatrix* J_free, const Twist& V, double lam
 
 ControlStatus DifferentialIk::update(const JointMatrix& J, const JointVector& q, const Twist& V_WT,
                                      JointVector& qd) noexcept {
-  qd.setZero();
+  const Eigen::Index n = q.size();
+  qd.setZero(n);
   saturated_ = 0;
   if (!configured_) return ControlStatus::kNotConfigured;
-  if (!internal::all_finite(J) || !internal::all_finite(q) || !internal::all_finite(V_WT)) {
+  if (J.cols() != n || n != limits_.dof() || !internal::all_finite(J) || !internal::all_finite(q) ||
+      !internal::all_finite(V_WT)) {
     return ControlStatus::kStoppedNonFinite;
   }
   JointVector lo;
@@ -55,26 +57,26 @@ ControlStatus DifferentialIk::update(const JointMatrix& J, const JointVector& q,
 
   // Adaptive damping from the conditioning of the full Jacobian.
   svd_.compute(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  min_singular_value_ = svd_.singularValues()(kNumJoints - 1);
+  min_singular_value_ = svd_.singularValues()(svd_.singularValues().size() - 1);
   const double eps = params_.singular_value_threshold;
   const double ratio = min_singular_value_ / eps;
   const double lambda2 =
       ratio < 1.0 ? params_.max_damping * params_.max_damping * (1.0 - ratio * ratio) : 0.0;
   damping_ = std::sqrt(lambda2);
 
-  std::array<bool, kNumJoints> free{};
+  std::array<bool, kMaxJoints> free{};
   free.fill(true);
   JointMatrix J_free = J;
-  JointVector fixed = JointVector::Zero();  // velocities of the saturated joints
+  JointVector fixed = JointVector::Zero(n);  // velocities of the saturated joints
   JointVector x;
-  for (int iteration = 0; iteration < kNumJoints; ++iteration) {
+  for (Eigen::Index iteration = 0; iteration < n; ++iteration) {
     const Twist residual = V_WT - J * fixed;
     // The first pass reuses the decomposition of J made for the damping.
     solve(iteration == 0 ? nullptr : &J_free, residual, lambda2, x);
     // The free joint furthest outside its box, measured as how far it must be scaled back.
     int worst = -1;
     double worst_excess = 1.0;
-    for (int i = 0; i < kNumJoints; ++i) {
+    for (int i = 0; i < n; ++i) {
       if (!free[static_cast<std::size_t>(i)]) continue;
       double excess = 0.0;
       if (x(i) > hi(i)) excess = hi(i) > 0.0 ? x(i) / hi(i) : HUGE_VAL;
@@ -93,7 +95,7 @@ ControlStatus DifferentialIk::update(const JointMatrix& J, const JointVector& q,
   }
   // A joint freed of its excess above may be pushed out by the last re-solve only through
   // round-off; the clamp makes the box exact.
-  for (int i = 0; i < kNumJoints; ++i) {
+  for (int i = 0; i < n; ++i) {
     const double v = free[static_cast<std::size_t>(i)] ? x(i) : fixed(i);
     qd(i) = std::clamp(v, lo(i), hi(i));
   }

@@ -40,7 +40,9 @@ void require_finite_pose(const Pose& X, std::string_view component, std::string_
 
 void joint_velocity_box(const JointLimits& limits, const JointVector& q, double margin,
                         double period, JointVector& lo, JointVector& hi) noexcept {
-  for (int i = 0; i < kNumJoints; ++i) {
+  lo.resize(q.size());
+  hi.resize(q.size());
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
     const double a = limits.acceleration_max(i);
     const double v = limits.velocity_max(i);
     hi(i) = std::min(v, braking_speed(limits.position_max(i) - margin - q(i), a, period));
@@ -50,7 +52,7 @@ void joint_velocity_box(const JointLimits& limits, const JointVector& q, double 
 
 double scale_into_box(const JointVector& v, const JointVector& lo, const JointVector& hi) noexcept {
   double s = 1.0;
-  for (int i = 0; i < kNumJoints; ++i) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (v(i) > hi(i)) s = std::min(s, hi(i) / v(i));
     if (v(i) < lo(i)) s = std::min(s, lo(i) / v(i));
   }
@@ -60,7 +62,12 @@ double scale_into_box(const JointVector& v, const JointVector& lo, const JointVe
 }  // namespace internal
 
 void validate_joint_limits(const JointLimits& limits, std::string_view component) {
-  for (int i = 0; i < kNumJoints; ++i) {
+  const int n = limits.dof();
+  if (n < 1 || n > kMaxJoints || limits.position_max.size() != n ||
+      limits.velocity_max.size() != n || limits.acceleration_max.size() != n) {
+    internal::throw_config_error(component, "joint limits need one value per joint, 1..8 joints");
+  }
+  for (int i = 0; i < n; ++i) {
     const std::string joint = "joint " + std::to_string(i + 1) + " ";
     if (!(std::isfinite(limits.position_min(i)) && std::isfinite(limits.position_max(i)) &&
           limits.position_min(i) < limits.position_max(i))) {

@@ -12,24 +12,30 @@
 
 namespace maintbot::control {
 
-inline constexpr int kNumJoints = 6;
-using JointVector = Vector6;
-using JointMatrix = Matrix6;
+// Joint-space quantities of an arm of up to kMaxJoints joints: Eigen vectors of run-time size
+// with fixed capacity, so sizing them never allocates (the control cycle's contract).
+inline constexpr int kMaxJoints = 8;
+inline constexpr int kNumJoints = 6;  // the default arm's (LWA4p)
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxJoints, 1>;
+using JointMatrix = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxJoints>;
 
-// Limits of the 6-DoF arm. Defaults are the Schunk LWA4p (DESIGN.md, "Facts to build on"): joints
+// Limits of the arm, one entry per joint (the arm's file gives them: execution sets them from
+// robot::Kinematics). Defaults are the Schunk LWA4p (DESIGN.md, "Facts to build on"): joints
 // 1, 3, 5 within ±2π rad, joints 2, 4, 6 within ±2.094 rad, all 2.0 rad/s. The URDF gives no
 // acceleration limit; 4 rad/s² (2 rad/s reached in 0.5 s) is our choice for a gentle arm.
 struct JointLimits {
-  JointVector position_min = (JointVector() << -2 * std::numbers::pi, -2.094, -2 * std::numbers::pi,
-                              -2.094, -2 * std::numbers::pi, -2.094)
-                                 .finished();                 // rad
-  JointVector position_max = -position_min;                   // rad
-  JointVector velocity_max = JointVector::Constant(2.0);      // rad/s
-  JointVector acceleration_max = JointVector::Constant(4.0);  // rad/s²
+  JointVector position_min = (JointVector(kNumJoints) << -2 * std::numbers::pi, -2.094,
+                              -2 * std::numbers::pi, -2.094, -2 * std::numbers::pi, -2.094)
+                                 .finished();                             // rad
+  JointVector position_max = -position_min;                               // rad
+  JointVector velocity_max = JointVector::Constant(kNumJoints, 2.0);      // rad/s
+  JointVector acceleration_max = JointVector::Constant(kNumJoints, 4.0);  // rad/s²
+
+  [[nodiscard]] int dof() const noexcept { return static_cast<int>(position_min.size()); }
 };
 
-// Throws InputError (subject `component`) unless min < max, velocities and accelerations are
-// positive and everything is finite.
+// Throws InputError (subject `component`) unless there are 1..kMaxJoints joints with one value
+// each, min < max, velocities and accelerations are positive and everything is finite.
 void validate_joint_limits(const JointLimits& limits, std::string_view component);
 
 namespace internal {

@@ -36,7 +36,7 @@ void SafetyFilter::configure(const SafetyLimits& limits, const JointLimits& join
 
 void SafetyFilter::reset() noexcept {
   last_twist_.setZero();
-  last_qd_.setZero();
+  last_qd_.setZero(joints_.dof());
 }
 
 ControlStatus SafetyFilter::check_sensors(const SensorStamps& stamps) const noexcept {
@@ -78,9 +78,10 @@ ControlStatus SafetyFilter::limit_twist(Twist& V_WT) noexcept {
 }
 
 ControlStatus SafetyFilter::limit_joint_velocity(const JointVector& q, JointVector& qd) noexcept {
-  if (!internal::all_finite(q) || !internal::all_finite(qd)) {
+  if (q.size() != joints_.dof() || qd.size() != joints_.dof() || !internal::all_finite(q) ||
+      !internal::all_finite(qd)) {
     qd.setZero();
-    last_qd_.setZero();
+    last_qd_.setZero(joints_.dof());
     return ControlStatus::kStoppedNonFinite;
   }
   JointVector lo;
@@ -90,7 +91,7 @@ ControlStatus SafetyFilter::limit_joint_velocity(const JointVector& q, JointVect
   qd *= s_velocity;
   const JointVector change = qd - last_qd_;
   double s_acceleration = 1.0;
-  for (int i = 0; i < kNumJoints; ++i) {
+  for (Eigen::Index i = 0; i < qd.size(); ++i) {
     s_acceleration =
         std::min(s_acceleration,
                  internal::norm_scale(std::abs(change(i)), joints_.acceleration_max(i) * period_));
@@ -99,7 +100,7 @@ ControlStatus SafetyFilter::limit_joint_velocity(const JointVector& q, JointVect
   // The box may have shrunk since the last command; intersect it with the reachable set. If the
   // two do not overlap, the position bound wins.
   bool clamped = false;
-  for (int i = 0; i < kNumJoints; ++i) {
+  for (Eigen::Index i = 0; i < qd.size(); ++i) {
     const double step = joints_.acceleration_max(i) * period_;
     double low = std::max(lo(i), last_qd_(i) - step);
     double high = std::min(hi(i), last_qd_(i) + step);

@@ -71,7 +71,7 @@ class SafetyFilter {
   JointLimits joints_;
   double period_ = 0.0;
   Twist last_twist_ = Twist::Zero();
-  JointVector last_qd_ = JointVector::Zero();
+  JointVector last_qd_ = JointVector::Zero(kNumJoints);
 };
 
 }  // namespace maintbot::control

@@ -70,7 +70,7 @@ bool SafetyMonitor::check(const SafetySample& s) noexcept {
     breach(SafetyInvariant::kNonFiniteCommand, s.t, -1, 0.0, 0.0);
   }
   // Joint position and velocity.
-  for (int i = 0; i < kNumJoints; ++i) {
+  for (int i = 0; i < std::min(static_cast<int>(s.q.size()), j.dof()); ++i) {
     const double margin = std::min(s.q[i] - j.position_min[i], j.position_max[i] - s.q[i]);
     report_.min_position_margin = std::min(report_.min_position_margin, margin);
     if (!(margin >= -limits_.position_tolerance)) {

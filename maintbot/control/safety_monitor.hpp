@@ -47,13 +47,14 @@ struct SafetyMonitorLimits {
 
 // What happened in one cycle.
 struct SafetySample {
-  double t = 0.0;                            // s
-  JointVector q = JointVector::Zero();       // measured
-  JointVector qd = JointVector::Zero();      // measured
-  JointVector qd_cmd = JointVector::Zero();  // the command in force (last accepted or attempted)
-  bool command_finite = true;                // the last command attempted was finite
-  double contact_force = 0.0;                // N, true |f| of the contact on the tool side
-  double data_age = 0.0;                     // s, oldest sensor datum the controller was given
+  double t = 0.0;                                  // s
+  JointVector q = JointVector::Zero(kNumJoints);   // measured
+  JointVector qd = JointVector::Zero(kNumJoints);  // measured
+  JointVector qd_cmd =
+      JointVector::Zero(kNumJoints);  // the command in force (last accepted or attempted)
+  bool command_finite = true;         // the last command attempted was finite
+  double contact_force = 0.0;         // N, true |f| of the contact on the tool side
+  double data_age = 0.0;              // s, oldest sensor datum the controller was given
 };
 
 struct SafetyViolation {

@@ -60,10 +60,11 @@ struct SwitchingControllerParams {
 // Everything the controller reads in one cycle; stamps are on the controller clock (s).
 struct ControllerInput {
   double time = 0.0;
-  JointVector q = JointVector::Zero();  // rad
+  JointVector q = JointVector::Zero(kNumJoints);  // rad
   double joint_state_stamp = 0.0;
-  Pose X_WT = Pose::Identity();             // TCP pose, from forward kinematics at q
-  JointMatrix J = JointMatrix::Identity();  // geometric Jacobian of T: V_WT = J·q̇ (in W)
+  Pose X_WT = Pose::Identity();  // TCP pose, from forward kinematics at q
+  JointMatrix J =
+      JointMatrix::Identity(6, kNumJoints);  // geometric Jacobian of T: V_WT = J·q̇ (in W)
   // Raw F/T reading in S: the wrench the tool exerts on its environment (pressing along +z_S
   // reads +f_z), torque about S's origin. The bias (ForceTorqueBias) is removed inside.
   Wrench F_S = Wrench::Zero();
@@ -73,10 +74,10 @@ struct ControllerInput {
 };
 
 struct ControllerOutput {
-  JointVector qd = JointVector::Zero();  // joint velocity command, rad/s
-  Twist V_WT = Twist::Zero();            // Cartesian command after the safety filter (in W)
-  Twist V_K = Twist::Zero();             // switching-law output in K before the safety filter
-  Wrench F_K = Wrench::Zero();           // bias-free measured wrench in K
+  JointVector qd = JointVector::Zero(kNumJoints);  // joint velocity command, rad/s
+  Twist V_WT = Twist::Zero();   // Cartesian command after the safety filter (in W)
+  Twist V_K = Twist::Zero();    // switching-law output in K before the safety filter
+  Wrench F_K = Wrench::Zero();  // bias-free measured wrench in K
   ControlStatus status = ControlStatus::kNotConfigured;
   double ik_damping = 0.0;  // λ of the damped least squares
 };

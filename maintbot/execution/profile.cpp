@@ -70,4 +70,18 @@ ExecutionProfile make_profile(std::string_view name) {
   return p;
 }
 
+control::JointLimits arm_joint_limits(const robot::Kinematics& kinematics,
+                                      const ExecutionProfile& profile) {
+  const robot::JointLimits& arm = kinematics.limits();
+  const auto n = arm.lower.size();
+  if (n > control::kMaxJoints) throw InputError({}, "an arm of more than 8 joints");
+  control::JointLimits limits;
+  limits.position_min = arm.lower;
+  limits.position_max = arm.upper;
+  limits.velocity_max = arm.velocity;
+  limits.acceleration_max =
+      control::JointVector::Constant(n, profile.controller.joints.acceleration_max.maxCoeff());
+  return limits;
+}
+
 }  // namespace maintbot::execution

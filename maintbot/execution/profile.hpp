@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "maintbot/control/switching_controller.hpp"
+#include "maintbot/robot/kinematics.hpp"
 #include "maintbot/skills/interpreter.hpp"
 
 namespace maintbot::execution {
@@ -28,5 +29,10 @@ struct ExecutionProfile {
 
 // Throws InputError for a name other than "paper" or "fast".
 [[nodiscard]] ExecutionProfile make_profile(std::string_view name);
+
+// The controller's joint limits for an arm: positions and speeds from its file (robot::Kinematics),
+// the acceleration limit of `profile` (no robot file gives one) for every joint.
+[[nodiscard]] control::JointLimits arm_joint_limits(const robot::Kinematics& kinematics,
+                                                    const ExecutionProfile& profile);
 
 }  // namespace maintbot::execution

@@ -64,6 +64,7 @@ RobotExecutor::RobotExecutor(const model::Assembly& assembly, robot::RobotInterf
     const auto index = assembly_.find_component(name);
     component_of_robot_.push_back(index ? static_cast<int>(*index) : -1);
   }
+  profile_.controller.joints = arm_joint_limits(robot_.kinematics(), profile_);
   J_.resize(6, robot_.kinematics().dof());
   qd_command_ = robot::VectorX::Zero(robot_.kinematics().dof());
   robot_.read_joint_state(joints_);
@@ -83,7 +84,7 @@ void RobotExecutor::read_state() { robot_.read_joint_state(joints_); }
 
 Pose RobotExecutor::tcp_pose() const { return robot_.tcp_pose(); }
 
-void RobotExecutor::step_period(const Eigen::Matrix<double, 6, 1>& qd) {
+void RobotExecutor::step_period(const control::JointVector& qd) {
   qd_command_ = qd;  // sized at construction: the robot takes a VectorX, made without allocating
   (void)robot_.command_joint_velocity(qd_command_);
   const int steps = std::max(
@@ -201,7 +202,7 @@ ApResult RobotExecutor::execute(const SkillPrimitive& ap, const skills::WorldSta
     signal = run_at_place(ap, hm, X_WT0, X_TC, world, deadline, result, detail);
   }
   // Stop the arm.
-  step_period(Eigen::Matrix<double, 6, 1>::Zero());
+  step_period(control::JointVector::Zero(qd_command_.size()));
 
   result.outcome =
       signal == Signal::kNone ? skills::ApOutcome::kSuccess : skills::ApOutcome::kFailed;
@@ -379,7 +380,7 @@ void RobotExecutor::relocalize_after(const SkillPrimitive& ap, ApResult& result)
     constexpr double kSettleTime = 1.0;  // s
     const double until = now() + kSettleTime;
     while (now() < until) {
-      step_period(Eigen::Matrix<double, 6, 1>::Zero());
+      step_period(control::JointVector::Zero(qd_command_.size()));
       result.times.idle += profile_.control_period;
     }
     result.X_WC_observed = relocalizer_(*ap.component);

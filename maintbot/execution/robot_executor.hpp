@@ -158,7 +158,7 @@ class RobotExecutor final : public skills::Executor {
                                    double joint_state_time) const;
   [[nodiscard]] Pose tcp_pose() const;
   [[nodiscard]] double now() const { return robot_.time_s(); }
-  void step_period(const Eigen::Matrix<double, 6, 1>& qd);
+  void step_period(const control::JointVector& qd);
   [[nodiscard]] std::optional<std::size_t> mounted_tool_index() const;
   [[nodiscard]] std::optional<std::size_t> held_index() const;
   [[nodiscard]] bool gripper_mounted() const;

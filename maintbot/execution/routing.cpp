@@ -170,11 +170,11 @@ Signal RobotExecutor::run_joint_move(const robot::VectorX& q_goal, double deadli
   const std::uint64_t move = ++moves_;
   while (true) {
     read_state();
-    const Eigen::Matrix<double, 6, 1> q = joints_.q;
-    const Eigen::Matrix<double, 6, 1> e = q_goal - joints_.q;
+    const control::JointVector q = joints_.q;
+    const control::JointVector e = q_goal - joints_.q;
     if (e.cwiseAbs().maxCoeff() < 2e-3 && joints_.qd.cwiseAbs().maxCoeff() < 0.02)
       return Signal::kNone;
-    Eigen::Matrix<double, 6, 1> qd = gain * e;
+    control::JointVector qd = gain * e;
     const double peak = qd.cwiseAbs().maxCoeff();
     if (peak > speed) qd *= speed / peak;
     if (sensors_stale(safety, joints_.time_s)) {

@@ -99,8 +99,8 @@ Signal RobotExecutor::run_timed_path(const motion::TimedPath& path, double deadl
   const std::uint64_t move = ++moves_;
   const TrackingOutcome outcome = track_joint_path(
       robot_, path, tracking, [&](const robot::JointState& js, robot::VectorX& qd) {
-        Eigen::Matrix<double, 6, 1> q6 = js.q;
-        Eigen::Matrix<double, 6, 1> qd6 = qd;
+        control::JointVector q6 = js.q;
+        control::JointVector qd6 = qd;
         if (sensors_stale(safety, js.time_s)) {
           qd6.setZero();  // a protective stop until the data is fresh again
           safety.reset();

@@ -228,7 +228,7 @@ control::SafetyMonitorLimits monitor_limits(const TrialContext& t) {
   control::SafetyMonitorLimits limits;
   limits.max_contact_force = t.profile.controller.safety.max_contact_force;
   limits.max_data_age = t.profile.controller.safety.max_wrench_age;
-  limits.joints = t.profile.controller.joints;
+  limits.joints = execution::arm_joint_limits(*t.chain, t.profile);
   return limits;
 }
 

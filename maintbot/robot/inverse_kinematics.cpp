@@ -24,36 +24,20 @@ VectorX secondary_motion(const JointLimits& limits, const IkStep& step, const Ve
   return dq0;
 }
 
-// The step of a redundant chain: the joints the plain step pushes into a limit they sit on are
-// left out of J (the others, having a null space to spare, take over their share of the task),
-// then dq_0 is added, projected onto the exact null space of that J (from its SVD: a damped
-// projector would leak a little of dq_0 into the task and hold the error above its tolerance).
-VectorX redundant_step(Matrix6X& J, const Vector6& e, const JointLimits& limits, const IkStep& step,
-                       const VectorX& q, const VectorX& dq_plain) {
-  constexpr double kAtLimit = 1e-9;
+// The step of a redundant chain: dq_0 projected onto the exact null space of J (from its SVD: a
+// damped projector would leak a little of dq_0 into the task and hold the error above its
+// tolerance).
+VectorX redundant_step(const Matrix6X& J, const JointLimits& limits, const IkStep& step,
+                       const VectorX& q, const VectorX& dq_task) {
   constexpr double kSingular = 1e-6;  // relative singular value below which a direction is free
   const VectorX dq0 = secondary_motion(limits, step, q);
-  bool locked = false;
-  for (Eigen::Index i = 0; i < q.size(); ++i) {
-    const double push = dq_plain[i] + dq0[i];
-    if ((q[i] >= limits.upper[i] - kAtLimit && push > 0.0) ||
-        (q[i] <= limits.lower[i] + kAtLimit && push < 0.0)) {
-      J.col(i).setZero();
-      locked = true;
-    }
-  }
-  const VectorX dq =
-      locked ? VectorX(
-                   J.transpose() *
-                   (J * J.transpose() + step.damping_squared * Matrix6::Identity()).ldlt().solve(e))
-             : dq_plain;
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
   const VectorX& sigma = svd.singularValues();
   const double floor = kSingular * std::max(sigma.size() > 0 ? sigma[0] : 0.0, 1e-12);
   Eigen::Index rank = 0;
   while (rank < sigma.size() && sigma[rank] > floor) ++rank;
   const auto null = svd.matrixV().rightCols(q.size() - rank);
-  return dq + null * (null.transpose() * dq0);
+  return dq_task + null * (null.transpose() * dq0);
 }
 
 }  // namespace
@@ -79,7 +63,7 @@ IkResult solve_ik(const Kinematics& kinematics, const Pose& X_LF, VectorX q,
     kinematics.jacobian(q, X_LF, J);
     const Matrix6 JJt = J * J.transpose() + step.damping_squared * Matrix6::Identity();
     VectorX dq = J.transpose() * JJt.ldlt().solve(e);
-    if (kinematics.dof() > 6) dq = redundant_step(J, e, limits, step, q, dq);
+    if (redundant) dq = redundant_step(J, limits, step, q, dq);
     const double largest = dq.cwiseAbs().maxCoeff();
     if (largest > step.max_step_rad) dq *= step.max_step_rad / largest;
     q = step.clamp_to_limits ? VectorX((q + dq).cwiseMax(limits.lower).cwiseMin(limits.upper))

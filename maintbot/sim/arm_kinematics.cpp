@@ -1,15 +1,23 @@
 #include "maintbot/sim/arm_kinematics.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <vector>
 
 #include "maintbot/core/data_dir.hpp"
 #include "maintbot/core/error.hpp"
+#include "maintbot/robot/inverse_kinematics.hpp"
+#include "maintbot/robot/urdf_reader.hpp"
 #include "maintbot/sim/detail/arm_chain.hpp"
+#include "maintbot/sim/urdf_arm.hpp"
 
 namespace maintbot::sim {
 namespace {
+
+namespace fs = std::filesystem;
 
 // Pose from a MuJoCo position and row-major 3x3 rotation matrix.
 Pose pose_of(const double* pos, const double* mat) {
@@ -23,23 +31,75 @@ Pose body_pose_W(const mjData* d, int body) {
   return pose_of(d->xpos + 3 * body, d->xmat + 9 * body);
 }
 
+bool is_urdf(const fs::path& path) { return path.extension() == ".urdf"; }
+
+// The numeric `name` of `m` as N values; empty when the model has none.
+robot::VectorX numeric(const mjModel* m, const char* name, Eigen::Index n) {
+  const int id = mj_name2id(m, mjOBJ_NUMERIC, name);
+  if (id < 0) return {};
+  if (m->numeric_size[id] != n) {
+    throw InputError({}, fmt::format("numeric '{}' needs {} values, one per arm joint", name, n),
+                     name);
+  }
+  return Eigen::Map<const robot::VectorX>(m->numeric_data + m->numeric_adr[id], n);
+}
+
+ModelPtr compile_arm(const std::string& arm_path) {
+  const std::string name = "arm.xml";
+  return compile_mjcf(MjcfSource{name, {{name, arm_mjcf_text(arm_path)}}}, arm_path);
+}
+
 }  // namespace
 
-robot::SerialChain arm_chain_from_model(const mjModel* m, double velocity_limit) {
+Pose flange_home_W() {
+  Pose X_WF = Pose::Identity();
+  X_WF.linear() = Vector3(-1.0, 1.0, -1.0).asDiagonal();
+  X_WF.translation() = Vector3(0.45, 0.0, 0.355);
+  return X_WF;
+}
+
+robot::IkStep home_ik_step() {
+  robot::IkStep step;
+  step.max_iterations = 1000;
+  step.max_step_rad = 0.2;
+  return step;
+}
+
+int arm_dof(const mjModel* m) {
+  int n = 0;
+  while (mj_name2id(m, mjOBJ_JOINT, fmt::format("j{}", n + 1).c_str()) >= 0) ++n;
+  if (n < 6 || n > robot::SerialChain::kMaxDof) {
+    throw InputError({},
+                     fmt::format("an arm needs joints j1..jN with N = 6..{}, found {}",
+                                 robot::SerialChain::kMaxDof, n),
+                     "j1");
+  }
+  return n;
+}
+
+robot::SerialChain arm_chain_from_model(const mjModel* m) {
   DataPtr d(mj_makeData(m));
   mj_kinematics(m, d.get());
   mj_comPos(m, d.get());
   mj_camlight(m, d.get());  // camera poses are not part of mj_kinematics
 
-  const auto n = static_cast<Eigen::Index>(kArmJoints.size());
+  const Eigen::Index n = arm_dof(m);
+  const robot::VectorX velocity = numeric(m, kVelocityLimits, n);
+  if (velocity.size() != n || !(velocity.array() > 0.0).all()) {
+    throw InputError(
+        {},
+        fmt::format("the arm needs <custom><numeric name=\"{}\" data=\"...\"/> with {} "
+                    "positive joint velocity limits (rad/s)",
+                    kVelocityLimits, n),
+        kVelocityLimits);
+  }
   std::vector<robot::ChainJoint> joints;
-  robot::JointLimits limits{robot::VectorX(n), robot::VectorX(n),
-                            robot::VectorX::Constant(n, velocity_limit), robot::VectorX(n)};
+  robot::JointLimits limits{robot::VectorX(n), robot::VectorX(n), velocity, robot::VectorX(n)};
   Pose X_WB = Pose::Identity();
   Pose X_WP = Pose::Identity();
   int last_body = -1;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const char* name = kArmJoints[static_cast<std::size_t>(i)];
+    const std::string name = fmt::format("j{}", i + 1);
     const int j = require_id(m, mjOBJ_JOINT, name);
     const int body = m->jnt_bodyid[j];
     if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE) {
@@ -63,7 +123,7 @@ robot::SerialChain arm_chain_from_model(const mjModel* m, double velocity_limit)
     joints.push_back(joint);
     limits.lower[i] = m->jnt_range[2 * j];
     limits.upper[i] = m->jnt_range[2 * j + 1];
-    const int a = require_id(m, mjOBJ_ACTUATOR, kArmActuators[static_cast<std::size_t>(i)]);
+    const int a = require_id(m, mjOBJ_ACTUATOR, fmt::format("a{}", i + 1));
     limits.effort[i] = m->actuator_ctrlrange[2 * a + 1];
     X_WP = X_WJ;
     last_body = body;
@@ -76,18 +136,66 @@ robot::SerialChain arm_chain_from_model(const mjModel* m, double velocity_limit)
   const int cam = require_id(m, mjOBJ_CAMERA, kWristCamera);
   Pose X_LC = X_LW * pose_of(d->cam_xpos + 3 * cam, d->cam_xmat + 9 * cam);
   // MuJoCo cameras look along -z with y up; the optical frame looks along +z with y down.
-  X_LC.linear() = X_LC.linear() * Eigen::AngleAxisd(M_PI, Vector3::UnitX()).toRotationMatrix();
+  X_LC.linear() =
+      X_LC.linear() * Eigen::AngleAxisd(std::numbers::pi, Vector3::UnitX()).toRotationMatrix();
   return robot::SerialChain(X_WB, std::move(joints), std::move(limits), X_LF, X_LC, X_LS);
 }
 
-robot::SerialChain load_arm_kinematics(const std::string& mjcf_path) {
-  const std::filesystem::path path(mjcf_path);
-  MjcfSource source{path.filename().string(),
-                    {{path.filename().string(), read_text_file(mjcf_path)}}};
-  const ModelPtr m = compile_mjcf(source, mjcf_path);
-  return arm_chain_from_model(m.get(), kLwa4pVelocityLimit);
+std::string resolve_arm_file(const std::string& robot) {
+  const fs::path path(robot);
+  std::vector<fs::path> folders;
+  if (is_urdf(path) || path.extension() == ".xml") {
+    if (!fs::is_regular_file(path)) throw InputError({robot}, "no such robot file");
+    return robot;
+  }
+  if (fs::is_directory(path)) folders.push_back(path);
+  if (path.filename() == path) folders.push_back(data_dir() / "robots" / path);
+  if (path.has_parent_path() && path.parent_path().filename() == "robots") {
+    folders.push_back(data_dir() / "robots" / path.filename());
+  }
+  std::string tried;
+  for (const fs::path& folder : folders) {
+    const std::string name = fs::path(folder).filename().string();
+    for (const char* ext : {".xml", ".urdf"}) {
+      const fs::path file = folder / (name + ext);
+      if (fs::is_regular_file(file)) return file.string();
+      tried += (tried.empty() ? "" : ", ") + file.string();
+    }
+  }
+  throw InputError({robot},
+                   "not a robot: give robots/NAME (holding NAME.xml or NAME.urdf), a .urdf or an "
+                   ".xml file" +
+                       (tried.empty() ? std::string() : " (looked for " + tried + ")"));
+}
+
+std::string arm_mjcf_text(const std::string& arm_path) {
+  if (is_urdf(arm_path)) return arm_mjcf_from_description(robot::read_urdf_file(arm_path));
+  return read_text_file(arm_path);
+}
+
+robot::SerialChain load_arm_kinematics(const std::string& arm_path) {
+  const ModelPtr m = compile_arm(arm_path);
+  return arm_chain_from_model(m.get());
 }
 
 std::string default_arm_mjcf_path() { return default_arm_file().string(); }
+
+robot::VectorX home_configuration(const std::string& arm_path) {
+  const ModelPtr m = compile_arm(arm_path);
+  const robot::SerialChain chain = arm_chain_from_model(m.get());
+  const robot::JointLimits& limits = chain.limits();
+  robot::VectorX seed = numeric(m.get(), kHomeSeed, chain.dof());
+  if (seed.size() == 0) seed = 0.5 * (limits.lower + limits.upper);
+  const robot::IkResult home =
+      robot::solve_pose_ik(chain, chain.frame_on_last_link(robot::ArmFrame::kFlange),
+                           flange_home_W(), seed, kHomeTolerance, home_ik_step());
+  if (!home.converged) {
+    throw InputError(
+        {arm_path},
+        "the arm cannot point its flange straight down at (0.45, 0, 0.355) m (the home "
+        "configuration's IK did not converge from its home seed)");
+  }
+  return home.q;
+}
 
 }  // namespace maintbot::sim

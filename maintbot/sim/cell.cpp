@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/detail/cell_tools.hpp"
 #include "maintbot/sim/detail/mjcf_text.hpp"
 #include "maintbot/sim/detail/mujoco_support.hpp"
@@ -332,11 +333,6 @@ std::string table() {
          "\n";
 }
 
-// Looking straight down over x = 0.45 m with the wrist centre 0.47 m high (docs/sim.md).
-robot::VectorX home_configuration() {
-  return (robot::VectorX(6) << 0.0, -0.437, -0.993, 0.0, -1.712, 0.0).finished();
-}
-
 }  // namespace
 
 CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) {
@@ -345,7 +341,7 @@ CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) 
   layout.name = a.name();
   layout.camera = a.camera().intrinsics;
   layout.camera_rate_hz = a.camera().rate_hz;
-  layout.q_home = home_configuration();
+  layout.q_home = home_configuration(arm_mjcf_path);
 
   std::string world = table();
   std::string equality;
@@ -453,7 +449,8 @@ CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) 
 
   for (const model::Tool& tool : a.tools()) {
     ToolLayout info;
-    add_tool(world, equality, actuators, contact, tool, info);
+    add_tool(world, equality, actuators, contact, tool, info,
+             fmt::format("link{}", layout.q_home.size()));
     layout.tools.push_back(info);
   }
   for (const model::Tool& tool : a.tools()) {
@@ -468,7 +465,7 @@ CellDescription build_cell(const Assembly& a, const std::string& arm_mjcf_path) 
   xml += "</mujoco>\n";
 
   cell.mjcf.main_file = "cell.xml";
-  cell.mjcf.files = {{"cell.xml", std::move(xml)}, {"arm.xml", read_text_file(arm_mjcf_path)}};
+  cell.mjcf.files = {{"cell.xml", std::move(xml)}, {"arm.xml", arm_mjcf_text(arm_mjcf_path)}};
   return cell;
 }
 
@@ -476,11 +473,11 @@ CellDescription build_arm_cell(const std::string& arm_mjcf_path) {
   CellDescription cell;
   cell.layout.name = "arm";
   cell.layout.camera = {300.0, 300.0, 160.0, 120.0, 320, 240};
-  cell.layout.q_home = home_configuration();
+  cell.layout.q_home = home_configuration(arm_mjcf_path);
   std::string xml = header("arm", cell.layout.camera);
   xml += "<worldbody>\n" + table() + "</worldbody></mujoco>\n";
   cell.mjcf.main_file = "cell.xml";
-  cell.mjcf.files = {{"cell.xml", std::move(xml)}, {"arm.xml", read_text_file(arm_mjcf_path)}};
+  cell.mjcf.files = {{"cell.xml", std::move(xml)}, {"arm.xml", arm_mjcf_text(arm_mjcf_path)}};
   return cell;
 }
 

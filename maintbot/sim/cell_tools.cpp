@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/detail/mjcf_text.hpp"
 
 namespace maintbot::sim {
@@ -33,7 +34,8 @@ Pose translation(double x, double y, double z) {
 }  // namespace
 
 void add_tool(std::string& world, std::string& equality, std::string& actuators,
-              std::string& contact, const model::Tool& tool, ToolLayout& layout) {
+              std::string& contact, const model::Tool& tool, ToolLayout& layout,
+              const std::string& wrist_body) {
   const std::string body = "tool_" + tool.name;
   const bool gripper = tool.kind == model::ToolKind::kGripper;
   layout.name = tool.name;
@@ -116,7 +118,7 @@ void add_tool(std::string& world, std::string& equality, std::string& actuators,
   equality += fmt::format(
       R"(<weld name="mount_{}" body1="flange" body2="{}" relpose="0 0 0.02 1 0 0 0" active="false" solref="0.004 1" solimp="0.99 0.999 0.001"/>)",
       tool.name, body);
-  for (const char* arm_body : {"flange", "link6"}) {
+  for (const std::string& arm_body : {std::string(kFlangeBody), wrist_body}) {
     contact += fmt::format(R"(<exclude body1="{}" body2="{}"/>)", arm_body, body);
   }
 }

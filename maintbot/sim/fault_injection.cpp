@@ -51,9 +51,10 @@ bool FaultInjectingRobot::read_camera(robot::CameraFrame& out) const {
 
 robot::CommandResult FaultInjectingRobot::command_joint_velocity(
     const robot::VectorX& qd) noexcept {
-  command_finite_ = qd.size() == control::kNumJoints && control::internal::all_finite(qd);
+  const bool fits = qd.size() > 0 && qd.size() <= control::kMaxJoints;
+  command_finite_ = fits && control::internal::all_finite(qd);
   const robot::CommandResult r = robot_.command_joint_velocity(qd);
-  if (qd.size() == control::kNumJoints) qd_cmd_ = qd;
+  if (fits) qd_cmd_ = qd;
   return r;
 }
 

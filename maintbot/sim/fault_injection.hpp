@@ -97,7 +97,7 @@ class FaultInjectingRobot final : public robot::RobotDecorator {
   Wrench frozen_wrench_ = Wrench::Zero();
   double frozen_time_ = 0.0;
   // The command in force, for the monitor.
-  control::JointVector qd_cmd_ = control::JointVector::Zero();
+  control::JointVector qd_cmd_ = control::JointVector::Zero(control::kNumJoints);
   bool command_finite_ = true;
   robot::JointState joints_;
   mutable robot::JointState current_;  // joint_positions() reads through into it

@@ -142,7 +142,7 @@ void SimulatedRobot::Impl::update_camera() {
       const Vector3 dir = ray / range;
       int geom = -1;
       const double hit = mj_ray(m, data.get(), X_WC.translation().data(), dir.data(), nullptr, 1,
-                                link6_body, &geom);
+                                wrist_body, &geom);
       const bool own = geom >= 0 && m->geom_bodyid[geom] == components[i].body;
       if (hit >= 0.0 && hit < range - (own ? 0.003 : 0.001)) continue;
       if (config.faults.camera.pixel_noise_px > 0.0) {

@@ -62,15 +62,16 @@ int find_id(const mjModel* m, mjtObj type, const std::string& name) {
 
 void SimulatedRobot::Impl::resolve() {
   const mjModel* m = model.get();
-  for (std::size_t i = 0; i < 6; ++i) {
-    const int j = require_id(m, mjOBJ_JOINT, kArmJoints[i]);
-    arm_qpos[i] = m->jnt_qposadr[j];
-    arm_dof[i] = m->jnt_dofadr[j];
-    arm_actuator[i] = require_id(m, mjOBJ_ACTUATOR, kArmActuators[i]);
+  const int n = ::maintbot::sim::arm_dof(m);
+  for (int i = 1; i <= n; ++i) {
+    const int j = require_id(m, mjOBJ_JOINT, fmt::format("j{}", i));
+    arm_qpos.push_back(m->jnt_qposadr[j]);
+    arm_dof.push_back(m->jnt_dofadr[j]);
+    arm_actuator.push_back(require_id(m, mjOBJ_ACTUATOR, fmt::format("a{}", i)));
+    wrist_body = m->jnt_bodyid[j];
   }
   flange_body = require_id(m, mjOBJ_BODY, kFlangeBody);
   flange_site = require_id(m, mjOBJ_SITE, kFlangeSite);
-  link6_body = require_id(m, mjOBJ_BODY, "link6");
   camera = require_id(m, mjOBJ_CAMERA, kWristCamera);
   ft_site = require_id(m, mjOBJ_SITE, kForceTorqueSite);
 
@@ -148,7 +149,7 @@ void SimulatedRobot::Impl::resolve() {
 }
 
 void SimulatedRobot::Impl::read_arm() noexcept {
-  for (std::size_t i = 0; i < 6; ++i) {
+  for (std::size_t i = 0; i < arm_qpos.size(); ++i) {
     q[static_cast<Eigen::Index>(i)] = data->qpos[arm_qpos[i]];
     qd[static_cast<Eigen::Index>(i)] = data->qvel[arm_dof[i]];
   }
@@ -160,8 +161,7 @@ SimulatedRobot::SimulatedRobot(const CellDescription& cell, SimConfig config)
   s.layout = cell.layout;
   s.config = std::move(config);
   s.model = compile_mjcf(cell.mjcf, cell.layout.name + "/cell.xml");
-  s.chain = std::make_unique<robot::SerialChain>(
-      arm_chain_from_model(s.model.get(), kLwa4pVelocityLimit));
+  s.chain = std::make_unique<robot::SerialChain>(arm_chain_from_model(s.model.get()));
   s.dt = s.model->opt.timestep;
   // Pinhole intrinsics from the scenario: MuJoCo renders with a vertical field of view.
   const int cam = require_id(s.model.get(), mjOBJ_CAMERA, kWristCamera);
@@ -179,15 +179,17 @@ SimulatedRobot::SimulatedRobot(const CellDescription& cell, SimConfig config)
   std::size_t markers = 0;
   for (const ComponentLayout& c : s.layout.components) markers += c.markers_C.size();
   s.frame.points.reserve(markers);
-  s.q = VectorX::Zero(6);
-  s.qd = VectorX::Zero(6);
-  s.tau = VectorX::Zero(6);
-  s.qd_command = VectorX::Zero(6);
+  const int n = s.chain->dof();
+  s.q = VectorX::Zero(n);
+  s.qd = VectorX::Zero(n);
+  s.tau = VectorX::Zero(n);
+  s.qd_command = VectorX::Zero(n);
 
   const VectorX q0 = s.config.q_initial.value_or(s.layout.q_home);
-  if (q0.size() != 6) throw InputError({}, "initial joint vector needs 6 values");
-  for (std::size_t i = 0; i < 6; ++i)
-    s.data->qpos[s.arm_qpos[i]] = q0[static_cast<Eigen::Index>(i)];
+  if (q0.size() != n) {
+    throw InputError({}, fmt::format("initial joint vector needs {} values, one per arm joint", n));
+  }
+  for (int i = 0; i < n; ++i) s.data->qpos[s.arm_qpos[static_cast<std::size_t>(i)]] = q0[i];
   // Open grippers at the start.
   for (const Impl::Tool& tool : s.tools) {
     if (tool.layout.type != ToolType::kGripper) continue;
@@ -217,8 +219,8 @@ SimulatedRobot::SimulatedRobot(const CellDescription& cell, SimConfig config)
   // Cascade gains from the joint-space inertia at the start (armature included).
   std::vector<mjtNum> M(static_cast<std::size_t>(s.model->nv) * s.model->nv);
   mj_fullM(s.model.get(), M.data(), s.data->qM);
-  VectorX inertia(6);
-  for (std::size_t i = 0; i < 6; ++i) {
+  VectorX inertia(n);
+  for (std::size_t i = 0; i < s.arm_dof.size(); ++i) {
     inertia[static_cast<Eigen::Index>(i)] =
         M[static_cast<std::size_t>(s.arm_dof[i]) * s.model->nv + s.arm_dof[i]];
   }
@@ -226,8 +228,8 @@ SimulatedRobot::SimulatedRobot(const CellDescription& cell, SimConfig config)
                       s.chain->limits(), s.dt, s.config.max_acceleration);
   s.read_arm();
   // qfrc_bias at rest is the gravity torque the drives take over from the brakes.
-  VectorX tau_hold(6);
-  for (std::size_t i = 0; i < 6; ++i) {
+  VectorX tau_hold(n);
+  for (std::size_t i = 0; i < s.arm_dof.size(); ++i) {
     tau_hold[static_cast<Eigen::Index>(i)] = s.data->qfrc_bias[s.arm_dof[i]];
   }
   s.cascade.reset(s.q, tau_hold);
@@ -271,7 +273,7 @@ bool SimulatedRobot::read_camera(robot::CameraFrame& out) const {
 }
 
 robot::CommandResult SimulatedRobot::command_joint_velocity(const robot::VectorX& qd) noexcept {
-  if (qd.size() != 6 || !qd.allFinite()) return robot::CommandResult::kRejected;
+  if (qd.size() != impl_->q.size() || !qd.allFinite()) return robot::CommandResult::kRejected;
   impl_->qd_command = qd;
   return robot::CommandResult::kAccepted;
 }
@@ -280,7 +282,7 @@ void SimulatedRobot::step() {
   Impl& s = *impl_;
   s.read_arm();
   (void)s.cascade.update(s.q, s.qd, s.qd_command, s.tau);
-  for (std::size_t i = 0; i < 6; ++i)
+  for (std::size_t i = 0; i < s.arm_actuator.size(); ++i)
     s.data->ctrl[s.arm_actuator[i]] = s.tau[static_cast<Eigen::Index>(i)];
   s.control_tools();
   s.remember_step_input();

@@ -4,12 +4,16 @@
      rotated +90 deg about x (the wrist pitch, perpendicular to the forearm roll); joint 6 rotated
      -90 deg about x. At q = 0 the arm points straight up.
 
-     Conventions used by sim/: the arm joints are named j1..j6 and driven by motor actuators
-     a1..a6 (torque, the PI-PI cascade is computed in C++ at 1 kHz); the wrist F/T sensor is the
-     force/torque pair "ft_force"/"ft_torque" on site "ft" of body "flange" (its reading is the load
-     of everything beyond the sensor, welded tools included); tools weld to body "flange"; the
-     eye-in-hand camera is "wrist_camera". Velocity limits (2 rad/s) are enforced by the cascade,
-     MJCF has no field for them. Armature models the reflected rotor inertia of the geared drives.
+     Conventions used by sim/ (sim/arm_kinematics.hpp; any arm file, N = 6..8 joints): the arm
+     joints are named j1..jN in chain order, move bodies link1..linkN and are driven by motor
+     actuators a1..aN (torque, the PI-PI cascade is computed in C++ at 1 kHz); the wrist F/T sensor
+     is the force/torque pair "ft_force"/"ft_torque" on site "ft" of body "flange" (its reading is
+     the load of everything beyond the sensor, welded tools included); tools weld to body "flange"
+     (its face "flange_site" 0.02 m above its origin); the eye-in-hand camera is "wrist_camera" on
+     body linkN. Velocity limits (2 rad/s) are enforced by the cascade; MJCF has no field for them,
+     so they are the numeric "maintbot_velocity_limits". The numeric "maintbot_home_seed" is where
+     the IK for the home configuration starts. Armature models the reflected rotor inertia of the
+     geared drives.
      Arm geoms use contype 2 / conaffinity 1: they touch the cell (contype 1) but not each other. -->
 <mujoco model="lwa4p">
   <compiler angle="radian" autolimits="true"/>
@@ -22,6 +26,11 @@
       <motor/>
     </default>
   </default>
+
+  <custom>
+    <numeric name="maintbot_velocity_limits" data="2 2 2 2 2 2"/>
+    <numeric name="maintbot_home_seed" data="0 -0.437 -0.993 0 -1.712 0"/>
+  </custom>
 
   <worldbody>
     <body name="lwa4p_base" childclass="lwa4p">

@@ -73,7 +73,7 @@ class ArmKinematics {
   [[nodiscard]] JointMatrix jacobian(const JointVector& q) const {
     std::array<Pose, 6> joints;
     const Pose X_WT = forward(q, &joints);
-    JointMatrix J;
+    JointMatrix J(6, kNumJoints);
     for (int i = 0; i < kNumJoints; ++i) {
       const Pose& X_WJ = joints[static_cast<std::size_t>(i)];
       const Vector3 axis = X_WJ.linear().col(2);

@@ -15,7 +15,7 @@ using testing::ArmKinematics;
 constexpr double kT = 0.02;
 
 JointVector well_conditioned_q() {
-  JointVector q;
+  JointVector q(kNumJoints);
   q << 0.3, 0.7, 0.2, 1.1, -0.4, 0.9;
   return q;
 }
@@ -27,12 +27,12 @@ TEST(ArmKinematics, JacobianMatchesFiniteDifferencesOfForwardKinematics) {
   std::uniform_real_distribution<double> angle(-2.0, 2.0);
   constexpr double kH = 1e-6;
   for (int trial = 0; trial < 20; ++trial) {
-    JointVector q;
+    JointVector q(kNumJoints);
     for (int i = 0; i < 6; ++i) q(i) = angle(rng);
     const JointMatrix J = arm.jacobian(q);
     for (int j = 0; j < 6; ++j) {
-      const Pose plus = arm.forward(q + kH * JointVector::Unit(j));
-      const Pose minus = arm.forward(q - kH * JointVector::Unit(j));
+      const Pose plus = arm.forward(q + kH * JointVector::Unit(kNumJoints, j));
+      const Pose minus = arm.forward(q - kH * JointVector::Unit(kNumJoints, j));
       Twist numeric;
       numeric.head<3>() = (plus.translation() - minus.translation()) / (2 * kH);
       numeric.tail<3>() = rotation_vector(plus.linear() * minus.linear().transpose()) / (2 * kH);
@@ -55,7 +55,7 @@ TEST(DifferentialIk, TracksTwistExactlyAwayFromSingularities) {
   const JointMatrix J = arm.jacobian(q);
   Twist V;
   V << 0.05, -0.02, 0.03, 0.1, 0.05, -0.2;
-  JointVector qd;
+  JointVector qd(kNumJoints);
   ASSERT_EQ(ik.update(J, q, V, qd), ControlStatus::kOk);
   ASSERT_GT(ik.min_singular_value(), DifferentialIkParams{}.singular_value_threshold);
   EXPECT_EQ(ik.damping(), 0.0);
@@ -70,13 +70,13 @@ TEST(DifferentialIk, StaysBoundedNearTheStretchedSingularity) {
   loose.velocity_max.setConstant(1e6);  // see the pure DLS bound, not the speed limit
   const DifferentialIkParams params;
   DifferentialIk ik = make_ik(loose, params);
-  JointVector q;
+  JointVector q(kNumJoints);
   q << 0.1, 1e-5, 0.2, 1e-5, -0.3, 1e-5;
   const JointMatrix J = arm.jacobian(q);
   // Sideways translation and a twist about the arm axis: both need the lost directions.
   for (int direction = 0; direction < 6; ++direction) {
     const Twist V = 0.1 * Twist::Unit(direction);
-    JointVector qd;
+    JointVector qd(kNumJoints);
     ASSERT_NE(ik.update(J, q, V, qd), ControlStatus::kStoppedNonFinite);
     ASSERT_LT(ik.min_singular_value(), 1e-3);
     // λ² = λ_max² (1 − (σ/ε)²) ≈ λ_max², and no gain exceeds max σ/(σ²+λ²) = 1/(2λ).
@@ -85,7 +85,7 @@ TEST(DifferentialIk, StaysBoundedNearTheStretchedSingularity) {
   }
   // With the LWA4p's 2 rad/s limits every joint stays within them.
   DifferentialIk limited = make_ik();
-  JointVector qd;
+  JointVector qd(kNumJoints);
   (void)limited.update(J, q, Twist::Constant(0.1), qd);
   EXPECT_LE(qd.cwiseAbs().maxCoeff(), 2.0 + 1e-12);
 }
@@ -104,7 +104,7 @@ TEST(DifferentialIk, RespectsJointPositionAndVelocityLimits) {
   for (int k = 0; k < 500; ++k) {
     const JointMatrix J = arm.jacobian(q);
     const Twist V = J.col(1) * 1.5;  // 1.5 rad/s on joint 2 alone, if it could
-    JointVector qd;
+    JointVector qd(kNumJoints);
     const ControlStatus status = ik.update(J, q, V, qd);
     ASSERT_FALSE(is_stop(status));
     if (status == ControlStatus::kLimited) ++saturated_cycles;
@@ -132,10 +132,10 @@ TEST(DifferentialIk, SaturatedJointLeavesTheRestOfTheTaskToTheOthers) {
   DifferentialIk ik = make_ik(limits);
   const JointVector q = well_conditioned_q();
   const JointMatrix J = arm.jacobian(q);
-  JointVector wanted;
+  JointVector wanted(kNumJoints);
   wanted << 0.5, 0.2, -0.1, 0.1, 0.3, -0.2;
   const Twist V = J * wanted;
-  JointVector qd;
+  JointVector qd(kNumJoints);
   ASSERT_EQ(ik.update(J, q, V, qd), ControlStatus::kLimited);
   EXPECT_NEAR(qd(0), 0.05, 1e-12);
   const JointVector scaled = wanted * (0.05 / 0.5);
@@ -148,7 +148,7 @@ TEST(DifferentialIk, RejectsNonFiniteInputsAndBadParameters) {
   const JointVector q = well_conditioned_q();
   JointMatrix J = arm.jacobian(q);
   J(2, 3) = std::nan("");
-  JointVector qd = JointVector::Ones();
+  JointVector qd = JointVector::Ones(kNumJoints);
   EXPECT_EQ(ik.update(J, q, Twist::Zero(), qd), ControlStatus::kStoppedNonFinite);
   EXPECT_TRUE(qd.isZero());
 

@@ -46,7 +46,7 @@ TEST(Realtime, SwitchingControllerUpdateNeverAllocates) {
   SwitchingController controller;
   controller.configure(params);  // allocation is allowed here
 
-  JointVector q;
+  JointVector q(kNumJoints);
   q << 0.3, 0.7, 0.2, 1.1, -0.4, 0.9;
   const Pose X_WT0 = arm.forward(q);
   const std::array<Vector3, 4> points = testing::marker_square(X_WT0);
@@ -117,13 +117,13 @@ TEST(Realtime, ComponentUpdatesNeverAllocate) {
     current.push_back({Eigen::Vector2d(0.1 * std::cos(a), 0.1 * std::sin(a)), 0.5});
     desired.push_back({Eigen::Vector2d(0.12 * std::cos(a), 0.1 * std::sin(a)), 0.45});
   }
-  JointVector q;
+  JointVector q(kNumJoints);
   q << 0.0, 1e-4, 0.0, 1e-4, 0.0, 2.05;  // singular and at a joint limit
   const JointMatrix J = arm.jacobian(q);
 
   AllocationGuard guard;
   for (int k = 0; k < 200; ++k) {
-    JointVector qd;
+    JointVector qd(kNumJoints);
     (void)ik.update(J, q, Twist::Constant(0.2), qd);
     Twist V_C;
     current.count = 4 + static_cast<std::size_t>(k % 5);

@@ -40,16 +40,16 @@ TEST(SafetyFilter, RandomInputsNeverExceedLimits) {
   std::uniform_real_distribution<double> chance(0.0, 1.0);
   std::uniform_int_distribution<int> hold(1, 200);
 
-  JointVector q;
+  JointVector q(kNumJoints);
   for (int i = 0; i < kNumJoints; ++i) {
     q(i) = joints.position_min(i) +
            (0.5 + 0.4 * unit(rng)) * (joints.position_max(i) - joints.position_min(i));
   }
   Twist twist_push = Twist::Zero();
-  JointVector joint_push = JointVector::Zero();
+  JointVector joint_push = JointVector::Zero(kNumJoints);
   int hold_left = 0;
   Twist last_twist = Twist::Zero();
-  JointVector last_qd = JointVector::Zero();
+  JointVector last_qd = JointVector::Zero(kNumJoints);
   const double kNaN = std::numeric_limits<double>::quiet_NaN();
   int stops = 0;
   int limited = 0;
@@ -151,9 +151,9 @@ TEST(SafetyFilter, NonFiniteCommandsBecomeZero) {
   V(3) = std::numeric_limits<double>::infinity();
   EXPECT_EQ(filter.limit_twist(V), ControlStatus::kStoppedNonFinite);
   EXPECT_TRUE(V.isZero());
-  JointVector qd = JointVector::Constant(0.01);
+  JointVector qd = JointVector::Constant(kNumJoints, 0.01);
   qd(5) = std::nan("");
-  EXPECT_EQ(filter.limit_joint_velocity(JointVector::Zero(), qd), ControlStatus::kStoppedNonFinite);
+  EXPECT_EQ(filter.limit_joint_velocity(JointVector::Zero(kNumJoints), qd), ControlStatus::kStoppedNonFinite);
   EXPECT_TRUE(qd.isZero());
 }
 

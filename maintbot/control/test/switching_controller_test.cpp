@@ -16,7 +16,7 @@ using testing::ArmKinematics;
 using testing::translation;
 
 JointVector start_q() {
-  JointVector q;
+  JointVector q(kNumJoints);
   q << 0.3, 0.7, 0.2, 1.1, -0.4, 0.9;
   return q;
 }
@@ -82,7 +82,7 @@ class Cell {
  private:
   ArmKinematics arm_;
   double period_;
-  JointVector q_;
+  JointVector q_{JointVector::Zero(kNumJoints)};
   double time_ = 0.0;
   std::array<Vector3, 4> points_;
   std::optional<Vector3> normal_;

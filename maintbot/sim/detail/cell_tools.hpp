@@ -11,9 +11,11 @@
 namespace maintbot::sim {
 
 // Appends tool `tool`'s body to `world`, its mount weld to `equality`, its motors to `actuators`
-// and its contact exclusions with the flange to `contact`; fills `layout`.
+// and its contact exclusions with the flange and the last arm link `wrist_body` to `contact`;
+// fills `layout`.
 void add_tool(std::string& world, std::string& equality, std::string& actuators,
-              std::string& contact, const model::Tool& tool, ToolLayout& layout);
+              std::string& contact, const model::Tool& tool, ToolLayout& layout,
+              const std::string& wrist_body);
 
 // Appends the inactive grasp welds (gripper) or bit welds and spin couplings (screwdriver) of
 // `tool` with each component that can be grasped or driven.

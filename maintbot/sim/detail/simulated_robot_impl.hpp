@@ -116,13 +116,13 @@ struct SimulatedRobot::Impl {
   SimConfig config;
   double dt = 1e-3;
 
-  // Arm.
-  std::array<int, 6> arm_qpos{};
-  std::array<int, 6> arm_dof{};
-  std::array<int, 6> arm_actuator{};
+  // Arm: joints j1..jN (arm_kinematics.hpp), N = arm_qpos.size().
+  std::vector<int> arm_qpos;
+  std::vector<int> arm_dof;
+  std::vector<int> arm_actuator;
   JointCascade cascade;
   robot::VectorX q, qd, tau, qd_command;
-  int flange_body = -1, flange_site = -1, link6_body = -1, camera = -1;
+  int flange_body = -1, flange_site = -1, wrist_body = -1, camera = -1;
   int ft_site = -1;
 
   // Cell.
