@@ -34,9 +34,10 @@ bench: build
 # libFuzzer (clang, ASan + UBSan) on the assembly and scenario loaders; docs/fuzzing.md.
 FUZZ_SECONDS ?= 600
 FUZZ_SCENARIO_SECONDS ?= 120
+FUZZ_URDF_SECONDS ?= 60
 
 fuzz:
-	@scripts/run-fuzz $(FUZZ_SECONDS) $(FUZZ_SCENARIO_SECONDS)
+	@scripts/run-fuzz $(FUZZ_SECONDS) $(FUZZ_SCENARIO_SECONDS) $(FUZZ_URDF_SECONDS)
 
 format:
 	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

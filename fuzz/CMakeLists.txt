@@ -40,3 +40,17 @@ foreach(harness assembly_fuzz scenario_fuzz)
   target_compile_options(${harness} PRIVATE -fsanitize=fuzzer ${sanitizers})
   target_link_options(${harness} PRIVATE -fsanitize=fuzzer ${sanitizers})
 endforeach()
+
+# The URDF reader (issue 20) with the chain types it fills; urdfdom, console_bridge and TinyXML
+# come from Debian (liburdfdom-dev), uninstrumented.
+find_package(urdfdom REQUIRED CONFIG)
+add_library(maintbot_fuzz_urdf STATIC ${MAINTBOT_ROOT}/maintbot/robot/urdf_reader.cpp
+            ${MAINTBOT_ROOT}/maintbot/robot/robot_description.cpp
+            ${MAINTBOT_ROOT}/maintbot/robot/kinematics.cpp)
+target_include_directories(maintbot_fuzz_urdf PUBLIC ${MAINTBOT_ROOT})
+target_link_libraries(maintbot_fuzz_urdf PUBLIC maintbot_fuzz_loader PRIVATE urdfdom::urdfdom_model)
+target_compile_options(maintbot_fuzz_urdf PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})
+add_executable(urdf_fuzz urdf_fuzz.cpp)
+target_link_libraries(urdf_fuzz PRIVATE maintbot_fuzz_urdf)
+target_compile_options(urdf_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
+target_link_options(urdf_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})

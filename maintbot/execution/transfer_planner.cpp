@@ -87,7 +87,10 @@ TransferPlanner::TransferPlanner(const robot::SerialChain& chain,
       chain_(chain),
       map_(std::move(map)),
       // fcl::OcTree reads the octree at every check, so the map's changes reach the checker.
-      checker_(chain_, motion::lwa4p_link_shapes(options_.padding),
+      checker_(chain_,
+               options_.link_shapes.empty()
+                   ? motion::lwa4p_link_shapes(options_.padding)
+                   : motion::padded(options_.link_shapes, options_.padding),
                map_ ? map_->octree() : nullptr),
       // The A* grid is built from the map only when the global search is asked for.
       planner_(checker_,

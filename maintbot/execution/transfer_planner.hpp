@@ -65,6 +65,9 @@ struct TransferPlannerOptions {
   // m added around the arm's links and what it carries: a voxel (the map's edges erode by up to
   // one where rays graze them) and the path tracking's millimetres.
   double padding = 0.03;
+  // The arm's collision shapes before padding (sim::arm_link_shapes reads them from the arm's
+  // file); empty: the LWA4p's (motion::lwa4p_link_shapes).
+  std::vector<motion::LinkShape> link_shapes;
   // Collision checks every 0.01 rad along joint segments: the tool tip, 0.7 m out, moves 7 mm
   // between checks (motion's 0.03 rad default lets it cut 2 cm into a corner).
   motion::PathPlannerOptions path = [] {

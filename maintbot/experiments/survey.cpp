@@ -109,7 +109,10 @@ SurveyResult survey(robot::RobotInterface& robot, const robot::SerialChain& chai
   const auto move_to = [&](const robot::VectorX& q_goal) {
     robot.read_joint_state(js);
     const execution::TransferPlannerOptions defaults;
-    motion::CollisionChecker checker(chain, motion::lwa4p_link_shapes(defaults.padding),
+    motion::CollisionChecker checker(chain,
+                                     options.link_shapes.empty()
+                                         ? motion::lwa4p_link_shapes(defaults.padding)
+                                         : motion::padded(options.link_shapes, defaults.padding),
                                      map.octree());
     motion::PathPlannerOptions path_options = defaults.path;
     path_options.velocity_scale = options.joint_speed / chain.limits().velocity.maxCoeff();
@@ -125,7 +128,8 @@ SurveyResult survey(robot::RobotInterface& robot, const robot::SerialChain& chai
     tracking.control_period = robot.control_period_s();
     tracking.deadline = robot.time_s() + r.path.duration() + 5.0;
     const auto t0 = Clock::now();
-    const bool arrived = execution::track_joint_path(robot, r.path, tracking) == execution::TrackingOutcome::kArrived;
+    const bool arrived = execution::track_joint_path(robot, r.path, tracking) ==
+                         execution::TrackingOutcome::kArrived;
     simulation_ms += ms_since(t0);
     return arrived;
   };

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "maintbot/model/assembly.hpp"
+#include "maintbot/motion/arm_geometry.hpp"
 #include "maintbot/perception/localization.hpp"
 #include "maintbot/perception/next_best_view.hpp"
 #include "maintbot/perception/voxel_map.hpp"
@@ -24,7 +25,8 @@ struct SurveyOptions {
   double depth_noise_m = 0.001;  // σ of the simulated depth sensor
   std::uint64_t seed = 1;
   perception::ViewPlanOptions views{perception::ViewStrategy::kNextBestView, 0.9, 6, 8};
-  double joint_speed = 1.0;  // rad/s, the slowest joint of a move between views
+  double joint_speed = 1.0;                    // rad/s, the slowest joint of a move between views
+  std::vector<motion::LinkShape> link_shapes;  // the arm's, unpadded; empty: the LWA4p's
   perception::LocalizerOptions localizer;
   // false: the views and the map only (a resumed trial has its observations from the journal).
   bool localize = true;

@@ -82,6 +82,7 @@ bool survey_and_score(TrialContext& t, bool resumed) {
     survey_options.seed = options.seed;
     survey_options.joint_speed = std::min(1.0, t.profile.controller.position.max_angular_velocity);
     survey_options.localize = !resumed;
+    survey_options.link_shapes = sim::arm_link_shapes(options.arm_mjcf);
     const SurveyResult surveyed =
         survey(*t.robot, *t.chain, t.prior, plan_survey(t.prior), survey_options);
     if (!surveyed.failure.empty()) {
@@ -270,6 +271,7 @@ std::shared_ptr<execution::TransferPlanner> transfer_planner(TrialContext& t) {
   options.path.velocity_scale = std::min(1.0, t.profile.controller.position.max_angular_velocity) /
                                 t.chain->limits().velocity.maxCoeff();
   options.path.seed = t.options.seed;
+  options.link_shapes = sim::arm_link_shapes(t.options.arm_mjcf);
   return std::make_shared<execution::TransferPlanner>(*t.chain, t.map, options);
 }
 

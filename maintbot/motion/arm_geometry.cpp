@@ -52,6 +52,10 @@ std::vector<LinkShape> lwa4p_link_shapes(double padding) {
   camera.X_LS = at(Vector3(0.075, 0, 0.05));
   camera.box_size = Vector3(0.03, 0.06, 0.024);
   shapes.push_back(camera);
+  return padded(std::move(shapes), padding);
+}
+
+std::vector<LinkShape> padded(std::vector<LinkShape> shapes, double padding) {
   for (LinkShape& s : shapes) {
     s.radius += padding;
     s.box_size += Vector3::Constant(2.0 * padding);

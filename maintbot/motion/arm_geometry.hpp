@@ -27,6 +27,9 @@ struct LinkShape {
 // only turn in place about the vertical axis), each grown by `padding` (m).
 [[nodiscard]] std::vector<LinkShape> lwa4p_link_shapes(double padding);
 
+// `shapes` each grown by `padding` (m): radii by it, boxes by it on every side.
+[[nodiscard]] std::vector<LinkShape> padded(std::vector<LinkShape> shapes, double padding);
+
 // A box held on the last link, from z_low to z_high along the flange axis (a tool body, or a
 // part in the gripper), given in the flange frame F.
 [[nodiscard]] LinkShape held_box(const robot::Kinematics& kinematics, const Vector3& size,

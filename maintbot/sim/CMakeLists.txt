@@ -6,7 +6,7 @@ maintbot_module(sim
           simulated_robot.cpp tools.cpp threads.cpp sensors.cpp snapshot.cpp ground_truth.cpp
           egl_context.cpp rgbd_renderer.cpp video_renderer.cpp fault_injection.cpp replay_recorder.cpp
           urdf_arm.cpp
-  DEPS maintbot::robot maintbot::model maintbot::control
+  DEPS maintbot::robot maintbot::model maintbot::control maintbot::motion
   PRIVATE_DEPS mujoco::mujoco OpenGL::EGL fmt::fmt spdlog::spdlog)
 # MuJoCo is private to sim (detail/ headers, not installed): only its own tests see it.
 maintbot_module_tests(sim DEPS mujoco::mujoco)

@@ -178,6 +178,62 @@ robot::SerialChain load_arm_kinematics(const std::string& arm_path) {
   return arm_chain_from_model(m.get());
 }
 
+std::vector<motion::LinkShape> arm_link_shapes(const std::string& arm_path) {
+  const ModelPtr m = compile_arm(arm_path);
+  DataPtr d(mj_makeData(m.get()));
+  mj_kinematics(m.get(), d.get());
+  const int n = arm_dof(m.get());
+  // The arm link (1..N) each body moves with: its own joint's, or its nearest jointed parent's.
+  std::vector<int> link_of(static_cast<std::size_t>(m->nbody), 0);
+  for (int k = 1; k <= n; ++k) {
+    const int j = require_id(m.get(), mjOBJ_JOINT, fmt::format("j{}", k));
+    link_of[static_cast<std::size_t>(m->jnt_bodyid[j])] = k;
+  }
+  for (int b = 1; b < m->nbody; ++b) {
+    const auto i = static_cast<std::size_t>(b);
+    if (link_of[i] == 0 && m->body_jntnum[b] == 0) {
+      link_of[i] = link_of[static_cast<std::size_t>(m->body_parentid[b])];
+    }
+  }
+  std::vector<motion::LinkShape> shapes;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int body = m->geom_bodyid[g];
+    const int link = link_of[static_cast<std::size_t>(body)];
+    if (link == 0 || (m->geom_contype[g] == 0 && m->geom_conaffinity[g] == 0)) continue;
+    int link_body = body;
+    while (m->body_jntnum[link_body] == 0) link_body = m->body_parentid[link_body];
+    motion::LinkShape s;
+    s.link = link;
+    s.X_LS = body_pose_W(d.get(), link_body).inverse() *
+             pose_of(d->geom_xpos + 3 * g, d->geom_xmat + 9 * g);
+    const double* size = m->geom_size + 3 * g;
+    switch (m->geom_type[g]) {
+      case mjGEOM_CAPSULE:
+        s.kind = motion::ShapeKind::kCapsule;
+        s.radius = size[0];
+        s.length = 2.0 * size[1];
+        break;
+      case mjGEOM_SPHERE:
+        s.kind = motion::ShapeKind::kCapsule;
+        s.radius = size[0];
+        break;
+      case mjGEOM_CYLINDER:
+        s.kind = motion::ShapeKind::kCylinder;
+        s.radius = size[0];
+        s.length = 2.0 * size[1];
+        break;
+      case mjGEOM_BOX:
+        s.kind = motion::ShapeKind::kBox;
+        s.box_size = 2.0 * Vector3(size[0], size[1], size[2]);
+        break;
+      default:
+        continue;
+    }
+    shapes.push_back(s);
+  }
+  return shapes;
+}
+
 std::string default_arm_mjcf_path() { return default_arm_file().string(); }
 
 robot::VectorX home_configuration(const std::string& arm_path) {

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "maintbot/motion/arm_geometry.hpp"
 #include "maintbot/robot/inverse_kinematics.hpp"
 #include "maintbot/robot/kinematics.hpp"
 
@@ -32,6 +34,11 @@ inline constexpr const char* kHomeSeed = "maintbot_home_seed";
 
 // Compiles an arm file (MJCF or URDF) alone and reads its chain.
 [[nodiscard]] robot::SerialChain load_arm_kinematics(const std::string& arm_path);
+
+// The arm's colliding geoms (contype or conaffinity not 0) on bodies link1..linkN and the
+// bodies welded to them, as path-planning shapes on the link of the nearest joint, unpadded:
+// capsules, cylinders, boxes and spheres (a capsule of no length); meshes are left out.
+[[nodiscard]] std::vector<motion::LinkShape> arm_link_shapes(const std::string& arm_path);
 
 // The LWA4p arm file among maintbot's data (core/data_dir.hpp).
 [[nodiscard]] std::string default_arm_mjcf_path();

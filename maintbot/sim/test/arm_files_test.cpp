@@ -2,6 +2,7 @@
 // home configuration found by the one IK.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "maintbot/robot/urdf_reader.hpp"
@@ -97,6 +98,28 @@ TEST(ArmFiles, PandaCellHoldsItsHome) {
   const Pose X_WF = robot.kinematics().forward(joints(robot), robot::ArmFrame::kFlange);
   EXPECT_LT((X_WF.translation() - X_WF0.translation()).norm(), 1e-3);
   EXPECT_LT((joints(robot) - q0).cwiseAbs().maxCoeff(), 5e-3);
+}
+
+// The path planner's shapes read from lwa4p.xml are the ones written out by hand from it
+// (motion::lwa4p_link_shapes): the same seven shapes on the same links, to round-off (a
+// capsule's axis either way round).
+TEST(ArmFiles, LinkShapesFromTheFileMatchTheLwa4psHandWrittenOnes) {
+  std::vector<motion::LinkShape> from_file = arm_link_shapes(default_arm_mjcf_path());
+  const std::vector<motion::LinkShape> by_hand = motion::lwa4p_link_shapes(0.0);
+  ASSERT_EQ(from_file.size(), by_hand.size());
+  for (const motion::LinkShape& h : by_hand) {
+    const auto same = [&](const motion::LinkShape& f) {
+      return f.link == h.link && f.kind == h.kind && std::abs(f.radius - h.radius) < 1e-9 &&
+             std::abs(f.length - h.length) < 1e-9 && (f.box_size - h.box_size).norm() < 1e-9 &&
+             (f.X_LS.translation() - h.X_LS.translation()).norm() < 1e-9 &&
+             std::abs(f.X_LS.linear().col(2).dot(h.X_LS.linear().col(2))) > 1.0 - 1e-9;
+    };
+    EXPECT_EQ(std::count_if(from_file.begin(), from_file.end(), same), 1) << "link " << h.link;
+  }
+  // The Panda's: its collision cylinders and sphere on links 2..7, the plate and the camera.
+  const std::vector<motion::LinkShape> panda = arm_link_shapes(kPanda);
+  EXPECT_EQ(panda.size(), 8u);
+  for (const motion::LinkShape& s : panda) EXPECT_GE(s.link, 2);
 }
 
 TEST(ArmFiles, RobotArgumentsResolveToArmFiles) {

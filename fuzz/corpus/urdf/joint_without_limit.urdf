@@ -1,0 +1,2 @@
+<robot name="t"><link name="a"/><link name="b"/>
+<joint name="ab" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint></robot>
