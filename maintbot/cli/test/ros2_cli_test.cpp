@@ -162,7 +162,7 @@ TEST_F(Ros2Cli, WhatCannotCrossTheWireIsBadInput) {
   };
   EXPECT_EQ(code({"--robot", "ros2:x"}), 2);  // rendered perception: no depth frames over DDS
   EXPECT_EQ(code({"--robot", "ros2:x", "--perception", "noise_model", "--faults", "cam_out"}), 2);
-  EXPECT_EQ(code({"--robot", "lwa4p"}), 2);
+  EXPECT_EQ(code({"--robot", "ros2:"}), 2);  // (a bare NAME is an arm now: issue 20)
   EXPECT_EQ(code({"--robot", "ros2:a/b", "--perception", "noise_model"}), 2);
   EXPECT_EQ(test::run({"serve-cell", "no_such_scenario"}).code, 2);
 }
