@@ -153,7 +153,8 @@ TEST(SafetyFilter, NonFiniteCommandsBecomeZero) {
   EXPECT_TRUE(V.isZero());
   JointVector qd = JointVector::Constant(kNumJoints, 0.01);
   qd(5) = std::nan("");
-  EXPECT_EQ(filter.limit_joint_velocity(JointVector::Zero(kNumJoints), qd), ControlStatus::kStoppedNonFinite);
+  EXPECT_EQ(filter.limit_joint_velocity(JointVector::Zero(kNumJoints), qd),
+            ControlStatus::kStoppedNonFinite);
   EXPECT_TRUE(qd.isZero());
 }
 

@@ -38,7 +38,7 @@ TEST(SafetyMonitor, AStreamWithinEveryLimitCountsNothing) {
   for (int k = 0; k < 1000; ++k) {
     SafetySample s = at(k);
     s.qd_cmd = JointVector::Constant(kNumJoints, 1.9);  // just under the 2 rad/s limit
-    s.qd = JointVector::Constant(kNumJoints, 2.04);     // measured overshoot within the 0.05 tolerance
+    s.qd = JointVector::Constant(kNumJoints, 2.04);  // measured overshoot within the 0.05 tolerance
     s.contact_force = 79.0;
     EXPECT_TRUE(m.check(s));
   }
