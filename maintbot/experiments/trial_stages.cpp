@@ -82,6 +82,7 @@ bool survey_and_score(TrialContext& t, bool resumed) {
     survey_options.seed = options.seed;
     survey_options.joint_speed = std::min(1.0, t.profile.controller.position.max_angular_velocity);
     survey_options.localize = !resumed;
+    survey_options.link_shapes = sim::arm_link_shapes(options.arm_mjcf);
     const SurveyResult surveyed =
         survey(*t.robot, *t.chain, t.prior, plan_survey(t.prior), survey_options);
     if (!surveyed.failure.empty()) {
@@ -228,7 +229,7 @@ control::SafetyMonitorLimits monitor_limits(const TrialContext& t) {
   control::SafetyMonitorLimits limits;
   limits.max_contact_force = t.profile.controller.safety.max_contact_force;
   limits.max_data_age = t.profile.controller.safety.max_wrench_age;
-  limits.joints = t.profile.controller.joints;
+  limits.joints = execution::arm_joint_limits(*t.chain, t.profile);
   return limits;
 }
 
@@ -270,6 +271,7 @@ std::shared_ptr<execution::TransferPlanner> transfer_planner(TrialContext& t) {
   options.path.velocity_scale = std::min(1.0, t.profile.controller.position.max_angular_velocity) /
                                 t.chain->limits().velocity.maxCoeff();
   options.path.seed = t.options.seed;
+  options.link_shapes = sim::arm_link_shapes(t.options.arm_mjcf);
   return std::make_shared<execution::TransferPlanner>(*t.chain, t.map, options);
 }
 
