@@ -48,7 +48,11 @@ control::Setpoint setpoint_of(const skills::HybridMove& hm, double phi) {
   for (std::size_t i = 0; i < 6; ++i) s.axes[i] = to_axis_control(hm.control[i]);
   s.X_WG = rotated_about_own_z(hm.X_WG, phi);
   s.F_des_K = hm.F_des;
-  s.R_FK = hm.R_FK;
+  // The wrist's symmetry turn phi turns the TCP about its own z; a task frame turned off a tcp or
+  // tool frame keeps its axes in the world: R_FK' = Rz(-phi) R_FK.
+  s.R_FK = hm.frame == TaskFrame::kWorld || hm.R_FK.isIdentity()
+               ? hm.R_FK
+               : Rotation(Eigen::AngleAxisd(-phi, Vector3::UnitZ()).toRotationMatrix() * hm.R_FK);
   return s;
 }
 
