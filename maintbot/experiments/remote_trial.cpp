@@ -89,7 +89,7 @@ TrialRecord run_remote_trial(const model::Assembly& prior, const TrialOptions& o
   t.world = draw_trial_world(prior, options);
   record.variant = make_variant(prior, trial_variant(options)).description;
   record.perception = t.world.perception;
-  t.chain.emplace(sim::load_arm_kinematics(options.arm_mjcf));
+  internal::load_arm(t);
   t.profile = execution::make_profile(options.profile);
   t.X_KT = cell.tool_offsets_X_KT;
   t.arm = &cell.robot;

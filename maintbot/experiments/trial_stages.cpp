@@ -50,6 +50,11 @@ std::pair<double, double> component_error(const model::Shape& shape, const Pose&
   return {translation_distance(X_a, X_b), angle};
 }
 
+void load_arm(TrialContext& t) {
+  t.chain.emplace(sim::load_arm_kinematics(t.options.arm_mjcf));
+  t.link_shapes = sim::arm_link_shapes(t.options.arm_mjcf);
+}
+
 void build_cell(TrialContext& t) {
   const TrialOptions& options = t.options;
   // The real world: the drawn pose and the variant's deviations beyond the prior's uncertainty.
@@ -65,7 +70,7 @@ void build_cell(TrialContext& t) {
   t.config.faults.camera.pixel_noise_px = options.pixel_noise;
   t.robot = std::make_unique<sim::SimulatedRobot>(t.cell, t.config);
   t.arm = t.robot.get();
-  t.chain.emplace(sim::load_arm_kinematics(options.arm_mjcf));
+  load_arm(t);
   t.profile = execution::make_profile(options.profile);
   for (const model::Tool& tool : t.prior.tools()) {
     for (const sim::ToolLayout& l : t.cell.layout.tools) {
@@ -82,7 +87,7 @@ bool survey_and_score(TrialContext& t, bool resumed) {
     survey_options.seed = options.seed;
     survey_options.joint_speed = std::min(1.0, t.profile.controller.position.max_angular_velocity);
     survey_options.localize = !resumed;
-    survey_options.link_shapes = sim::arm_link_shapes(options.arm_mjcf);
+    survey_options.link_shapes = t.link_shapes;
     const SurveyResult surveyed =
         survey(*t.robot, *t.chain, t.prior, plan_survey(t.prior), survey_options);
     if (!surveyed.failure.empty()) {
@@ -271,7 +276,7 @@ std::shared_ptr<execution::TransferPlanner> transfer_planner(TrialContext& t) {
   options.path.velocity_scale = std::min(1.0, t.profile.controller.position.max_angular_velocity) /
                                 t.chain->limits().velocity.maxCoeff();
   options.path.seed = t.options.seed;
-  options.link_shapes = sim::arm_link_shapes(t.options.arm_mjcf);
+  options.link_shapes = t.link_shapes;
   return std::make_shared<execution::TransferPlanner>(*t.chain, t.map, options);
 }
 

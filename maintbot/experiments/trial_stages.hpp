@@ -13,6 +13,7 @@
 #include "maintbot/experiments/fault_setup.hpp"
 #include "maintbot/experiments/trial.hpp"
 #include "maintbot/experiments/trial_replay.hpp"
+#include "maintbot/motion/arm_geometry.hpp"
 #include "maintbot/perception/voxel_map.hpp"
 #include "maintbot/planning/task_planner.hpp"
 #include "maintbot/robot/kinematics.hpp"
@@ -45,6 +46,7 @@ struct TrialContext {
   // (remote_trial.hpp), where `robot` stays empty.
   robot::RobotInterface* arm = nullptr;
   std::optional<robot::SerialChain> chain;
+  std::vector<motion::LinkShape> link_shapes;  // the arm's collision shapes, for path planning
   execution::ExecutionProfile profile;
   std::vector<Pose> X_KT;  // per tool of the prior, from the cell's layout
 
@@ -58,6 +60,9 @@ struct TrialContext {
   planning::Observations seen;
   planning::PlannerOptions planner;
 };
+
+// The arm the run plans for, read once from options.arm_mjcf: its chain and its link shapes.
+void load_arm(TrialContext& t);
 
 // Cell: builds the real world and the simulated robot in it.
 void build_cell(TrialContext& t);
