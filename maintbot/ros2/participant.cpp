@@ -2,7 +2,10 @@
 // (shared memory, UDP on every interface) are switched off and one UDPv4 transport is bound to
 // the chosen address; discovery goes unicast to that address, so nothing leaves the machine
 // unless an interface is named. Intra-process delivery is off, so two endpoints in one process
-// still serialize every sample, as two processes do.
+// still serialize every sample, as two processes do. Data-sharing delivery is off on every
+// endpoint too: it shares a writer's history through /dev/shm segments guarded by interprocess
+// mutexes, and a peer killed while holding one (a cell killed mid-run) left the next participant
+// aborting with "Interprocess mutex timeout when locking".
 #include "maintbot/ros2/detail/participant.hpp"
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -120,6 +123,7 @@ namespace {
 
 template <class EndpointQos>
 void apply(Qos kind, EndpointQos& q) {
+  q.data_sharing().off();
   if (kind == Qos::kSensorData) {
     q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
     q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
