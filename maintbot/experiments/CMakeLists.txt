@@ -1,5 +1,5 @@
 maintbot_module(experiments
-  SOURCES metrics.cpp trial_guard.cpp
+  SOURCES metrics.cpp trial_guard.cpp lower_bound.cpp
           survey.cpp variant.cpp faults.cpp trial.cpp trial_stages.cpp trial_score.cpp trial_replay.cpp
           remote_trial.cpp
           campaign.cpp shard.cpp

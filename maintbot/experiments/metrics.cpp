@@ -22,10 +22,11 @@ MeanStd mean_std(const std::vector<double>& values) {
 ScenarioMetrics aggregate(std::string name, std::vector<TrialRecord> trials) {
   ScenarioMetrics m;
   m.name = std::move(name);
-  std::vector<double> exe, path, vsc, ftc, idle;
+  std::vector<double> exe, path, vsc, ftc, idle, bound;
   int successes = 0;
   for (const TrialRecord& t : trials) {
     exe.push_back(t.t_exe);
+    if (t.lower_bound.t > 0.0) bound.push_back(t.lower_bound.t);
     path.push_back(t.times.path);
     vsc.push_back(t.times.vsc);
     ftc.push_back(t.times.ftc);
@@ -46,6 +47,7 @@ ScenarioMetrics aggregate(std::string name, std::vector<TrialRecord> trials) {
   m.t_vsc = mean_std(vsc);
   m.t_ftc = mean_std(ftc);
   m.t_n = mean_std(idle);
+  m.t_lower_bound = mean_std(bound);
   m.success_rate = trials.empty() ? 0.0 : static_cast<double>(successes) / trials.size();
   m.trials = std::move(trials);
   return m;

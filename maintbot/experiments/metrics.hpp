@@ -72,6 +72,15 @@ struct PathRecord {
   std::vector<double> query_ms;
 };
 
+// The kinematic lower bound of the trial's task (issue 21, lower_bound.hpp): the least time the
+// arm and the cell allow for the program the trial's plan decomposes into, by control mode.
+struct LowerBoundRecord {
+  double t = 0.0;            // s, all of it (0: not computed)
+  skills::ModeTimes times;   // motions, servo frames, contact strokes and turns, tool commands
+  double survey_s = 0.0;     // the survey's frames at the camera rate (in times.idle too)
+  int ik_misses = 0;         // motions the IK could not reach, charged nothing
+};
+
 // One injected fault (issue 9): what was injected, what saw it, how it was classified, what
 // the run did about it and how that ended.
 struct FaultRecord {
@@ -122,6 +131,7 @@ struct TrialRecord {
   std::string reason;
   skills::ModeTimes times;  // t_path, t_vsc, t_ftc, t_n
   double t_exe = 0.0;       // s, all of them
+  LowerBoundRecord lower_bound;
   int mp_count = 0;         // |MP| executed (disassembly + assembly)
   int ap_count = 0;         // skill primitives executed
   double planning_time_ms = 0.0;
@@ -145,6 +155,7 @@ struct ScenarioMetrics {
   std::string name;
   std::string fault = "none";  // the fault class injected in its trials (fault_label)
   MeanStd t_exe, t_path, t_vsc, t_ftc, t_n;
+  MeanStd t_lower_bound;  // over the trials that computed one
   int mp_count = 0;
   double success_rate = 0.0;
   int failures_planning = 0;

@@ -84,6 +84,14 @@ json trial_to_json(const TrialRecord& t) {
           {"t_vsc", t.times.vsc},
           {"t_ftc", t.times.ftc},
           {"t_n", t.times.idle},
+          {"t_lower_bound", t.lower_bound.t},
+          {"lower_bound",
+           {{"t_path", t.lower_bound.times.path},
+            {"t_vsc", t.lower_bound.times.vsc},
+            {"t_ftc", t.lower_bound.times.ftc},
+            {"t_n", t.lower_bound.times.idle},
+            {"survey_s", t.lower_bound.survey_s},
+            {"ik_misses", t.lower_bound.ik_misses}}},
           {"mp_count", t.mp_count},
           {"ap_count", t.ap_count},
           {"planning_time_ms", t.planning_time_ms},
@@ -112,6 +120,14 @@ TrialRecord trial_from_json(const JsonReader& r) {
   t.times.vsc = r.number("t_vsc");
   t.times.ftc = r.number("t_ftc");
   t.times.idle = r.number("t_n");
+  t.lower_bound.t = r.number("t_lower_bound");
+  const JsonReader b = r.object("lower_bound");
+  t.lower_bound.times.path = b.number("t_path");
+  t.lower_bound.times.vsc = b.number("t_vsc");
+  t.lower_bound.times.ftc = b.number("t_ftc");
+  t.lower_bound.times.idle = b.number("t_n");
+  t.lower_bound.survey_s = b.number("survey_s");
+  t.lower_bound.ik_misses = b.integer<int>("ik_misses");
   t.mp_count = r.integer<int>("mp_count");
   t.ap_count = r.integer<int>("ap_count");
   t.planning_time_ms = r.number("planning_time_ms");

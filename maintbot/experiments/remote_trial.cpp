@@ -115,6 +115,7 @@ TrialRecord run_remote_trial(const model::Assembly& prior, const TrialOptions& o
     (void)merge_cell_score();
     return finish();
   }
+  record.lower_bound = internal::bound_task(t, plan, cell.robot);
   execution::TaskRun task(prior, plan, cell.robot, internal::task_options(t));
   // No re-localization: the in-process stand-in reads the truth, which stays in the cell.
   const std::shared_ptr<execution::TransferPlanner> transfers = internal::transfer_planner(t);

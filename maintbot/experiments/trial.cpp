@@ -328,6 +328,9 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   sim::FaultInjectingRobot monitored(robot, faults.sim, faults.timed, internal::monitor_limits(t));
   TrialGuardRobot guarded(monitored, options.guard);
 
+  // Bound (issue 21): the least time physics allows this plan, from where the arm stands now.
+  record.lower_bound = internal::bound_task(t, plan, robot);
+
   // Run: the task through the interpreter and the executor on the monitored robot.
   execution::TaskRun task(prior, plan, guarded, internal::task_options(t));
   execution::RobotExecutor& live = task.executor();

@@ -55,6 +55,11 @@ std::vector<ComponentCheck> check_final_state(const TrialContext& t) {
   return checks;
 }
 
+LowerBoundRecord bound_task(const TrialContext& t, const planning::TaskPlan& plan,
+                            robot::RobotInterface& robot) {
+  return task_lower_bound(t.prior, plan, robot, task_options(t), t.record.perception.frames);
+}
+
 void score_run(TrialContext& t, const execution::TaskResult& run,
                const execution::TransferPlanner* transfers, double perception_motion_s,
                std::vector<ComponentCheck> final_state) {

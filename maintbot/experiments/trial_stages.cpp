@@ -207,13 +207,13 @@ bool record_plan(const model::Assembly& prior, const planning::TaskPlan& plan,
   return false;
 }
 
-execution::RunOptions task_options(TrialContext& t) {
+execution::RunOptions task_options(const TrialContext& t) {
   execution::RunOptions options;
   options.profile = t.profile;
   options.tool_coupling_offsets = t.X_KT;
   options.planner = t.planner;
   options.observed = t.seen;
-  options.world = std::move(t.belief);
+  options.world = t.belief;
   return options;
 }
 

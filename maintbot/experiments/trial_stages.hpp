@@ -11,6 +11,7 @@
 #include "maintbot/execution/profile.hpp"
 #include "maintbot/execution/task.hpp"
 #include "maintbot/experiments/fault_setup.hpp"
+#include "maintbot/experiments/lower_bound.hpp"
 #include "maintbot/experiments/trial.hpp"
 #include "maintbot/experiments/trial_replay.hpp"
 #include "maintbot/motion/arm_geometry.hpp"
@@ -90,9 +91,14 @@ void build_cell(TrialContext& t);
 [[nodiscard]] bool record_plan(const model::Assembly& prior, const planning::TaskPlan& plan,
                                TrialRecord& record);
 
-// Run: the task's options from the trial (profile, tool offsets, planner, what was observed;
-// the belief is moved into them).
-[[nodiscard]] execution::RunOptions task_options(TrialContext& t);
+// Run: the task's options from the trial (profile, tool offsets, planner, what was observed, the
+// belief).
+[[nodiscard]] execution::RunOptions task_options(const TrialContext& t);
+
+// Score, before the run moves the arm: the kinematic lower bound of the planned task
+// (lower_bound.hpp) from where `robot` stands, with the survey's frames.
+[[nodiscard]] LowerBoundRecord bound_task(const TrialContext& t, const planning::TaskPlan& plan,
+                                          robot::RobotInterface& robot);
 
 // The interpreter's failures of a run as the record's events.
 void add_events(const model::Assembly& a, const skills::RunResult& run, TrialRecord& record);

@@ -8,6 +8,25 @@
 
 namespace maintbot::motion {
 
+double rest_to_rest_time(const robot::VectorX& q0, const robot::VectorX& q1,
+                         const robot::VectorX& max_velocity,
+                         const robot::VectorX& max_acceleration) {
+  const Eigen::Index n = q0.size();
+  if (q1.size() != n || max_velocity.size() != n || max_acceleration.size() != n ||
+      (max_velocity.array() <= 0.0).any() || (max_acceleration.array() <= 0.0).any()) {
+    throw InputError({}, "rest-to-rest time needs positive limits for every joint");
+  }
+  double t = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double d = std::abs(q1[i] - q0[i]);
+    const double v = max_velocity[i];
+    const double a = max_acceleration[i];
+    // Triangle when the joint cannot reach v within d, else accelerate, cruise, brake.
+    t = std::max(t, d <= v * v / a ? 2.0 * std::sqrt(d / a) : d / v + v / a);
+  }
+  return t;
+}
+
 TimedPath::TimedPath(std::vector<robot::VectorX> waypoints, const robot::VectorX& max_velocity,
                      const robot::VectorX& max_acceleration)
     : waypoints_(std::move(waypoints)) {

@@ -9,6 +9,15 @@
 
 namespace maintbot::motion {
 
+// The least time in which any motion, on any path, takes the arm at rest from q0 to q1 at rest
+// within per-joint velocity and acceleration limits: each joint alone needs its own bang-bang
+// (triangle) or trapezoid time for its displacement, and a straight joint line timed by the
+// slowest joint achieves the largest of them. A TimedPath segment is never faster (its common
+// profile can be limited by one joint's speed and another's acceleration).
+[[nodiscard]] double rest_to_rest_time(const robot::VectorX& q0, const robot::VectorX& q1,
+                                       const robot::VectorX& max_velocity,
+                                       const robot::VectorX& max_acceleration);
+
 class TimedPath {
  public:
   TimedPath() = default;

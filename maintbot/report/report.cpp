@@ -52,24 +52,32 @@ std::string table_ii(const CampaignResult& c) {
   std::string h =
       "<table><tr><th class=l>application</th><th></th><th>t_exe [s]</th><th>t_path</th>"
       "<th>t_vsc</th><th>t_ftc</th><th>t_n</th><th>σ_exe</th><th>|MP|</th><th>S</th>"
-      "<th>planning / s&amp;c / device failures</th></tr>\n";
+      "<th>planning / s&amp;c / device failures</th>"
+      "<th title=\"the least time the arm and the cell allow for the task's program\">t_lower_bound"
+      "</th><th>t_exe / bound</th></tr>\n";
   for (const ScenarioMetrics& m : c.scenarios) {
     if (m.fault != "none") continue;  // the fault campaign has its own table
+    const double bound = m.t_lower_bound.mean;
+    const auto ratio = [bound](double t) {
+      return bound > 0.0 ? fmt::format("{:.2f}×", t / bound) : std::string("—");
+    };
     h += fmt::format(
         "<tr><td class=l rowspan=2>{}</td><td class=l>maintbot</td><td>{:.1f}</td><td>{:.1f}</td>"
         "<td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.2f}</td><td>{}</td>"
-        "<td class={}>{:.2f}</td><td>{} / {} / {}</td></tr>\n",
+        "<td class={}>{:.2f}</td><td>{} / {} / {}</td><td rowspan=2>{}</td><td>{}</td></tr>\n",
         esc(m.name), m.t_exe.mean, m.t_path.mean, m.t_vsc.mean, m.t_ftc.mean, m.t_n.mean,
         m.t_exe.std, m.mp_count, m.success_rate >= 0.95 ? "ok" : "bad", m.success_rate,
-        m.failures_planning, m.failures_sense_and_control, m.failures_device);
+        m.failures_planning, m.failures_sense_and_control, m.failures_device,
+        bound > 0.0 ? fmt::format("{:.1f}", bound) : "—", ratio(m.t_exe.mean));
     if (const auto* p = experiments::paper_row(m.name)) {
       h += fmt::format(
           "<tr class=paper><td class=l>paper</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td>"
-          "<td>{:.1f}</td><td>{:.1f}</td><td>{:.2f}</td><td>{}</td><td>{:.2f}</td><td></td></tr>\n",
+          "<td>{:.1f}</td><td>{:.1f}</td><td>{:.2f}</td><td>{}</td><td>{:.2f}</td><td></td>"
+          "<td>{}</td></tr>\n",
           p->t_exe, p->t_path, p->t_vsc, p->t_ftc, p->t_n, p->sigma_exe, p->mp_count,
-          p->success_rate);
+          p->success_rate, ratio(p->t_exe));
     } else {
-      h += "<tr class=paper><td class=l>paper</td><td colspan=9>—</td></tr>\n";
+      h += "<tr class=paper><td class=l>paper</td><td colspan=9>—</td><td></td></tr>\n";
     }
   }
   return h + "</table>\n";
@@ -252,6 +260,9 @@ std::string trials_table(const ScenarioMetrics& m) {
   return h + "</table>\n";
 }
 
+// t / bound, or null without a bound.
+json ratio_to(double t, double bound) { return bound > 0.0 ? json(t / bound) : json(nullptr); }
+
 }  // namespace
 
 json to_json(const CampaignResult& c) {
@@ -265,6 +276,8 @@ json to_json(const CampaignResult& c) {
                   {"t_vsc", ms(m.t_vsc)},
                   {"t_ftc", ms(m.t_ftc)},
                   {"t_n", ms(m.t_n)},
+                  {"t_lower_bound", ms(m.t_lower_bound)},
+                  {"ratio_to_bound", ratio_to(m.t_exe.mean, m.t_lower_bound.mean)},
                   {"mp_count", m.mp_count},
                   {"success_rate", m.success_rate},
                   {"failures",
@@ -276,7 +289,8 @@ json to_json(const CampaignResult& c) {
       entry["paper"] = {{"t_exe", p->t_exe},       {"t_path", p->t_path},
                         {"t_vsc", p->t_vsc},       {"t_ftc", p->t_ftc},
                         {"t_n", p->t_n},           {"sigma_exe", p->sigma_exe},
-                        {"mp_count", p->mp_count}, {"success_rate", p->success_rate}};
+                        {"mp_count", p->mp_count}, {"success_rate", p->success_rate},
+                        {"ratio_to_bound", ratio_to(p->t_exe, m.t_lower_bound.mean)}};
     }
     scenarios[m.fault == "none" ? m.name : m.name + "/" + m.fault] = entry;
   }
@@ -406,7 +420,7 @@ std::string check_shape(const json& r) {
   if (!r.contains("seed") || !r["seed"].is_number_integer()) return "missing integer 'seed'";
   if (!r.contains("scenarios") || !r["scenarios"].is_object()) return "missing object 'scenarios'";
   for (const auto& [name, s] : r["scenarios"].items()) {
-    for (const char* key : {"t_exe", "t_path", "t_vsc", "t_ftc", "t_n"}) {
+    for (const char* key : {"t_exe", "t_path", "t_vsc", "t_ftc", "t_n", "t_lower_bound"}) {
       if (!s.contains(key) || !is_ms(s[key])) {
         return fmt::format("scenarios.{}.{} is not {{mean, std}}", name, key);
       }

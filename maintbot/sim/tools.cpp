@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "maintbot/sim/detail/simulated_robot_impl.hpp"
+#include "maintbot/sim/tool_limits.hpp"
 
 namespace maintbot::sim {
 namespace {
@@ -27,6 +28,7 @@ constexpr double kBitAngleTolerance = 0.0524;   // rad
 constexpr double kBitKp = 0.05;                 // N m s/rad
 constexpr double kBitKi = 2.0;                  // N m/rad
 constexpr double kStallTime = 0.15;             // s at the clutch limit without turning
+constexpr double kSpindleMaxSpeed = 20.0;       // rad/s (191 rpm) the bit's drive is rated for
 // Gripper fingers: a position loop. Closing, its set-point runs in at the closing speed to a
 // target beyond the closed fingers, so the drive saturates at the force limit wherever they stall
 // (on a part, or on each other): the squeeze is the gripper's force limit, as on a
@@ -44,6 +46,11 @@ double finger_close_target(const ToolLayout& gripper) {
 }
 
 }  // namespace
+
+ToolLimits tool_limits() {
+  // The tool changer locks in the step the flange arrives within its tolerances.
+  return {kFingerCloseSpeed, kFingerSettleTime, 0.0, kSpindleMaxSpeed};
+}
 
 void SimulatedRobot::Impl::control_tools() noexcept {
   for (Tool& tool : tools) {
@@ -272,6 +279,9 @@ robot::CommandResult SimulatedRobot::command_tool(const robot::ToolCommand& comm
       }
       if (!(command.speed_rad_s > 0.0) || !(command.torque_limit_nm > 0.0)) {
         return reject("turn needs a positive speed and torque limit");
+      }
+      if (command.speed_rad_s > kSpindleMaxSpeed + 1e-9) {
+        return reject("turn faster than the screwdriver's rated 20 rad/s");
       }
       s.turning = true;
       s.turn_direction = command.direction;

@@ -5,9 +5,9 @@
 
 namespace maintbot::skills {
 
-double NominalExecutor::thread_turns(std::size_t component) const {
-  for (std::size_t k : assembly_.contacts_of(component)) {
-    const model::Contact& c = assembly_.contact(k);
+double thread_turns(const model::Assembly& assembly, std::size_t component) {
+  for (std::size_t k : assembly.contacts_of(component)) {
+    const model::Contact& c = assembly.contact(k);
     if (c.type == model::ContactType::kScrewed) return c.thread_length / c.pitch;
   }
   return 0.0;
@@ -56,7 +56,7 @@ ApResult NominalExecutor::execute(const SkillPrimitive& ap, const WorldState& wo
     case ToolCmd::kUnscrew:
     case ToolCmd::kScrew: {
       // Turning at the spindle rate for the thread's length; the bit holds the screw after.
-      const double turns = ap.component ? thread_turns(*ap.component) : 0.0;
+      const double turns = ap.component ? thread_turns(assembly_, *ap.component) : 0.0;
       r.times.ftc = turns * 2.0 * std::numbers::pi / timing_.spindle_rate + 0.2;
       r.held_object = ap.tau.cmd == ToolCmd::kUnscrew ? ap.component : std::nullopt;
       if (ap.tau.cmd == ToolCmd::kScrew) r.held_object = world.robot.held_object;
@@ -68,7 +68,7 @@ ApResult NominalExecutor::execute(const SkillPrimitive& ap, const WorldState& wo
       // The thread lets go (or seats) once the strokes add up to its length in turns.
       turned_angle_ += angle;
       r.times.ftc = angle / timing_.wrist_rate + 0.2;
-      const double thread_angle = ap.component ? thread_turns(*ap.component) * 2.0 * std::numbers::pi : 0.0;
+      const double thread_angle = ap.component ? thread_turns(assembly_, *ap.component) * 2.0 * std::numbers::pi : 0.0;
       r.process_done = turned_angle_ >= thread_angle - 1e-6;
       if (r.process_done) turned_angle_ = 0.0;
       break;

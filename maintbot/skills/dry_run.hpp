@@ -22,6 +22,9 @@ struct NominalTiming {
   double wrist_rate = 1.0;       // rad/s of a gripper turning stroke
 };
 
+// Turns of thread `component` has in the model (0 if it is not screwed).
+[[nodiscard]] double thread_turns(const model::Assembly& assembly, std::size_t component);
+
 class NominalExecutor : public Executor {
  public:
   explicit NominalExecutor(const model::Assembly& assembly, NominalTiming timing = {});
@@ -34,9 +37,6 @@ class NominalExecutor : public Executor {
   void set_script(Script script) { script_ = std::move(script); }
 
  private:
-  // Turns of thread the component has in the model (0 if it is not screwed).
-  [[nodiscard]] double thread_turns(std::size_t component) const;
-
   const model::Assembly& assembly_;
   NominalTiming timing_;
   Script script_;

@@ -114,7 +114,7 @@ TEST_F(Ros2Cli, PegInHoleOverDdsMatchesTheInProcessRun) {
     const nlohmann::json a = only_trial(local);
     const nlohmann::json b = only_trial(dds);
     EXPECT_EQ(b["success"], a["success"]);
-    for (const char* key : {"t_exe", "t_path", "t_vsc", "t_ftc", "t_n"}) {
+    for (const char* key : {"t_exe", "t_path", "t_vsc", "t_ftc", "t_n", "t_lower_bound"}) {
       EXPECT_NEAR(b[key].get<double>(), a[key].get<double>(), 0.01 * a["t_exe"].get<double>())
           << key << " seed " << seed;
     }

@@ -57,6 +57,17 @@ TEST(RunCli, OneTrialWritesAReportWhoseModeTimesAddUp) {
   EXPECT_GT(t["t_exe"].get<double>(), 0.0);
   EXPECT_EQ(code == kSuccess, t["success"].get<bool>());
   expect_all_back(t);
+  // The kinematic lower bound (issue 21): below what the run took, its modes adding up, every
+  // motion's goal reached by the IK; the scenario's ratio is t_exe over it.
+  const double bound = t["t_lower_bound"].get<double>();
+  const auto& b = t["lower_bound"];
+  EXPECT_GT(bound, 5.0);
+  EXPECT_LT(bound, t["t_exe"].get<double>());
+  EXPECT_NEAR(b["t_path"].get<double>() + b["t_vsc"].get<double>() + b["t_ftc"].get<double>() +
+                  b["t_n"].get<double>(),
+              bound, 1e-9);
+  EXPECT_EQ(b["ik_misses"].get<int>(), 0);
+  EXPECT_NEAR(s["ratio_to_bound"].get<double>(), t["t_exe"].get<double>() / bound, 1e-9);
 }
 
 TEST(RunCli, TheCapIsUnscrewedInWristStrokesStoredAndScrewedBackOn) {

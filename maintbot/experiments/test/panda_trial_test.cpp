@@ -28,6 +28,10 @@ TEST(PandaTrial, CoolingLubricantCapOffAndBackOnWithTheSevenAxisArm) {
     const TrialRecord r = run_trial(prior, options);
     EXPECT_TRUE(r.success) << r.reason;
     for (const auto& c : r.final_state) EXPECT_TRUE(c.within_tolerance) << c.component;
+    // The kinematic lower bound on the 7-axis arm: below the run, every goal reached by the IK.
+    EXPECT_GT(r.lower_bound.t, 5.0);
+    EXPECT_LT(r.lower_bound.t, r.t_exe);
+    EXPECT_EQ(r.lower_bound.ik_misses, 0);
   }
 }
 

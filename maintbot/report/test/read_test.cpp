@@ -31,6 +31,7 @@ experiments::TrialRecord full_trial(int index, bool success) {
   t.reason = success ? "" : "finePos: features lost";
   t.times = {37.7 + index, 0.2, 5.1, 0.3 + 1e-17};
   t.t_exe = t.times.total();
+  t.lower_bound = {12.5 + index, {7.25, 0.05, 3.5 + 1e-17, 1.7}, 0.35, index};
   t.mp_count = 4;
   t.ap_count = 31 + index;
   t.planning_time_ms = 0.47;
