@@ -44,14 +44,7 @@ ComponentOverride read_component(const Reader& r, const YAML::Node& node, const 
 
 Overrides parse_overrides(const std::string& yaml, const std::string& file_label) {
   const Reader r(file_label);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw InputError({file_label, static_cast<std::size_t>(std::max(e.mark.line, 0)) + 1,
-                      static_cast<std::size_t>(std::max(e.mark.column, 0)) + 1},
-                     "YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = r.parse(yaml);
   Overrides out;
   out.source_file = file_label;
   if (root.IsNull() || !root.IsDefined()) return out;  // every line commented out

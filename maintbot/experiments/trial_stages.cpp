@@ -11,6 +11,7 @@
 
 #include "maintbot/experiments/survey.hpp"
 #include "maintbot/experiments/variant.hpp"
+#include "maintbot/sim/arm_drives.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 
 namespace maintbot::experiments::internal {
@@ -68,9 +69,11 @@ void build_cell(TrialContext& t) {
   t.config.faults.force_torque.force_noise_n = options.ft_noise;
   t.config.faults.force_torque.torque_noise_nm = 0.1 * options.ft_noise;
   t.config.faults.camera.pixel_noise_px = options.pixel_noise;
+  load_arm(t);
+  // The arm's own drives (its drives file beside the arm file, if it has one).
+  sim::apply_arm_drives(sim::read_arm_drives(options.arm_mjcf, t.chain->dof()), t.config);
   t.robot = std::make_unique<sim::SimulatedRobot>(t.cell, t.config);
   t.arm = t.robot.get();
-  load_arm(t);
   t.profile = execution::make_profile(options.profile);
   for (const model::Tool& tool : t.prior.tools()) {
     for (const sim::ToolLayout& l : t.cell.layout.tools) {

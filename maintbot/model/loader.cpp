@@ -263,14 +263,7 @@ AssemblyData read_document(const Reader& r, const YAML::Node& root) {
 
 Assembly load_assembly_from_string(std::string_view yaml, std::string file_label) {
   const Reader reader(std::move(file_label));
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::ParserException& e) {
-    const SourceLocation where{reader.file(), static_cast<std::size_t>(std::max(e.mark.line, 0)) + 1,
-                               static_cast<std::size_t>(std::max(e.mark.column, 0)) + 1};
-    throw InputError(where, "YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = reader.parse(std::string(yaml));
   return Assembly(read_document(reader, root));
 }
 

@@ -224,7 +224,9 @@ SimulatedRobot::SimulatedRobot(const CellDescription& cell, SimConfig config)
     inertia[static_cast<Eigen::Index>(i)] =
         M[static_cast<std::size_t>(s.arm_dof[i]) * s.model->nv + s.arm_dof[i]];
   }
-  s.cascade.configure(cascade_gains_for_inertia(inertia, s.config.velocity_bandwidth),
+  s.cascade.configure(s.config.cascade_gains
+                          ? *s.config.cascade_gains
+                          : cascade_gains_for_inertia(inertia, s.config.velocity_bandwidth),
                       s.chain->limits(), s.dt, s.config.max_acceleration);
   s.read_arm();
   // qfrc_bias at rest is the gravity torque the drives take over from the brakes.

@@ -55,6 +55,9 @@ struct SimFaults {
 struct SimConfig {
   std::uint64_t seed = 1;
   double velocity_bandwidth = 80.0;  // rad/s of the cascade's velocity loop
+  // The drives' own gains, per joint (the arm's drives file, arm_drives.hpp); none: from each
+  // joint's inertia and velocity_bandwidth.
+  std::optional<CascadeGains> cascade_gains;
   double max_acceleration = 10.0;    // rad/s^2 ramp of commanded joint velocities
   // The F/T sensor's own low-pass (first order, on every physics step; industrial sensors filter
   // in their electronics at a few hundred Hz): rigid contacts in the simulation ring for a single

@@ -42,6 +42,18 @@ TEST(RobotCli, AWrongRobotFileExitsTwoNamingFileLineAndElement) {
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.err.find("no such robot file"), std::string::npos) << missing.err;
   EXPECT_EQ(run("no_such_arm").code, 2);
+  // The arm's drives file beside it: a gain list short of the arm's joints is refused at its line.
+  const fs::path arm_dir = dir / "my_arm";
+  fs::create_directories(arm_dir);
+  fs::copy_file(fs::path(MAINTBOT_SOURCE_DIR) / "robots/lwa4p/lwa4p.xml", arm_dir / "my_arm.xml");
+  std::ofstream(arm_dir / "my_arm.drives.yaml")
+      << "velocity_bandwidth: 60\ngains:\n  kp_position: [1, 2, 3]\n";
+  const test::Result drives = run(arm_dir.string());
+  EXPECT_EQ(drives.code, 2);
+  EXPECT_NE(drives.err.find((arm_dir / "my_arm.drives.yaml").string() +
+                            ":3:16: gains.kp_position: 3 values for an arm of 6 joints"),
+            std::string::npos)
+      << drives.err;
   fs::remove_all(dir);
 }
 

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <string>
@@ -29,6 +30,17 @@ class YamlReader {
     if (mark.line < 0) return {file_, 0, 0};
     return {file_, static_cast<std::size_t>(mark.line) + 1,
             static_cast<std::size_t>(mark.column) + 1};
+  }
+
+  // The document in `text`; a syntax error is an InputError at its line and column.
+  [[nodiscard]] YAML::Node parse(const std::string& text) const {
+    try {
+      return YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+      throw InputError({file_, static_cast<std::size_t>(std::max(e.mark.line, 0)) + 1,
+                        static_cast<std::size_t>(std::max(e.mark.column, 0)) + 1},
+                       "YAML syntax error: " + e.msg);
+    }
   }
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& message,
