@@ -183,7 +183,13 @@ ApResult RobotExecutor::execute(const SkillPrimitive& ap, const skills::WorldSta
   const bool gripper_holding = held_ && gripper_mounted();
   if (ap.kind == ApKind::kGetTool || ap.kind == ApKind::kPutTool || !mounted) {
     phi_ = 0.0;
-  } else if ((ap.kind == ApKind::kRoughPos || ap.kind == ApKind::kRelease) && !gripper_holding) {
+  } else if (ap.kind == ApKind::kRoughPos && !gripper_holding) {
+    phi_ = choose_tool_symmetry(ap.hm.X_WG);
+  } else if (ap.kind == ApKind::kRelease && !gripper_holding &&
+             !solve_ik(rotated_about_own_z(ap.hm.X_WG, phi_))) {
+    // Leaving a place starts as a straight retract: the wrist keeps its turn (a half turn about
+    // the tool axis there is a Cartesian leg a 7-axis wrist may not follow) unless the goal is
+    // out of reach with it.
     phi_ = choose_tool_symmetry(ap.hm.X_WG);
   }
 
