@@ -88,6 +88,12 @@ DisassemblySpaceQuery::DisassemblySpaceQuery(const SphereSamples& samples,
   }
 }
 
+bool admits(const ContactConstraint& c, const Vector3& d, const SpaceTolerances& tolerances) {
+  return c.kind == ConstraintKind::kHalfSpace
+             ? d.dot(c.direction_W) > std::sin(tolerances.plane_rad)
+             : std::abs(d.dot(c.direction_W)) >= std::cos(tolerances.axis_rad);
+}
+
 void DisassemblySpaceQuery::constraint_space(const ContactConstraint& c, DirectionSet& out) const {
   if (c.kind == ConstraintKind::kHalfSpace) {
     half_space(*samples_, c.direction_W, std::sin(tolerances_.plane_rad), out);

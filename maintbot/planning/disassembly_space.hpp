@@ -65,6 +65,11 @@ struct SpaceTolerances {
                                               std::span<const Pose> X_WC, std::size_t contact,
                                               std::size_t component);
 
+// Whether one constraint leaves the unit direction d, with the bands eq. (1) uses for it (the
+// test, without sampling, of d being in its space).
+[[nodiscard]] bool admits(const ContactConstraint& constraint, const Vector3& d,
+                          const SpaceTolerances& tolerances = {});
+
 // Every direction a contact constraint may need as an exact sample: contact axes and feature
 // normals, both signs, at the model poses (DESIGN.md).
 [[nodiscard]] std::vector<Vector3> contact_directions(const model::Assembly& assembly,

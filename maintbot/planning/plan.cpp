@@ -35,4 +35,16 @@ Plan inverse(const Plan& plan) {
   return out;
 }
 
+std::size_t tool_fetches(std::initializer_list<const Plan*> plans,
+                         std::optional<model::ToolKind> start_tool) {
+  std::size_t fetches = 0;
+  for (const Plan* plan : plans) {
+    for (const PlanStep& step : plan->steps) {
+      if (start_tool != step.tool) ++fetches;
+      start_tool = step.tool;
+    }
+  }
+  return fetches;
+}
+
 }  // namespace maintbot::planning

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <cstddef>
+#include <initializer_list>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -57,5 +59,10 @@ struct Plan {
 [[nodiscard]] PlanStep inverted(const PlanStep& step);
 // The plan reversed with every primitive inverted, and the opposite sense.
 [[nodiscard]] Plan inverse(const Plan& plan);
+
+// getTool APs (rule (9)) when the plans run one after the other from `start_tool`: one each time
+// a step needs another tool than the one on the flange, the first included without a tool.
+[[nodiscard]] std::size_t tool_fetches(std::initializer_list<const Plan*> plans,
+                                       std::optional<model::ToolKind> start_tool = {});
 
 }  // namespace maintbot::planning

@@ -220,10 +220,14 @@ double Sequencer::start_cost(const SequenceProblem& problem, const SequenceNode&
 }
 
 double Sequencer::end_cost(const SequenceProblem& problem, const SequenceNode& n) const {
-  if (problem.next.empty()) return 0.0;
+  const double change =
+      problem.end_tool && *problem.end_tool != n.tool ? options_.tool_change_cost : 0.0;
+  if (problem.next.empty()) return change;
   double best = kInf;
-  for (const SequenceNode& m : problem.next) best = std::min(best, edge(n, m));
-  return best;
+  for (const SequenceNode& m : problem.next) {
+    best = std::min(best, problem.end_tool ? (n.p_W - m.p_W).norm() : edge(n, m));
+  }
+  return change + best;
 }
 
 double Sequencer::cost(const SequenceProblem& problem, std::span<const std::size_t> order) const {
@@ -313,7 +317,10 @@ std::vector<std::size_t> Sequencer::order_heuristic(const SequenceProblem& probl
   do {
     std::size_t changes = tools.size() - 1;
     if (problem.start_tool && *problem.start_tool != tools.front()) ++changes;
-    if (!problem.next.empty() && !next_uses(tools.back())) ++changes;
+    if (problem.end_tool ? *problem.end_tool != tools.back()
+                         : !problem.next.empty() && !next_uses(tools.back())) {
+      ++changes;
+    }
     if (changes < best_changes) best_changes = changes, best_tools = tools;
   } while (std::next_permutation(tools.begin(), tools.end()));
 

@@ -29,6 +29,9 @@ struct SequenceProblem {
   // The nodes that follow this set (the next wave); the path should end near them, with their
   // tool. Empty: the path may end anywhere.
   std::vector<SequenceNode> next;
+  // The tool the path must end with (a plan that looks further ahead chose it): ending with
+  // another weighs one tool change, and `next` then counts only by distance.
+  std::optional<model::ToolKind> end_tool;
 };
 
 struct SequencerOptions {

@@ -5,10 +5,11 @@
 //
 // Algorithm: the pre-processor queries every present component's disassembly space (eq. (1));
 // the components removable at once form a wave; the wave leaves the graph G_sdof together and δ
-// updates only the components it touched (SdofGraph), giving the next wave. Each wave is ordered
-// by the Sequencer (an open TSP path that ends towards the next wave), and every step takes the
-// component's space at its own time of removal, so a component freed further by a wave-mate that
-// went before it is re-queried.
+// updates only the components it touched (SdofGraph), giving the next wave. The disassembly's
+// waves and the assembly's (the same, reversed) are ordered together for the fewest tool
+// fetches, then travel (block_sequencer.hpp), and every step takes the component's space at its
+// own time of removal, so a component freed further by a wave-mate that went before it is
+// re-queried.
 #pragma once
 
 #include <cstddef>
@@ -50,6 +51,10 @@ struct PlannerOptions {
   // Follow each process MP (twist/pull/move) by an explicit put to storage. Off: one MP per
   // component, the put left to the decomposition (4)-(6) by rule (13).
   bool explicit_put = true;
+  // Sequence disassembly and assembly together for the fewest tool fetches over the whole
+  // program (block_sequencer.hpp). Off: each disassembly wave on its own, towards the next, and
+  // the assembly its exact inverse (the per-wave sequencing, kept as a baseline).
+  bool joint_sequencing = true;
 };
 
 // A node of G_sdof at the start of planning.
@@ -67,7 +72,15 @@ struct Blockage {
 
 struct TaskPlan {
   Plan disassembly;
-  Plan assembly{PlanSense::kAssembly, {}};  // == inverse(disassembly)
+  // The inverse of the disassembly of `assembly_blocks` read backwards: the same steps when the
+  // assembly puts the parts back in the reverse order of their removal.
+  Plan assembly{PlanSense::kAssembly, {}};
+  // The precedence the sequencing kept: blocks of components in the order they are worked, any
+  // order inside one (the waves; a part pulled against its retention ahead of its wave).
+  std::vector<std::vector<std::size_t>> disassembly_blocks;
+  std::vector<std::vector<std::size_t>> assembly_blocks;
+  // getTool APs over the disassembly and then the assembly (rule (9)), from the request's tool.
+  std::size_t tool_fetches = 0;
   std::vector<ComponentState> initial;      // per component of the assembly
   // Components not removed (other than base): geometric blockages and marked ones.
   std::vector<Blockage> left;

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -138,8 +139,36 @@ TEST(ScenarioPlan, ValveStepByStep) {
   std::size_t changes = 0;
   for (std::size_t k = 1; k < s.size(); ++k) changes += s[k].tool != s[k - 1].tool;
   EXPECT_EQ(changes, 2u);
-  // Assembly mirrors it: the hose goes on last, onto the screwed valve.
-  EXPECT_EQ(p.assembly.steps.back().component, index(a, "hose"));
+  // The assembly keeps the gripper from the valve for the hose (pushed in, the plug presses the
+  // valve onto the manifold: nothing lifts it), then screws: valve, hose, screws.
+  const auto& as = p.assembly.steps;
+  ASSERT_EQ(as.size(), 8u) << describe(a, p.assembly);
+  EXPECT_EQ(as[1].component, index(a, "valve"));
+  EXPECT_EQ(as[3].component, index(a, "hose"));
+  EXPECT_EQ(as[3].mp, Mp::kPull);
+  expect_direction(as[3], -Vector3::UnitZ());
+  for (std::size_t k : {5u, 7u}) {
+    EXPECT_EQ(as[k].mp, Mp::kTwist);
+    EXPECT_EQ(as[k].tool, ToolKind::kScrewdriver);
+    expect_direction(as[k], -Vector3::UnitZ());
+  }
+  // Gripper (hose), screwdriver, gripper (valve); gripper held for valve and hose, screwdriver:
+  // 4. Three would need the screws out before the hose, which lifts the loose valve.
+  EXPECT_EQ(p.tool_fetches, 4u);
+  EXPECT_EQ(p.disassembly_blocks.size(), 3u);  // {hose}, {screws}, {valve}
+  EXPECT_EQ(p.assembly_blocks.size(), 2u);     // {valve}, {hose, screws}
+}
+
+// Whole-program tool fetches of the other scenarios: panel screwdriver, gripper (plate; held
+// for it again), screwdriver = 3; peg and cooling lubricant one gripper throughout = 1.
+TEST(ScenarioPlan, ToolFetchesOverTheWholeProgram) {
+  const std::vector<std::pair<std::string, std::size_t>> fetches{
+      {"peg_in_hole", 1}, {"panel", 3}, {"cooling_lubricant", 1}, {"valve", 4}};
+  for (const auto& [name, n] : fetches) {
+    const TaskPlan p = TaskPlanner().plan(scenario(name));
+    EXPECT_EQ(p.tool_fetches, n) << name;
+    EXPECT_EQ(p.tool_fetches, tool_fetches({&p.disassembly, &p.assembly})) << name;
+  }
 }
 
 TEST(ScenarioPlan, PanelStepByStep) {
@@ -207,21 +236,24 @@ TEST(ScenarioPlan, ManipulationPrimitiveCounts) {
   }
 }
 
-TEST(ScenarioPlan, AssemblyIsTheExactInverse) {
+// Each assembly step is its component's disassembly step inverted: the parts the assembly puts
+// back in another order (the valve's hose, the panel's screws) touch no wave-mate.
+TEST(ScenarioPlan, AssemblyInvertsEachRemoval) {
   for (const char* name : {"peg_in_hole", "panel", "cooling_lubricant", "valve"}) {
     const TaskPlan p = TaskPlanner().plan(scenario(name));
     const auto& d = p.disassembly.steps;
     const auto& as = p.assembly.steps;
     ASSERT_EQ(d.size(), as.size());
     EXPECT_EQ(p.assembly.sense, PlanSense::kAssembly);
-    for (std::size_t k = 0; k < d.size(); ++k) {
-      const PlanStep& x = d[d.size() - 1 - k];
-      EXPECT_EQ(as[k].mp, x.mp);
-      EXPECT_EQ(as[k].component, x.component);
-      EXPECT_EQ(as[k].tool, x.tool);
-      EXPECT_EQ(as[k].direction_W, -x.direction_W);
-      EXPECT_EQ(as[k].travel, x.travel);
-      EXPECT_EQ(as[k].pitch, x.pitch);
+    for (std::size_t k = 0; k < as.size(); ++k) {
+      const auto x = std::find_if(d.begin(), d.end(), [&](const PlanStep& s) {
+        return s.component == as[k].component && s.mp == as[k].mp;
+      });
+      ASSERT_NE(x, d.end()) << name << ": assembly step " << k;
+      EXPECT_EQ(as[k].tool, x->tool);
+      EXPECT_EQ(as[k].direction_W, -x->direction_W);
+      EXPECT_EQ(as[k].travel, x->travel);
+      EXPECT_EQ(as[k].pitch, x->pitch);
     }
   }
 }
