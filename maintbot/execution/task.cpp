@@ -103,13 +103,13 @@ TaskResult TaskRun::run(skills::Executor* through) {
     if (again.disassembly.steps.empty()) return std::nullopt;
     return again.disassembly;
   };
-  // The assembly starts with the part taken off last, with the tool that took it off: it stays
-  // on the flange between the two.
+  // The tool the assembly starts with stays on the flange between the two (the planner
+  // sequenced both so that it is the one the disassembly ends with where it can).
   const planning::Plan& disassembly = plan_.disassembly;
   const std::optional<model::ToolKind> last_tool =
-      disassembly.steps.empty() || !options_.put_back
+      plan_.assembly.steps.empty() || !options_.put_back
           ? std::nullopt
-          : std::optional(disassembly.steps.back().tool);
+          : std::optional(plan_.assembly.steps.front().tool);
   if (options_.stage_started) options_.stage_started(TaskStage::kDisassembly);
   result.disassembly = interpreter.run(disassembly, executor, world_, replanner, 0.0,
                                        options_.disassembly_observer, last_tool);
@@ -122,10 +122,13 @@ TaskResult TaskRun::run(skills::Executor* through) {
   result.times = result.disassembly.times;
   result.success = result.disassembly.success;
   if (options_.put_back) {
-    // Assembly: the inverse of what was taken apart.
+    // Assembly: the planned one when everything planned came off, else the inverse of what was
+    // taken apart.
+    const bool all_removed = result.removed.steps.size() == disassembly.steps.size();
     if (options_.stage_started) options_.stage_started(TaskStage::kAssembly);
-    result.assembly = interpreter.run(planning::inverse(result.removed), executor, world_, {},
-                                      result.disassembly.times.total(), options_.assembly_observer);
+    result.assembly =
+        interpreter.run(all_removed ? plan_.assembly : planning::inverse(result.removed), executor,
+                        world_, {}, result.disassembly.times.total(), options_.assembly_observer);
     result.times += result.assembly.times;
     result.success = result.success && result.assembly.success;
   }
