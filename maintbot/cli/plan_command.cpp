@@ -50,13 +50,14 @@ nlohmann::json plan_json(const model::Assembly& a, const planning::TaskPlan& pla
           {"sdof", sdof},
           {"components", components},
           {"mp_count", plan.disassembly.steps.size() + plan.assembly.steps.size()},
+          {"tool_fetches", plan.tool_fetches},
           {"planning_time_ms", plan.planning_time_ms}};
 }
 
 std::string plan_text(const model::Assembly& a, const planning::TaskPlan& plan) {
-  std::string text =
-      fmt::format("plan '{}': {} components, {} sphere samples, {:.3f} ms\n", a.name(),
-                  a.components().size(), plan.samples.size(), plan.planning_time_ms);
+  std::string text = fmt::format(
+      "plan '{}': {} components, {} sphere samples, {} tool fetches, {:.3f} ms\n", a.name(),
+      a.components().size(), plan.samples.size(), plan.tool_fetches, plan.planning_time_ms);
   text += "sdof at the start:\n";
   for (std::size_t i = 0; i < a.components().size(); ++i) {
     const planning::ComponentState& s = plan.initial[i];

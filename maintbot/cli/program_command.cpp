@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 
 #include "maintbot/cli/commands.hpp"
@@ -62,8 +63,14 @@ int print_program(const model::Assembly& assembly, const planning::TaskPlan& tas
   nlohmann::json listing = nlohmann::json::array();
   std::string text;
   double t = 0.0;
+  // As in a trial (execution::TaskRun): the assembly's first tool stays on the flange.
+  const std::optional<model::ToolKind> assembly_tool =
+      task_plan.assembly.steps.empty() ? std::nullopt
+                                       : std::optional(task_plan.assembly.steps.front().tool);
   for (const planning::Plan* plan : {&task_plan.disassembly, &task_plan.assembly}) {
-    const skills::RunResult run = interpreter.run(*plan, executor, world, {}, t);
+    const skills::RunResult run =
+        interpreter.run(*plan, executor, world, {}, t, {},
+                        plan == &task_plan.disassembly ? assembly_tool : std::nullopt);
     if (!run.success) {
       err << "maintbot: the nominal program failed: " << run.reason << "\n";
       return kTaskFailed;
@@ -100,8 +107,8 @@ int print_program(const model::Assembly& assembly, const planning::TaskPlan& tas
   if (json) {
     out << listing.dump(2) << "\n";
   } else {
-    out << fmt::format("program '{}': {} skill primitives, {:.1f} s nominal\n", assembly.name(),
-                       listing.size(), t)
+    out << fmt::format("program '{}': {} skill primitives, {} tool fetches, {:.1f} s nominal\n",
+                       assembly.name(), listing.size(), task_plan.tool_fetches, t)
         << text << "\n"
         << describe_decomposition();
   }

@@ -19,7 +19,8 @@ using test::run;
 
 // Fig. 11's valve task, the hose first (its retention pull would lift the unscrewed valve):
 // the hose with the gripper, the screws with the screwdriver, the block with the gripper; the
-// assembly plan the reverse, directions negated.
+// assembly, directions negated, keeps the gripper for the block and the hose, then screws: four
+// tool fetches over the whole program.
 TEST(PlanCli, ValveJsonHasBothPlansWithToolsAndDirections) {
   const Result r = run({"plan", "valve", "--json"});
   ASSERT_EQ(r.code, kSuccess) << r.err;
@@ -41,10 +42,15 @@ TEST(PlanCli, ValveJsonHasBothPlansWithToolsAndDirections) {
   const nlohmann::json& a = j["assembly"];
   ASSERT_EQ(a.size(), 8u);
   EXPECT_EQ(a[0]["component"], "valve");
-  EXPECT_EQ(a[5]["mp"], "twist");
-  EXPECT_EQ(a[5]["direction"][2].get<double>(), -1.0);
-  EXPECT_EQ(a[7]["mp"], "pull");
-  EXPECT_EQ(a[7]["component"], "hose");
+  EXPECT_EQ(a[3]["mp"], "pull");
+  EXPECT_EQ(a[3]["component"], "hose");
+  EXPECT_EQ(a[3]["direction"][2].get<double>(), -1.0);
+  for (int k : {5, 7}) {
+    EXPECT_EQ(a[k]["mp"], "twist");
+    EXPECT_EQ(a[k]["tool"], "screwdriver");
+    EXPECT_EQ(a[k]["direction"][2].get<double>(), -1.0);
+  }
+  EXPECT_EQ(j["tool_fetches"], 4);
   EXPECT_EQ(j["sdof"]["valve"], "fix");
   EXPECT_EQ(j["sdof"]["screw_1"], "rot");
   EXPECT_EQ(j["sdof"]["hose"], "lin");

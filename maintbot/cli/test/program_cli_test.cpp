@@ -4,6 +4,9 @@
 
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "maintbot/cli/commands.hpp"
 
@@ -27,13 +30,27 @@ TEST(ProgramCli, ValveJsonListsEveryApWithItsRule) {
       EXPECT_EQ(ap["control"], "(vsc vsc vsc vsc vsc vsc)");
     }
   }
-  // Gripper (hose), screwdriver (screws), gripper (valve) taking it apart; gripper (valve),
-  // screwdriver, gripper (hose) putting it back: six tool fetches.
-  EXPECT_EQ(get_tool, 6);
+  // Gripper (hose), screwdriver (screws), gripper (valve) taking it apart; the gripper stays on
+  // for the valve and the hose, then the screwdriver: four tool fetches. Not three: the screws
+  // before the hose would let its 15 N pull lift the loose valve.
+  EXPECT_EQ(get_tool, 4);
   EXPECT_GT(fine, 0);
   EXPECT_EQ(j.front()["ap"], "getTool");
   EXPECT_EQ(j.front()["rule"].get<std::string>().substr(0, 3), "(9)");
   EXPECT_EQ(j.back()["ap"], "putTool");
+}
+
+// The other scenarios' fetches, with the tool the disassembly ends with kept for the assembly:
+// panel screwdriver, gripper (plate out and back), screwdriver; peg and cap one gripper.
+TEST(ProgramCli, ToolFetchesOfTheOtherScenarios) {
+  for (const auto& [name, want] : std::vector<std::pair<std::string, int>>{
+           {"panel", 3}, {"peg_in_hole", 1}, {"cooling_lubricant", 1}}) {
+    std::ostringstream out, err;
+    ASSERT_EQ(run_cli({"program", name, "--json"}, out, err), kSuccess) << err.str();
+    int get_tool = 0;
+    for (const auto& ap : nlohmann::json::parse(out.str())) get_tool += ap["ap"] == "getTool";
+    EXPECT_EQ(get_tool, want) << name;
+  }
 }
 
 TEST(ProgramCli, JsonNamesTheRuleEquationOfEachAp) {
