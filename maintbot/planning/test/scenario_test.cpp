@@ -169,6 +169,11 @@ TEST(ScenarioPlan, ToolFetchesOverTheWholeProgram) {
     EXPECT_EQ(p.tool_fetches, n) << name;
     EXPECT_EQ(p.tool_fetches, tool_fetches({&p.disassembly, &p.assembly})) << name;
   }
+  // Per wave, with the assembly the exact inverse, the valve's hose goes back last, after the
+  // screws: gripper, screwdriver, gripper | screwdriver, gripper = 5.
+  PlannerOptions per_wave;
+  per_wave.joint_sequencing = false;
+  EXPECT_EQ(TaskPlanner(per_wave).plan(scenario("valve")).tool_fetches, 5u);
 }
 
 TEST(ScenarioPlan, PanelStepByStep) {
