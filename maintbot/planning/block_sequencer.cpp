@@ -30,14 +30,18 @@ struct ToolIndex {
   }
 };
 
-// Fetches a block costs, entered with tool `in`, left with tool `out`: each of its tools once
-// (grouped by tool), less the one already on the flange when the block may start with it, which
-// it may unless it must also end with it while needing another tool in between.
-std::size_t block_fetches(const std::vector<bool>& uses, std::size_t in, std::size_t out) {
+// Fetches a block costs, entered with tool `in`, left with tool `out`, weighing the change on
+// entering by w_entry and each inside by w_inside: each of its tools once (grouped by tool); the
+// one on the flange already counts when the block starts with it, which it may unless it must
+// also end with it while needing another in between (then it is there twice, or changed first).
+std::size_t block_fetches(const std::vector<bool>& uses, std::size_t in, std::size_t out,
+                          std::size_t w_entry, std::size_t w_inside) {
   if (out >= uses.size() || !uses[out]) return kUnreachable;
   const auto needed = static_cast<std::size_t>(std::count(uses.begin(), uses.end(), true));
-  const bool starts_with_in = in < uses.size() && uses[in] && (in != out || needed == 1);
-  return starts_with_in ? needed - 1 : needed;
+  const std::size_t changed_first = w_entry + w_inside * (needed - 1);
+  if (in >= uses.size() || !uses[in]) return changed_first;
+  if (in != out || needed == 1) return w_inside * (needed - 1);
+  return std::min(w_inside * needed, changed_first);
 }
 
 std::optional<std::size_t> next_nonempty(const BlockChain& chain, std::size_t b) {
@@ -51,15 +55,17 @@ std::optional<std::size_t> next_nonempty(const BlockChain& chain, std::size_t b)
 
 std::size_t tool_fetches(const BlockChain& chain,
                          const std::vector<std::vector<std::size_t>>& orders) {
-  std::size_t fetches = 0;
+  std::size_t fetches = 0, inside = 0;
   std::optional<model::ToolKind> tool = chain.start_tool;
+  bool first = true;
   for (std::size_t b = 0; b < chain.blocks.size(); ++b) {
     for (const std::size_t k : orders[b]) {
-      if (tool != chain.blocks[b][k].tool) ++fetches;
+      if (tool != chain.blocks[b][k].tool) ++fetches, inside += first ? 0 : 1;
       tool = chain.blocks[b][k].tool;
+      first = false;
     }
   }
-  return fetches;
+  return fetches + (chain.mirrored ? inside : 0);
 }
 
 BlockOrders sequence_jointly(const Sequencer& sequencer, const BlockChain& chain) {
@@ -70,6 +76,15 @@ BlockOrders sequence_jointly(const Sequencer& sequencer, const BlockChain& chain
   for (std::size_t b = 0; b < nb; ++b) {
     for (const SequenceNode& n : chain.blocks[b]) uses[b][index.of(n.tool)] = true;
   }
+  // A mirrored chain makes every change inside it twice; only the first fetch happens once.
+  const std::size_t w_inside = chain.mirrored ? 2 : 1;
+  std::optional<std::size_t> first_block;
+  for (std::size_t b = 0; b < nb && !first_block; ++b) {
+    if (!chain.blocks[b].empty()) first_block = b;
+  }
+  const auto cost = [&](std::size_t b, std::size_t in, std::size_t out) {
+    return block_fetches(uses[b], in, out, b == first_block ? 1 : w_inside, w_inside);
+  };
   // to_go[b][s]: the fewest fetches from block b on, entering it with tool state s.
   std::vector<std::vector<std::size_t>> to_go(nb + 1, std::vector<std::size_t>(states, 0));
   for (std::size_t b = nb; b-- > 0;) {
@@ -80,7 +95,7 @@ BlockOrders sequence_jointly(const Sequencer& sequencer, const BlockChain& chain
       }
       std::size_t best = kUnreachable;
       for (std::size_t out = 0; out < index.tools.size(); ++out) {
-        best = std::min(best, block_fetches(uses[b], s, out) + to_go[b + 1][out]);
+        best = std::min(best, cost(b, s, out) + to_go[b + 1][out]);
       }
       to_go[b][s] = best;
     }
@@ -96,12 +111,14 @@ BlockOrders sequence_jointly(const Sequencer& sequencer, const BlockChain& chain
     problem.nodes = chain.blocks[b];
     problem.start_W = at;
     problem.start_tool = index.kind(state);
+    // The first fetch of a mirrored chain happens once, the changes inside it twice.
+    problem.start_change_weight = chain.mirrored && b == first_block ? 0.5 : 1.0;
     const std::optional<std::size_t> following = next_nonempty(chain, b);
     double best_cost = std::numeric_limits<double>::infinity();
     std::size_t best_out = state;
     // Every exit tool the optimum allows (rarely more than one), the shortest path among them.
     for (std::size_t out = 0; out < index.tools.size(); ++out) {
-      if (block_fetches(uses[b], state, out) + to_go[b + 1][out] != to_go[b][state]) continue;
+      if (cost(b, state, out) + to_go[b + 1][out] != to_go[b][state]) continue;
       problem.end_tool = index.tools[out];
       problem.next.clear();
       if (following) {

@@ -6,8 +6,12 @@
 // Joint sequencing finds the fewest tool fetches over the whole chain exactly: which tools a
 // block needs fixes how many fetches it costs given the tool it is entered with and the one it is
 // left with, so a dynamic programme over the tool on the flange between blocks, O(blocks ·
-// tools²), gives the optimum. Each block's path is then the Sequencer's (Held-Karp or NN + 2-opt)
-// from the tool and place the previous block left, ending with the tool the optimum chose.
+// tools²), gives the optimum. When the assembly's blocks are the disassembly's reversed, putting
+// back in the exact reverse order is optimal (with c the changes inside one half, any pair costs
+// at least 1 + c_dis + c_as >= 1 + 2 min(c_dis, c_as), which the better half mirrored reaches), so
+// only the disassembly is sequenced, as a mirrored chain. Each block's path is then the Sequencer's
+// (Held-Karp or NN + 2-opt) from the tool and place the previous block left, ending with the tool
+// the optimum chose.
 #pragma once
 
 #include <cstddef>
@@ -24,6 +28,9 @@ struct BlockChain {
   std::vector<std::vector<SequenceNode>> blocks;  // in the order they are worked
   std::optional<Vector3> start_W;                 // where the robot is; none: anywhere
   std::optional<model::ToolKind> start_tool;      // on the flange; none: the first tool is fetched
+  // Worked forwards and then backwards (an assembly that is the exact inverse): each tool change
+  // inside the chain happens twice. The orders are those of the forward pass.
+  bool mirrored = false;
 };
 
 struct BlockOrders {
@@ -38,7 +45,8 @@ struct BlockOrders {
 [[nodiscard]] BlockOrders sequence_per_block(const Sequencer& sequencer, const BlockChain& chain);
 
 // Tool fetches along the chain worked in these orders: one each time a node's tool differs from
-// the one on the flange, the first included when the chain starts without a tool.
+// the one on the flange, the first included when the chain starts without a tool; a mirrored
+// chain's way back adds its changes again.
 [[nodiscard]] std::size_t tool_fetches(const BlockChain& chain,
                                        const std::vector<std::vector<std::size_t>>& orders);
 

@@ -214,7 +214,9 @@ double Sequencer::edge(const SequenceNode& a, const SequenceNode& b) const {
 
 double Sequencer::start_cost(const SequenceProblem& problem, const SequenceNode& n) const {
   double c = 0.0;
-  if (problem.start_tool && *problem.start_tool != n.tool) c += options_.tool_change_cost;
+  if (problem.start_tool && *problem.start_tool != n.tool) {
+    c += problem.start_change_weight * options_.tool_change_cost;
+  }
   if (problem.start_W) c += (n.p_W - *problem.start_W).norm();
   return c;
 }
@@ -313,10 +315,12 @@ std::vector<std::size_t> Sequencer::order_heuristic(const SequenceProblem& probl
                        [&](const SequenceNode& m) { return m.tool == t; });
   };
   std::vector<model::ToolKind> best_tools = tools;
-  std::size_t best_changes = std::numeric_limits<std::size_t>::max();
+  double best_changes = kInf;
   do {
-    std::size_t changes = tools.size() - 1;
-    if (problem.start_tool && *problem.start_tool != tools.front()) ++changes;
+    double changes = static_cast<double>(tools.size() - 1);
+    if (problem.start_tool && *problem.start_tool != tools.front()) {
+      changes += problem.start_change_weight;
+    }
     if (problem.end_tool ? *problem.end_tool != tools.back()
                          : !problem.next.empty() && !next_uses(tools.back())) {
       ++changes;

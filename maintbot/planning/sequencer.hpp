@@ -26,6 +26,9 @@ struct SequenceProblem {
   std::vector<SequenceNode> nodes;
   std::optional<Vector3> start_W;             // where the robot is; none: start anywhere
   std::optional<model::ToolKind> start_tool;  // tool on the flange; none: no change counted
+  // What a change from start_tool weighs against one inside the path (0.5 where the changes
+  // inside happen twice: a disassembly followed by its exact inverse).
+  double start_change_weight = 1.0;
   // The nodes that follow this set (the next wave); the path should end near them, with their
   // tool. Empty: the path may end anywhere.
   std::vector<SequenceNode> next;

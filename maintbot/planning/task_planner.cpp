@@ -68,9 +68,10 @@ std::vector<std::size_t> retention_partners(const model::Assembly& a, std::size_
 // the space of its wave, or queried again when a wave-mate in contact went before it.
 class StepBuilder {
  public:
-  StepBuilder(const model::Assembly& a, std::span<const Pose> X_WC, const std::vector<bool>& present,
-              const std::vector<std::size_t>& wave_of, const std::vector<DisassemblySpace>& at_wave,
-              const SphereSamples& samples, const PlannerOptions& options)
+  StepBuilder(const model::Assembly& a, std::span<const Pose> X_WC,
+              const std::vector<bool>& present, const std::vector<std::size_t>& wave_of,
+              const std::vector<DisassemblySpace>& at_wave, const SphereSamples& samples,
+              const PlannerOptions& options)
       : a_(a),
         X_WC_(X_WC),
         present_(present),
@@ -117,7 +118,8 @@ class StepBuilder {
     if (dirty) {  // a wave-mate before it took constraints away: query again
       constraints_.clear();
       for (const std::size_t k : a_.contacts_of(i)) {
-        if (alive_at(a_.contact(k).other(i), i)) constraints_.push_back(constraint_of(a_, X_WC_, k, i));
+        if (alive_at(a_.contact(k).other(i), i))
+          constraints_.push_back(constraint_of(a_, X_WC_, k, i));
       }
       requeried = query_.compute(constraints_);
     }
@@ -331,11 +333,11 @@ TaskPlan TaskPlanner::plan(const model::Assembly& a, const Observations& observa
     const Vector3 push_W = -at_wave[c].chosen_W;
     for (const std::size_t p : retention_partners(a, c, waves[wave_of[c]])) {
       if (wave_of[p] == wave_of[c]) return false;
-      const bool held = std::any_of(
-          a.contacts_of(p).begin(), a.contacts_of(p).end(), [&](std::size_t k) {
+      const bool held =
+          std::any_of(a.contacts_of(p).begin(), a.contacts_of(p).end(), [&](std::size_t k) {
             const std::size_t j = a.contact(k).other(p);
-            const bool there = present[j] && j != c &&
-                               (wave_of[j] == kNone || wave_of[j] > wave_of[c]);
+            const bool there =
+                present[j] && j != c && (wave_of[j] == kNone || wave_of[j] > wave_of[c]);
             return there && !admits(constraint_of(a, X_WC, k, p), push_W, options_.tolerances);
           });
       if (!held) return false;
@@ -365,12 +367,16 @@ TaskPlan TaskPlanner::plan(const model::Assembly& a, const Observations& observa
     return nodes;
   };
   const Sequencer sequencer(options_.sequencing);
-  BlockChain chain{{}, request.start_W, request.current_tool};
+  // Assembly blocks that are the disassembly's reversed: the exact inverse is optimal, and only
+  // the disassembly needs sequencing (block_sequencer.hpp); always so per wave.
+  const bool mirrored = !options_.joint_sequencing ||
+                        std::equal(assembly_blocks.begin(), assembly_blocks.end(),
+                                   disassembly_blocks.rbegin(), disassembly_blocks.rend());
+  if (mirrored) assembly_blocks.assign(disassembly_blocks.rbegin(), disassembly_blocks.rend());
+  BlockChain chain{{}, request.start_W, request.current_tool, mirrored};
   for (const auto& block : disassembly_blocks) chain.blocks.push_back(nodes_of(block));
-  if (options_.joint_sequencing) {
+  if (!mirrored) {
     for (const auto& block : assembly_blocks) chain.blocks.push_back(nodes_of(block));
-  } else {
-    assembly_blocks.assign(disassembly_blocks.rbegin(), disassembly_blocks.rend());
   }
   const BlockOrders orders = options_.joint_sequencing ? sequence_jointly(sequencer, chain)
                                                        : sequence_per_block(sequencer, chain);
@@ -388,8 +394,8 @@ TaskPlan TaskPlanner::plan(const model::Assembly& a, const Observations& observa
   // The assembly puts back in its own order: its steps are those of the disassembly that order
   // reversed would be, inverted.
   std::vector<std::size_t> assembly_order =
-      options_.joint_sequencing ? worked(disassembly_blocks.size(), assembly_blocks) : order;
-  if (options_.joint_sequencing) std::reverse(assembly_order.begin(), assembly_order.end());
+      mirrored ? order : worked(disassembly_blocks.size(), assembly_blocks);
+  if (!mirrored) std::reverse(assembly_order.begin(), assembly_order.end());
   out.assembly = inverse(assembly_order == order ? out.disassembly : steps.build(assembly_order));
   out.disassembly_blocks = std::move(disassembly_blocks);
   out.assembly_blocks = std::move(assembly_blocks);

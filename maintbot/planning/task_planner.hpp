@@ -81,7 +81,7 @@ struct TaskPlan {
   std::vector<std::vector<std::size_t>> assembly_blocks;
   // getTool APs over the disassembly and then the assembly (rule (9)), from the request's tool.
   std::size_t tool_fetches = 0;
-  std::vector<ComponentState> initial;      // per component of the assembly
+  std::vector<ComponentState> initial;  // per component of the assembly
   // Components not removed (other than base): geometric blockages and marked ones.
   std::vector<Blockage> left;
   SphereSamples samples{1};       // the sphere the space indices refer to

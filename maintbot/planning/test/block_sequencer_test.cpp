@@ -1,6 +1,8 @@
 // Joint sequencing of a chain of blocks: the fewest tool fetches over the whole chain (checked
 // against brute force over every order the blocks allow), and where looking one block ahead is
 // not enough.
+#include "maintbot/planning/block_sequencer.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,8 +10,6 @@
 #include <limits>
 #include <numeric>
 #include <random>
-
-#include "maintbot/planning/block_sequencer.hpp"
 
 namespace maintbot::planning {
 namespace {
@@ -98,6 +98,7 @@ TEST(BlockSequencer, FetchesAreTheBruteForceMinimum) {
     }
     if (rng() % 3 == 0) chain.start_tool = rng() % 2 ? G : S;
     if (rng() % 2 == 0) chain.start_W = Vector3(coord(rng), coord(rng), 0.0);
+    chain.mirrored = rng() % 2 == 0;
     const BlockOrders joint = sequence_jointly(sequencer, chain);
     ASSERT_EQ(joint.orders.size(), chain.blocks.size()) << "seed " << seed;
     for (std::size_t b = 0; b < blocks; ++b) {
@@ -107,6 +108,35 @@ TEST(BlockSequencer, FetchesAreTheBruteForceMinimum) {
     EXPECT_EQ(joint.tool_fetches, tool_fetches(chain, joint.orders)) << "seed " << seed;
     EXPECT_EQ(joint.tool_fetches, brute_force_fetches(chain)) << "seed " << seed;
     EXPECT_LE(joint.tool_fetches, sequence_per_block(sequencer, chain).tool_fetches)
+        << "seed " << seed;
+  }
+}
+
+// A mirrored chain (the assembly the exact inverse) reaches the optimum of the whole chain
+// written out, the blocks and then the same blocks reversed: reversing is optimal when the
+// assembly's blocks are the disassembly's reversed (block_sequencer.hpp).
+TEST(BlockSequencer, MirroredIsTheOptimumOfTheChainWrittenOut) {
+  const Sequencer sequencer;
+  for (std::uint64_t seed = 1; seed <= cases(); ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> coord(0.0, 1.0);
+    BlockChain mirrored;
+    mirrored.mirrored = true;
+    const std::size_t blocks = 1 + rng() % 4;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      mirrored.blocks.emplace_back();
+      for (std::size_t k = 0, n = 1 + rng() % 3; k < n; ++k) {
+        mirrored.blocks.back().push_back({Vector3(coord(rng), coord(rng), 0.0), rng() % 2 ? G : S});
+      }
+    }
+    if (rng() % 3 == 0) mirrored.start_tool = rng() % 2 ? G : S;
+    BlockChain written = mirrored;
+    written.mirrored = false;
+    written.blocks.insert(written.blocks.end(), mirrored.blocks.rbegin(), mirrored.blocks.rend());
+    EXPECT_EQ(sequence_jointly(sequencer, mirrored).tool_fetches,
+              sequence_jointly(sequencer, written).tool_fetches)
+        << "seed " << seed;
+    EXPECT_EQ(sequence_jointly(sequencer, written).tool_fetches, brute_force_fetches(written))
         << "seed " << seed;
   }
 }

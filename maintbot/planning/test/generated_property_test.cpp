@@ -163,9 +163,9 @@ void expect_blocks_kept(const std::vector<std::size_t>& order,
                         const std::string& what) {
   std::size_t at = 0;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    std::vector<std::size_t> got(order.begin() + static_cast<std::ptrdiff_t>(at),
-                                 order.begin() + static_cast<std::ptrdiff_t>(
-                                                     std::min(order.size(), at + blocks[b].size())));
+    std::vector<std::size_t> got(
+        order.begin() + static_cast<std::ptrdiff_t>(at),
+        order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), at + blocks[b].size())));
     std::vector<std::size_t> want = blocks[b];
     std::sort(got.begin(), got.end());
     std::sort(want.begin(), want.end());
@@ -195,12 +195,12 @@ TEST(GeneratedProperty, JointSequencingNeverFetchesMoreThanPerWave) {
   const TaskPlanner joint_planner, per_wave_planner(per_wave);
   std::size_t joint_total = 0, per_wave_total = 0;
   for (const Case& c : all_cases()) {
-    const model::Assembly a = with_retained_hoses(generate_assembly_data({c.kind, c.parts, c.seed}));
+    const model::Assembly a =
+        with_retained_hoses(generate_assembly_data({c.kind, c.parts, c.seed}));
     const TaskPlan joint = joint_planner.plan(a);
     const TaskPlan baseline = per_wave_planner.plan(a);
     EXPECT_LE(joint.tool_fetches, baseline.tool_fetches) << c.label();
-    EXPECT_EQ(joint.tool_fetches, tool_fetches({&joint.disassembly, &joint.assembly}))
-        << c.label();
+    EXPECT_EQ(joint.tool_fetches, tool_fetches({&joint.disassembly, &joint.assembly})) << c.label();
     EXPECT_EQ(joint.disassembly_blocks, baseline.disassembly_blocks) << c.label();
     expect_blocks_kept(worked(joint.disassembly), joint.disassembly_blocks, c.label());
     expect_blocks_kept(worked(joint.assembly), joint.assembly_blocks, c.label() + ", assembly");
