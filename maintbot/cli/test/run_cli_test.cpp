@@ -82,22 +82,28 @@ TEST(RunCli, TheCapIsUnscrewedInWristStrokesStoredAndScrewedBackOn) {
   if (!HasFailure()) std::filesystem::remove_all(dir);
 }
 
-// One fast trial of a scenario (and variant) that must take everything out and put it back.
-nlohmann::json run_one_trial(const std::string& scenario, const std::string& variant,
-                             const std::string& seed, int expected_code = kSuccess) {
+// Fast trials of a scenario (and variant), seeds seed..seed+trials-1; the run's exit code checked.
+nlohmann::json run_trials(const std::string& scenario, const std::string& variant,
+                          const std::string& seed, int trials, int expected_code) {
   const auto dir =
       std::filesystem::temp_directory_path() /
       ("maintbot_run_cli_" + scenario + "_" + variant + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::ostringstream out, err;
-  const int code = run_cli({"run", scenario, "--trials", "1", "--seed", seed, "--variant", variant,
-                            "--out", dir.string()},
+  const int code = run_cli({"run", scenario, "--trials", std::to_string(trials), "--seed", seed,
+                            "--variant", variant, "--out", dir.string()},
                            out, err);
   EXPECT_EQ(code, expected_code) << err.str();
   std::ifstream in(dir / "report.json");
   const nlohmann::json file = nlohmann::json::parse(in);
   std::filesystem::remove_all(dir);
-  return file["scenarios"][scenario]["trials"][0];
+  return file["scenarios"][scenario]["trials"];
+}
+
+// One fast trial of a scenario (and variant) that must take everything out and put it back.
+nlohmann::json run_one_trial(const std::string& scenario, const std::string& variant,
+                             const std::string& seed, int expected_code = kSuccess) {
+  return run_trials(scenario, variant, seed, 1, expected_code)[0];
 }
 
 // Two screws out and into storage, the plate off onto its post; then the plate back, and each
@@ -119,24 +125,33 @@ TEST(RunCli, TheValveIsExchangedAndItsHosePluggedBackIn) {
 // Issue 8's variant: screw_1 gone and the block turned 6 degrees about screw_2. Perception finds
 // the screw absent and the block displaced; the plan leaves the screw out; the block and its hose
 // go back where they were found, not where the CAD prior has them, and the screw down on its
-// seat. The hose does not latch: the block, held by its one screw, ends 0.7-0.8 mm from where it
-// was found (the grasp is by friction now) and the plug, placed from the block's believed pose,
-// misses the latch's 0.5 mm (seeds 1-4 alike). The final-state check says so: this is the
-// honest result until a look after placing corrects the belief (issue 17).
-TEST(RunCli, AValveWithAScrewMissingAndTheBlockTurnedIsDoneAsFoundButTheHoseDoesNotLatch) {
-  const nlohmann::json t = run_one_trial("valve", "missing_screw", "1", kTaskFailed);
-  EXPECT_FALSE(t["success"].get<bool>());
-  EXPECT_EQ(t["reason"], "a component is back but not fastened (screwed down or latched)");
-  EXPECT_EQ(t["plan"], nlohmann::json({"hose", "screw_2", "valve"}));
-  expect_all_back(t, false);
-  for (const auto& c : t["final_state"]) {
-    if (c["component"] == "screw_2") {
-      EXPECT_TRUE(c["fastened"].get<bool>()) << c.dump();
+// seat. The hose goes in right after the block, with the gripper still on: placed from the block's
+// believed pose, the plug meets its 0.5 mm latch, and rides along when screw_2 then draws the
+// block 0.7-0.8 mm (the grasp is by friction). Put in after the screw, it missed (seeds 1-4). Of
+// seeds 1-4 it now misses on seed 4 alone: the honest result until a look after placing corrects
+// the belief (issue 17).
+TEST(RunCli,
+     AValveWithAScrewMissingAndTheBlockTurnedIsDoneAsFoundTheHoseLatchingOnThreeSeedsOfFour) {
+  const nlohmann::json trials = run_trials("valve", "missing_screw", "1", 4, kTaskFailed);
+  ASSERT_EQ(trials.size(), 4u);
+  int latched = 0;
+  for (const auto& t : trials) {
+    EXPECT_EQ(t["plan"], nlohmann::json({"hose", "screw_2", "valve"}));
+    expect_all_back(t, false);
+    bool hose_latched = false;
+    for (const auto& c : t["final_state"]) {
+      if (c["component"] == "screw_2") {
+        EXPECT_TRUE(c["fastened"].get<bool>()) << c.dump();
+      }
+      if (c["component"] == "hose") hose_latched = c["fastened"].get<bool>();
     }
-    if (c["component"] == "hose") {
-      EXPECT_FALSE(c["fastened"].get<bool>()) << c.dump();
+    latched += hose_latched;
+    EXPECT_EQ(t["success"].get<bool>(), hose_latched) << t["seed"] << ": " << t["reason"];
+    if (!hose_latched) {
+      EXPECT_EQ(t["reason"], "a component is back but not fastened (screwed down or latched)");
     }
   }
+  EXPECT_EQ(latched, 3);
 }
 
 TEST(RunCli, UnknownProfileIsBadInput) {
