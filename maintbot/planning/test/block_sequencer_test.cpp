@@ -42,6 +42,24 @@ std::size_t brute_force_fetches(const BlockChain& chain) {
   }
 }
 
+// Random blocks: 1..max_blocks of min_nodes..3 nodes at random points in the unit cube, each
+// with a random one of the two tools; sometimes a start tool.
+BlockChain random_chain(std::mt19937_64& rng, std::size_t max_blocks, std::size_t min_nodes) {
+  std::uniform_real_distribution<double> coord(0.0, 1.0);
+  BlockChain chain;
+  const std::size_t blocks = 1 + rng() % max_blocks;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    chain.blocks.emplace_back();
+    const std::size_t n = min_nodes + rng() % (4 - min_nodes);
+    for (std::size_t k = 0; k < n; ++k) {
+      chain.blocks.back().push_back(
+          {Vector3(coord(rng), coord(rng), coord(rng)), rng() % 2 ? G : S});
+    }
+  }
+  if (rng() % 3 == 0) chain.start_tool = rng() % 2 ? G : S;
+  return chain;
+}
+
 bool is_permutation_of_block(const std::vector<std::size_t>& order, std::size_t n) {
   std::vector<std::size_t> sorted = order;
   std::sort(sorted.begin(), sorted.end());
@@ -78,30 +96,20 @@ TEST(BlockSequencer, TheNextBlockStartsWithTheToolHeld) {
   EXPECT_EQ(sequence_jointly(Sequencer(), chain).tool_fetches, 2u);  // G, S
 }
 
-// Exact: on random chains of up to 5 blocks of up to 3 nodes (two tools, random start tool),
+// Exact: on random chains of up to 5 blocks of up to 3 nodes (two tools, random start tool,
+// plain or mirrored),
 // joint sequencing reaches the brute-force minimum, never more than block by block, and each
 // order is a permutation of its block.
 TEST(BlockSequencer, FetchesAreTheBruteForceMinimum) {
   const Sequencer sequencer;
   for (std::uint64_t seed = 1; seed <= cases(); ++seed) {
     std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> coord(0.0, 1.0);
-    BlockChain chain;
-    const std::size_t blocks = 1 + rng() % 5;
-    for (std::size_t b = 0; b < blocks; ++b) {
-      chain.blocks.emplace_back();
-      const std::size_t n = rng() % 4;  // empty blocks too
-      for (std::size_t k = 0; k < n; ++k) {
-        chain.blocks.back().push_back(
-            {Vector3(coord(rng), coord(rng), coord(rng)), rng() % 2 ? G : S});
-      }
-    }
-    if (rng() % 3 == 0) chain.start_tool = rng() % 2 ? G : S;
-    if (rng() % 2 == 0) chain.start_W = Vector3(coord(rng), coord(rng), 0.0);
+    BlockChain chain = random_chain(rng, 5, 0);  // empty blocks too
+    if (rng() % 2 == 0) chain.start_W = Vector3(0.5, 0.5, 0.0);
     chain.mirrored = rng() % 2 == 0;
     const BlockOrders joint = sequence_jointly(sequencer, chain);
     ASSERT_EQ(joint.orders.size(), chain.blocks.size()) << "seed " << seed;
-    for (std::size_t b = 0; b < blocks; ++b) {
+    for (std::size_t b = 0; b < chain.blocks.size(); ++b) {
       EXPECT_TRUE(is_permutation_of_block(joint.orders[b], chain.blocks[b].size()))
           << "seed " << seed << ", block " << b;
     }
@@ -119,17 +127,8 @@ TEST(BlockSequencer, MirroredIsTheOptimumOfTheChainWrittenOut) {
   const Sequencer sequencer;
   for (std::uint64_t seed = 1; seed <= cases(); ++seed) {
     std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> coord(0.0, 1.0);
-    BlockChain mirrored;
+    BlockChain mirrored = random_chain(rng, 4, 1);
     mirrored.mirrored = true;
-    const std::size_t blocks = 1 + rng() % 4;
-    for (std::size_t b = 0; b < blocks; ++b) {
-      mirrored.blocks.emplace_back();
-      for (std::size_t k = 0, n = 1 + rng() % 3; k < n; ++k) {
-        mirrored.blocks.back().push_back({Vector3(coord(rng), coord(rng), 0.0), rng() % 2 ? G : S});
-      }
-    }
-    if (rng() % 3 == 0) mirrored.start_tool = rng() % 2 ? G : S;
     BlockChain written = mirrored;
     written.mirrored = false;
     written.blocks.insert(written.blocks.end(), mirrored.blocks.rbegin(), mirrored.blocks.rend());
