@@ -214,16 +214,22 @@ double Sequencer::edge(const SequenceNode& a, const SequenceNode& b) const {
 
 double Sequencer::start_cost(const SequenceProblem& problem, const SequenceNode& n) const {
   double c = 0.0;
-  if (problem.start_tool && *problem.start_tool != n.tool) c += options_.tool_change_cost;
+  if (problem.start_tool && *problem.start_tool != n.tool) {
+    c += problem.start_change_weight * options_.tool_change_cost;
+  }
   if (problem.start_W) c += (n.p_W - *problem.start_W).norm();
   return c;
 }
 
 double Sequencer::end_cost(const SequenceProblem& problem, const SequenceNode& n) const {
-  if (problem.next.empty()) return 0.0;
+  const double change =
+      problem.end_tool && *problem.end_tool != n.tool ? options_.tool_change_cost : 0.0;
+  if (problem.next.empty()) return change;
   double best = kInf;
-  for (const SequenceNode& m : problem.next) best = std::min(best, edge(n, m));
-  return best;
+  for (const SequenceNode& m : problem.next) {
+    best = std::min(best, problem.end_tool ? (n.p_W - m.p_W).norm() : edge(n, m));
+  }
+  return change + best;
 }
 
 double Sequencer::cost(const SequenceProblem& problem, std::span<const std::size_t> order) const {
@@ -309,11 +315,16 @@ std::vector<std::size_t> Sequencer::order_heuristic(const SequenceProblem& probl
                        [&](const SequenceNode& m) { return m.tool == t; });
   };
   std::vector<model::ToolKind> best_tools = tools;
-  std::size_t best_changes = std::numeric_limits<std::size_t>::max();
+  double best_changes = kInf;
   do {
-    std::size_t changes = tools.size() - 1;
-    if (problem.start_tool && *problem.start_tool != tools.front()) ++changes;
-    if (!problem.next.empty() && !next_uses(tools.back())) ++changes;
+    double changes = static_cast<double>(tools.size() - 1);
+    if (problem.start_tool && *problem.start_tool != tools.front()) {
+      changes += problem.start_change_weight;
+    }
+    if (problem.end_tool ? *problem.end_tool != tools.back()
+                         : !problem.next.empty() && !next_uses(tools.back())) {
+      ++changes;
+    }
     if (changes < best_changes) best_changes = changes, best_tools = tools;
   } while (std::next_permutation(tools.begin(), tools.end()));
 
