@@ -5,6 +5,9 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <utility>
+
+#include <Eigen/SVD>
 
 #include "maintbot/core/camera.hpp"
 #include "maintbot/core/error.hpp"
@@ -121,21 +124,169 @@ TEST(IbvsController, ConvergesExponentiallyWithoutNoise) {
   }
 }
 
-TEST(IbvsController, DegeneratePointsGiveBoundedTwist) {
-  // Four coincident points: L has rank 2. The damped pseudo-inverse caps every gain at 1/(2λ).
+// Reference: the damped pseudo-inverse of eq. (16) from a full SVD, V = k Σ σ/(σ² + λ²) v uᵀ e
+// with λ = ρ σ_max.
+Twist reference_twist(const FeatureSet& current, const FeatureSet& desired, double gain,
+                      double rho) {
+  const auto n = static_cast<Eigen::Index>(current.count);
+  Eigen::MatrixXd L(2 * n, 6);
+  Eigen::VectorXd e(2 * n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const PointFeature& f = current.points[static_cast<std::size_t>(i)];
+    L.middleRows<2>(2 * i) = point_interaction_matrix(f.s, f.depth);
+    e.segment<2>(2 * i) = desired.points[static_cast<std::size_t>(i)].s - f.s;
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(L, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const double lambda = rho * svd.singularValues()(0);
+  Twist V = Twist::Zero();
+  for (Eigen::Index i = 0; i < 6; ++i) {
+    const double s = svd.singularValues()(i);
+    V += s / (s * s + lambda * lambda) * svd.matrixU().col(i).dot(e) * svd.matrixV().col(i);
+  }
+  return gain * V;
+}
+
+// Four random points in front of the camera, and a goal a few centimetres of image away.
+std::pair<FeatureSet, FeatureSet> random_features(std::mt19937& rng, double spread) {
+  std::uniform_real_distribution<double> lateral(-spread, spread);
+  std::uniform_real_distribution<double> depth(0.2, 1.0);
+  std::uniform_real_distribution<double> shift(-0.05, 0.05);
   FeatureSet current;
   FeatureSet desired;
   for (int i = 0; i < 4; ++i) {
-    current.push_back({Eigen::Vector2d(0.1, 0.1), 0.5});
-    desired.push_back({Eigen::Vector2d(0.0, 0.0), 0.5});
+    const PointFeature f{Eigen::Vector2d(lateral(rng), lateral(rng)), depth(rng)};
+    current.push_back(f);
+    desired.push_back({f.s + Eigen::Vector2d(shift(rng), shift(rng)), f.depth});
   }
+  return {current, desired};
+}
+
+TEST(IbvsController, MatchesTheDampedSvdPseudoInverseInEveryModelOfDamping) {
+  // The law solves through the eigen-decomposition of LᵀL; it must equal the SVD formula, for
+  // well-spread points and for points 1e-3 apart (σ_min near λ, where the damping acts).
+  for (const double rho : {1e-3, 1e-2, 0.1}) {
+    for (const double spread : {0.3, 1e-3}) {
+      for (unsigned seed = 1; seed <= 20; ++seed) {
+        std::mt19937 rng(seed);
+        const auto [current, desired] = random_features(rng, spread);
+        IbvsParams params;
+        params.damping = rho;
+        IbvsController controller;
+        controller.configure(params);
+        Twist V_C;
+        ASSERT_EQ(controller.update(current, desired, V_C), ControlStatus::kOk);
+        const Twist expected = reference_twist(current, desired, params.gain, rho);
+        EXPECT_LT((V_C - expected).norm(), 1e-8 * (1.0 + expected.norm()))
+            << "rho " << rho << " spread " << spread << " seed " << seed;
+      }
+    }
+  }
+}
+
+TEST(IbvsController, DegeneratePointsGiveATwistBoundedByTheScaledDamping) {
+  // Four coincident points: L has rank 2. σ/(σ² + λ²) ≤ 1/(2λ) with λ = ρ σ_max, σ_max the
+  // largest singular value of L (2x that of one point's 2x6 matrix, the point stacked 4 times).
+  for (const double depth : {0.05, 0.5, 5.0}) {
+    FeatureSet current;
+    FeatureSet desired;
+    for (int i = 0; i < 4; ++i) {
+      current.push_back({Eigen::Vector2d(0.1, 0.1), depth});
+      desired.push_back({Eigen::Vector2d(0.0, 0.0), depth});
+    }
+    IbvsController controller;
+    const IbvsParams params;
+    controller.configure(params);
+    Twist V_C;
+    ASSERT_EQ(controller.update(current, desired, V_C), ControlStatus::kOk);
+    const Eigen::JacobiSVD<Eigen::Matrix<double, 2, 6>> one(
+        point_interaction_matrix(Eigen::Vector2d(0.1, 0.1), depth));
+    const double sigma_max = 2.0 * one.singularValues()(0);
+    const double bound =
+        params.gain * controller.feature_error_norm() / (2.0 * params.damping * sigma_max);
+    EXPECT_TRUE(V_C.allFinite());
+    EXPECT_LE(V_C.norm(), bound * (1.0 + 1e-9)) << "depth " << depth;
+    // And it is the SVD formula, not just bounded.
+    EXPECT_LT((V_C - reference_twist(current, desired, params.gain, params.damping)).norm(),
+              1e-8 * bound);
+  }
+}
+
+TEST(IbvsController, APointWithoutDepthIsEvaluatedAtItsGoalDepth) {
+  // A hole in the depth image (0 or NaN) for one point: the law uses Z* for that point alone,
+  // giving exactly the twist of the same features with that depth set to Z*.
+  for (const double missing : {0.0, -0.1, std::nan("")}) {
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      std::mt19937 rng(seed);
+      auto [current, desired] = random_features(rng, 0.3);
+      const std::size_t hole = seed % 4;
+      desired.points[hole].depth = 0.7;
+      FeatureSet with_goal_depth = current;
+      with_goal_depth.points[hole].depth = 0.7;
+      current.points[hole].depth = missing;
+      IbvsController controller;
+      controller.configure(IbvsParams{});
+      Twist V_C;
+      ASSERT_EQ(controller.update(current, desired, V_C), ControlStatus::kOk);
+      EXPECT_EQ(controller.depth_fallbacks(), 1u);
+      Twist expected;
+      ASSERT_EQ(controller.update(with_goal_depth, desired, expected), ControlStatus::kOk);
+      EXPECT_EQ(controller.depth_fallbacks(), 0u);
+      EXPECT_LT((V_C - expected).norm(), 1e-12 * expected.norm()) << missing << " " << seed;
+    }
+  }
+}
+
+TEST(IbvsController, DesiredModelReusesItsPseudoInverseOnlyWhileTheGoalHolds) {
+  // kDesired caches L(s*, Z*)⁺: each call must equal a fresh controller's, also after the goal
+  // changes (the cache must follow it).
+  std::mt19937 rng(7);
+  IbvsParams params;
+  params.model = InteractionModel::kDesired;
+  IbvsController kept;
+  kept.configure(params);
+  for (int goal = 0; goal < 3; ++goal) {
+    const auto [first, desired] = random_features(rng, 0.3);
+    for (int k = 0; k < 4; ++k) {
+      const auto [current, unused] = random_features(rng, 0.3);
+      IbvsController fresh;
+      fresh.configure(params);
+      Twist V_kept;
+      Twist V_fresh;
+      ASSERT_EQ(kept.update(current, desired, V_kept), ControlStatus::kOk);
+      ASSERT_EQ(fresh.update(current, desired, V_fresh), ControlStatus::kOk);
+      EXPECT_EQ(V_kept, V_fresh) << "goal " << goal << " call " << k;
+    }
+  }
+}
+
+TEST(IbvsController, GainFollowsItsScheduleInTheRmsFeatureError) {
+  // k(e) = k∞ − (k∞ − k0) exp(−e/e0): k0 at e = 0, k∞ − (k∞ − k0)/e at e = e0, → k∞ far away.
+  IbvsParams params;
+  params.gain = 1.5;
+  params.gain_near = 0.1;
+  params.schedule_error = 0.02;
   IbvsController controller;
-  const IbvsParams params;
   controller.configure(params);
-  Twist V_C;
-  ASSERT_EQ(controller.update(current, desired, V_C), ControlStatus::kOk);
-  EXPECT_TRUE(V_C.allFinite());
-  EXPECT_LE(V_C.norm(), params.gain * controller.feature_error_norm() / (2.0 * params.damping));
+  FeatureSet desired;
+  for (int i = 0; i < 4; ++i) desired.push_back({Eigen::Vector2d(0.1 * i - 0.15, 0.05 * i), 0.4});
+  for (const double e_rms : {0.0, 0.02, 0.5}) {
+    FeatureSet current = desired;
+    // Each point off by e_rms along x: the RMS error per point is e_rms.
+    for (std::size_t i = 0; i < 4; ++i) current.points[i].s.x() += e_rms;
+    Twist V_C;
+    ASSERT_EQ(controller.update(current, desired, V_C), ControlStatus::kOk);
+    const double expected = 1.5 - 1.4 * std::exp(-e_rms / 0.02);
+    EXPECT_NEAR(controller.last_gain(), expected, 1e-12) << e_rms;
+    // The twist is the scheduled gain times the unit-gain law.
+    IbvsParams unit = params;
+    unit.gain = 1.0;
+    unit.gain_near = 0.0;
+    IbvsController reference;
+    reference.configure(unit);
+    Twist V_unit;
+    ASSERT_EQ(reference.update(current, desired, V_unit), ControlStatus::kOk);
+    EXPECT_LT((V_C - expected * V_unit).norm(), 1e-12 + 1e-12 * V_unit.norm());
+  }
 }
 
 TEST(IbvsController, RejectsMismatchedOrInvalidFeatures) {
@@ -152,9 +303,9 @@ TEST(IbvsController, RejectsMismatchedOrInvalidFeatures) {
   EXPECT_EQ(controller.update(current, desired, V_C), ControlStatus::kInsufficientFeatures);
   EXPECT_TRUE(V_C.isZero());
   desired.count = 4;
-  current.points[1].depth = 0.0;
+  desired.points[1].depth = 0.0;  // the goal's depth has no fallback
   EXPECT_EQ(controller.update(current, desired, V_C), ControlStatus::kStoppedNonFinite);
-  current.points[1].depth = 0.5;
+  desired.points[1].depth = 0.5;
   current.points[2].s.x() = std::nan("");
   EXPECT_EQ(controller.update(current, desired, V_C), ControlStatus::kStoppedNonFinite);
   EXPECT_TRUE(V_C.isZero());
@@ -167,6 +318,12 @@ TEST(IbvsController, RejectsInvalidParameters) {
   EXPECT_THROW(controller.configure(params), InputError);
   params = IbvsParams{};
   params.damping = std::nan("");
+  EXPECT_THROW(controller.configure(params), InputError);
+  params = IbvsParams{};
+  params.gain_near = -0.1;
+  EXPECT_THROW(controller.configure(params), InputError);
+  params = IbvsParams{};
+  params.schedule_error = 0.0;
   EXPECT_THROW(controller.configure(params), InputError);
   params = IbvsParams{};
   params.min_points = 2;
