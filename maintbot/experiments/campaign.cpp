@@ -281,7 +281,12 @@ std::vector<IbvsRun> ibvs_experiment(const std::string& profile_name, std::uint6
       const Vector3 c = X_WC.inverse() * p;
       control::PointFeature pf;
       pf.s = project_normalized(c);
-      if (noisy) pf.s += Eigen::Vector2d(noise(rng), noise(rng));
+      if (noisy) {
+        // Two statements: the order of two draws inside one expression is unspecified.
+        const double noise_x = noise(rng);
+        const double noise_y = noise(rng);
+        pf.s += Eigen::Vector2d(noise_x, noise_y);
+      }
       pf.depth = c.z();
       f.push_back(pf);
     }
