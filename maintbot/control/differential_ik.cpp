@@ -28,9 +28,9 @@ void DifferentialIk::configure(const DifferentialIkParams& params, const JointLi
   configured_ = true;
 }
 
-void DifferentialIk::solve(const JointMatrix* J_free, const Twist& V, double lambda2,
-                           JointVector& x) noexcept {
-  if (J_free != nullptr) svd_.compute(*J_free, Eigen::ComputeFullU | Eigen::ComputeFullV);
+void DifferentialIk::solve_by_svd(const JointMatrix& J_free, const Twist& V, double lambda2,
+                                  JointVector& x) noexcept {
+  svd_.compute(J_free, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const auto& sigma = svd_.singularValues();
   JointVector projected = JointVector::Zero(svd_.cols());
   for (Eigen::Index i = 0; i < sigma.size(); ++i) {
@@ -39,6 +39,44 @@ void DifferentialIk::solve(const JointMatrix* J_free, const Twist& V, double lam
     if (denominator > 0.0 && s > 0.0) projected(i) = s / denominator * svd_.matrixU().col(i).dot(V);
   }
   x = svd_.matrixV() * projected;
+}
+
+void DifferentialIk::solve(const JointMatrix& J_free, int free_joints, const Twist& V,
+                           double lambda2, JointVector& x) noexcept {
+  // Jᵀ(J Jᵀ + λ²)⁻¹ = (Jᵀ J + λ²)⁻¹ Jᵀ = V Σᵀ(Σ Σᵀ + λ²)⁻¹ Uᵀ: the SVD formula, σ = 0 giving 0.
+  if (free_joints >= 6) {
+    Matrix6 A = J_free * J_free.transpose();
+    A.diagonal().array() += lambda2;
+    row_llt_.compute(A);
+    if (row_llt_.info() == Eigen::Success) {
+      x.noalias() = J_free.transpose() * row_llt_.solve(V);
+      return;
+    }
+  } else {
+    // A held joint's zero column gives a zero row and column; 1 on its diagonal keeps A definite
+    // and its x at 0 (its right-hand side is 0).
+    const Eigen::Index n = J_free.cols();
+    JointGram A = J_free.transpose() * J_free;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      A(i, i) += J_free.col(i).squaredNorm() > 0.0 ? lambda2 : 1.0;
+    }
+    column_llt_.compute(A);
+    if (column_llt_.info() == Eigen::Success) {
+      x.noalias() = column_llt_.solve(J_free.transpose() * V);
+      return;
+    }
+  }
+  solve_by_svd(J_free, V, lambda2, x);
+}
+
+double DifferentialIk::smallest_singular_value(const JointMatrix& J) noexcept {
+  // The singular values of J are the square roots of the eigenvalues of the smaller Gram matrix.
+  if (J.cols() >= 6) {
+    row_eigen_.compute(J * J.transpose(), Eigen::EigenvaluesOnly);
+    return std::sqrt(std::max(row_eigen_.eigenvalues()(0), 0.0));
+  }
+  column_eigen_.compute(J.transpose() * J, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(column_eigen_.eigenvalues()(0), 0.0));
 }
 
 ControlStatus DifferentialIk::update(const JointMatrix& J, const JointVector& q, const Twist& V_WT,
@@ -56,8 +94,7 @@ ControlStatus DifferentialIk::update(const JointMatrix& J, const JointVector& q,
   internal::joint_velocity_box(limits_, q, params_.joint_limit_margin, period_, lo, hi);
 
   // Adaptive damping from the conditioning of the full Jacobian.
-  svd_.compute(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  min_singular_value_ = svd_.singularValues()(svd_.singularValues().size() - 1);
+  min_singular_value_ = smallest_singular_value(J);
   const double eps = params_.singular_value_threshold;
   const double ratio = min_singular_value_ / eps;
   const double lambda2 =
@@ -71,8 +108,7 @@ ControlStatus DifferentialIk::update(const JointMatrix& J, const JointVector& q,
   JointVector x;
   for (Eigen::Index iteration = 0; iteration < n; ++iteration) {
     const Twist residual = V_WT - J * fixed;
-    // The first pass reuses the decomposition of J made for the damping.
-    solve(iteration == 0 ? nullptr : &J_free, residual, lambda2, x);
+    solve(J_free, static_cast<int>(n - iteration), residual, lambda2, x);
     // The free joint furthest outside its box, measured as how far it must be scaled back.
     int worst = -1;
     double worst_excess = 1.0;

@@ -2,6 +2,8 @@
 // damped least squares with adaptive damping, within joint velocity and position limits.
 #pragma once
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 #include "maintbot/control/control_status.hpp"
@@ -41,16 +43,28 @@ class DifferentialIk {
   [[nodiscard]] int saturated_joints() const noexcept { return saturated_; }
 
  private:
-  // Damped least-squares solution of J_free·x = V (λ² added to the squared singular values);
-  // joints not free have zero columns in J_free and get x = 0. J_free == nullptr reuses the
-  // decomposition already held in svd_.
-  void solve(const JointMatrix* J_free, const Twist& V, double lambda2, JointVector& x) noexcept;
+  using JointGram =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxJoints, kMaxJoints>;
+
+  // Damped least-squares solution of J_free·x = V, Σ σ/(σ² + λ²) v uᵀ V; joints not free have
+  // zero columns in J_free and get x = 0. Solved through the normal equations by Cholesky (rows
+  // (J Jᵀ + λ²)⁻¹ with at least 6 free joints, columns (Jᵀ J + λ²)⁻¹ Jᵀ with fewer, so the matrix
+  // is definite whenever the formula is); the SVD only where Cholesky finds it is not.
+  void solve(const JointMatrix& J_free, int free_joints, const Twist& V, double lambda2,
+             JointVector& x) noexcept;
+  void solve_by_svd(const JointMatrix& J_free, const Twist& V, double lambda2,
+                    JointVector& x) noexcept;
+  [[nodiscard]] double smallest_singular_value(const JointMatrix& J) noexcept;
 
   DifferentialIkParams params_;
   JointLimits limits_;
   double period_ = 0.0;
   bool configured_ = false;
   Eigen::JacobiSVD<JointMatrix> svd_;
+  Eigen::SelfAdjointEigenSolver<Matrix6> row_eigen_;
+  Eigen::SelfAdjointEigenSolver<JointGram> column_eigen_;
+  Eigen::LLT<Matrix6> row_llt_;
+  Eigen::LLT<JointGram> column_llt_;
   double damping_ = 0.0;
   double min_singular_value_ = 0.0;
   int saturated_ = 0;

@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include <Eigen/SVD>
+
 #include "maintbot/control/test/arm_kinematics.hpp"
 #include "maintbot/core/error.hpp"
 
@@ -61,6 +63,64 @@ TEST(DifferentialIk, TracksTwistExactlyAwayFromSingularities) {
   EXPECT_EQ(ik.damping(), 0.0);
   // Undamped and unsaturated: the exact inverse.
   EXPECT_LT((J * qd - V).norm(), 1e-10);
+}
+
+// Reference: damped least squares from a full SVD, Σ σ/(σ² + λ²) v uᵀ V, with λ² from the
+// smallest singular value of the whole J (the law of DifferentialIkParams).
+JointVector reference_dls(const JointMatrix& J, const JointMatrix& J_free, const Twist& V) {
+  const DifferentialIkParams params;
+  const Eigen::MatrixXd J_dense = J;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> whole(J_dense);
+  const double ratio = whole.singularValues()(5) / params.singular_value_threshold;
+  const double lambda2 =
+      ratio < 1.0 ? params.max_damping * params.max_damping * (1.0 - ratio * ratio) : 0.0;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(J_free),
+                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(J.cols());
+  for (Eigen::Index i = 0; i < svd.singularValues().size(); ++i) {
+    const double s = svd.singularValues()(i);
+    if (s > 1e-12) x += s / (s * s + lambda2) * svd.matrixU().col(i).dot(V) * svd.matrixV().col(i);
+  }
+  return x;
+}
+
+TEST(DifferentialIk, MatchesTheDampedSvdSolutionAwayFromAndNearSingularities) {
+  // The IK solves the normal equations by Cholesky; it must equal the SVD formula, undamped
+  // (random postures) and damped (q2, q4, q6 near 0, the stretched singularity), also when a
+  // joint saturates and the others take the residual twist.
+  const ArmKinematics arm;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(-1.5, 1.5);
+  std::uniform_real_distribution<double> small(-0.02, 0.02);
+  std::uniform_real_distribution<double> speed(-0.2, 0.2);
+  JointLimits loose;
+  loose.velocity_max.setConstant(1e6);
+  JointLimits joint1_capped = loose;
+  joint1_capped.velocity_max(0) = 1e-3;
+  int limited_trials = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const bool near_singular = trial % 2 == 1;
+    JointVector q(kNumJoints);
+    for (int i = 0; i < 6; ++i) q(i) = near_singular && i % 2 == 1 ? small(rng) : angle(rng);
+    const JointMatrix J = arm.jacobian(q);
+    Twist V;
+    for (int i = 0; i < 6; ++i) V(i) = speed(rng);
+    DifferentialIk ik = make_ik(loose);
+    JointVector qd(kNumJoints);
+    ASSERT_EQ(ik.update(J, q, V, qd), ControlStatus::kOk) << trial;
+    const JointVector expected = reference_dls(J, J, V);
+    EXPECT_LT((qd - expected).norm(), 1e-9 * (1.0 + expected.norm())) << trial;
+
+    DifferentialIk capped = make_ik(joint1_capped);
+    if (capped.update(J, q, V, qd) != ControlStatus::kLimited) continue;
+    ++limited_trials;
+    ASSERT_EQ(capped.saturated_joints(), 1) << trial;
+    JointMatrix J_free = J;
+    J_free.col(0).setZero();
+    const JointVector rest = reference_dls(J, J_free, V - J.col(0) * qd(0));
+    EXPECT_LT((qd.tail(5) - rest.tail(5)).norm(), 1e-9 * (1.0 + rest.norm())) << trial;
+  }
+  EXPECT_GT(limited_trials, 20);  // the saturated re-solve was exercised
 }
 
 TEST(DifferentialIk, StaysBoundedNearTheStretchedSingularity) {
