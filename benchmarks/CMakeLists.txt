@@ -11,3 +11,7 @@ foreach(source IN LISTS bench_sources)
   target_link_libraries(bench_${module} PRIVATE maintbot::${module} benchmark::benchmark)
   maintbot_project_options(bench_${module})
 endforeach()
+# The sim benchmarks set up tasks with sim's test helpers (maintbot/sim/test/sim_test_support.hpp),
+# which read MuJoCo's state as sim's own tests do.
+find_package(mujoco REQUIRED)
+target_link_libraries(bench_sim PRIVATE mujoco::mujoco)

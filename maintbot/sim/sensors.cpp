@@ -3,6 +3,7 @@
 // rate (projection, occlusion, pixel noise and dropped frames) and RGB-D capture.
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -158,6 +159,10 @@ void SimulatedRobot::Impl::update_camera() {
   have_frame = true;
 }
 
+double SimulatedRobot::render_wall_s() const noexcept { return impl_->render_wall_s; }
+
+int SimulatedRobot::frames_rendered() const noexcept { return impl_->frames_rendered; }
+
 std::optional<robot::RgbdImage> SimulatedRobot::capture_rgbd() {
   Impl& s = *impl_;
   if (s.renderer_failed) return std::nullopt;
@@ -170,7 +175,10 @@ std::optional<robot::RgbdImage> SimulatedRobot::capture_rgbd() {
       return std::nullopt;
     }
   }
+  const auto start = std::chrono::steady_clock::now();
   robot::RgbdImage image = s.renderer->render(s.model.get(), s.data.get(), s.camera);
+  s.render_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ++s.frames_rendered;
   image.time_s = s.data->time;
   return image;
 }

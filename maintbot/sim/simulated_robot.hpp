@@ -93,6 +93,10 @@ class SimulatedRobot final : public robot::RobotInterface {
   [[nodiscard]] Wrench wrist_wrench() const noexcept override;
   bool read_camera(robot::CameraFrame& out) const override;
   [[nodiscard]] std::optional<robot::RgbdImage> capture_rgbd() override;
+  // Wall time spent rendering in capture_rgbd() since construction, and the frames rendered
+  // (for benchmarks: rendering is counted apart from physics and control).
+  [[nodiscard]] double render_wall_s() const noexcept;
+  [[nodiscard]] int frames_rendered() const noexcept;
   [[nodiscard]] robot::CommandResult command_joint_velocity(
       const robot::VectorX& qd) noexcept override;
   [[nodiscard]] robot::CommandResult command_tool(const robot::ToolCommand& command) override;

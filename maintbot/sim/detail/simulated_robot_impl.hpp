@@ -169,6 +169,8 @@ struct SimulatedRobot::Impl {
   std::uint64_t frames_taken = 0;
   std::unique_ptr<RgbdRenderer> renderer;
   bool renderer_failed = false;
+  double render_wall_s = 0.0;  // wall time in capture_rgbd(), not part of the cell's state
+  int frames_rendered = 0;
 
   // MuJoCo's state before the last step: mj_step leaves the kinematic quantities (body and site
   // poses, contacts) of that state in mjData, and restore() recomputes them from it.

@@ -1,11 +1,13 @@
-// Shared helpers of the sim tests: scenario cells and simple direct-command motions (joint-space
-// moves to inverse-kinematics goals, Cartesian twists through the Jacobian). The controllers of
-// the control module are the real thing; these are just enough to drive the cell in a test.
+// Shared helpers of the sim tests and benchmarks: scenario cells, simple direct-command motions
+// (joint-space moves to inverse-kinematics goals, Cartesian twists through the Jacobian) and the
+// task set-ups built on them (a bit on a screw head, a peg grasped in its bore). The controllers
+// of the control module are the real thing; these are just enough to drive the cell in a test.
 #pragma once
 
 #include <algorithm>
 #include <string>
 
+#include "maintbot/core/data_dir.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
@@ -15,8 +17,7 @@
 namespace maintbot::sim::test {
 
 inline model::Assembly scenario(const std::string& name) {
-  return model::load_assembly(std::string(MAINTBOT_SOURCE_DIR) + "/scenarios/" + name +
-                              "/assembly.yaml");
+  return model::load_assembly(data_dir() / "scenarios" / name / "assembly.yaml");
 }
 
 inline CellDescription scenario_cell(const std::string& name) {
@@ -122,6 +123,44 @@ inline Vector3 force_W(const SimulatedRobot& robot) {
       }(),
       robot::ArmFrame::kForceTorque);
   return X_WS.linear() * robot.wrist_wrench().head<3>();
+}
+
+// The valve cell without its hose: the screwdriver housing (25 mm to each side of the bit, 35 mm
+// above its tip) reaches over the hose top by a millimetre; the plan takes the hose out first.
+inline SimulatedRobot valve_with_screwdriver(SimFaults faults = {}) {
+  SimConfig config;
+  config.initial_tool = "screwdriver";
+  config.faults = std::move(faults);
+  return SimulatedRobot(scenario_cell_without("valve", "hose"), config);
+}
+
+// Puts the screwdriver's bit tip on the head of `screw` (pressed `press` into it), aligned with
+// its axis, with a lateral offset; false when the arm did not get there.
+[[nodiscard]] inline bool put_bit_on_head(SimulatedRobot& robot, int screw, double press,
+                                          const Vector3& offset_W) {
+  const int site =
+      mj_name2id(MujocoAccess::model(robot), mjOBJ_SITE,
+                 ("c_" + std::string(robot.component_names()[screw]) + "_head").c_str());
+  const double* p = MujocoAccess::data(robot)->site_xpos + 3 * site;
+  const Vector3 p_head(p[0], p[1], p[2]);
+  return move_tcp(robot, downward_at(p_head + offset_W + Vector3(0, 0, 0.03)), 3.0) < 1e-3 &&
+         move_tcp(robot, downward_at(p_head + offset_W - Vector3(0, 0, press)), 2.0) < 2e-3;
+}
+
+// The peg_in_hole cell with the gripper closed on the peg where it rests in its bore, grasped as
+// the scenario's first grasp says; false when the approach or the grasp failed. X_WG: the grasp.
+[[nodiscard]] inline bool grasp_peg_in_its_bore(SimulatedRobot& robot,
+                                                const model::Assembly& assembly, Pose& X_WG) {
+  const int peg = robot.truth().component_index("peg");
+  X_WG = robot.truth().component_pose(peg) * assembly.component(1).grasps.front().X_CG;
+  if (move_tcp(robot, X_WG * Pose(Eigen::Translation3d(0, 0, -0.05)), 3.0) >= 1e-3) return false;
+  if (move_tcp(robot, X_WG, 2.0) >= 1e-3) return false;
+  if (robot.command_tool(robot::tool_command(robot::ToolAction::kCloseGripper)) !=
+      robot::CommandResult::kAccepted) {
+    return false;
+  }
+  robot.run_for(0.5);
+  return robot.truth().held_component() == peg;
 }
 
 }  // namespace maintbot::sim::test

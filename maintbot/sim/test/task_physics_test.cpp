@@ -13,31 +13,8 @@ using robot::ToolAction;
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-// Puts the screwdriver's bit tip on the head of `screw` (pressed `press` into it), aligned with
-// its axis, with a lateral offset.
-void put_bit_on_head(SimulatedRobot& robot, int screw, double press, const Vector3& offset_W) {
-  const Pose X_WS = robot.truth().component_pose(screw);
-  const double head_top = (X_WS * Vector3(0, 0, 0.5 * 0.062)).z();
-  (void)head_top;
-  const int site =
-      mj_name2id(MujocoAccess::model(robot), mjOBJ_SITE,
-                 ("c_" + std::string(robot.component_names()[screw]) + "_head").c_str());
-  const double* p = MujocoAccess::data(robot)->site_xpos + 3 * site;
-  const Vector3 p_head(p[0], p[1], p[2]);
-  ASSERT_LT(test::move_tcp(robot, test::downward_at(p_head + offset_W + Vector3(0, 0, 0.03)), 3.0),
-            1e-3);
-  ASSERT_LT(test::move_tcp(robot, test::downward_at(p_head + offset_W - Vector3(0, 0, press)), 2.0),
-            2e-3);
-}
-
-// The valve cell without its hose: the screwdriver housing (25 mm to each side of the bit, 35 mm
-// above its tip) reaches over the hose top by a millimetre; the plan takes the hose out first.
-SimulatedRobot valve_with_screwdriver(SimFaults faults = {}) {
-  SimConfig config;
-  config.initial_tool = "screwdriver";
-  config.faults = std::move(faults);
-  return SimulatedRobot(test::scenario_cell_without("valve", "hose"), config);
-}
+using test::put_bit_on_head;
+using test::valve_with_screwdriver;
 
 // The thread couples rotation and advance: turning the screw out must lift it by one pitch a turn
 // (0.7 mm, assembly.yaml), within 3 % (a joint equality is a soft constraint; DESIGN.md measured
@@ -45,7 +22,7 @@ SimulatedRobot valve_with_screwdriver(SimFaults faults = {}) {
 TEST(Screw, AdvancesOnePitchPerTurn) {
   SimulatedRobot robot = valve_with_screwdriver();
   const int screw = robot.truth().component_index("screw_1");
-  put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
+  ASSERT_TRUE(put_bit_on_head(robot, screw, 0.002, Vector3::Zero()));
   robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
   turn.direction = robot::TurnDirection::kLoosen;
   turn.speed_rad_s = 6.0;
@@ -83,7 +60,7 @@ TEST(Screw, SeizedScrewStallsTheClutchAndFails) {
   faults.thread_friction_nm = {{"screw_1", 5.0}};
   SimulatedRobot robot = valve_with_screwdriver(faults);
   const int screw = robot.truth().component_index("screw_1");
-  put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
+  ASSERT_TRUE(put_bit_on_head(robot, screw, 0.002, Vector3::Zero()));
   robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
   turn.torque_limit_nm = 3.0;
   ASSERT_EQ(robot.command_tool(turn), robot::CommandResult::kAccepted);
@@ -99,7 +76,7 @@ TEST(Screw, SeizedScrewStallsTheClutchAndFails) {
 TEST(Screw, MisalignedBitDoesNotEngage) {
   SimulatedRobot robot = valve_with_screwdriver();
   const int screw = robot.truth().component_index("screw_1");
-  put_bit_on_head(robot, screw, 0.0, Vector3(0.002, 0, 0));
+  ASSERT_TRUE(put_bit_on_head(robot, screw, 0.0, Vector3(0.002, 0, 0)));
   robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
   turn.angle_rad = kTwoPi;
   ASSERT_EQ(robot.command_tool(turn), robot::CommandResult::kAccepted);
@@ -113,7 +90,7 @@ TEST(Screw, MisalignedBitDoesNotEngage) {
 TEST(Screw, RunsOutOfTheThreadAndComesAwayOnTheBit) {
   SimulatedRobot robot = valve_with_screwdriver();
   const int screw = robot.truth().component_index("screw_1");
-  put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
+  ASSERT_TRUE(put_bit_on_head(robot, screw, 0.002, Vector3::Zero()));
   robot::ToolCommand turn = robot::tool_command(ToolAction::kTurn);
   turn.speed_rad_s = 20.0;
   turn.torque_limit_nm = 3.0;
@@ -145,7 +122,7 @@ TEST(Screw, BroughtBackOnTheBitCatchesAtTheEntryAndStopsOnItsSeat) {
   SimulatedRobot robot = valve_with_screwdriver();
   const int screw = robot.truth().component_index("screw_1");
   const Pose X_seated = robot.truth().component_pose(screw);
-  put_bit_on_head(robot, screw, 0.002, Vector3::Zero());
+  ASSERT_TRUE(put_bit_on_head(robot, screw, 0.002, Vector3::Zero()));
   robot::ToolCommand out = robot::tool_command(ToolAction::kTurn);
   out.speed_rad_s = 20.0;
   out.torque_limit_nm = 3.0;
@@ -213,13 +190,8 @@ class PegInHole : public ::testing::Test {
     SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()), config);
     const int peg = robot.truth().component_index("peg");
     const Pose X_WP0 = robot.truth().component_pose(peg);
-    const Pose X_WG = X_WP0 * assembly.component(1).grasps.front().X_CG;
-    EXPECT_LT(test::move_tcp(robot, X_WG * Pose(Eigen::Translation3d(0, 0, -0.05)), 3.0), 1e-3);
-    EXPECT_LT(test::move_tcp(robot, X_WG, 2.0), 1e-3);
-    EXPECT_EQ(robot.command_tool(robot::tool_command(ToolAction::kCloseGripper)),
-              robot::CommandResult::kAccepted);
-    robot.run_for(0.5);
-    EXPECT_EQ(robot.truth().held_component(), peg);
+    Pose X_WG;
+    EXPECT_TRUE(test::grasp_peg_in_its_bore(robot, assembly, X_WG));
     // Out of the hole, then above it tilted about the world x axis through the peg's bottom.
     const Vector3 up(0, 0, 0.06);
     EXPECT_LT(test::move_tcp(robot, Pose(Eigen::Translation3d(up)) * X_WG, 3.0), 2e-3);
