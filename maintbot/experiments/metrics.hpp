@@ -126,6 +126,11 @@ struct TrialRecord {
   int ap_count = 0;         // skill primitives executed
   double planning_time_ms = 0.0;
   double wall_time_s = 0.0;       // how long the trial took to simulate
+  // Of a trial that executed: the cell's simulated seconds (survey and task) and the wall time
+  // and frames of RGB-D rendering in it (not in report.json: benchmark figures).
+  double sim_time_s = 0.0;
+  double render_wall_s = 0.0;
+  int frames_rendered = 0;
   std::string variant;            // the world's deviation from the prior, if any
   std::vector<std::string> plan;  // components in the disassembly plan's order
   PerceptionRecord perception;

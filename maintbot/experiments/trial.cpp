@@ -264,6 +264,16 @@ void end_unstable(TrialRecord& record, const std::runtime_error& e, std::string_
   record.reason = fmt::format("{}: {}", stage, e.what());
 }
 
+// Wall time, simulated time and rendering of the trial so far.
+void record_clocks(TrialRecord& record, const sim::SimulatedRobot& robot,
+                   std::chrono::steady_clock::time_point wall_start) {
+  record.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  record.sim_time_s = robot.time_s();
+  record.render_wall_s = robot.render_wall_s();
+  record.frames_rendered = robot.frames_rendered();
+}
+
 // The stages in order: world, cell, survey, belief, plan, faults, run, score.
 TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& options,
                            TrialJournal* journal, const TrialResume* resume, TrialReplay* replay) {
@@ -356,8 +366,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
       throw;
     }
     end_unstable(record, e, "run");
-    record.wall_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    record_clocks(record, robot, wall_start);
     if (journal) journal->finished(record);
     return std::move(t.record);
   }
@@ -368,8 +377,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   // Score.
   internal::score_run(t, run, transfers.get(), perception_motion_s, internal::check_final_state(t));
   internal::score_faults(t, run, faults, monitored, live, plan, t_exec0);
-  record.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  record_clocks(record, robot, wall_start);
   if (journal) journal->finished(record);
   return std::move(t.record);
 }
