@@ -23,42 +23,45 @@ TEST(Fig7Admittance, SettlesToEachDesiredForceWithinTwoPercentInBothProfiles) {
   }
 }
 
-// Final errors of the Fig. 8 experiment over seeds 1..20 (4 start poses each).
-struct Fig8Figures {
-  double mean = 0.0;            // over all 80 runs, m
-  double worst_seed_mean = 0.0;  // the largest mean of one seed's 4 poses, m
-  double fraction_below = 0.0;  // of the 80 runs, below `bound`
+// Bounds on the final errors of the Fig. 8 experiment over seeds 1..20 (4 start poses each).
+struct Fig8Bounds {
+  const char* profile;
+  double mean;             // over all 80 runs, m
+  double worst_seed_mean;  // the largest mean of one seed's 4 poses, m
+  double run_bound;        // m, ...
+  double fraction_below;   // ... and the fraction of the 80 runs that must end below it
 };
 
-Fig8Figures fig8_over_seeds(const char* profile, double bound) {
+void expect_fig8_within(const Fig8Bounds& bounds) {
   constexpr int kSeeds = 20;
-  Fig8Figures f;
+  double mean = 0.0;
+  double worst_seed_mean = 0.0;
   int below = 0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    const std::vector<IbvsRun> runs = ibvs_experiment(profile, static_cast<std::uint64_t>(seed));
+    const std::vector<IbvsRun> runs =
+        ibvs_experiment(bounds.profile, static_cast<std::uint64_t>(seed));
     EXPECT_EQ(runs.size(), 4u);
     double seed_mean = 0.0;
     for (const IbvsRun& r : runs) {
       EXPECT_NEAR(r.start_offset.norm(), 0.05, 1e-12);
-      EXPECT_LT(r.error_px.back(), 0.2 * r.error_px.front()) << profile << " seed " << seed;
+      EXPECT_LT(r.error_px.back(), 0.2 * r.error_px.front()) << bounds.profile << " " << seed;
       seed_mean += r.final_error / 4.0;
-      below += r.final_error < bound ? 1 : 0;
+      below += r.final_error < bounds.run_bound ? 1 : 0;
     }
-    f.mean += seed_mean / kSeeds;
-    f.worst_seed_mean = std::max(f.worst_seed_mean, seed_mean);
+    mean += seed_mean / kSeeds;
+    worst_seed_mean = std::max(worst_seed_mean, seed_mean);
   }
-  f.fraction_below = below / (4.0 * kSeeds);
-  return f;
+  EXPECT_LT(mean, bounds.mean) << bounds.profile;
+  EXPECT_LT(worst_seed_mean, bounds.worst_seed_mean) << bounds.profile;
+  EXPECT_GE(below / (4.0 * kSeeds), bounds.fraction_below) << bounds.profile;
+  ::testing::Test::RecordProperty(std::string(bounds.profile) + "_mean_mm",
+                                  std::to_string(1e3 * mean));
 }
 
 TEST(Fig8Ibvs, PaperProfileEndsBelowThePapersMeanAccuracyOnEverySeed) {
   // Paper section VI-B: start offsets of 0.05 m, k = 0.125, 20 Hz, mean accuracy 0.0012 m.
   // Measured: 0.66 mm mean, 0.94 mm worst seed mean, 73 of 80 runs below 1.2 mm.
-  const Fig8Figures f = fig8_over_seeds("paper", 0.0012);
-  EXPECT_LT(f.mean, 0.0012);
-  EXPECT_LT(f.worst_seed_mean, 0.0012);
-  EXPECT_GE(f.fraction_below, 0.85);
-  RecordProperty("paper_mean_mm", std::to_string(1e3 * f.mean));
+  expect_fig8_within({"paper", 0.0012, 0.0012, 0.0012, 0.85});
 }
 
 TEST(Fig8Ibvs, FastProfileGainScheduleLowersTheNoiseFloor) {
@@ -66,12 +69,8 @@ TEST(Fig8Ibvs, FastProfileGainScheduleLowersTheNoiseFloor) {
   // frames no estimator places the camera better than 1.20 mm mean (the Cramér–Rao bound of a
   // lateral shift against a tilt, docs/control.md). The constant k = 1.5 ended at 2.46 mm mean,
   // 4.1 mm worst seed mean, 55 of 80 runs below 3 mm; the schedule measured 1.62 mm, 2.43 mm and
-  // 75 of 80, so each bound below fails for the constant gain.
-  const Fig8Figures f = fig8_over_seeds("fast", 0.003);
-  EXPECT_LT(f.mean, 0.002);
-  EXPECT_LT(f.worst_seed_mean, 0.003);
-  EXPECT_GE(f.fraction_below, 0.85);
-  RecordProperty("fast_mean_mm", std::to_string(1e3 * f.mean));
+  // 75 of 80, so each bound fails for the constant gain.
+  expect_fig8_within({"fast", 0.002, 0.003, 0.003, 0.85});
 }
 
 }  // namespace
