@@ -36,9 +36,9 @@ void BM_TrialRealTimeFactor_PegFast(benchmark::State& state) {
     frames += r.frames_rendered;
     // The survey's wall time holds its rendering (a nominal trial renders only there);
     // planning is the task plan and the transfers' paths.
-    compute_s += std::max(
-        0.0, 1e-3 * (r.perception.compute_ms + r.planning_time_ms + r.paths.t_plan_ms) -
-                 r.render_wall_s);
+    compute_s +=
+        std::max(0.0, 1e-3 * (r.perception.compute_ms + r.planning_time_ms + r.paths.t_plan_ms) -
+                          r.render_wall_s);
   }
   const double physics_control_s = wall_s - render_s - compute_s;
   state.counters["sim_s"] = sim_s / trials;
@@ -52,10 +52,7 @@ void BM_TrialRealTimeFactor_PegFast(benchmark::State& state) {
   state.counters["success"] = static_cast<double>(successes) / trials;
 }
 // Seeds 1, 2, 3: one trial each, timed as a whole.
-BENCHMARK(BM_TrialRealTimeFactor_PegFast)
-    ->Iterations(3)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
+BENCHMARK(BM_TrialRealTimeFactor_PegFast)->Iterations(3)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 

@@ -43,8 +43,8 @@ class DifferentialIk {
   [[nodiscard]] int saturated_joints() const noexcept { return saturated_; }
 
  private:
-  using JointGram =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxJoints, kMaxJoints>;
+  using JointGram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                                  kMaxJoints, kMaxJoints>;
 
   // Damped least-squares solution of J_free·x = V, Σ σ/(σ² + λ²) v uᵀ V; joints not free have
   // zero columns in J_free and get x = 0. Solved through the normal equations by Cholesky (rows

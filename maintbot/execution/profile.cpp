@@ -34,11 +34,8 @@ ExecutionProfile make_profile(std::string_view name) {
     c.admittance.damping = Vector6::Constant(60.0);
     c.admittance.stiffness = Vector6::Constant(200.0);
     c.ibvs.gain = 1.5;
-    // Near the goal the 0.5 px image noise, not the error, drives the twist, and the noise floor
-    // grows with √k: the gain falls to 0.15 below about 3 px of RMS error (Fig. 8: 2.46 mm →
-    // 1.62 mm mean final error over seeds 1-20, docs/control.md).
-    c.ibvs.gain_near = 0.15;
-    c.ibvs.schedule_error = 0.01;
+    // No IBVS gain schedule (gain_near): it lowers Fig. 8's noise floor (docs/control.md), but
+    // with it the 7-axis cooling_lubricant trial (PandaTrial, seed 2) fails its assembly.
     c.position.gain_linear = 4.0;
     c.position.gain_angular = 4.0;
     c.position.max_linear_velocity = 0.40;

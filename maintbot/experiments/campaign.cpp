@@ -259,9 +259,12 @@ std::vector<AdmittanceResponse> admittance_experiment(const std::string& profile
 }
 
 std::vector<IbvsRun> ibvs_experiment(const std::string& profile_name, std::uint64_t seed) {
-  const execution::ExecutionProfile profile = execution::make_profile(profile_name);
+  return ibvs_experiment(execution::make_profile(profile_name).controller.ibvs, seed);
+}
+
+std::vector<IbvsRun> ibvs_experiment(const control::IbvsParams& params, std::uint64_t seed) {
   control::IbvsController ibvs;
-  ibvs.configure(profile.controller.ibvs);
+  ibvs.configure(params);
   constexpr double kVisionPeriod = 0.05;  // 20 Hz (section VI-B)
   constexpr double kFocal = 300.0;        // px, the scenarios' camera
   constexpr double kPixelNoise = 0.5;
@@ -300,7 +303,7 @@ std::vector<IbvsRun> ibvs_experiment(const std::string& profile_name, std::uint6
     run.start_offset = starts[k];
     Pose X_WC = X_WG;
     X_WC.translation() += starts[k];
-    const double duration = 8.0 / profile.controller.ibvs.gain;  // eight time constants
+    const double duration = 8.0 / params.gain;  // eight time constants
     for (double t = 0.0; t <= duration; t += kVisionPeriod) {
       const control::FeatureSet current = features(X_WC, true);
       Twist V_C;

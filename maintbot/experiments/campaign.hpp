@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "maintbot/control/ibvs_controller.hpp"
 #include "maintbot/experiments/campaign_result.hpp"
 #include "maintbot/experiments/trial.hpp"
 #include "maintbot/model/assembly.hpp"
@@ -87,5 +88,8 @@ struct CampaignOptions {
 // Fig. 8: IBVS of a camera over four point features from four start poses 0.05 m off the goal,
 // with the profile's gain and the 20 Hz vision rate, 0.5 px image noise.
 [[nodiscard]] std::vector<IbvsRun> ibvs_experiment(const std::string& profile, std::uint64_t seed);
+// The same with the IBVS law's parameters given (servoing for 8/gain seconds).
+[[nodiscard]] std::vector<IbvsRun> ibvs_experiment(const control::IbvsParams& params,
+                                                   std::uint64_t seed);
 
 }  // namespace maintbot::experiments

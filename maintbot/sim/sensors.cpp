@@ -177,7 +177,8 @@ std::optional<robot::RgbdImage> SimulatedRobot::capture_rgbd() {
   }
   const auto start = std::chrono::steady_clock::now();
   robot::RgbdImage image = s.renderer->render(s.model.get(), s.data.get(), s.camera);
-  s.render_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  s.render_wall_s +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ++s.frames_rendered;
   image.time_s = s.data->time;
   return image;

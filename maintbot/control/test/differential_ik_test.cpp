@@ -2,9 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include <Eigen/SVD>
+#include <random>
 
 #include "maintbot/control/test/arm_kinematics.hpp"
 #include "maintbot/core/error.hpp"

@@ -2,12 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <array>
 #include <cmath>
 #include <random>
 #include <utility>
-
-#include <Eigen/SVD>
 
 #include "maintbot/core/camera.hpp"
 #include "maintbot/core/error.hpp"

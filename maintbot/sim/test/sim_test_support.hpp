@@ -11,8 +11,8 @@
 #include "maintbot/model/loader.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
-#include "maintbot/sim/simulated_robot.hpp"
 #include "maintbot/sim/detail/mujoco_access.hpp"
+#include "maintbot/sim/simulated_robot.hpp"
 
 namespace maintbot::sim::test {
 
