@@ -34,6 +34,8 @@ ExecutionProfile make_profile(std::string_view name) {
     c.admittance.damping = Vector6::Constant(60.0);
     c.admittance.stiffness = Vector6::Constant(200.0);
     c.ibvs.gain = 1.5;
+    // No IBVS gain schedule (gain_near): it lowers Fig. 8's noise floor (docs/control.md), but
+    // with it the 7-axis cooling_lubricant trial (PandaTrial, seed 2) fails its assembly.
     c.position.gain_linear = 4.0;
     c.position.gain_angular = 4.0;
     c.position.max_linear_velocity = 0.40;
