@@ -34,12 +34,13 @@ int report_campaign(const experiments::CampaignResult& campaign, const std::stri
     out << document.dump(2) << "\n";
   } else {
     out << fmt::format("{:<18} {:>9} {:>8} {:>8} {:>8} {:>8} {:>5} {:>5} {:>8} {:>6}\n", "scenario",
-                       "t_exe[s]", "t_path", "t_vsc", "t_ftc", "t_n", "|MP|", "S", "bound", "ratio");
+                       "t_exe[s]", "t_path", "t_vsc", "t_ftc", "t_n", "|MP|", "S", "bound",
+                       "ratio");
     for (const experiments::ScenarioMetrics& m : campaign.scenarios) {
       const double bound = m.t_lower_bound.mean;
       out << fmt::format(
-          "{:<18} {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>5} {:>5.2f} {:>8} {:>6}\n", m.name,
-          m.t_exe.mean, m.t_path.mean, m.t_vsc.mean, m.t_ftc.mean, m.t_n.mean, m.mp_count,
+          "{:<18} {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>5} {:>5.2f} {:>8} {:>6}\n",
+          m.name, m.t_exe.mean, m.t_path.mean, m.t_vsc.mean, m.t_ftc.mean, m.t_n.mean, m.mp_count,
           m.success_rate, bound > 0.0 ? fmt::format("{:.1f}", bound) : "-",
           bound > 0.0 ? fmt::format("{:.2f}", m.t_exe.mean / bound) : "-");
     }

@@ -1,11 +1,11 @@
 #include "maintbot/experiments/lower_bound.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
-
-#include <spdlog/spdlog.h>
 
 #include "maintbot/motion/timed_path.hpp"
 #include "maintbot/robot/inverse_kinematics.hpp"
@@ -35,9 +35,8 @@ LowerBoundLimits cell_lower_bound_limits(const robot::Kinematics& kinematics,
 }
 
 LowerBoundExecutor::LowerBoundExecutor(const model::Assembly& assembly,
-                                       const robot::Kinematics& kinematics,
-                                       std::vector<Pose> X_KT, robot::VectorX q_start,
-                                       LowerBoundLimits limits)
+                                       const robot::Kinematics& kinematics, std::vector<Pose> X_KT,
+                                       robot::VectorX q_start, LowerBoundLimits limits)
     : assembly_(assembly),
       kinematics_(kinematics),
       X_KT_(std::move(X_KT)),
@@ -61,10 +60,11 @@ double LowerBoundExecutor::move_time(const Pose& X_LT, const std::vector<Pose>& 
   robot::VectorX q_best;
   for (std::size_t g = 0; g < goals.size(); ++g) {
     for (const robot::VectorX* seed : {&q_, &q_home_}) {
-      const robot::IkResult ik = robot::solve_pose_ik(kinematics_, X_LT, goals[g], *seed, kTarget, step);
+      const robot::IkResult ik =
+          robot::solve_pose_ik(kinematics_, X_LT, goals[g], *seed, kTarget, step);
       if (!ik.converged) continue;
-      const double t = motion::rest_to_rest_time(q_, ik.q, limits_.joint_velocity,
-                                                 limits_.joint_acceleration);
+      const double t =
+          motion::rest_to_rest_time(q_, ik.q, limits_.joint_velocity, limits_.joint_acceleration);
       if (t < best) {
         best = t;
         q_best = ik.q;
@@ -85,9 +85,8 @@ skills::ApResult LowerBoundExecutor::execute(const skills::SkillPrimitive& ap,
   skills::ApResult r = nominal_.execute(ap, world);
   r.times = {};
   const std::optional<std::size_t> mounted = world.robot.mounted_tool;
-  const bool gripper_holding =
-      world.robot.held_object && mounted &&
-      assembly_.tools()[*mounted].kind == model::ToolKind::kGripper;
+  const bool gripper_holding = world.robot.held_object && mounted &&
+                               assembly_.tools()[*mounted].kind == model::ToolKind::kGripper;
 
   if (ap.kind == ApKind::kGetTool || ap.kind == ApKind::kPutTool) {
     // The flange onto the tool's coupling in its rack (as the executor goes there), then the
@@ -95,8 +94,8 @@ skills::ApResult LowerBoundExecutor::execute(const skills::SkillPrimitive& ap,
     phi_ = 0.0;
     const std::size_t tool = *ap.tau.tool;
     const Pose X_WF = assembly_.tools()[tool].X_WR * X_KT_[tool].inverse();
-    r.times.path = move_time(kinematics_.frame_on_last_link(robot::ArmFrame::kFlange), {X_WF},
-                             nullptr);
+    r.times.path =
+        move_time(kinematics_.frame_on_last_link(robot::ArmFrame::kFlange), {X_WF}, nullptr);
     r.times.idle = limits_.tool_change_time;
     return r;
   }
@@ -124,8 +123,8 @@ skills::ApResult LowerBoundExecutor::execute(const skills::SkillPrimitive& ap,
       const Eigen::Index last = q_.size() - 1;
       robot::VectorX q_end = q_;
       q_end[last] += rotation_angle(world.robot.X_WT, ap.hm.X_WG);
-      motion = motion::rest_to_rest_time(q_, q_end, limits_.joint_velocity,
-                                         limits_.joint_acceleration);
+      motion =
+          motion::rest_to_rest_time(q_, q_end, limits_.joint_velocity, limits_.joint_acceleration);
     } else {
       motion = move_time(X_LT, goals, &chosen);
       phi_ = turns[chosen];
@@ -183,8 +182,8 @@ LowerBoundRecord task_lower_bound(const model::Assembly& assembly, const plannin
   robot::JointState joints;
   robot.read_joint_state(joints);
   const LowerBoundLimits limits = cell_lower_bound_limits(robot.kinematics(), assembly);
-  LowerBoundExecutor executor(assembly, robot.kinematics(), options.tool_coupling_offsets,
-                              joints.q, limits);
+  LowerBoundExecutor executor(assembly, robot.kinematics(), options.tool_coupling_offsets, joints.q,
+                              limits);
   execution::TaskRun run(assembly, plan, robot, std::move(options));
   const execution::TaskResult result = run.run(&executor);
   LowerBoundRecord bound;

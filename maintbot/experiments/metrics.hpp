@@ -75,10 +75,10 @@ struct PathRecord {
 // The kinematic lower bound of the trial's task (issue 21, lower_bound.hpp): the least time the
 // arm and the cell allow for the program the trial's plan decomposes into, by control mode.
 struct LowerBoundRecord {
-  double t = 0.0;            // s, all of it (0: not computed)
-  skills::ModeTimes times;   // motions, servo frames, contact strokes and turns, tool commands
-  double survey_s = 0.0;     // the survey's frames at the camera rate (in times.idle too)
-  int ik_misses = 0;         // motions the IK could not reach, charged nothing
+  double t = 0.0;           // s, all of it (0: not computed)
+  skills::ModeTimes times;  // motions, servo frames, contact strokes and turns, tool commands
+  double survey_s = 0.0;    // the survey's frames at the camera rate (in times.idle too)
+  int ik_misses = 0;        // motions the IK could not reach, charged nothing
 };
 
 // One injected fault (issue 9): what was injected, what saw it, how it was classified, what
@@ -132,10 +132,10 @@ struct TrialRecord {
   skills::ModeTimes times;  // t_path, t_vsc, t_ftc, t_n
   double t_exe = 0.0;       // s, all of them
   LowerBoundRecord lower_bound;
-  int mp_count = 0;         // |MP| executed (disassembly + assembly)
-  int ap_count = 0;         // skill primitives executed
+  int mp_count = 0;  // |MP| executed (disassembly + assembly)
+  int ap_count = 0;  // skill primitives executed
   double planning_time_ms = 0.0;
-  double wall_time_s = 0.0;       // how long the trial took to simulate
+  double wall_time_s = 0.0;  // how long the trial took to simulate
   // Of a trial that executed: the cell's simulated seconds (survey and task) and the wall time
   // and frames of RGB-D rendering in it (not in report.json: benchmark figures).
   double sim_time_s = 0.0;

@@ -286,10 +286,14 @@ json to_json(const CampaignResult& c) {
                     {"device", m.failures_device}}},
                   {"trials", trials}};
     if (const auto* p = experiments::paper_row(m.name)) {
-      entry["paper"] = {{"t_exe", p->t_exe},       {"t_path", p->t_path},
-                        {"t_vsc", p->t_vsc},       {"t_ftc", p->t_ftc},
-                        {"t_n", p->t_n},           {"sigma_exe", p->sigma_exe},
-                        {"mp_count", p->mp_count}, {"success_rate", p->success_rate},
+      entry["paper"] = {{"t_exe", p->t_exe},
+                        {"t_path", p->t_path},
+                        {"t_vsc", p->t_vsc},
+                        {"t_ftc", p->t_ftc},
+                        {"t_n", p->t_n},
+                        {"sigma_exe", p->sigma_exe},
+                        {"mp_count", p->mp_count},
+                        {"success_rate", p->success_rate},
                         {"ratio_to_bound", ratio_to(p->t_exe, m.t_lower_bound.mean)}};
     }
     scenarios[m.fault == "none" ? m.name : m.name + "/" + m.fault] = entry;

@@ -54,10 +54,14 @@ ArmDrives read_arm_drives(const std::string& arm_path, int dof) {
     r.expect_map(g, "gains");
     r.check_keys(g, {"kp_position", "ki_position", "kp_velocity", "ki_velocity"}, "gains");
     CascadeGains gains;
-    gains.kp_position = positive_list(r, r.require(g, "kp_position", "gains"), "gains.kp_position", dof);
-    gains.ki_position = positive_list(r, r.require(g, "ki_position", "gains"), "gains.ki_position", dof);
-    gains.kp_velocity = positive_list(r, r.require(g, "kp_velocity", "gains"), "gains.kp_velocity", dof);
-    gains.ki_velocity = positive_list(r, r.require(g, "ki_velocity", "gains"), "gains.ki_velocity", dof);
+    gains.kp_position =
+        positive_list(r, r.require(g, "kp_position", "gains"), "gains.kp_position", dof);
+    gains.ki_position =
+        positive_list(r, r.require(g, "ki_position", "gains"), "gains.ki_position", dof);
+    gains.kp_velocity =
+        positive_list(r, r.require(g, "kp_velocity", "gains"), "gains.kp_velocity", dof);
+    gains.ki_velocity =
+        positive_list(r, r.require(g, "ki_velocity", "gains"), "gains.ki_velocity", dof);
     drives.gains = std::move(gains);
   }
   return drives;

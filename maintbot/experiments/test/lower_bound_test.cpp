@@ -2,6 +2,8 @@
 // time the arm and the cell allow. Checked against closed forms: a motion costs the slowest
 // joint's rest-to-rest time, a screw's thread its turns at the spindle's rated speed; a
 // force-controlled stroke its travel at the contact speed.
+#include "maintbot/experiments/lower_bound.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include <random>
 #include <string>
 
-#include "maintbot/experiments/lower_bound.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/motion/timed_path.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
@@ -24,10 +25,10 @@ struct Bench {
   robot::SerialChain chain = sim::load_arm_kinematics(sim::default_arm_mjcf_path());
   robot::VectorX q_home = sim::home_configuration(sim::default_arm_mjcf_path());
   LowerBoundLimits limits = cell_lower_bound_limits(chain, assembly);
-  LowerBoundExecutor executor{assembly, chain, std::vector<Pose>(assembly.tools().size()),
-                              q_home, limits};
-  skills::WorldState world = skills::WorldState::nominal(
-      assembly, chain.forward(q_home, robot::ArmFrame::kFlange));
+  LowerBoundExecutor executor{assembly, chain, std::vector<Pose>(assembly.tools().size()), q_home,
+                              limits};
+  skills::WorldState world =
+      skills::WorldState::nominal(assembly, chain.forward(q_home, robot::ArmFrame::kFlange));
 };
 
 skills::SkillPrimitive move_to(const Pose& X_WG, skills::ControlMode mode) {
@@ -59,7 +60,8 @@ TEST(LowerBound, AMotionCostsTheSlowestJointsRestToRestTime) {
     robot::VectorX q_goal = b.q_home;
     for (Eigen::Index i = 0; i < q_goal.size(); ++i) q_goal[i] += d(rng);
     const Pose X_WG = b.chain.forward(q_goal, robot::ArmFrame::kFlange);
-    const skills::ApResult r = b.executor.execute(move_to(X_WG, skills::ControlMode::kPos), b.world);
+    const skills::ApResult r =
+        b.executor.execute(move_to(X_WG, skills::ControlMode::kPos), b.world);
     const double exact = motion::rest_to_rest_time(b.q_home, q_goal, b.limits.joint_velocity,
                                                    b.limits.joint_acceleration);
     EXPECT_EQ(b.executor.ik_misses(), 0);

@@ -16,7 +16,8 @@ namespace {
 
 void expect_done_on_the_panda(const std::string& task) {
   const std::string source = MAINTBOT_SOURCE_DIR;
-  const model::Assembly prior = model::load_assembly(source + "/scenarios/" + task + "/assembly.yaml");
+  const model::Assembly prior =
+      model::load_assembly(source + "/scenarios/" + task + "/assembly.yaml");
   for (const std::uint64_t seed : {1u, 2u}) {
     SCOPED_TRACE(task + " seed " + std::to_string(seed));
     TrialOptions options;

@@ -1,10 +1,11 @@
+#include "maintbot/motion/timed_path.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
 #include "maintbot/core/error.hpp"
-#include "maintbot/motion/timed_path.hpp"
 
 namespace maintbot::motion {
 namespace {

@@ -1,5 +1,7 @@
 // An arm's joint drives from the side file beside its arm file (issue 20): read with located
 // errors, and the cell's cascade runs with them (a slower velocity loop lags a velocity step).
+#include "maintbot/sim/arm_drives.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,7 +9,6 @@
 #include <string>
 
 #include "maintbot/core/error.hpp"
-#include "maintbot/sim/arm_drives.hpp"
 #include "sim_test_support.hpp"
 
 namespace maintbot::sim {
@@ -35,13 +36,14 @@ TEST(ArmDrives, WithoutASideFileTheCellsDefaultsStand) {
 }
 
 TEST(ArmDrives, TheSideFilesValuesReachTheConfiguration) {
-  const ArmDrives d = read_arm_drives(
-      arm_with_drives("values", "velocity_bandwidth: 40\nmax_acceleration: 6.5\n"
-                                "gains:\n  kp_position: [1, 2, 3, 4, 5, 6]\n"
-                                "  ki_position: [1, 1, 1, 1, 1, 1]\n"
-                                "  kp_velocity: [9, 9, 9, 9, 9, 9]\n"
-                                "  ki_velocity: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]\n"),
-      6);
+  const ArmDrives d =
+      read_arm_drives(arm_with_drives("values",
+                                      "velocity_bandwidth: 40\nmax_acceleration: 6.5\n"
+                                      "gains:\n  kp_position: [1, 2, 3, 4, 5, 6]\n"
+                                      "  ki_position: [1, 1, 1, 1, 1, 1]\n"
+                                      "  kp_velocity: [9, 9, 9, 9, 9, 9]\n"
+                                      "  ki_velocity: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]\n"),
+                      6);
   SimConfig config;
   apply_arm_drives(d, config);
   EXPECT_DOUBLE_EQ(config.velocity_bandwidth, 40.0);
@@ -62,10 +64,12 @@ TEST(ArmDrives, ABadSideFileIsRefusedWhereItIsWrong) {
   const Case cases[] = {
       {"unknown", "velocity_bandwidth: 40\nbandwith: 3\n", 2, 1, "unknown key 'bandwith'"},
       {"negative", "max_acceleration: -1\n", 1, 19, "max_acceleration"},
-      {"short", "gains:\n  kp_position: [1, 2]\n  ki_position: [1, 1, 1, 1, 1, 1]\n"
-                "  kp_velocity: [1, 1, 1, 1, 1, 1]\n  ki_velocity: [1, 1, 1, 1, 1, 1]\n",
+      {"short",
+       "gains:\n  kp_position: [1, 2]\n  ki_position: [1, 1, 1, 1, 1, 1]\n"
+       "  kp_velocity: [1, 1, 1, 1, 1, 1]\n  ki_velocity: [1, 1, 1, 1, 1, 1]\n",
        2, 16, "2 values for an arm of 6 joints"},
-      {"missing", "gains:\n  kp_position: [1, 1, 1, 1, 1, 1]\n", 2, 3, "missing field 'ki_position'"},
+      {"missing", "gains:\n  kp_position: [1, 1, 1, 1, 1, 1]\n", 2, 3,
+       "missing field 'ki_position'"},
       {"syntax", "velocity_bandwidth: [40\n", 2, 1, "YAML syntax error"},
   };
   for (const Case& c : cases) {
