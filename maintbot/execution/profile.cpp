@@ -46,9 +46,7 @@ ExecutionProfile make_profile(std::string_view name) {
     c.safety.max_angular_velocity = 1.8;
     c.safety.max_joint_state_age = 0.01;
     c.safety.max_wrench_age = 0.01;
-    // The bit at its rated speed (sim/tool_limits.hpp; issue 21: 12 rad/s before, the panel and
-    // the valve 8-10 s shorter at S 1.00); the turns' time-outs stay planned for 12 rad/s.
-    p.screwdriver_speed = 20.0;
+    p.screwdriver_speed = 12.0;
     p.skills.turn_rate = 12.0;
     // Held axes: about a damper (0.2 mm/s per N, 4 ms lag); with the 80 rad/s joint velocity
     // loop and the F/T filter the loop through a 2e4–3e5 N/m chain keeps its poles left of
