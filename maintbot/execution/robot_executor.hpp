@@ -37,6 +37,13 @@ struct CycleSample {
   control::ControlStatus status = control::ControlStatus::kOk;
 };
 
+// The turns about its own axis a free-space move may take a tool at, as a count of equal steps:
+// the screwdriver's bit works at any turn (12 tried, 30° apart), the gripper's two fingers every
+// 180°.
+[[nodiscard]] constexpr int tool_symmetry_order(model::ToolKind kind) {
+  return kind == model::ToolKind::kScrewdriver ? 12 : 2;
+}
+
 // The camera pose in each tool's TCP frame (X_KT: the tool's TCP in its coupling frame, which
 // is the flange frame when mounted), for SkillParameters::X_TCam_per_tool.
 [[nodiscard]] std::vector<Pose> camera_in_tool_frames(const robot::RobotInterface& robot,

@@ -111,7 +111,7 @@ std::optional<robot::VectorX> RobotExecutor::solve_ik_from(const Pose& X_WG,
 double RobotExecutor::choose_tool_symmetry(const Pose& X_WG) const {
   const std::optional<std::size_t> tool = mounted_tool_index();
   if (!tool) return 0.0;
-  const int order = assembly_.tools()[*tool].kind == model::ToolKind::kScrewdriver ? 12 : 2;
+  const int order = tool_symmetry_order(assembly_.tools()[*tool].kind);
   const robot::JointLimits& limits = robot_.kinematics().limits();
   double best_phi = phi_, best_margin = -1e9;
   for (int k = 0; k < order; ++k) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 
+#include "maintbot/execution/robot_executor.hpp"
 #include "maintbot/motion/timed_path.hpp"
 #include "maintbot/robot/inverse_kinematics.hpp"
 #include "maintbot/sim/tool_limits.hpp"
@@ -107,7 +108,7 @@ skills::ApResult LowerBoundExecutor::execute(const skills::SkillPrimitive& ap,
     if (mounted && (ap.kind == ApKind::kRoughPos || ap.kind == ApKind::kRelease) &&
         !gripper_holding) {
       // In free space the executor may take the tool at any of its symmetry turns.
-      const int order = assembly_.tools()[*mounted].kind == model::ToolKind::kScrewdriver ? 12 : 2;
+      const int order = execution::tool_symmetry_order(assembly_.tools()[*mounted].kind);
       for (int k = 0; k < order; ++k) turns.push_back(2.0 * std::numbers::pi * k / order);
     } else {
       turns.push_back(phi_);
