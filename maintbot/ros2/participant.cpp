@@ -143,6 +143,10 @@ void apply(Qos kind, EndpointQos& q) {
 dds::DataWriter* Participant::make_writer(dds::Topic* topic, Qos qos) {
   dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
   apply(qos, q);
+  // A reliable sample lost on the way (a loaded machine's socket buffer) is repaired after the
+  // writer's next heartbeat: Fast DDS's default 3 s would eat most of a reply's 5 s time-out
+  // (a lockstep cell answers each request once).
+  q.reliable_writer_qos().times.heartbeatPeriod = {0, 100'000'000};
   dds::DataWriter* w = publisher_->create_datawriter(topic, q);
   if (w == nullptr) throw DeviceError("DDS: cannot create a writer on " + topic->get_name());
   return w;
