@@ -113,7 +113,6 @@ skills::ApResult LowerBoundExecutor::execute(const skills::SkillPrimitive& ap,
     } else {
       turns.push_back(phi_);
     }
-    for (double phi : turns) goals.push_back(rotated_about_own_z(ap.hm.X_WG, phi));
     const bool stroke = ap.tau.cmd == ToolCmd::kTurnOut || ap.tau.cmd == ToolCmd::kTurnIn;
     std::size_t chosen = 0;
     double motion = 0.0;
@@ -127,6 +126,7 @@ skills::ApResult LowerBoundExecutor::execute(const skills::SkillPrimitive& ap,
       motion =
           motion::rest_to_rest_time(q_, q_end, limits_.joint_velocity, limits_.joint_acceleration);
     } else {
+      for (double phi : turns) goals.push_back(rotated_about_own_z(ap.hm.X_WG, phi));
       motion = move_time(X_LT, goals, &chosen);
       phi_ = turns[chosen];
     }

@@ -4,10 +4,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "maintbot/model/detail/yaml_reader.hpp"
+#include "maintbot/sim/detail/mujoco_support.hpp"
 
 namespace maintbot::sim {
 namespace {
@@ -37,11 +36,7 @@ ArmDrives read_arm_drives(const std::string& arm_path, int dof) {
   if (!fs::exists(side)) return drives;
   drives.file = side.string();
   const Reader r(drives.file);
-  std::ifstream in(side, std::ios::binary);
-  if (!in || fs::is_directory(side)) throw InputError({drives.file}, "cannot read the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const YAML::Node doc = r.parse(text.str());
+  const YAML::Node doc = r.parse(read_text_file(drives.file));
   r.expect_map(doc, "drives");
   r.check_keys(doc, {"velocity_bandwidth", "max_acceleration", "gains"}, "drives");
   if (doc["velocity_bandwidth"]) {
