@@ -159,6 +159,9 @@ bool RobotExecutor::issue_tool(const SkillPrimitive& ap, std::string& detail) {
 
 ApResult RobotExecutor::execute(const SkillPrimitive& ap, const skills::WorldState& world) {
   ApResult result;
+  // Looks between the APs (look_again) are charged here.
+  result.times = look_times_;
+  look_times_ = {};
   world_ = &world;
   held_ = world.robot.held_object;
   wrench_filter_.reset();
@@ -372,30 +375,6 @@ Signal RobotExecutor::run_wrist_stroke(const SkillPrimitive& ap, control::Setpoi
   const double turn_left = std::abs(X_WT.linear().col(2).dot(pose_error(X_WT, hm.X_WG).tail<3>()));
   seated = signal == Signal::kNone && until.size() > 1 && turn_left > reached.angle_tolerance;
   return signal;
-}
-
-void RobotExecutor::relocalize_after(const SkillPrimitive& ap, ApResult& result) {
-  if (!relocalizer_) return;
-  if (result.signal == Signal::kFeaturesLost && ap.kind == ApKind::kFinePos &&
-      ap.hm.vsc_component) {
-    // The component whose markers were lost (the widest-spread of the component worked on and
-    // the partners it sits in or goes onto): its pose fixes theirs best.
-    result.X_WC_observed = relocalizer_(*ap.hm.vsc_component);
-  } else if (result.signal == Signal::kGraspLost && ap.component && !result.held_object) {
-    // A dropped part is looked for once it has come to rest (standing still: t_n).
-    constexpr double kSettleTime = 1.0;  // s
-    const double until = now() + kSettleTime;
-    while (now() < until) {
-      step_period(control::JointVector::Zero(qd_command_.size()));
-      result.times.idle += profile_.control_period;
-    }
-    result.X_WC_observed = relocalizer_(*ap.component);
-  }
-}
-
-std::optional<Pose> RobotExecutor::look_again(std::size_t component,
-                                              const skills::WorldState& /*world*/) {
-  return relocalizer_ ? relocalizer_(component) : std::nullopt;
 }
 
 RobotExecutor::CarriedState RobotExecutor::carried_state() const {

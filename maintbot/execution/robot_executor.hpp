@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "maintbot/control/safety_filter.hpp"
@@ -21,6 +22,7 @@
 #include "maintbot/execution/setpoints.hpp"
 #include "maintbot/execution/transfer_planner.hpp"
 #include "maintbot/model/assembly.hpp"
+#include "maintbot/perception/localization.hpp"
 #include "maintbot/robot/robot_interface.hpp"
 #include "maintbot/skills/executor.hpp"
 
@@ -70,15 +72,44 @@ class RobotExecutor final : public skills::Executor {
   [[nodiscard]] std::int64_t spikes_rejected() const { return wrench_filter_.spikes(); }
   [[nodiscard]] double first_spike_t() const { return wrench_filter_.first_spike_t(); }
 
-  // Re-perception after a failure that leaves the belief about a component wrong (issue 9): a
-  // fine positioning that lost its features re-localizes the component whose markers it lost
-  // (its servo target), a lost grasp the part that fell; the pose comes back in
-  // ApResult::X_WC_observed (and so into the journal).
-  using Relocalizer = std::function<std::optional<Pose>(std::size_t component)>;
-  // The relocalizer's view of the component (see set_relocalizer).
+  // Re-localization by perception (issue 17, relocalization.cpp): after a failure that leaves
+  // the belief about a component wrong, a fine positioning that lost its features looks again at
+  // the component whose markers it lost (its servo target), a lost grasp at the part that fell;
+  // look_again() at the component asked for. The arm goes up and over to views of it (the
+  // survey's, perception::views_around), takes an RGB-D frame at each and comes back the way it
+  // went; perception finds the component in the frames (perception::relocalize, from the belief
+  // and, for a dropped part, from where unexplained points lie). The pose found comes back in
+  // ApResult::X_WC_observed (and so into the journal). Frames taken at one robot time serve every
+  // look until the arm moves again. Off (the default): nothing is looked at again.
+  struct RelocalizationOptions {
+    bool enabled = false;
+    std::size_t views = 2;        // frames per look, of the reachable views_around
+    double depth_noise_m = 0.0;   // σ added to each frame's depth (the survey's sensor model)
+    std::uint64_t seed = 1;       // of that noise
+    double search_radius = 0.15;  // m around where a dropped part was held
+    double table_z = 0.0;         // the table top in W (the cell's z = 0)
+    perception::LocalizerOptions localizer;
+  };
+  void set_relocalization(RelocalizationOptions options) { relocalization_ = std::move(options); }
+
+  // One look, for the trial's record.
+  struct Relocalization {
+    double t = 0.0;  // robot time the look started
+    std::size_t component = 0;
+    std::string reason;  // features_lost | grasp_lost | look_again
+    int frames = 0;      // RGB-D frames taken (0: the previous look's were used)
+    double motion_s = 0.0;    // robot time of the side trip to the views and back
+    double compute_ms = 0.0;  // wall time of the localization
+    std::string status;       // perception::ComponentStatus, or "no view" when none was reachable
+    double inlier_fraction = 0.0;
+    std::optional<Pose> X_WC;  // found (present or displaced)
+  };
+  [[nodiscard]] const std::vector<Relocalization>& relocalizations() const noexcept {
+    return relocalizations_;
+  }
+
   [[nodiscard]] std::optional<Pose> look_again(std::size_t component,
                                                const skills::WorldState& world) override;
-  void set_relocalizer(Relocalizer relocalizer) { relocalizer_ = std::move(relocalizer); }
 
   // Transfers on planned paths through `planner` (null: straight joint-space lines). Shared,
   // so that the caller can read the planner's query records.
@@ -126,8 +157,16 @@ class RobotExecutor final : public skills::Executor {
                                             const Pose& X_WT0, double deadline,
                                             skills::ModeTimes& times, std::string& detail,
                                             bool& seated);
-  // After a failure that leaves the belief about a component wrong (see Relocalizer).
+  // After a failure that leaves the belief about a component wrong (see RelocalizationOptions).
   void relocalize_after(const skills::SkillPrimitive& ap, skills::ApResult& result);
+  // The component looked for in new views (or the last look's, if the arm has not moved since);
+  // nullopt when it is not found or no view is reachable. The side trip's time goes to `times`.
+  std::optional<Pose> look_for(std::size_t component, const Pose& X_WC_belief, bool search,
+                               const char* reason, skills::ModeTimes& times);
+  // Frames from up to RelocalizationOptions::views reachable views of `target`, and back.
+  std::vector<robot::RgbdImage> take_views(const Vector3& target, skills::ModeTimes& times);
+  // The components other than `except` where the world state puts them, the held one on the TCP.
+  [[nodiscard]] std::vector<perception::PlacedShape> known_shapes(std::size_t except) const;
 
   // Runs one hybrid move to its end; returns the signal that ended it (kNone = success).
   skills::ApResult::Signal run_move(const skills::SkillPrimitive& ap, const control::Setpoint& hm,
@@ -214,7 +253,11 @@ class RobotExecutor final : public skills::Executor {
   robot::Matrix6X J_;
   robot::VectorX qd_command_;  // the joint velocity command handed to the robot
   Observer observer_;
-  Relocalizer relocalizer_;
+  RelocalizationOptions relocalization_;
+  std::vector<Relocalization> relocalizations_;
+  perception::Scene look_scene_;  // the last look's frames ...
+  double look_scene_t_ = -1.0;     // ... and the robot time they were taken at (-1: none)
+  skills::ModeTimes look_times_;  // looks between APs (look_again), charged to the next AP
   // Its samples restart with every AP (nothing to journal); its spike count runs on.
   control::WrenchSpikeFilter wrench_filter_;
   bool in_contact_ = false;  // the previous AP ended in contact: keep its F/T bias

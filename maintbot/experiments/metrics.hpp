@@ -49,6 +49,19 @@ struct ComponentPerception {
   double angle_error = 0.0;     // rad (axis direction only for cylinders)
 };
 
+// One re-localization during the run (issue 17): the executor's side trip to views of a
+// component and what perception found in them.
+struct LookRecord {
+  double t = 0.0;  // s since execution started
+  std::string component;
+  std::string reason;          // features_lost | grasp_lost | look_again
+  int frames = 0;              // RGB-D frames taken (0: the previous look's frames served)
+  double motion_time_s = 0.0;  // robot time of the side trip (also counted in t_path)
+  double compute_ms = 0.0;     // wall time of the localization
+  std::string status;          // present | displaced | absent | unobserved | no view
+  double inlier_fraction = 0.0;
+};
+
 struct PerceptionRecord {
   std::string method;            // rendered | noise_model
   int frames = 0;                // depth frames taken (rendered)
@@ -61,6 +74,7 @@ struct PerceptionRecord {
   double max_position_error = 0.0;
   double max_angle_error = 0.0;
   std::vector<ComponentPerception> components;
+  std::vector<LookRecord> looks;  // the run's re-localizations
 };
 
 // Path planning of the transfers (rough positioning).

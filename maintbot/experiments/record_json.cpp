@@ -60,6 +60,17 @@ json trial_to_json(const TrialRecord& t) {
                           {"position_error", c.position_error},
                           {"angle_error", c.angle_error}});
   }
+  json looks = json::array();
+  for (const LookRecord& l : t.perception.looks) {
+    looks.push_back({{"t", l.t},
+                     {"component", l.component},
+                     {"reason", l.reason},
+                     {"frames", l.frames},
+                     {"motion_time_s", l.motion_time_s},
+                     {"compute_ms", l.compute_ms},
+                     {"status", l.status},
+                     {"inlier_fraction", l.inlier_fraction}});
+  }
   const json perception = {{"method", t.perception.method},
                            {"frames", t.perception.frames},
                            {"coverage", t.perception.coverage},
@@ -68,7 +79,8 @@ json trial_to_json(const TrialRecord& t) {
                            {"localization_ms", t.perception.localization_ms},
                            {"max_position_error", t.perception.max_position_error},
                            {"max_angle_error", t.perception.max_angle_error},
-                           {"components", components}};
+                           {"components", components},
+                           {"looks", looks}};
   const json paths = {{"method", t.paths.method},
                       {"queries", t.paths.queries},
                       {"failures", t.paths.failures},
@@ -147,6 +159,12 @@ TrialRecord trial_from_json(const JsonReader& r) {
     t.perception.components.push_back({c.string("component"), c.string("status"),
                                        c.boolean("in_world"), c.number("position_error"),
                                        c.number("angle_error")});
+  });
+  for_each_object(p, "looks", [&](const JsonReader& l) {
+    t.perception.looks.push_back({l.number("t"), l.string("component"), l.string("reason"),
+                                  l.integer<int>("frames"), l.number("motion_time_s"),
+                                  l.number("compute_ms"), l.string("status"),
+                                  l.number("inlier_fraction")});
   });
   const JsonReader paths = r.object("paths");
   t.paths.method = paths.string("method");

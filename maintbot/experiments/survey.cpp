@@ -41,13 +41,8 @@ SurveyPlan plan_survey(const model::Assembly& prior) {
   if (parts.empty()) parts.push_back(prior.X_WA().translation());
   const Vector3 work = centroid(parts);
   SurveyPlan plan;
-  // Around the work piece from 0.3 m above it, oblique from the robot's side (two of these see
-  // the top and three sides of a block: perception's tested pair), and from above.
-  for (const Vector3& offset :
-       {Vector3(-0.10, -0.12, 0.30), Vector3(-0.10, 0.12, 0.30), Vector3(-0.16, 0.0, 0.28),
-        Vector3(0.04, -0.16, 0.28), Vector3(0.04, 0.16, 0.28), Vector3(-0.04, 0.0, 0.34)}) {
-    plan.candidates_X_WC.push_back(perception::look_at(work + offset, work));
-  }
+  // Around the work piece from 0.3 m above it; the first two localize.
+  plan.candidates_X_WC = perception::views_around(work);
   plan.localization_views = 2;
   // The places transfers go through: the rack, the corridor to it, the storage.
   std::vector<Vector3> places;

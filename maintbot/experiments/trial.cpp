@@ -334,6 +334,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
     for (skills::ObjectState& o : t.belief->objects) {
       if (o.status != skills::ObjectStatus::kAbsent) o.X_WC = faults.X_error * o.X_WC;
     }
+    faults.timed.X_rgbd_error = faults.X_error;  // the run's own looks see it too
   }
   sim::FaultInjectingRobot monitored(robot, faults.sim, faults.timed, internal::monitor_limits(t));
   TrialGuardRobot guarded(monitored, options.guard);
@@ -344,7 +345,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   // Run: the task through the interpreter and the executor on the monitored robot.
   execution::TaskRun task(prior, plan, guarded, internal::task_options(t));
   execution::RobotExecutor& live = task.executor();
-  live.set_relocalizer(internal::relocalizer(t));
+  live.set_relocalization(internal::relocalization_options(t));
   const std::shared_ptr<execution::TransferPlanner> transfers = internal::transfer_planner(t);
   if (transfers) {
     // The map shows the world perception saw; the run's changes reach it before each query.
@@ -380,6 +381,11 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
   // Score.
   internal::score_run(t, run, transfers.get(), perception_motion_s, internal::check_final_state(t));
   internal::score_faults(t, run, faults, monitored, live, plan, t_exec0);
+  for (const execution::RobotExecutor::Relocalization& l : live.relocalizations()) {
+    record.perception.looks.push_back({l.t - t_exec0, prior.component(l.component).name, l.reason,
+                                       l.frames, l.motion_s, l.compute_ms, l.status,
+                                       l.inlier_fraction});
+  }
   record_clocks(record, robot, wall_start);
   if (journal) journal->finished(record);
   return std::move(t.record);

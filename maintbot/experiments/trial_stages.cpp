@@ -1,5 +1,5 @@
-// The stages of a trial up to its plan (cell, survey, belief) and the run's helpers that read
-// the simulator's truth (re-localization stand-in); trial_stages.hpp.
+// The stages of a trial up to its plan (cell, survey, belief) and the run's helpers;
+// trial_stages.hpp.
 #include "maintbot/experiments/trial_stages.hpp"
 
 #include <fmt/format.h>
@@ -241,28 +241,12 @@ control::SafetyMonitorLimits monitor_limits(const TrialContext& t) {
   return limits;
 }
 
-execution::RobotExecutor::Relocalizer relocalizer(const TrialContext& t) {
-  return [&t](std::size_t c) -> std::optional<Pose> {
-    const std::string& name = t.prior.component(c).name;
-    if (!t.truth->find_component(name)) return std::nullopt;
-    const sim::GroundTruth& truth = t.robot->truth();
-    Pose X = truth.component_pose(truth.component_index(name));
-    if (t.perception_error[c]) {
-      X.translation() += t.perception_error[c]->first;
-      X.linear() = X.linear() * t.perception_error[c]->second;
-      return X;
-    }
-    std::mt19937_64 rng(t.options.seed * 1000003ULL +
-                        static_cast<std::uint64_t>(std::llround(t.robot->time_s() * 1000.0)) + c);
-    std::normal_distribution<double> normal(0.0, 1.0);
-    X.translation().x() += t.options.localization_noise * normal(rng);
-    X.translation().y() += t.options.localization_noise * normal(rng);
-    X.linear() =
-        Eigen::AngleAxisd(t.options.localization_angle_noise * normal(rng), Vector3::UnitZ())
-            .toRotationMatrix() *
-        X.linear();
-    return X;
-  };
+execution::RobotExecutor::RelocalizationOptions relocalization_options(const TrialContext& t) {
+  execution::RobotExecutor::RelocalizationOptions options;
+  options.enabled = true;
+  options.depth_noise_m = t.options.depth_noise;
+  options.seed = t.options.seed;
+  return options;
 }
 
 std::shared_ptr<execution::TransferPlanner> transfer_planner(TrialContext& t) {

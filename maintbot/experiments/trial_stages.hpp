@@ -77,11 +77,10 @@ void build_cell(TrialContext& t);
 // observations contradict the model (the record says where).
 [[nodiscard]] bool form_belief(TrialContext& t, bool resumed);
 
-// Re-localization after a lost servo or grasp: a stand-in for looking again, as accurate as this
-// trial's perception was for the component (its survey error repeated on the pose of the
-// moment); a component perception never found gets the noise model's draw, seeded by the moment
-// so a replay agrees.
-[[nodiscard]] execution::RobotExecutor::Relocalizer relocalizer(const TrialContext& t);
+// Re-localization after a lost servo or grasp and on look_again: the executor's own looks
+// (rendered views, the survey's depth noise, seeded by the trial).
+[[nodiscard]] execution::RobotExecutor::RelocalizationOptions relocalization_options(
+    const TrialContext& t);
 
 // Planned transfers on the survey's map (null for straight transfers).
 [[nodiscard]] std::shared_ptr<execution::TransferPlanner> transfer_planner(TrialContext& t);

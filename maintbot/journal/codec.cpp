@@ -76,7 +76,8 @@ json result_to_json(const skills::ApResult& r) {
           {"mounted_tool", optional_index(r.mounted_tool)},
           {"held_object", optional_index(r.held_object)},
           {"X_WC_observed", r.X_WC_observed ? pose_to_json(*r.X_WC_observed) : json(nullptr)},
-          {"process_done", r.process_done}};
+          {"process_done", r.process_done},
+          {"look_s", r.look_s}};
 }
 
 skills::ApResult result_from_json(const json& j) {
@@ -92,6 +93,7 @@ skills::ApResult result_from_json(const json& j) {
   r.held_object = index_from(j.at("held_object"));
   if (!j.at("X_WC_observed").is_null()) r.X_WC_observed = pose_from_json(j.at("X_WC_observed"));
   r.process_done = j.at("process_done").get<bool>();
+  r.look_s = j.at("look_s").get<double>();
   return r;
 }
 

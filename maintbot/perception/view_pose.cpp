@@ -20,6 +20,16 @@ Pose look_at(const Vector3& eye, const Vector3& target) {
   return X;
 }
 
+std::vector<Pose> views_around(const Vector3& target) {
+  std::vector<Pose> views;
+  for (const Vector3& offset :
+       {Vector3(-0.10, -0.12, 0.30), Vector3(-0.10, 0.12, 0.30), Vector3(-0.16, 0.0, 0.28),
+        Vector3(0.04, -0.16, 0.28), Vector3(0.04, 0.16, 0.28), Vector3(-0.04, 0.0, 0.34)}) {
+    views.push_back(look_at(target + offset, target));
+  }
+  return views;
+}
+
 std::optional<robot::VectorX> camera_ik(const robot::Kinematics& kinematics, const Pose& X_LC,
                                         const Pose& X_WC, robot::VectorX q,
                                         double position_tolerance, double axis_tolerance,

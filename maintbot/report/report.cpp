@@ -465,8 +465,10 @@ std::string check_shape(const json& r) {
           return where("perception") + "." + key + " is not a number";
         }
       }
-      if (!t["perception"].contains("components") || !t["perception"]["components"].is_array()) {
-        return where("perception") + ".components is not a list";
+      for (const char* list : {"components", "looks"}) {
+        if (!t["perception"].contains(list) || !t["perception"][list].is_array()) {
+          return where("perception") + "." + list + " is not a list";
+        }
       }
       if (!t.contains("paths") || !t["paths"].is_object()) return where("paths") + " is missing";
       for (const char* key : {"queries", "failures", "t_plan_ms"}) {

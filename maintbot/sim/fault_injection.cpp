@@ -49,6 +49,12 @@ bool FaultInjectingRobot::read_camera(robot::CameraFrame& out) const {
   return true;
 }
 
+std::optional<robot::RgbdImage> FaultInjectingRobot::capture_rgbd() {
+  std::optional<robot::RgbdImage> image = robot_.capture_rgbd();
+  if (image) image->X_WC = faults_.X_rgbd_error * image->X_WC;
+  return image;
+}
+
 robot::CommandResult FaultInjectingRobot::command_joint_velocity(
     const robot::VectorX& qd) noexcept {
   const bool fits = qd.size() > 0 && qd.size() <= control::kMaxJoints;

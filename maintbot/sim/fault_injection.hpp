@@ -34,6 +34,10 @@ struct TimedFaults {
   // robot reports freeze for stale_duration_s (a stalled fieldbus).
   double stale_start_s = -1.0;
   double stale_duration_s = 0.5;
+  // The RGB-D frames' camera pose reported as X_rgbd_error * the true one (a mis-registered work
+  // piece, localization_error: everything perceived from the frames moves with it); identity:
+  // none. The survey's frames get it from the trial; these are the frames taken during the run.
+  Pose X_rgbd_error = Pose::Identity();
 };
 
 // One fault as it actually happened.
@@ -55,6 +59,7 @@ class FaultInjectingRobot final : public robot::RobotDecorator {
   [[nodiscard]] Wrench wrist_wrench() const noexcept override;
   [[nodiscard]] double wrist_wrench_time_s() const noexcept override;
   bool read_camera(robot::CameraFrame& out) const override;
+  [[nodiscard]] std::optional<robot::RgbdImage> capture_rgbd() override;
   [[nodiscard]] robot::CommandResult command_joint_velocity(
       const robot::VectorX& qd) noexcept override;
   [[nodiscard]] robot::CommandResult command_tool(const robot::ToolCommand& command) override;

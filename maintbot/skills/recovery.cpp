@@ -31,7 +31,7 @@ bool Session::execute_step(PlanSense sense, const PlanStep& step, const PlanStep
     rec.cause = classify_failure(failure->ap, failure->result);
     rec.signal = failure->result.signal;
     rec.detail = failure->result.detail;
-    rec.t = t_;
+    rec.t = t_ - failure->result.look_s;  // when the signal came, before any look after it
     const bool last_try = attempt_ == params_.max_retries;
     bool retry = false;
     if (last_try) {

@@ -38,7 +38,8 @@ experiments::TrialRecord full_trial(int index, bool success) {
   t.wall_time_s = 11.25;
   t.variant = index == 1 ? "screw_1 missing" : "";
   t.plan = {"peg", "cover"};
-  t.perception = {"rendered", 7, 0.83, 8.1, 2345.6, 812.5, 4.2e-4, 1.3e-3, {}};
+  t.perception = {"rendered", 7, 0.83, 8.1, 2345.6, 812.5, 4.2e-4, 1.3e-3, {}, {}};
+  t.perception.looks.push_back({3.5, "peg", "grasp_lost", 2, 6.25, 41.5, "displaced", 0.87});
   t.perception.components.push_back({"peg", "present", true, 4.2e-4, 1.3e-3});
   t.perception.components.push_back({"cover", "absent", false, 0.0, 0.0});
   t.paths = {"rrt_connect", 3, 1, 150.25, {16.5, 45.0, 88.75}};
