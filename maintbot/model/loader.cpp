@@ -261,20 +261,23 @@ AssemblyData read_document(const Reader& r, const YAML::Node& root) {
 
 }  // namespace
 
-Assembly load_assembly_from_string(std::string_view yaml, std::string file_label) {
+Assembly load_assembly_from_string(std::string_view yaml, std::string file_label,
+                                   GeometryPolicy geometry) {
   const Reader reader(std::move(file_label));
   const YAML::Node root = reader.parse(std::string(yaml));
-  return Assembly(read_document(reader, root));
+  Assembly assembly(read_document(reader, root));
+  if (geometry == GeometryPolicy::kStrict) require_geometry(assembly);
+  return assembly;
 }
 
-Assembly load_assembly(const std::filesystem::path& file) {
+Assembly load_assembly(const std::filesystem::path& file, GeometryPolicy geometry) {
   std::ifstream in(file, std::ios::binary);
   if (!in || std::filesystem::is_directory(file)) {
     throw InputError({file.string(), 0, 0}, "cannot read the file");
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return load_assembly_from_string(text.str(), file.string());
+  return load_assembly_from_string(text.str(), file.string(), geometry);
 }
 
 std::filesystem::path resolve_scenario(std::string_view argument,

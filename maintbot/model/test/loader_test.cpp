@@ -136,7 +136,8 @@ components:
 TEST(Loader, LargeFiniteValuesAreNotMistakenForNonFinite) {
   // Each value is finite and positive, so each passes the loader's own checks; each pair sums to
   // above DBL_MAX (1.8e308). The model's validation once summed them and refused the file with a
-  // misleading error, for the camera without a line and column.
+  // misleading error, for the camera without a line and column. (Lenient: a 1e308 m thread is
+  // longer than its 1 m screw, which the geometric checks would refuse.)
   const Assembly a = load_assembly_from_string(R"(
 name: t
 camera: {fx: 1.0e308, fy: 1.0e308}
@@ -151,7 +152,7 @@ components:
 contacts:
   - {name: k, type: screwed, a: s.a, b: b.h, pitch: 1.0e308, thread_length: 1.0e308}
 )",
-                                               "t.yaml");
+                                               "t.yaml", GeometryPolicy::kLenient);
   EXPECT_EQ(a.camera().intrinsics.fx, 1.0e308);
   EXPECT_EQ(a.contacts().at(0).thread_length, 1.0e308);
 }
@@ -209,14 +210,16 @@ INSTANTIATE_TEST_SUITE_P(
         "pitch_on_planar", "point_contact_between_planes", "radius_on_plane", "ref_without_dot",
         "rpy_two_numbers", "screwdriver_without_torque", "self_contact", "too_few_markers",
         "unknown_tool_kind", "rpy_out_of_range", "huge_direction", "chamfer_without_radius",
-        "chamfer_too_large", "gripper_torque_not_positive"));
+        "chamfer_too_large", "gripper_torque_not_positive",
+        // The geometric checks (issue 19, item 6; geometry_check.hpp).
+        "cover_above_gasket", "screw_off_axis", "thread_longer_than_screw"));
 
 TEST(MalformedInput, EveryCorpusFileIsInTheParameterList) {
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(MAINTBOT_TEST_DATA_DIR)) {
     if (entry.path().extension() == ".yaml") ++files;
   }
-  EXPECT_EQ(files, 49u) << "add new corpus files to INSTANTIATE_TEST_SUITE_P above";
+  EXPECT_EQ(files, 52u) << "add new corpus files to INSTANTIATE_TEST_SUITE_P above";
 }
 
 TEST(Loader, MissingFileIsAnInputErrorNamingIt) {
