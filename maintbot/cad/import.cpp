@@ -8,6 +8,7 @@
 #include "maintbot/cad/detail/occt_reader.hpp"
 #include "maintbot/cad/detail/solid_geometry.hpp"
 #include "maintbot/cad/detail/touches.hpp"
+#include "maintbot/model/geometry_check.hpp"
 #include "maintbot/model/loader.hpp"
 
 namespace maintbot::cad {
@@ -92,8 +93,13 @@ ImportResult import_cad(const std::filesystem::path& file, const ImportOptions& 
       internal::build_assembly(measured, touches, extent, options, std::move(report));
   result.data.name = file.stem().string();
   result.data.description = fmt::format("imported from {}", file.filename().string());
-  // The model's own validation: what the import wrote must load as it is.
-  static_cast<void>(model::Assembly(result.data));
+  // The model's own validation: what the import wrote must load as it is. A contact whose
+  // features the bounding shapes leave apart is the user's to judge (validate --lenient).
+  const model::Assembly assembly(result.data);
+  for (const model::GeometryIssue& issue : model::check_geometry(assembly)) {
+    result.report.to_decide.push_back(
+        {issue.contact, issue.message + ": `maintbot validate` refuses it without --lenient"});
+  }
   return result;
 }
 

@@ -41,6 +41,39 @@ model::Assembly load_scenario(const std::string& argument) {
   return model::load_assembly(resolve_scenario(argument));
 }
 
+model::Assembly load_assembly_file(const fs::path& file, bool lenient, std::ostream& err) {
+  if (!lenient) return model::load_assembly(file);
+  model::Assembly assembly = model::load_assembly(file, model::GeometryPolicy::kLenient);
+  for (const model::GeometryIssue& issue : model::check_geometry(assembly)) {
+    err << warning_text(issue) << "\n";
+  }
+  return assembly;
+}
+
+std::string warning_text(const model::GeometryIssue& issue) {
+  const std::string where = issue.where.to_string();
+  return (where.empty() ? "" : where + ": ") + "warning: " + issue.message;
+}
+
+model::Assembly load_scenario(const std::string& argument, bool lenient, std::ostream& err) {
+  return load_assembly_file(resolve_scenario(argument), lenient, err);
+}
+
+nlohmann::json issue_json(const SourceLocation& where, const std::string& message) {
+  return {{"file", where.file}, {"line", where.line}, {"col", where.column}, {"message", message}};
+}
+
+nlohmann::json geometry_warnings_json(const model::Assembly& assembly, bool lenient) {
+  nlohmann::json warnings = nlohmann::json::array();
+  if (!lenient) return warnings;
+  for (const model::GeometryIssue& issue : model::check_geometry(assembly)) {
+    nlohmann::json w = issue_json(issue.where, issue.message);
+    w["contact"] = issue.contact;
+    warnings.push_back(w);
+  }
+  return warnings;
+}
+
 }  // namespace internal
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -52,14 +85,20 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   std::string file;
   bool json = false;
+  bool lenient = false;
+  const std::string lenient_help =
+      "geometric errors (features that do not touch, a screw off its hole's axis, a thread "
+      "longer than its screw) are warnings on stderr, not exit 2";
   CLI::App* validate = app.add_subcommand("validate", "check an assembly model and summarize it");
   validate->add_option("assembly", file, "assembly.yaml, or a scenario folder or name")->required();
-  validate->add_flag("--json", json, "print one JSON document on stdout");
+  validate->add_flag("--json", json, "print one JSON document on stdout (also on errors)");
+  validate->add_flag("--lenient", lenient, lenient_help);
 
   CLI::App* program = app.add_subcommand(
       "program", "skill-primitive program the interpreter runs in the nominal state");
   program->add_option("scenario", file, "scenario folder or name, or an assembly.yaml")->required();
   program->add_flag("--json", json, "print one JSON document on stdout");
+  program->add_flag("--lenient", lenient, lenient_help);
   CLI::App* plan = app.add_subcommand("plan", "disassembly and assembly plans, sdof and timing");
   CLI::App* run = app.add_subcommand(
       "run", "disassemble and reassemble on the simulated cell, measure Table II, write a report");
@@ -72,6 +111,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       ->check(CLI::IsMember({"paper", "fast"}));
   run->add_option("--out", out_dir, "folder for report.json and report.html");
   run->add_flag("--json", json, "print the report JSON on stdout");
+  run->add_flag("--lenient", request.lenient, lenient_help);
   run->add_option("--perception", request.perception,
                   "rendered (depth frames, voxel map, ICP; default) or noise_model (truth + noise)")
       ->check(CLI::IsMember({"rendered", "noise_model"}));
@@ -166,6 +206,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   import->add_flag("--json", json, "print the import report as one JSON document on stdout");
   plan->add_option("scenario", file, "scenario name or folder, or an assembly.yaml")->required();
   plan->add_flag("--json", json, "print one JSON document on stdout");
+  plan->add_flag("--lenient", lenient, lenient_help);
 
   // CLI11 wants argv-order arguments, last first.
   std::vector<std::string> reversed(args.rbegin(), args.rend());
@@ -185,8 +226,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   try {
     setup_logging(parse_log_level(log_level));
-    if (validate->parsed()) return internal::validate_command(file, json, out);
-    if (program->parsed()) return internal::program_command(file, json, out, err);
+    if (validate->parsed()) return internal::validate_command(file, json, lenient, out, err);
+    if (program->parsed()) return internal::program_command(file, json, lenient, out, err);
     if (run->parsed()) {
       request.out_dir = out_dir;
       request.json = json;
@@ -197,7 +238,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     }
     if (resume->parsed()) return internal::resume_command(resume_path, out_dir, json, out, err);
     if (merge->parsed()) return internal::merge_command(merge_dirs, out_dir, json, out, err);
-    if (plan->parsed()) return internal::plan_command(file, json, out, err);
+    if (plan->parsed()) return internal::plan_command(file, json, lenient, out, err);
     if (import->parsed()) {
       import_request.json = json;
       if (import->count("--density") > 0) import_request.density_kg_m3 = density;

@@ -11,6 +11,7 @@
 
 #include "maintbot/experiments/campaign_result.hpp"
 #include "maintbot/model/assembly.hpp"
+#include "maintbot/model/geometry_check.hpp"
 
 namespace maintbot::cli::internal {
 
@@ -19,16 +20,30 @@ namespace maintbot::cli::internal {
 [[nodiscard]] std::filesystem::path resolve_scenario(const std::string& argument);
 // The scenario's model, loaded and validated (InputError with file:line:col).
 [[nodiscard]] model::Assembly load_scenario(const std::string& argument);
+// The same; with `lenient` (--lenient) its geometric errors (model/geometry_check.hpp) are
+// warnings instead, each printed on `err` as "file:line:col: warning: ...".
+[[nodiscard]] model::Assembly load_scenario(const std::string& argument, bool lenient,
+                                            std::ostream& err);
+[[nodiscard]] model::Assembly load_assembly_file(const std::filesystem::path& file, bool lenient,
+                                                 std::ostream& err);
+// "file:line:col: warning: message".
+[[nodiscard]] std::string warning_text(const model::GeometryIssue& issue);
+// An error's place and text as JSON: {file, line, col, message}.
+[[nodiscard]] nlohmann::json issue_json(const SourceLocation& where, const std::string& message);
+// The geometric warnings of a model loaded leniently, as a JSON list (empty when strict).
+[[nodiscard]] nlohmann::json geometry_warnings_json(const model::Assembly& assembly, bool lenient);
 
 // [x, y, z] as JSON.
 [[nodiscard]] inline nlohmann::json vec_json(const Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
 // `maintbot validate`, `maintbot plan`, `maintbot program`: exit codes as run_cli's.
-[[nodiscard]] int validate_command(const std::string& file, bool json, std::ostream& out);
-[[nodiscard]] int plan_command(const std::string& file, bool json, std::ostream& out,
+// `lenient`: --lenient, geometric errors are warnings.
+[[nodiscard]] int validate_command(const std::string& file, bool json, bool lenient,
+                                   std::ostream& out, std::ostream& err);
+[[nodiscard]] int plan_command(const std::string& file, bool json, bool lenient, std::ostream& out,
                                std::ostream& err);
-[[nodiscard]] int program_command(const std::string& file, bool json, std::ostream& out,
-                                  std::ostream& err);
+[[nodiscard]] int program_command(const std::string& file, bool json, bool lenient,
+                                  std::ostream& out, std::ostream& err);
 
 // Shape-checks, writes (DIR/report.json, DIR/report.html) and prints a campaign's report; the
 // exit code says whether every trial succeeded.
@@ -45,6 +60,7 @@ struct RunRequest {
   std::string out_dir = "out";
   std::string journal_path;
   bool json = false;
+  bool lenient = false;  // --lenient: the scenarios' geometric errors are warnings
   std::string perception = "rendered";
   std::string path_planner = "rrt_connect";
   std::string variant = "none";

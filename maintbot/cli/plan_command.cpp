@@ -88,15 +88,18 @@ std::string plan_text(const model::Assembly& a, const planning::TaskPlan& plan) 
 
 }  // namespace
 
-int plan_command(const std::string& file, bool json, std::ostream& out, std::ostream& err) {
-  const model::Assembly assembly = load_scenario(file);
+int plan_command(const std::string& file, bool json, bool lenient, std::ostream& out,
+                 std::ostream& err) {
+  const model::Assembly assembly = load_scenario(file, lenient, err);
   const planning::TaskPlan task_plan = planning::TaskPlanner().plan(assembly);
   if (!task_plan.complete()) {
     err << "maintbot: " << planning::describe_blockage(assembly, task_plan) << "\n";
     return kBadInput;
   }
   if (json) {
-    out << plan_json(assembly, task_plan).dump(2) << "\n";
+    nlohmann::json j = plan_json(assembly, task_plan);
+    j["warnings"] = geometry_warnings_json(assembly, lenient);
+    out << j.dump(2) << "\n";
   } else {
     out << plan_text(assembly, task_plan);
   }

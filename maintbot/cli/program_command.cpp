@@ -117,8 +117,10 @@ int print_program(const model::Assembly& assembly, const planning::TaskPlan& tas
 
 }  // namespace
 
-int program_command(const std::string& file, bool json, std::ostream& out, std::ostream& err) {
-  const model::Assembly assembly = load_scenario(file);
+int program_command(const std::string& file, bool json, bool lenient, std::ostream& out,
+                    std::ostream& err) {
+  // The listing stays one JSON array: --lenient's warnings go to stderr only.
+  const model::Assembly assembly = load_scenario(file, lenient, err);
   const planning::TaskPlan task_plan = planning::TaskPlanner().plan(assembly);
   if (!task_plan.complete()) {
     err << "maintbot: " << planning::describe_blockage(assembly, task_plan) << "\n";

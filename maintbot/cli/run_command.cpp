@@ -145,7 +145,9 @@ int run_command(const RunRequest& request, std::ostream& out, std::ostream& err)
     files.push_back(resolve_scenario(request.target));
   }
   std::vector<model::Assembly> scenarios;
-  for (const fs::path& file : files) scenarios.push_back(model::load_assembly(file));
+  for (const fs::path& file : files) {
+    scenarios.push_back(load_assembly_file(file, request.lenient, err));
+  }
   experiments::CampaignOptions options;
   // Faults (issue 9): the classes of --faults, each in its own trials, and the scenario's own.
   if (!request.faults.empty()) {
@@ -233,7 +235,8 @@ int resume_command(const std::string& path, const std::string& out_dir, bool jso
                    std::ostream& out, std::ostream& err) {
   const auto start = std::chrono::steady_clock::now();
   const journal::ResumePoint point = journal::Journal::read(path);
-  const model::Assembly prior = model::load_assembly(point.context.scenario);
+  // The journaled run accepted its model already: geometric errors are warnings here.
+  const model::Assembly prior = load_assembly_file(point.context.scenario, true, err);
   const std::unique_ptr<journal::Journal> journal = journal::Journal::resume(path, point, prior);
   spdlog::info("resuming '{}' (seed {}) after {} completed primitives{}", prior.name(),
                point.options.seed, point.resume.done.size(),
