@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -48,7 +49,22 @@ class Builder {
   [[nodiscard]] Vector3 position(std::size_t c) const {
     return data_.components[c].X_AC.translation();
   }
-  model::AssemblyData take() { return std::move(data_); }
+  [[nodiscard]] double width(std::size_t c) const {
+    return data_.components[c].shape.box_size.x();
+  }
+  // The base, centred on A's origin, grown to hold every unit the layout put down: the grid runs
+  // past 1 m, and a part beside the base would lie on nothing (model/geometry_check.hpp).
+  model::AssemblyData take() {
+    double reach = 0.5;
+    for (const model::Component& c : data_.components) {
+      const Vector3 p = c.X_AC.translation();
+      const double half = c.shape.type == model::ShapeType::kBox ? 0.5 * c.shape.box_size.x()
+                                                                  : c.shape.radius;
+      reach = std::max({reach, std::abs(p.x()) + half, std::abs(p.y()) + half});
+    }
+    data_.components[base_].shape.box_size.head<2>().setConstant(2.0 * reach);
+    return std::move(data_);
+  }
 
   std::size_t add_box(ComponentKind kind, const Vector3& p_AC, const Vector3& size) {
     model::Component c;
@@ -96,9 +112,10 @@ class Builder {
   }
 
   // A box of height h lying with its bottom on (c, top feature) at xy, z = top of c.
-  std::size_t box_on(std::size_t below, std::size_t below_top, const Vector3& p_top, double width) {
+  std::size_t box_on(std::size_t below, std::size_t below_top, const Vector3& p_top,
+                     double box_width) {
     const std::size_t c = add_box(ComponentKind::kPart, p_top + Vector3(0, 0, kLevelHeight / 2),
-                                  Vector3(width, width, kLevelHeight));
+                                  Vector3(box_width, box_width, kLevelHeight));
     const std::size_t bottom =
         add_plane(c, "bottom", Vector3(0, 0, -kLevelHeight / 2), -Vector3::UnitZ());
     add_plane(c, "top", Vector3(0, 0, kLevelHeight / 2), Vector3::UnitZ());
@@ -263,9 +280,12 @@ void tree(Builder& b, Rng& rng, std::size_t budget, Layout& layout) {
     for (std::size_t f = 0; f < frontier.size() && b.parts() < target; ++f) {
       const auto [parent, top] = frontier[f];
       const std::size_t children = pick(rng, 1, 3);
+      // Three children side by side within the parent's footprint (a third of its width each,
+      // at most 20 mm), so each lies on it and a screw through a child's middle meets it.
+      const double child = std::min(0.02, b.width(parent) / 3.0);
       for (std::size_t k = 0; k < children && b.parts() < target; ++k) {
-        const Vector3 at = top + Vector3(0.02 * (static_cast<double>(k) - 1.0), 0.0, 0.0);
-        const std::size_t c = b.box_on(parent, 1, at, 0.02);
+        const Vector3 at = top + Vector3(child * (static_cast<double>(k) - 1.0), 0.0, 0.0);
+        const std::size_t c = b.box_on(parent, 1, at, child);
         if (target - b.parts() >= 1 && chance(rng, 0.2))
           b.screw(c, 1, parent, at + Vector3(0, 0, kLevelHeight));
         if (frontier.size() < 40) frontier.emplace_back(c, at + Vector3(0, 0, kLevelHeight));

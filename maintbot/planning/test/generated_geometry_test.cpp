@@ -1,0 +1,27 @@
+// The generator's assemblies touch where their contacts say (model/geometry_check.hpp), as every
+// shipped model must, so a generated scenario written out would validate without --lenient.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "maintbot/model/geometry_check.hpp"
+#include "maintbot/planning/generator.hpp"
+
+namespace maintbot::planning {
+namespace {
+
+TEST(GeneratedGeometry, EveryKindAndSeedPassesTheGeometricChecks) {
+  for (const GeneratedKind kind : {GeneratedKind::kStacks, GeneratedKind::kScrewedGrid,
+                                   GeneratedKind::kTree, GeneratedKind::kMixed}) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const model::Assembly a = generate_assembly({kind, 40, seed});
+      for (const model::GeometryIssue& issue : model::check_geometry(a)) {
+        ADD_FAILURE() << "kind " << static_cast<int>(kind) << " seed " << seed << ": "
+                      << issue.message;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace maintbot::planning
