@@ -79,7 +79,8 @@ std::string plan_text(const model::Assembly& a, const planning::TaskPlan& plan) 
                           model::to_string(s.tool), s.direction_W.x(), s.direction_W.y(),
                           s.direction_W.z());
       if (s.travel > 0.0) text += fmt::format("  travel {:.4f} m", s.travel);
-      if (s.pitch > 0.0) text += fmt::format("  pitch {:.4f} m", s.pitch);
+      // Pitches are fractions of a millimetre: in metres to four places 0.45 mm read 0.0004.
+      if (s.pitch > 0.0) text += fmt::format("  pitch {:.2f} mm", s.pitch * 1e3);
       text += "\n";
     }
   }

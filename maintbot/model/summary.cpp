@@ -2,9 +2,22 @@
 
 #include <fmt/format.h>
 
+#include <string>
+
 #include "maintbot/core/units.hpp"
 
 namespace maintbot::model {
+namespace {
+
+// Nine characters wide, in units that keep the figure: kg from 1 kg, grams below (a 4 g screw
+// in kg to three places keeps one digit, a 0.4 g washer none).
+std::string mass_text(double mass_kg) {
+  if (mass_kg >= 1.0) return fmt::format("{:6.3f} kg", mass_kg);
+  if (mass_kg >= 0.001) return fmt::format("{:7.1f} g", mass_kg * 1e3);
+  return fmt::format("{:7.3f} g", mass_kg * 1e3);
+}
+
+}  // namespace
 
 std::string summarize(const Assembly& assembly) {
   std::string out = fmt::format("assembly '{}'", assembly.name());
@@ -22,9 +35,9 @@ std::string summarize(const Assembly& assembly) {
             ? fmt::format("box {:.3f}x{:.3f}x{:.3f}", c.shape.box_size.x(), c.shape.box_size.y(),
                           c.shape.box_size.z())
             : fmt::format("cylinder r={:.4f} l={:.3f}", c.shape.radius, c.shape.length);
-    out += fmt::format("    {:<10} {:<6} {:6.3f} kg  {:<30} at ({:.3f}, {:.3f}, {:.3f})  "
+    out += fmt::format("    {:<10} {:<6} {}  {:<30} at ({:.3f}, {:.3f}, {:.3f})  "
                        "{} features, {} contacts, {} markers\n",
-                       c.name, to_string(c.kind), c.mass, shape, pc.x(), pc.y(), pc.z(),
+                       c.name, to_string(c.kind), mass_text(c.mass), shape, pc.x(), pc.y(), pc.z(),
                        c.features.size(), assembly.contacts_of(i).size(), c.markers_C.size());
   }
   out += fmt::format("  contacts ({}):\n", assembly.contacts().size());

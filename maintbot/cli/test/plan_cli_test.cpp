@@ -81,6 +81,14 @@ TEST(PlanCli, InterlockedAssemblyExitsTwoNamingComponentsAndContacts) {
   }
 }
 
+TEST(PlanCli, TextPrintsPitchesInMillimetres) {
+  // Valve's M4 screws: 0.7 mm per turn; in metres to four places it read 0.0007 m.
+  const Result r = run({"plan", "valve"});
+  ASSERT_EQ(r.code, kSuccess) << r.err;
+  EXPECT_THAT(r.out, ::testing::HasSubstr("pitch 0.70 mm"));
+  EXPECT_THAT(r.out, ::testing::Not(::testing::HasSubstr("pitch 0.0007 m")));
+}
+
 TEST(PlanCli, BadInputExitsTwo) {
   EXPECT_EQ(run({"plan"}).code, kBadInput);
   EXPECT_EQ(run({"plan", "no_such_scenario"}).code, kBadInput);

@@ -103,6 +103,10 @@ TEST(Scenarios, SummaryNamesEveryComponent) {
   const std::string text = summarize(a);
   for (const Component& c : a.components()) EXPECT_THAT(text, ::testing::HasSubstr(c.name));
   EXPECT_THAT(text, ::testing::HasSubstr("pitch 0.70 mm"));
+  // Masses below a kilogram in grams: the 8 g screws kept their figure, the 3 kg manifold in kg.
+  EXPECT_THAT(text, ::testing::HasSubstr(" 8.0 g  cylinder"));
+  EXPECT_THAT(text, ::testing::HasSubstr(" 3.000 kg  box"));
+  EXPECT_THAT(text, ::testing::Not(::testing::HasSubstr("0.008 kg")));
 }
 
 TEST(Loader, StringRoundTripMatchesFile) {
