@@ -59,9 +59,9 @@ int validate_command(const std::string& file, bool json, bool lenient, std::ostr
     if (!json) throw;
     err << e.what() << "\n";
     errors.push_back(issue_json(e.where(), e.message()));
-    out << nlohmann::json{{"valid", false}, {"errors", errors}, {"warnings", nlohmann::json::array()}}
-               .dump(2)
-        << "\n";
+    const nlohmann::json document{
+        {"valid", false}, {"errors", errors}, {"warnings", nlohmann::json::array()}};
+    out << document.dump(2) << "\n";
     return kBadInput;
   }
   nlohmann::json warnings = nlohmann::json::array();

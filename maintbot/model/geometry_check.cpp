@@ -32,9 +32,8 @@ double distance_to_shape(const Shape& shape, const Vector3& p_C) {
 // Distance from the line p_C + t·u_C to the shape: the distance along the line is convex in t,
 // so a ternary search over a span that holds the nearest point finds its minimum.
 double line_distance_to_shape(const Shape& shape, const Vector3& p_C, const Vector3& u_C) {
-  const double reach = shape.type == ShapeType::kBox
-                           ? 0.5 * shape.box_size.norm()
-                           : std::hypot(shape.radius, 0.5 * shape.length);
+  const double reach = shape.type == ShapeType::kBox ? 0.5 * shape.box_size.norm()
+                                                     : std::hypot(shape.radius, 0.5 * shape.length);
   const double t0 = -p_C.dot(u_C);  // the line's point nearest the shape's centre
   double lo = t0 - reach;
   double hi = t0 + reach;
@@ -121,10 +120,10 @@ class ContactChecker {
 
   void report(GeometryIssueKind kind, double measured, double limit, const std::string& what) {
     const Contact& k = *contact_;
-    issues_.push_back({kind, k.name, k.where, measured, limit,
-                       fmt::format("contact '{}' between '{}' and '{}': {}", k.name,
-                                   component(k.component_a).name, component(k.component_b).name,
-                                   what)});
+    issues_.push_back(
+        {kind, k.name, k.where, measured, limit,
+         fmt::format("contact '{}' between '{}' and '{}': {}", k.name,
+                     component(k.component_a).name, component(k.component_b).name, what)});
   }
 
   // A plane must cut (or bound) its shape, an axis pass through it, a point lie in it.
@@ -165,8 +164,9 @@ class ContactChecker {
                        assembly_.feature_direction_W(k.component_b, k.feature_b))
                           .normalized();
     const double gap = (p_b - p_a).dot(n);  // > 0: apart, < 0: interpenetrating
-    const std::string planes = fmt::format("planes '{}' and '{}'", feature_name(k.component_a, k.feature_a),
-                                           feature_name(k.component_b, k.feature_b));
+    const std::string planes =
+        fmt::format("planes '{}' and '{}'", feature_name(k.component_a, k.feature_a),
+                    feature_name(k.component_b, k.feature_b));
     if (gap > tol_) {
       report(GeometryIssueKind::kPlanesApart, gap, tol_,
              fmt::format("{} are {} apart, a gap (tolerance {})", planes, mm(gap), mm(tol_)));
@@ -227,10 +227,10 @@ class ContactChecker {
   void check_point() {
     const Contact& k = *contact_;
     const bool a_is_point = feature(k.component_a, k.feature_a).type == FeatureType::kPoint;
-    const auto [cp, fp] = a_is_point ? std::pair{k.component_a, k.feature_a}
-                                     : std::pair{k.component_b, k.feature_b};
-    const auto [cq, fq] = a_is_point ? std::pair{k.component_b, k.feature_b}
-                                     : std::pair{k.component_a, k.feature_a};
+    const auto [cp, fp] =
+        a_is_point ? std::pair{k.component_a, k.feature_a} : std::pair{k.component_b, k.feature_b};
+    const auto [cq, fq] =
+        a_is_point ? std::pair{k.component_b, k.feature_b} : std::pair{k.component_a, k.feature_a};
     const Vector3 d = assembly_.feature_point_W(cp, fp) - assembly_.feature_point_W(cq, fq);
     const bool on_plane = feature(cq, fq).type == FeatureType::kPlane;
     const double distance =
@@ -238,14 +238,14 @@ class ContactChecker {
     if (distance <= tol_) return;
     report(GeometryIssueKind::kPointOffFeature, distance, tol_,
            fmt::format("point '{}' is {} off {} '{}' (tolerance {})", feature_name(cp, fp),
-                       mm(distance), on_plane ? "plane" : "point", feature_name(cq, fq),
-                       mm(tol_)));
+                       mm(distance), on_plane ? "plane" : "point", feature_name(cq, fq), mm(tol_)));
   }
 
   void check_shapes_touch() {
     const Contact& k = *contact_;
-    const double gap = shape_separation(component(k.component_a).shape, assembly_.X_WC(k.component_a),
-                                        component(k.component_b).shape, assembly_.X_WC(k.component_b));
+    const double gap =
+        shape_separation(component(k.component_a).shape, assembly_.X_WC(k.component_a),
+                         component(k.component_b).shape, assembly_.X_WC(k.component_b));
     if (gap <= tol_) return;
     report(GeometryIssueKind::kShapesApart, gap, tol_,
            fmt::format("their shapes are at least {} apart, they do not touch (tolerance {})",

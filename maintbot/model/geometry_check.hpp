@@ -29,13 +29,13 @@ struct GeometryTolerances {
 enum class GeometryPolicy { kStrict, kLenient };
 
 enum class GeometryIssueKind {
-  kPlanesApart,        // a gap between congruent planes
-  kPlanesPenetrate,    // interpenetration beyond the tolerance
-  kAxesOffset,         // concentric or screwed axes not coaxial
-  kThreadTooLong,      // thread_length longer than a component along the axis
-  kPointOffFeature,    // a point contact's point away from the other side
-  kFeatureOffShape,    // a feature outside its component's shape
-  kShapesApart,        // the two components' shapes do not touch
+  kPlanesApart,      // a gap between congruent planes
+  kPlanesPenetrate,  // interpenetration beyond the tolerance
+  kAxesOffset,       // concentric or screwed axes not coaxial
+  kThreadTooLong,    // thread_length longer than a component along the axis
+  kPointOffFeature,  // a point contact's point away from the other side
+  kFeatureOffShape,  // a feature outside its component's shape
+  kShapesApart,      // the two components' shapes do not touch
 };
 
 struct GeometryIssue {

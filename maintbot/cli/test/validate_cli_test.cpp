@@ -15,10 +15,10 @@ namespace maintbot::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
-using ::testing::StartsWith;
 using test::Result;
 using test::run;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
 
 std::string corpus(const std::string& name) {
   return std::string(MAINTBOT_TEST_DATA_DIR) + "/" + name + ".yaml";

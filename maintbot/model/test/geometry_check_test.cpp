@@ -116,7 +116,8 @@ TEST(GeometryCheck, StrictLoadingThrowsTheFirstIssueAtItsLineAndColumn) {
     EXPECT_EQ(e.where().line, 29u);
     EXPECT_EQ(e.where().column, 5u);
     EXPECT_EQ(e.subject(), "cover_on_gasket");
-    EXPECT_THAT(e.what(), ::testing::StartsWith(file.string() + ":29:5: contact 'cover_on_gasket'"));
+    EXPECT_THAT(e.what(),
+                ::testing::StartsWith(file.string() + ":29:5: contact 'cover_on_gasket'"));
   }
 }
 
@@ -218,8 +219,8 @@ TEST(GeometryCheck, EveryShippedScenarioTouchesWhereItsContactsSay) {
 }
 
 TEST(GeometryCheck, ThePlannersInterlockedTestModelTouches) {
-  const fs::path file =
-      fs::path(MAINTBOT_SOURCE_DIR) / "maintbot" / "planning" / "test" / "data" / "interlocked.yaml";
+  const fs::path file = fs::path(MAINTBOT_SOURCE_DIR) / "maintbot" / "planning" / "test" / "data" /
+                        "interlocked.yaml";
   for (const GeometryIssue& issue : check_geometry(load_assembly(file, GeometryPolicy::kLenient))) {
     ADD_FAILURE() << issue.located();
   }
