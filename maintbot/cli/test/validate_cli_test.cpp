@@ -89,7 +89,7 @@ INSTANTIATE_TEST_SUITE_P(
         GeometryCase{"thread_longer_than_screw", "20:5",
                      "thread_length 500.000 mm is longer than screw 'screw' is along the axis "
                      "(26.000 mm"}),
-    [](const ::testing::TestParamInfo<GeometryCase>& info) { return info.param.file; });
+    [](const ::testing::TestParamInfo<GeometryCase>& param) { return param.param.file; });
 
 TEST(ValidateJson, AStructuralErrorIsADocumentOnStdoutToo) {
   const std::string file = corpus("unknown_key");
