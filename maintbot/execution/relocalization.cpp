@@ -182,8 +182,13 @@ std::optional<Pose> RobotExecutor::look_for(std::size_t component, const Pose& X
   query.component = component;
   query.name = assembly_.component(component).name;
   query.shape = assembly_.component(component).shape;
-  query.X_WC_belief = X_WC_belief;
+  // The frames register as the survey did: in their world, the belief is where the run's
+  // correction of the survey says the looks see it (WorldState::X_look_correction); the pose
+  // found goes back as the look reported it, and the interpreter corrects it.
+  const Pose X_raw = world_->X_look_correction.inverse();
+  query.X_WC_belief = X_raw * X_WC_belief;
   query.known = known_shapes(component);
+  for (perception::PlacedShape& k : query.known) k.X_WC = X_raw * k.X_WC;
   query.search_radius = search ? relocalization_.search_radius : 0.0;
   query.table_z = relocalization_.table_z;
   const perception::Localizer localizer(relocalization_.localizer);

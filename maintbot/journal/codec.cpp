@@ -64,7 +64,8 @@ json world_to_json(const skills::WorldState& world, const model::Assembly& assem
             {"held_object", optional_index(robot.held_object)},
             {"X_WT", pose_to_json(robot.X_WT)},
             {"X_TO", pose_to_json(robot.X_TO)}}},
-          {"objects", objects}};
+          {"objects", objects},
+          {"X_look_correction", pose_to_json(world.X_look_correction)}};
 }
 
 json result_to_json(const skills::ApResult& r) {

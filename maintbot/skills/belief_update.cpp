@@ -33,13 +33,17 @@ bool Session::exec(SkillPrimitive ap, Phase phase, std::optional<StepFailure>& f
 // World-state update after an AP, from the executor's readings (section V-D).
 void Session::apply(const SkillPrimitive& ap, const ApResult& r) {
   RobotState& robot = world_.robot;
+  // A pose the executor looked for, with what the run has learnt of the looks' registration.
+  const std::optional<Pose> observed =
+      r.X_WC_observed ? std::optional<Pose>(world_.X_look_correction * *r.X_WC_observed)
+                      : std::nullopt;
   const std::optional<std::size_t> held_before = robot.held_object;
   robot.X_WT = r.X_WT;
   robot.mounted_tool = r.mounted_tool;
   robot.held_object = r.held_object;
   if (r.held_object && r.held_object != held_before) {  // grasped
     ObjectState& o = world_.objects[*r.held_object];
-    if (r.X_WC_observed) o.X_WC = *r.X_WC_observed;
+    if (observed) o.X_WC = *observed;
     robot.X_TO = robot.X_WT.inverse() * o.X_WC;
     if (robot.mounted_tool &&
         assembly_.tools()[*robot.mounted_tool].kind == model::ToolKind::kScrewdriver) {
@@ -53,7 +57,7 @@ void Session::apply(const SkillPrimitive& ap, const ApResult& r) {
   if (held_before && held_before != r.held_object) {  // released
     ObjectState& o = world_.objects[*held_before];
     o.X_WC =
-        r.X_WC_observed && ap.component == held_before ? *r.X_WC_observed : robot.X_WT * robot.X_TO;
+        observed && ap.component == held_before ? *observed : robot.X_WT * robot.X_TO;
     const bool intended = ap.tau.cmd == ToolCmd::kOpen && ap.component == held_before;
     o.status = !intended                    ? ObjectStatus::kLoose
                : ap.kind == ApKind::kPutObj ? ObjectStatus::kStored
@@ -76,15 +80,15 @@ void Session::apply(const SkillPrimitive& ap, const ApResult& r) {
     servo_again_ = relocalized(*ap.hm.vsc_component, robot.X_WT * X_CPre.inverse(), true,
                                PoseSource::kVerified);
     move_with_servo_target(ap, servo_again_ ? PoseSource::kPerceived : PoseSource::kVerified);
-  } else if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component && r.X_WC_observed) {
+  } else if (ap.kind == ApKind::kFinePos && ap.hm.vsc_component && observed) {
     // The servo lost its markers and the executor re-localized the component they belong to
     // (issue 9: the fall-back to position control goes on this pose); the component worked
     // on, in place on it, moves with it.
-    relocalized(*ap.hm.vsc_component, *r.X_WC_observed, true, PoseSource::kPerceived);
+    relocalized(*ap.hm.vsc_component, *observed, true, PoseSource::kPerceived);
     move_with_servo_target(ap, PoseSource::kPerceived);
-  } else if (r.X_WC_observed && ap.component && !robot.held_object && !held_before) {
+  } else if (observed && ap.component && !robot.held_object && !held_before) {
     // Looked for after a grasp closed on nothing: the part may have been pushed.
-    relocalized(*ap.component, *r.X_WC_observed, false, PoseSource::kPerceived);
+    relocalized(*ap.component, *observed, false, PoseSource::kPerceived);
   }
 }
 
@@ -117,6 +121,8 @@ bool Session::relocalized(std::size_t component, const Pose& X_WC_observed, bool
   Vector3 shift = X_WC_observed.translation() - correction.linear() * o.X_WC.translation();
   shift.z() = 0.0;
   correction.translation() = shift;
+  // The looks register as the survey did: they are off by as much.
+  world_.X_look_correction = correction * world_.X_look_correction;
   for (std::size_t j = 0; j < world_.objects.size(); ++j) {
     ObjectState& other = world_.objects[j];
     if (other.status != ObjectStatus::kInPlace || other.source != PoseSource::kPerceived) {
@@ -125,7 +131,8 @@ bool Session::relocalized(std::size_t component, const Pose& X_WC_observed, bool
     // Looked at again where the correction says it stands; without a fresh look, corrected.
     const Pose X_guess = correction * other.X_WC;
     other.X_WC = X_guess;
-    const std::optional<Pose> seen = executor_.look_again(j, world_);
+    std::optional<Pose> seen = executor_.look_again(j, world_);
+    if (seen) seen = world_.X_look_correction * *seen;
     if (seen && translation_distance(*seen, X_guess) < params_.survey_correction)
       other.X_WC = *seen;
   }

@@ -43,6 +43,10 @@ struct RobotState {
 struct WorldState {
   RobotState robot;
   std::vector<ObjectState> objects;  // one per component
+  // What the run has learnt of its depth perception's registration: a survey a servo found far
+  // off (Session::relocalized) is off for every look that follows too, so each re-localized pose
+  // is taken as this times what the look reported (identity until a survey is corrected).
+  Pose X_look_correction = Pose::Identity();
 
   // The nominal state of an assembly: everything in place at its prior pose, nothing mounted.
   [[nodiscard]] static WorldState nominal(const model::Assembly& assembly, const Pose& X_WT_home);

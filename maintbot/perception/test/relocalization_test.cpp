@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "maintbot/perception/test/perception_test_support.hpp"
 
@@ -41,26 +42,27 @@ Pose pose(const Vector3& xyz, const Vector3& rpy_deg) {
   return X;
 }
 
-// The peg_in_hole cell with the peg at X_AP (assembly frame) instead of in its bore, and the
-// query of a look for it from where the gripper held it: 60 mm above the bore, upright.
+// A look for the peg_in_hole peg from where the gripper held it (60 mm above its bore, upright),
+// in a world with the peg moved to X_AP (assembly frame) out of its bore, or left in it.
 struct DroppedPeg {
   model::Assembly world;
-  std::size_t peg = 0;
   RelocalizationQuery query;
 };
 
-DroppedPeg dropped_peg(const Pose& X_AP, double search_radius) {
+DroppedPeg dropped_peg(std::optional<Pose> X_AP, double search_radius) {
   const model::Assembly prior = test::scenario("peg_in_hole");
-  model::AssemblyData d = prior.data();
-  DroppedPeg out{model::Assembly(d), *prior.find_component("peg"), {}};
-  d.components[out.peg].X_AC = X_AP;
-  d.contacts.clear();  // out of its bore (the block stays solid: the bore is not looked at)
-  out.world = model::Assembly(d);
+  const std::size_t peg = *prior.find_component("peg");
   const std::size_t block = *prior.find_component("block");
-  out.query.component = out.peg;
+  model::AssemblyData d = prior.data();
+  if (X_AP) {
+    d.components[peg].X_AC = *X_AP;
+    d.contacts.clear();  // out of its bore (the block stays solid: the bore is not looked at)
+  }
+  DroppedPeg out{model::Assembly(d), {}};
+  out.query.component = peg;
   out.query.name = "peg";
-  out.query.shape = prior.component(out.peg).shape;
-  out.query.X_WC_belief = translated(prior.X_WC(out.peg), Vector3(0, 0, 0.06));
+  out.query.shape = prior.component(peg).shape;
+  out.query.X_WC_belief = translated(prior.X_WC(peg), Vector3(0, 0, 0.06));
   out.query.known = {{prior.component(block).shape, prior.X_WC(block)}};
   out.query.search_radius = search_radius;
   return out;
@@ -84,27 +86,25 @@ void expect_found(const Observation& obs, const Pose& X_true, const char* what) 
   EXPECT_LT(axis, 2.0 * kDeg) << what;
 }
 
+// The look's frames of the world, and what relocalize() finds in them against the truth.
+void expect_peg_found(const DroppedPeg& case_, std::uint64_t seed, const char* what) {
+  test::SceneCamera camera(case_.world);
+  const Scene scene = look_at_target(camera, search_target(case_.query), 10 * seed);
+  const sim::GroundTruth& truth = camera.robot().truth();
+  const Pose X_true = truth.component_pose(truth.component_index("peg"));
+  expect_found(relocalize(Localizer(), case_.query, scene), X_true, what);
+}
+
 TEST(Relocalization, APegStandingOnTheTableBesideTheBlockIsFound) {
   for (const std::uint64_t seed : {4U, 5U, 6U}) {
-    const DroppedPeg case_ = dropped_peg(pose({0.08, 0.06, 0.0401}, {0, 0, 0}), 0.15);
-    test::SceneCamera camera(case_.world);
-    const Scene scene = look_at_target(camera, search_target(case_.query), 10 * seed);
-    const sim::GroundTruth& truth = camera.robot().truth();
-    const Pose X_true = truth.component_pose(truth.component_index("peg"));
-    expect_found(relocalize(Localizer(), case_.query, scene), X_true, "standing peg");
+    expect_peg_found(dropped_peg(pose({0.08, 0.06, 0.0401}, {0, 0, 0}), 0.15), seed,
+                     "standing peg");
   }
 }
 
 TEST(Relocalization, APegThatSlippedBackIntoItsBoreIsFoundThere) {
   for (const std::uint64_t seed : {7U, 8U, 9U}) {
-    const model::Assembly world = test::scenario("peg_in_hole");
-    DroppedPeg case_ = dropped_peg(world.X_WC(*world.find_component("peg")), 0.15);
-    case_.world = world;
-    test::SceneCamera camera(case_.world);
-    const Scene scene = look_at_target(camera, search_target(case_.query), 10 * seed);
-    const sim::GroundTruth& truth = camera.robot().truth();
-    const Pose X_true = truth.component_pose(truth.component_index("peg"));
-    expect_found(relocalize(Localizer(), case_.query, scene), X_true, "peg in its bore");
+    expect_peg_found(dropped_peg(std::nullopt, 0.15), seed, "peg in its bore");
   }
 }
 
