@@ -121,8 +121,11 @@ bool Session::relocalized(std::size_t component, const Pose& X_WC_observed, bool
   Vector3 shift = X_WC_observed.translation() - correction.linear() * o.X_WC.translation();
   shift.z() = 0.0;
   correction.translation() = shift;
-  // The looks register as the survey did: they are off by as much.
-  world_.X_look_correction = correction * world_.X_look_correction;
+  // A servo (image-based) that found the survey off finds the looks, which register through the
+  // same depth frames, as far off; a look that found it off says the survey was, not the looks.
+  if (source == PoseSource::kVerified) {
+    world_.X_look_correction = correction * world_.X_look_correction;
+  }
   for (std::size_t j = 0; j < world_.objects.size(); ++j) {
     ObjectState& other = world_.objects[j];
     if (other.status != ObjectStatus::kInPlace || other.source != PoseSource::kPerceived) {
