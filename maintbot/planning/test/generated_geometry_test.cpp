@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <vector>
 
 #include "maintbot/model/geometry_check.hpp"
 #include "maintbot/planning/generator.hpp"
@@ -15,10 +16,10 @@ TEST(GeneratedGeometry, EveryKindAndSeedPassesTheGeometricChecks) {
                                    GeneratedKind::kTree, GeneratedKind::kMixed}) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       const model::Assembly a = generate_assembly({kind, 40, seed});
-      for (const model::GeometryIssue& issue : model::check_geometry(a)) {
-        ADD_FAILURE() << "kind " << static_cast<int>(kind) << " seed " << seed << ": "
-                      << issue.message;
-      }
+      const std::vector<model::GeometryIssue> issues = model::check_geometry(a);
+      EXPECT_TRUE(issues.empty()) << "kind " << static_cast<int>(kind) << " seed " << seed
+                                  << ": " << issues.size() << " issues, the first: "
+                                  << (issues.empty() ? "" : issues.front().message);
     }
   }
 }
