@@ -97,8 +97,18 @@ std::vector<perception::PlacedShape> RobotExecutor::known_shapes(std::size_t exc
   return known;
 }
 
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
 std::vector<robot::RgbdImage> RobotExecutor::take_views(const Vector3& target,
-                                                        skills::ModeTimes& times) {
+                                                        skills::ModeTimes& times,
+                                                        double& compute_ms) {
+  const auto t_views = std::chrono::steady_clock::now();
   read_state();
   const robot::Kinematics& kin = robot_.kinematics();
   const Pose X_LC = kin.frame_on_last_link(robot::ArmFrame::kCamera);
@@ -112,6 +122,7 @@ std::vector<robot::RgbdImage> RobotExecutor::take_views(const Vector3& target,
     if (!q) q = perception::camera_ik(kin, X_LC, X_WC, q_home_, 1e-4, 1e-3, 0.3);
     if (q) q_views.push_back(*q);
   }
+  compute_ms += ms_since(t_views);
   std::vector<robot::RgbdImage> images;
   if (q_views.empty()) return images;
   const SkillPrimitive look = look_primitive();
@@ -132,6 +143,7 @@ std::vector<robot::RgbdImage> RobotExecutor::take_views(const Vector3& target,
   for (std::size_t k = 0; k < q_views.size() && signal == Signal::kNone; ++k) {
     signal = run_transfer(q_views[k], deadline, times, detail);
     if (signal != Signal::kNone) break;
+    const auto t_frame = std::chrono::steady_clock::now();
     std::optional<robot::RgbdImage> image = robot_.capture_rgbd();
     if (!image) break;
     if (relocalization_.depth_noise_m > 0.0) {
@@ -140,6 +152,7 @@ std::vector<robot::RgbdImage> RobotExecutor::take_views(const Vector3& target,
                                       images.size());
     }
     images.push_back(std::move(*image));
+    compute_ms += ms_since(t_frame);
   }
   if (signal != Signal::kNone) spdlog::warn("look: the way to a view ended ({})", detail);
   Signal back = run_transfer(q_above, deadline + kLookTimeout, times, detail);
@@ -166,10 +179,12 @@ std::optional<Pose> RobotExecutor::look_for(std::size_t component, const Pose& X
     // A dropped part is looked for on the table under where it was held.
     const Vector3 p = X_WC_belief.translation();
     const Vector3 target = search ? Vector3(p.x(), p.y(), relocalization_.table_z + 0.03) : p;
-    std::vector<robot::RgbdImage> images = take_views(target, times);
+    std::vector<robot::RgbdImage> images = take_views(target, times, record.compute_ms);
     record.frames = static_cast<int>(images.size());
     record.motion_s = now() - record.t;
+    const auto t_scene = std::chrono::steady_clock::now();
     look_scene_ = perception::make_scene(std::move(images));
+    record.compute_ms += ms_since(t_scene);
     look_scene_t_ = now();
   }
   if (look_scene_.images.empty()) {
@@ -193,8 +208,7 @@ std::optional<Pose> RobotExecutor::look_for(std::size_t component, const Pose& X
   query.table_z = relocalization_.table_z;
   const perception::Localizer localizer(relocalization_.localizer);
   const perception::Observation seen = perception::relocalize(localizer, query, look_scene_);
-  record.compute_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  record.compute_ms += ms_since(t0);
   record.status = std::string(perception::to_string(seen.status));
   record.inlier_fraction = seen.inlier_fraction;
   const bool found = seen.status == perception::ComponentStatus::kPresent ||

@@ -99,7 +99,7 @@ class RobotExecutor final : public skills::Executor {
     std::string reason;  // features_lost | grasp_lost | look_again
     int frames = 0;      // RGB-D frames taken (0: the previous look's were used)
     double motion_s = 0.0;    // robot time of the side trip to the views and back
-    double compute_ms = 0.0;  // wall time of the localization
+    double compute_ms = 0.0;  // wall time: view choice, frames, localization (issue 17)
     std::string status;       // perception::ComponentStatus, or "no view" when none was reachable
     double inlier_fraction = 0.0;
     std::optional<Pose> X_WC;  // found (present or displaced)
@@ -163,8 +163,10 @@ class RobotExecutor final : public skills::Executor {
   // nullopt when it is not found or no view is reachable. The side trip's time goes to `times`.
   std::optional<Pose> look_for(std::size_t component, const Pose& X_WC_belief, bool search,
                                const char* reason, skills::ModeTimes& times);
-  // Frames from up to RelocalizationOptions::views reachable views of `target`, and back.
-  std::vector<robot::RgbdImage> take_views(const Vector3& target, skills::ModeTimes& times);
+  // Frames from up to RelocalizationOptions::views reachable views of `target`, and back. The
+  // wall time of choosing the views and taking the frames (not of moving) goes to `compute_ms`.
+  std::vector<robot::RgbdImage> take_views(const Vector3& target, skills::ModeTimes& times,
+                                           double& compute_ms);
   // The components other than `except` where the world state puts them, the held one on the TCP.
   [[nodiscard]] std::vector<perception::PlacedShape> known_shapes(std::size_t except) const;
 

@@ -100,6 +100,7 @@ TaskResult TaskRun::run(skills::Executor* through) {
     }
     if (w.robot.mounted_tool) request.current_tool = assembly_.tools()[*w.robot.mounted_tool].kind;
     const planning::TaskPlan again = planner.plan(assembly_, options_.observed, request);
+    result.replanning_ms += again.planning_time_ms;
     if (again.disassembly.steps.empty()) return std::nullopt;
     return again.disassembly;
   };

@@ -54,6 +54,7 @@ struct TaskResult {
   skills::ModeTimes times;
   int mp_count = 0;  // manipulation primitives run (both stages)
   int ap_count = 0;  // skill primitives run
+  double replanning_ms = 0.0;  // wall time of the replans during the run (issue 17: t_compute)
 };
 
 // Plans the disassembly (and its assembly) on `assembly` with what perception saw.

@@ -22,7 +22,7 @@ MeanStd mean_std(const std::vector<double>& values) {
 ScenarioMetrics aggregate(std::string name, std::vector<TrialRecord> trials) {
   ScenarioMetrics m;
   m.name = std::move(name);
-  std::vector<double> exe, path, vsc, ftc, idle, bound;
+  std::vector<double> exe, path, vsc, ftc, idle, compute, bound;
   int successes = 0;
   for (const TrialRecord& t : trials) {
     exe.push_back(t.t_exe);
@@ -31,6 +31,7 @@ ScenarioMetrics aggregate(std::string name, std::vector<TrialRecord> trials) {
     vsc.push_back(t.times.vsc);
     ftc.push_back(t.times.ftc);
     idle.push_back(t.times.idle);
+    compute.push_back(t.t_compute);
     m.mp_count = std::max(m.mp_count, t.mp_count);
     if (t.success) {
       ++successes;
@@ -47,6 +48,7 @@ ScenarioMetrics aggregate(std::string name, std::vector<TrialRecord> trials) {
   m.t_vsc = mean_std(vsc);
   m.t_ftc = mean_std(ftc);
   m.t_n = mean_std(idle);
+  m.t_compute = mean_std(compute);
   m.t_lower_bound = mean_std(bound);
   m.success_rate = trials.empty() ? 0.0 : static_cast<double>(successes) / trials.size();
   m.trials = std::move(trials);

@@ -143,12 +143,18 @@ struct TrialRecord {
   bool success = false;
   std::string failure_cause;  // empty on success, else planning | sense_and_control | device
   std::string reason;
-  skills::ModeTimes times;  // t_path, t_vsc, t_ftc, t_n
+  skills::ModeTimes times;  // t_path, t_vsc, t_ftc, t_n (t_n with t_compute in it)
   double t_exe = 0.0;       // s, all of them
+  // s, the wall time the robot stands still computing (issue 17): task planning and replanning,
+  // the survey's perception, the looks' localization, the path queries. Inside t_n and t_exe; the
+  // one wall-time figure there (the rest is the robot's clock), so checks of determinism compare
+  // t_exe − t_compute (report::without_wall_times).
+  double t_compute = 0.0;
   LowerBoundRecord lower_bound;
   int mp_count = 0;  // |MP| executed (disassembly + assembly)
   int ap_count = 0;  // skill primitives executed
   double planning_time_ms = 0.0;
+  double replanning_ms = 0.0;  // the replans during the run
   double wall_time_s = 0.0;  // how long the trial took to simulate
   // Of a trial that executed: the cell's simulated seconds (survey and task) and the wall time
   // and frames of RGB-D rendering in it (not in report.json: benchmark figures).
@@ -174,6 +180,7 @@ struct ScenarioMetrics {
   std::string name;
   std::string fault = "none";  // the fault class injected in its trials (fault_label)
   MeanStd t_exe, t_path, t_vsc, t_ftc, t_n;
+  MeanStd t_compute;  // of t_n
   MeanStd t_lower_bound;  // over the trials that computed one
   int mp_count = 0;
   double success_rate = 0.0;

@@ -96,6 +96,7 @@ json trial_to_json(const TrialRecord& t) {
           {"t_vsc", t.times.vsc},
           {"t_ftc", t.times.ftc},
           {"t_n", t.times.idle},
+          {"t_compute", t.t_compute},
           {"t_lower_bound", t.lower_bound.t},
           {"lower_bound",
            {{"t_path", t.lower_bound.times.path},
@@ -107,6 +108,7 @@ json trial_to_json(const TrialRecord& t) {
           {"mp_count", t.mp_count},
           {"ap_count", t.ap_count},
           {"planning_time_ms", t.planning_time_ms},
+          {"replanning_ms", t.replanning_ms},
           {"wall_time_s", t.wall_time_s},
           {"variant", t.variant},
           {"plan", t.plan},
@@ -132,6 +134,7 @@ TrialRecord trial_from_json(const JsonReader& r) {
   t.times.vsc = r.number("t_vsc");
   t.times.ftc = r.number("t_ftc");
   t.times.idle = r.number("t_n");
+  t.t_compute = r.number("t_compute");
   t.lower_bound.t = r.number("t_lower_bound");
   const JsonReader b = r.object("lower_bound");
   t.lower_bound.times.path = b.number("t_path");
@@ -143,6 +146,7 @@ TrialRecord trial_from_json(const JsonReader& r) {
   t.mp_count = r.integer<int>("mp_count");
   t.ap_count = r.integer<int>("ap_count");
   t.planning_time_ms = r.number("planning_time_ms");
+  t.replanning_ms = r.number("replanning_ms");
   t.wall_time_s = r.number("wall_time_s");
   t.variant = r.string("variant");
   t.plan = r.strings("plan");

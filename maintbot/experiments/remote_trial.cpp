@@ -135,6 +135,7 @@ TrialRecord run_remote_trial(const model::Assembly& prior, const TrialOptions& o
   internal::add_events(prior, run.disassembly, record);
   internal::add_events(prior, run.assembly, record);
   internal::score_run(t, run, transfers.get(), 0.0, merge_cell_score());
+  internal::charge_compute(record, run.replanning_ms);
   return finish();
 }
 

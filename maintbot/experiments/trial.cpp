@@ -386,6 +386,7 @@ TrialRecord run_trial_into(const model::Assembly& prior, const TrialOptions& opt
                                        l.frames, l.motion_s, l.compute_ms, l.status,
                                        l.inlier_fraction});
   }
+  internal::charge_compute(record, run.replanning_ms);
   record_clocks(record, robot, wall_start);
   if (journal) journal->finished(record);
   return std::move(t.record);

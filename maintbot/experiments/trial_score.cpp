@@ -55,6 +55,16 @@ std::vector<ComponentCheck> check_final_state(const TrialContext& t) {
   return checks;
 }
 
+void charge_compute(TrialRecord& record, double replanning_ms) {
+  record.replanning_ms = replanning_ms;
+  double ms = record.planning_time_ms + replanning_ms + record.perception.compute_ms +
+              record.paths.t_plan_ms;
+  for (const LookRecord& l : record.perception.looks) ms += l.compute_ms;
+  record.t_compute = ms / 1000.0;
+  record.times.idle += record.t_compute;
+  record.t_exe += record.t_compute;
+}
+
 LowerBoundRecord bound_task(const TrialContext& t, const planning::TaskPlan& plan,
                             robot::RobotInterface& robot) {
   return task_lower_bound(t.prior, plan, robot, task_options(t), t.record.perception.frames);

@@ -113,6 +113,10 @@ void score_run(TrialContext& t, const execution::TaskResult& run,
                const execution::TransferPlanner* transfers, double perception_motion_s,
                std::vector<ComponentCheck> final_state);
 
+// Score: the wall time the robot stood still computing (TrialRecord::t_compute), charged into
+// t_n and t_exe once the run's looks and path queries are in `record`.
+void charge_compute(TrialRecord& record, double replanning_ms);
+
 // Score: what the safety monitor saw (its first violation timed from t_exec0).
 [[nodiscard]] SafetyRecord safety_record(const control::SafetyReport& safety, double t_exec0);
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 
@@ -129,13 +130,44 @@ experiments::CampaignResult read_report(const std::filesystem::path& path) {
   return campaign_from_json(document, file.string());
 }
 
+namespace {
+
+// A trial's time on the robot's clock: `t` less its wall-time part, to the nanosecond, so that
+// (a + c1) − c1 and (a + c2) − c2 compare equal.
+double robot_clock(double t, double t_compute) { return std::round((t - t_compute) * 1e9) / 1e9; }
+
+json mean_std_of(const json& trials, const char* key) {
+  std::vector<double> values;
+  for (const json& t : trials) values.push_back(t.at(key).get<double>());
+  const experiments::MeanStd m = experiments::mean_std(values);
+  return {{"mean", m.mean}, {"std", m.std}};
+}
+
+}  // namespace
+
 json without_wall_times(json report) {
   if (report.is_object()) {
-    for (const char* key : {"wall_time_s", "machine", "planning_time_ms", "compute_ms",
-                            "localization_ms", "t_plan_ms", "query_ms", "t_compute"}) {
+    // A trial: t_exe and t_n hold t_compute (the one wall-time figure in them).
+    if (report.contains("t_compute") && report["t_compute"].is_number()) {
+      const double c = report["t_compute"].get<double>();
+      for (const char* key : {"t_exe", "t_n"}) {
+        if (report.contains(key) && report[key].is_number()) {
+          report[key] = robot_clock(report[key].get<double>(), c);
+        }
+      }
+    }
+    for (const char* key : {"wall_time_s", "machine", "planning_time_ms", "replanning_ms",
+                            "compute_ms", "localization_ms", "t_plan_ms", "query_ms",
+                            "t_compute"}) {
       report.erase(key);
     }
     for (auto& [key, value] : report.items()) value = without_wall_times(std::move(value));
+    // A scenario: its t_exe and t_n over the trials as they are now, and no ratio made of them.
+    if (report.contains("trials") && report["trials"].is_array() && report.contains("t_exe") &&
+        report["t_exe"].is_object()) {
+      for (const char* key : {"t_exe", "t_n"}) report[key] = mean_std_of(report["trials"], key);
+      report.erase("ratio_to_bound");
+    }
   } else if (report.is_array()) {
     for (json& value : report) value = without_wall_times(std::move(value));
   }

@@ -22,8 +22,9 @@ namespace maintbot::report {
 
 // The fields of a report that are wall-clock measurements or describe the machine, and so differ
 // between two runs of the same trials: trial and campaign wall times, planning, perception and
-// path-query compute times, the machine. `without_wall_times` removes them everywhere, so that
-// reports of the same trials compare equal (a merge against the one-process run, a resume).
+// path-query compute times, the machine. `without_wall_times` removes them everywhere and takes
+// each trial's t_compute out of its t_exe and t_n (the scenario's means of them made anew), so
+// that reports of the same trials compare equal (a merge against the one-process run, a resume).
 [[nodiscard]] nlohmann::json without_wall_times(nlohmann::json report);
 
 }  // namespace maintbot::report

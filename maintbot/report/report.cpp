@@ -51,7 +51,9 @@ th{background:#f3f3f3}td.l,th.l{text-align:left}
 std::string table_ii(const CampaignResult& c) {
   std::string h =
       "<table><tr><th class=l>application</th><th></th><th>t_exe [s]</th><th>t_path</th>"
-      "<th>t_vsc</th><th>t_ftc</th><th>t_n</th><th>σ_exe</th><th>|MP|</th><th>S</th>"
+      "<th>t_vsc</th><th>t_ftc</th><th>t_n</th>"
+      "<th title=\"wall time of perception and planning, the robot standing still: inside t_n"
+      "\">of it t_compute</th><th>σ_exe</th><th>|MP|</th><th>S</th>"
       "<th>planning / s&amp;c / device failures</th>"
       "<th title=\"the least time the arm and the cell allow for the task's program\">t_lower_bound"
       "</th><th>t_exe / bound</th></tr>\n";
@@ -63,21 +65,21 @@ std::string table_ii(const CampaignResult& c) {
     };
     h += fmt::format(
         "<tr><td class=l rowspan=2>{}</td><td class=l>maintbot</td><td>{:.1f}</td><td>{:.1f}</td>"
-        "<td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.2f}</td><td>{}</td>"
+        "<td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.2f}</td><td>{}</td>"
         "<td class={}>{:.2f}</td><td>{} / {} / {}</td><td rowspan=2>{}</td><td>{}</td></tr>\n",
         esc(m.name), m.t_exe.mean, m.t_path.mean, m.t_vsc.mean, m.t_ftc.mean, m.t_n.mean,
-        m.t_exe.std, m.mp_count, m.success_rate >= 0.95 ? "ok" : "bad", m.success_rate,
+        m.t_compute.mean, m.t_exe.std, m.mp_count, m.success_rate >= 0.95 ? "ok" : "bad", m.success_rate,
         m.failures_planning, m.failures_sense_and_control, m.failures_device,
         bound > 0.0 ? fmt::format("{:.1f}", bound) : "—", ratio(m.t_exe.mean));
     if (const auto* p = experiments::paper_row(m.name)) {
       h += fmt::format(
           "<tr class=paper><td class=l>paper</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td>"
-          "<td>{:.1f}</td><td>{:.1f}</td><td>{:.2f}</td><td>{}</td><td>{:.2f}</td><td></td>"
-          "<td>{}</td></tr>\n",
+          "<td>{:.1f}</td><td>{:.1f}</td><td>—</td><td>{:.2f}</td><td>{}</td><td>{:.2f}</td>"
+          "<td></td><td>{}</td></tr>\n",
           p->t_exe, p->t_path, p->t_vsc, p->t_ftc, p->t_n, p->sigma_exe, p->mp_count,
           p->success_rate, ratio(p->t_exe));
     } else {
-      h += "<tr class=paper><td class=l>paper</td><td colspan=9>—</td><td></td></tr>\n";
+      h += "<tr class=paper><td class=l>paper</td><td colspan=10>—</td><td></td></tr>\n";
     }
   }
   return h + "</table>\n";
@@ -225,12 +227,24 @@ std::string fault_table(const CampaignResult& c) {
   return h + "</table>\n";
 }
 
+// The run's re-localizations (issue 17): when, why, how many frames and what was found.
+std::string looks_cell(const TrialRecord& t) {
+  std::string h;
+  for (const experiments::LookRecord& l : t.perception.looks) {
+    h += fmt::format("{:.1f} s {} ({}): {} frames, {:.1f} s, {:.0f} ms, {} ({:.0f} %)<br>", l.t,
+                     esc(l.component), esc(l.reason), l.frames, l.motion_time_s, l.compute_ms,
+                     esc(l.status), 100.0 * l.inlier_fraction);
+  }
+  return h.empty() ? "—" : h;
+}
+
 std::string trials_table(const ScenarioMetrics& m) {
   std::string h = fmt::format(
       "<h3>{}</h3><table><tr><th>trial</th><th>seed</th><th>result</th><th>t_exe</th>"
-      "<th>t_path</th><th>t_vsc</th><th>t_ftc</th><th>t_n</th><th>APs</th><th>worst final "
+      "<th>t_path</th><th>t_vsc</th><th>t_ftc</th><th>t_n</th><th>of it t_compute</th>"
+      "<th>APs</th><th>worst final "
       "error [mm]</th><th>perception: frames, ms, worst error [mm / °]</th>"
-      "<th>path queries, t_plan [ms]</th><th class=l>events</th><th class=l>faults</th>"
+      "<th>looks: reason, frames, status</th><th>path queries, t_plan [ms]</th><th class=l>events</th><th class=l>faults</th>"
       "<th class=l>safety</th></tr>\n",
       m.fault == "none" ? esc(m.name) : esc(m.name) + " with " + esc(m.fault));
   for (const TrialRecord& t : m.trials) {
@@ -244,14 +258,16 @@ std::string trials_table(const ScenarioMetrics& m) {
     h += fmt::format(
         "<tr><td><a href=\"#replay={}\" title=\"replay this trial\">{} ▶</a></td><td>{}</td>"
         "<td class={}>{}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}"
-        "</td><td>{:.1f}</td><td>{:.1f}</td><td>{}</td><td>{:.2f}</td><td>{}</td><td>{}</td>"
-        "<td class=l>{}</td><td class=l>{}</td><td class=l>{}</td></tr>\n",
+        "</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td><td>{}</td><td>{:.2f}</td><td>{}</td>"
+        "<td class=l>{}</td><td>{}</td><td class=l>{}</td><td class=l>{}</td><td class=l>{}</td>"
+        "</tr>\n",
         esc(experiments::trial_file_stem({m.name, m.fault}, t.index)), t.index, t.seed,
         t.success ? "ok" : "bad", t.success ? "success" : esc(t.reason), t.t_exe, t.times.path,
-        t.times.vsc, t.times.ftc, t.times.idle, t.ap_count, worst * 1e3,
+        t.times.vsc, t.times.ftc, t.times.idle, t.t_compute, t.ap_count, worst * 1e3,
         fmt::format("{} {}, {:.0f}, {:.2f} / {:.2f}", esc(t.perception.method), t.perception.frames,
                     t.perception.compute_ms, 1e3 * t.perception.max_position_error,
                     t.perception.max_angle_error * 180.0 / M_PI),
+        looks_cell(t),
         fmt::format("{} {} ({} failed), {:.1f}", esc(t.paths.method), t.paths.queries,
                     t.paths.failures, t.paths.t_plan_ms),
         (t.variant.empty() ? "" : "variant: " + esc(t.variant) + "<br>") + events, fault_cell(t),
@@ -276,6 +292,7 @@ json to_json(const CampaignResult& c) {
                   {"t_vsc", ms(m.t_vsc)},
                   {"t_ftc", ms(m.t_ftc)},
                   {"t_n", ms(m.t_n)},
+                  {"t_compute", ms(m.t_compute)},
                   {"t_lower_bound", ms(m.t_lower_bound)},
                   {"ratio_to_bound", ratio_to(m.t_exe.mean, m.t_lower_bound.mean)},
                   {"mp_count", m.mp_count},
@@ -424,7 +441,8 @@ std::string check_shape(const json& r) {
   if (!r.contains("seed") || !r["seed"].is_number_integer()) return "missing integer 'seed'";
   if (!r.contains("scenarios") || !r["scenarios"].is_object()) return "missing object 'scenarios'";
   for (const auto& [name, s] : r["scenarios"].items()) {
-    for (const char* key : {"t_exe", "t_path", "t_vsc", "t_ftc", "t_n", "t_lower_bound"}) {
+    for (const char* key :
+         {"t_exe", "t_path", "t_vsc", "t_ftc", "t_n", "t_compute", "t_lower_bound"}) {
       if (!s.contains(key) || !is_ms(s[key])) {
         return fmt::format("scenarios.{}.{} is not {{mean, std}}", name, key);
       }

@@ -90,7 +90,8 @@ nlohmann::json only_trial(const test::Result& r) {
 }
 
 // Over the wire and in-process, seeds 1 and 2: the same success, t_exe and time per mode within
-// 1 % (the lockstep on simulated time makes them equal to the bit here), the same final state.
+// 1 % (the lockstep on simulated time makes them equal to the bit here, but for t_compute, the
+// wall time of planning, taken out of t_exe and t_n), the same final state.
 TEST_F(Ros2Cli, PegInHoleOverDdsMatchesTheInProcessRun) {
   for (const std::string seed : {"1", "2"}) {
     const std::string name = ns("peg" + seed);
@@ -114,19 +115,29 @@ TEST_F(Ros2Cli, PegInHoleOverDdsMatchesTheInProcessRun) {
     const nlohmann::json a = only_trial(local);
     const nlohmann::json b = only_trial(dds);
     EXPECT_EQ(b["success"], a["success"]);
+    const auto robot_clock = [](const nlohmann::json& t, const char* key) {
+      const double c = std::string(key) == "t_exe" || std::string(key) == "t_n"
+                           ? t["t_compute"].get<double>()
+                           : 0.0;
+      return t[key].get<double>() - c;
+    };
+    const double t_exe = robot_clock(a, "t_exe");
     for (const char* key : {"t_exe", "t_path", "t_vsc", "t_ftc", "t_n", "t_lower_bound"}) {
-      EXPECT_NEAR(b[key].get<double>(), a[key].get<double>(), 0.01 * a["t_exe"].get<double>())
+      EXPECT_NEAR(robot_clock(b, key), robot_clock(a, key), 0.01 * t_exe)
           << key << " seed " << seed;
     }
-    EXPECT_GT(a["t_exe"].get<double>(), 1.0);
+    EXPECT_GT(t_exe, 1.0);
+    // t_compute is planning and path queries here (the noise model renders nothing): below t_n.
+    EXPECT_GT(a["t_compute"].get<double>(), 0.0);
+    EXPECT_LE(a["t_compute"].get<double>(), a["t_n"].get<double>());
     EXPECT_EQ(b["mp_count"], a["mp_count"]);
     EXPECT_EQ(b["final_state"], a["final_state"]);  // scored by the cell against its truth
     // The cell stepped once per control millisecond the run asked for: its simulated time is
-    // t_exe but for the time t_n books without stepping (a few ms of computing here).
+    // t_exe less t_compute but for the time t_n books without stepping.
     const nlohmann::json served =
         nlohmann::json::parse(test::read_text(dir_ / ("cell" + seed + ".out")));
-    EXPECT_LE(served["sim_time_s"].get<double>(), a["t_exe"].get<double>() + 1e-9);
-    EXPECT_GE(served["sim_time_s"].get<double>(), 0.99 * a["t_exe"].get<double>());
+    EXPECT_LE(served["sim_time_s"].get<double>(), robot_clock(b, "t_exe") + 1e-9);
+    EXPECT_GE(served["sim_time_s"].get<double>(), 0.99 * robot_clock(b, "t_exe"));
     EXPECT_EQ(served["steps"].get<std::int64_t>(),
               std::llround(served["sim_time_s"].get<double>() / 0.001));
   }

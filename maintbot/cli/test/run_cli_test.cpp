@@ -55,6 +55,18 @@ TEST(RunCli, OneTrialWritesAReportWhoseModeTimesAddUp) {
                      t["t_ftc"].get<double>() + t["t_n"].get<double>();
   EXPECT_NEAR(sum, t["t_exe"].get<double>(), 1e-3);
   EXPECT_GT(t["t_exe"].get<double>(), 0.0);
+  // Issue 17: the wall time of perception and planning is in t_n, as the robot stands still
+  // while it computes: the survey's (rendering, map, localization), the task plan's, every path
+  // query's and every look's, no more and no less.
+  double compute_ms = t["planning_time_ms"].get<double>() + t["replanning_ms"].get<double>() +
+                      t["perception"]["compute_ms"].get<double>() +
+                      t["paths"]["t_plan_ms"].get<double>();
+  for (const auto& look : t["perception"]["looks"]) compute_ms += look["compute_ms"].get<double>();
+  EXPECT_NEAR(t["t_compute"].get<double>(), compute_ms / 1000.0, 1e-9);
+  EXPECT_GT(t["perception"]["compute_ms"].get<double>(), 0.0);  // rendered: it took time
+  EXPECT_GT(t["paths"]["queries"].get<int>(), 0);
+  EXPECT_LT(t["t_compute"].get<double>(), t["t_n"].get<double>());
+  EXPECT_NEAR(s["t_compute"]["mean"].get<double>(), t["t_compute"].get<double>(), 1e-12);
   EXPECT_EQ(code == kSuccess, t["success"].get<bool>());
   expect_all_back(t);
   // The kinematic lower bound (issue 21): below what the run took, its modes adding up, every

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "maintbot/core/error.hpp"
 #include "maintbot/experiments/record_json.hpp"
@@ -29,12 +31,14 @@ experiments::TrialRecord full_trial(int index, bool success) {
   t.success = success;
   t.failure_cause = success ? "" : "sense_and_control";
   t.reason = success ? "" : "finePos: features lost";
-  t.times = {37.7 + index, 0.2, 5.1, 0.3 + 1e-17};
+  t.t_compute = 0.125 + 0.01 * index;  // inside t_n
+  t.times = {37.7 + index, 0.2, 5.1, 0.3 + 1e-17 + t.t_compute};
   t.t_exe = t.times.total();
   t.lower_bound = {12.5 + index, {7.25, 0.05, 3.5 + 1e-17, 1.7}, 0.35, index};
   t.mp_count = 4;
   t.ap_count = 31 + index;
   t.planning_time_ms = 0.47;
+  t.replanning_ms = 3.25;
   t.wall_time_s = 11.25;
   t.variant = index == 1 ? "screw_1 missing" : "";
   t.plan = {"peg", "cover"};
@@ -186,10 +190,49 @@ TEST(ReadReport, WithoutWallTimesRemovesOnlyTheMachinesMeasurements) {
   EXPECT_FALSE(trial.contains("planning_time_ms"));
   EXPECT_FALSE(trial["perception"].contains("compute_ms"));
   EXPECT_FALSE(trial["paths"].contains("query_ms"));
-  // Simulated times and outcomes stay.
-  EXPECT_DOUBLE_EQ(trial["t_exe"].get<double>(), full_trial(0, true).t_exe);
+  EXPECT_FALSE(trial.contains("replanning_ms"));
+  EXPECT_FALSE(trial.contains("t_compute"));
+  // Simulated times and outcomes stay; t_exe and t_n without the compute time in them.
+  const experiments::TrialRecord t0 = full_trial(0, true);
+  EXPECT_NEAR(trial["t_exe"].get<double>(), t0.t_exe - t0.t_compute, 1e-9);
+  EXPECT_NEAR(trial["t_n"].get<double>(), 0.3, 1e-9);
+  EXPECT_DOUBLE_EQ(trial["t_path"].get<double>(), 37.7);
   EXPECT_DOUBLE_EQ(trial["perception"]["motion_time_s"].get<double>(), 8.1);
   EXPECT_EQ(trial["paths"]["queries"], 3);
+}
+
+// Two runs of the same trials differ in the wall time the robot stood still computing, and so in
+// t_exe and t_n; without it they are the same, scenario means included. A difference on the
+// robot's clock stays one.
+TEST(ReadReport, WithoutWallTimesComparesTheRobotsClockWhateverTheComputeTime) {
+  const auto campaign = [](double t_compute_0, double t_compute_1, double t_path_shift) {
+    experiments::CampaignResult c = full_campaign();
+    std::vector<experiments::TrialRecord> trials{full_trial(0, true), full_trial(1, false)};
+    const double computes[] = {t_compute_0, t_compute_1};
+    for (std::size_t i = 0; i < trials.size(); ++i) {
+      experiments::TrialRecord& t = trials[i];
+      t.times.idle += computes[i] - t.t_compute;
+      t.t_compute = computes[i];
+      t.times.path += t_path_shift;
+      t.t_exe = t.times.total();
+    }
+    c.scenarios[0] = experiments::aggregate("valve", std::move(trials));
+    return to_json(c);
+  };
+  const json a = campaign(0.125, 0.135, 0.0);
+  for (const auto& [c0, c1] : {std::pair{2.718281828, 0.1}, {13.7, 0.0}, {0.0, 9.25}}) {
+    const json b = campaign(c0, c1, 0.0);
+    ASSERT_NE(a, b);
+    // As written: a NaN (the safety margin of a trial without cycles) is null in the file.
+    EXPECT_EQ(without_wall_times(a).dump(), without_wall_times(b).dump()) << c0 << " " << c1;
+  }
+  const json slower = campaign(0.125, 0.135, 1e-6);  // a microsecond more on the robot's clock
+  EXPECT_NE(without_wall_times(a).dump(), without_wall_times(slower).dump());
+  const json stripped = without_wall_times(a);
+  const json& valve = stripped["scenarios"]["valve"];
+  EXPECT_FALSE(valve.contains("t_compute"));
+  EXPECT_FALSE(valve.contains("ratio_to_bound"));
+  EXPECT_NEAR(valve["t_n"]["mean"].get<double>(), 0.3, 1e-9);
 }
 
 }  // namespace
