@@ -6,6 +6,7 @@
 
 #include "maintbot/core/error.hpp"
 #include "maintbot/execution/task.hpp"
+#include "maintbot/experiments/trial_guard.hpp"
 #include "maintbot/experiments/trial_stages.hpp"
 #include "maintbot/experiments/variant.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
@@ -116,7 +117,13 @@ TrialRecord run_remote_trial(const model::Assembly& prior, const TrialOptions& o
     return finish();
   }
   record.lower_bound = internal::bound_task(t, plan, cell.robot);
-  execution::TaskRun task(prior, plan, cell.robot, internal::task_options(t));
+  // The trial guard as in-process: a run stuck on the wire's far side ends on the robot's clock.
+  TrialGuardRobot guarded(cell.robot, options.guard);
+  execution::TaskRun task(prior, plan, guarded, internal::task_options(t));
+  skills::ApObserver disassembly, assembly;
+  guard_progress(disassembly, guarded);
+  guard_progress(assembly, guarded);
+  task.set_observers(disassembly, assembly);
   // No re-localization: the in-process stand-in reads the truth, which stays in the cell.
   const std::shared_ptr<execution::TransferPlanner> transfers = internal::transfer_planner(t);
   if (transfers) {
@@ -130,6 +137,13 @@ TrialRecord run_remote_trial(const model::Assembly& prior, const TrialOptions& o
     record.success = false;
     record.failure_cause = "device";
     record.reason = fmt::format("run: {}", e.what());
+    return finish();
+  } catch (const TrialGuardError& e) {
+    // The cell is still there: its score says where the run left the parts.
+    record.success = false;
+    record.failure_cause = "device";
+    record.reason = fmt::format("run: {}", e.what());
+    record.final_state = merge_cell_score();
     return finish();
   }
   internal::add_events(prior, run.disassembly, record);

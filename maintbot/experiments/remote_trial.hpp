@@ -49,6 +49,8 @@ struct RemoteCell {
 
 // The controller's half; the record as run_trial's, with the cell's part merged in. A DeviceError
 // of the robot (the cell gone) ends the trial as a device failure; no score is asked for then.
+// The trial guard (TrialOptions::guard) stands in front of the robot as in run_trial: a run
+// without progress ends as a device failure, the cell's score still asked for.
 [[nodiscard]] TrialRecord run_remote_trial(const model::Assembly& prior,
                                            const TrialOptions& options, const RemoteCell& cell);
 

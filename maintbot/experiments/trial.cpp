@@ -243,19 +243,6 @@ StageObservers stage_observers(const internal::TrialContext& t, TrialJournal* jo
   return {observer_for(TrialStage::kDisassembly), observer_for(TrialStage::kAssembly)};
 }
 
-// Every primitive that starts or ends is progress for the trial guard.
-void guard_progress(skills::ApObserver& observer, TrialGuardRobot& guard) {
-  observer.started = [&guard, next = std::move(observer.started)](const skills::ApStart& s) {
-    guard.progressed();
-    if (next) next(s);
-  };
-  observer.ended = [&guard, next = std::move(observer.ended)](const skills::ApRecord& ap,
-                                                              const skills::WorldState& w) {
-    guard.progressed();
-    if (next) next(ap, w);
-  };
-}
-
 // A simulation that went unstable (sim::SimulatedRobot's guard) or a run the trial guard found
 // stuck ends the trial as a device failure with the reason, in the stage it happened.
 void end_unstable(TrialRecord& record, const std::runtime_error& e, std::string_view stage) {

@@ -31,4 +31,16 @@ void TrialGuardRobot::step() {
   }
 }
 
+void guard_progress(skills::ApObserver& observer, TrialGuardRobot& guard) {
+  observer.started = [&guard, next = std::move(observer.started)](const skills::ApStart& s) {
+    guard.progressed();
+    if (next) next(s);
+  };
+  observer.ended = [&guard, next = std::move(observer.ended)](const skills::ApRecord& ap,
+                                                              const skills::WorldState& w) {
+    guard.progressed();
+    if (next) next(ap, w);
+  };
+}
+
 }  // namespace maintbot::experiments

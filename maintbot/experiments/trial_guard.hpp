@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "maintbot/robot/robot_decorator.hpp"
+#include "maintbot/skills/interpreter.hpp"
 
 namespace maintbot::experiments {
 
@@ -39,5 +40,9 @@ class TrialGuardRobot final : public robot::RobotDecorator {
   std::chrono::steady_clock::time_point wall_start_;
   long steps_ = 0;
 };
+
+// Every primitive that starts or ends is progress for the trial guard:
+// `observer` with every primitive's start and end reported to `guard` as progress, then passed on.
+void guard_progress(skills::ApObserver& observer, TrialGuardRobot& guard);
 
 }  // namespace maintbot::experiments

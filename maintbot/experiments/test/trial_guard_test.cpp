@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "maintbot/experiments/remote_trial.hpp"
 #include "maintbot/experiments/trial.hpp"
 #include "maintbot/model/loader.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
@@ -63,6 +64,28 @@ TEST(TrialGuard, AStuckTrialEndsAsADeviceFailure) {
     EXPECT_FALSE(r.success);
     EXPECT_EQ(r.failure_cause, "device");
     EXPECT_EQ(r.reason.rfind("run: no progress", 0), 0u) << r.reason;
+  }
+}
+
+// The same over the two halves of a remote trial (issue 24), the cell's half in this process: the
+// guard stands in front of the robot the controller's half drives, and the cell still scores.
+TEST(TrialGuard, AStuckRemoteTrialEndsAsADeviceFailure) {
+  for (const std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE(seed);
+    TrialOptions options;
+    options.seed = seed;
+    options.arm_mjcf = sim::default_arm_mjcf_path();
+    options.perception = PerceptionMode::kNoiseModel;
+    options.guard.no_progress_s = 2.0;
+    const model::Assembly prior = scenario("peg_in_hole");
+    CellTrial cell(prior, options);
+    const RemoteCell remote{cell.robot(), cell.tool_offsets(), [&cell] { return cell.score(); }};
+    const TrialRecord r = run_remote_trial(prior, options, remote);
+    EXPECT_FALSE(r.success);
+    EXPECT_EQ(r.failure_cause, "device");
+    EXPECT_EQ(r.reason.rfind("run: no progress", 0), 0u) << r.reason;
+    EXPECT_FALSE(r.final_state.empty());  // the cell scored where the run left the parts
+    EXPECT_LT(cell.robot().time_s(), 30.0);  // stopped in the first transfer, not at its end
   }
 }
 
