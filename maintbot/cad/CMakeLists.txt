@@ -29,3 +29,6 @@ maintbot_module_tests(cad DEPS maintbot::planning fmt::fmt)
 add_executable(maintbot_cad_sample sample_main.cpp)
 target_link_libraries(maintbot_cad_sample PRIVATE maintbot::cad)
 maintbot_project_options(maintbot_cad_sample)
+# The classifier's own test (face_classifier_test.cpp) builds its plates with OCCT.
+target_include_directories(maintbot_cad_test SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(maintbot_cad_test PRIVATE ${MAINTBOT_OCCT_TOOLKITS})

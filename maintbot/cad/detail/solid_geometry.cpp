@@ -7,6 +7,7 @@
 #include <BRepGProp.hxx>
 #include <BRepTools.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
+#include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -17,6 +18,7 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
+#include <TopoDS_Wire.hxx>
 #include <algorithm>
 #include <cmath>
 #include <gp_Cylinder.hxx>
@@ -136,17 +138,63 @@ bool is_free_form(GeomAbs_SurfaceType type) {
 
 }  // namespace
 
+namespace {
+
+// A face with only `wire` on it: the same surface and location, so the wire's edges keep their
+// curves on it (EmptyCopied).
+TopoDS_Face face_of_wire(const TopoDS_Face& face, const TopoDS_Wire& wire) {
+  TopoDS_Face out = TopoDS::Face(face.EmptyCopied());
+  out.Orientation(TopAbs_FORWARD);
+  BRep_Builder().Add(out, wire);
+  return out;
+}
+
+// One hole of a face: its wire turned round, so that the classifier's inside is the hole, and its
+// parameter box.
+struct Hole {
+  Hole(const TopoDS_Face& of, const TopoDS_Wire& wire)
+      : face(face_of_wire(of, TopoDS::Wire(wire.Reversed()))),
+        inside(face, BRep_Tool::Tolerance(of)) {
+    BRepTools::UVBounds(face, u0, u1, v0, v1);
+  }
+  [[nodiscard]] bool around(const gp_Pnt2d& uv) const {
+    return uv.X() >= u0 && uv.X() <= u1 && uv.Y() >= v0 && uv.Y() <= v1;
+  }
+  TopoDS_Face face;
+  BRepTopAdaptor_FClass2d inside;
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+};
+
+}  // namespace
+
+// OCCT's classifier tests a point against every wire of the face at once, which costs ~20 µs on a
+// plate with 50 holes. A plane with more than kWholeFaceWires wires is classified as its outer
+// wire, then only against the holes whose parameter box holds the point.
 struct FaceClassifier::Impl {
-  explicit Impl(const TopoDS_Face& face)
-      : adaptor(face), polygon(face, BRep_Tool::Tolerance(face)) {
+  static constexpr int kWholeFaceWires = 4;
+  explicit Impl(const TopoDS_Face& face) : adaptor(face) {
+    TopoDS_Face classified = face;
     if (adaptor.GetType() == GeomAbs_Plane) {
       plane = adaptor.Plane();
+      int wires = 0;
+      for (TopExp_Explorer e(face, TopAbs_WIRE); e.More(); e.Next()) ++wires;
+      if (wires > kWholeFaceWires) {
+        const TopoDS_Wire outer = BRepTools::OuterWire(face);
+        for (TopExp_Explorer e(face, TopAbs_WIRE); e.More(); e.Next()) {
+          if (!e.Current().IsSame(outer)) {
+            holes.push_back(std::make_unique<Hole>(face, TopoDS::Wire(e.Current())));
+          }
+        }
+        classified = face_of_wire(face, outer);
+      }
     } else {
       projector = new ShapeAnalysis_Surface(BRep_Tool::Surface(face));
     }
+    polygon.emplace(classified, BRep_Tool::Tolerance(face));
   }
   BRepAdaptor_Surface adaptor;
-  BRepTopAdaptor_FClass2d polygon;
+  std::optional<BRepTopAdaptor_FClass2d> polygon;  // the face, or its outer wire with `holes`
+  std::vector<std::unique_ptr<Hole>> holes;
   std::optional<gp_Pln> plane;
   Handle(ShapeAnalysis_Surface) projector;
 };
@@ -164,8 +212,12 @@ bool FaceClassifier::contains(const Vector3& p) const {
   } else {
     uv = impl_->projector->ValueOfUV(q, kAnalyticTolerance);
   }
-  const TopAbs_State state = impl_->polygon.Perform(uv);
-  return state == TopAbs_IN || state == TopAbs_ON;
+  const TopAbs_State state = impl_->polygon->Perform(uv);
+  if (state != TopAbs_IN && state != TopAbs_ON) return false;
+  // On a hole's rim counts as in the face, as for the whole face.
+  return std::none_of(impl_->holes.begin(), impl_->holes.end(), [&](const auto& h) {
+    return h->around(uv) && h->inside.Perform(uv) == TopAbs_IN;
+  });
 }
 
 const std::vector<FaceSample>& SolidFaces::samples_of(int face) {
