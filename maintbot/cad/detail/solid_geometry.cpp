@@ -22,6 +22,7 @@
 #include <gp_Cylinder.hxx>
 #include <numbers>
 
+#include "maintbot/cad/detail/circle_fit.hpp"
 #include "maintbot/model/assembly.hpp"
 
 namespace maintbot::cad::internal {
@@ -49,23 +50,12 @@ std::optional<Cylinder> fit_cylinder(const std::vector<FaceSample>& samples) {
   for (const FaceSample& s : samples) {
     if (std::abs(s.n.dot(a)) > kAnalyticTolerance) return std::nullopt;
   }
-  const Vector3 e1 = any_orthogonal(a).normalized();
-  const Vector3 e2 = a.cross(e1);
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Vector3 b = Vector3::Zero();
-  const Vector3 origin = samples.front().p;
-  for (const FaceSample& s : samples) {
-    const Vector3 d = s.p - origin;
-    const double x = d.dot(e1), y = d.dot(e2);
-    const Vector3 row(x, y, 1.0);
-    A += row * row.transpose();
-    b -= row * (x * x + y * y);
-  }
-  const Vector3 sol = A.fullPivLu().solve(b);
-  const double cx = -0.5 * sol[0], cy = -0.5 * sol[1];
-  const double r2 = cx * cx + cy * cy - sol[2];
-  if (!(r2 > 0.0) || !sol.allFinite()) return std::nullopt;
-  Cylinder c{origin + cx * e1 + cy * e2, a, std::sqrt(r2), 0.0};
+  std::vector<Vector3> points;
+  points.reserve(samples.size());
+  for (const FaceSample& s : samples) points.push_back(s.p);
+  const std::optional<Circle> circle = fit_circle(points, a, samples.front().p);
+  if (!circle) return std::nullopt;
+  Cylinder c{circle->centre, a, circle->radius, 0.0};
   for (const FaceSample& s : samples) {
     const Vector3 d = s.p - c.point;
     c.residual = std::max(c.residual, std::abs((d - d.dot(a) * a).norm() - c.radius));
@@ -295,14 +285,19 @@ SolidGeometry analyse_solid(const TopoDS_Shape& solid, SolidFaces& faces) {
   }
   std::erase_if(g.cylinders,
                 [](const CylinderFeature& f) { return f.coverage < kMinCylinderCoverage; });
-  if (!g.cylinders.empty()) {
-    const CylinderFeature& first = g.cylinders.front();
-    const bool one_axis = std::all_of(g.cylinders.begin(), g.cylinders.end(), [&](const auto& c) {
-      return coaxial(c, first.point, first.direction, 10 * kAnalyticTolerance);
-    });
-    if (one_axis) g.axis = std::pair{first.point, first.direction};
-  }
+  g.axis = common_axis(g.cylinders);
   return g;
+}
+
+std::optional<std::pair<Vector3, Vector3>> common_axis(
+    const std::vector<CylinderFeature>& cylinders) {
+  if (cylinders.empty()) return std::nullopt;
+  const CylinderFeature& first = cylinders.front();
+  const bool one_axis = std::all_of(cylinders.begin(), cylinders.end(), [&](const auto& c) {
+    return coaxial(c, first.point, first.direction, 10 * kAnalyticTolerance);
+  });
+  if (!one_axis) return std::nullopt;
+  return std::pair{first.point, first.direction};
 }
 
 std::pair<Vector3, Vector3> extent_in_frame(const TopoDS_Shape& solid,

@@ -93,6 +93,11 @@ struct SolidFaces {
 
 [[nodiscard]] SolidGeometry analyse_solid(const TopoDS_Shape& solid, SolidFaces& faces);
 
+// The axis every cylinder lies on (within 10 kAnalyticTolerance), nullopt if there is none: the
+// solid's axis of SolidGeometry::axis.
+[[nodiscard]] std::optional<std::pair<Vector3, Vector3>> common_axis(
+    const std::vector<CylinderFeature>& cylinders);
+
 // Tight bounds of the solid along the columns of R_FS (axes of a frame S in the file frame F):
 // min and max corners in S's axes (mm).
 [[nodiscard]] std::pair<Vector3, Vector3> extent_in_frame(const TopoDS_Shape& solid,
