@@ -1,7 +1,9 @@
-# CAD import (issue 19): STEP and IGES through Open CASCADE, contact and fastener extraction, and
-# the scenario writer. OCCT stays private to this module (no OCCT header in a public header), and
-# the module is not part of the installed package (NO_EXPORT), so consumers never need OCCT.
+# CAD import (issue 19): STEP and IGES through Open CASCADE, STL, OBJ and glTF through assimp,
+# contact and fastener extraction, and the scenario writer. OCCT and assimp stay private to this
+# module (no header of theirs in a public header), and the module is not part of the installed
+# package (NO_EXPORT), so consumers never need either.
 find_package(OpenCASCADE REQUIRED CONFIG)
+find_package(assimp REQUIRED CONFIG)
 # OpenCASCADE_LIBRARIES lists Draw toolkits that are absent without libocct-draw-dev, and the
 # imported toolkit targets name libtbb.so, absent without libtbb-dev: the toolkits this module
 # uses, as files (each shared library carries its own dependencies).
@@ -19,8 +21,10 @@ maintbot_module(cad
   SOURCES import.cpp fasteners.cpp overrides.cpp assembly_builder.cpp contact_builder.cpp
           scenario_writer.cpp detail/naming.cpp
           samples.cpp detail/occt_reader.cpp detail/solid_geometry.cpp detail/touches.cpp
+          detail/mesh_reader.cpp detail/triangle_mesh.cpp detail/mesh_cylinders.cpp
+          detail/mesh_solid.cpp detail/mesh_import.cpp
   DEPS maintbot::model nlohmann_json::nlohmann_json
-  PRIVATE_DEPS ${MAINTBOT_OCCT_TOOLKITS} yaml-cpp fmt::fmt
+  PRIVATE_DEPS ${MAINTBOT_OCCT_TOOLKITS} assimp::assimp yaml-cpp fmt::fmt
   NO_EXPORT)
 target_include_directories(maintbot_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 maintbot_module_tests(cad DEPS maintbot::planning fmt::fmt)

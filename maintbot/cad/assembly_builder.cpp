@@ -213,6 +213,8 @@ void ModelBuilder::place_components() {
     r.inertia_kg_m2 = density * s.geometry.inertia * 1e-15;
     r.bspline_planes = s.geometry.bspline_planes;
     r.bspline_cylinders = s.geometry.bspline_cylinders;
+    r.mesh_triangles = s.geometry.mesh_triangles;
+    r.mesh_cylinders = s.geometry.mesh_cylinders;
     r.worst_cylinder_fit_m = s.geometry.worst_fit * 1e-3;
 
     // The frame: a fastener's z points the way it leaves; a solid with one axis has z on it;

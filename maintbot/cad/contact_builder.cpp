@@ -95,11 +95,19 @@ void ModelBuilder::add_planar_contacts() {
     m.overlap_area_m2 = g.area * 1e-6;
     m.direction_A = pa.normal;
     m.from_bspline = pa.from_bspline || pb.from_bspline;
+    m.from_mesh = pa.from_mesh || pb.from_mesh;
+    m.fit_residual_m = std::max(pa.fit_residual, pb.fit_residual) * 1e-3;
     add_contact(k, stem, m);
+    std::string how =
+        pa.from_bspline || pb.from_bspline ? " (a B-spline face taken as a plane)" : "";
+    if (m.from_mesh) {
+      how = fmt::format(
+          " (inferred from the mesh: coplanar triangles merged, flat within "
+          "{:.2g} mm)",
+          m.fit_residual_m * 1e3);
+    }
     found(result_.data.contacts.back().name,
-          fmt::format(
-              "planar: opposite coplanar faces, {:.1f} mm² of overlap{}", g.area,
-              pa.from_bspline || pb.from_bspline ? " (a B-spline face taken as a plane)" : ""));
+          fmt::format("planar: opposite coplanar faces, {:.1f} mm² of overlap{}", g.area, how));
   }
 }
 
@@ -130,6 +138,14 @@ void ModelBuilder::add_coaxial_contacts() {
     m.axial_overlap_m = t.overlap * 1e-3;
     m.direction_A = d;
     m.from_bspline = cs.from_bspline || cb.from_bspline;
+    m.from_mesh = cs.from_mesh || cb.from_mesh;
+    m.fit_residual_m = std::max(cs.fit_residual, cb.fit_residual) * 1e-3;
+    const std::string how = m.from_mesh
+                                ? fmt::format(
+                                      " (inferred from the mesh: cylinders fitted to its facets, "
+                                      "residual {:.2g} mm)",
+                                      m.fit_residual_m * 1e3)
+                                : "";
     if (!thread) {
       k.type = model::ContactType::kConcentric;
       k.component_a = t.shaft, k.feature_a = fs;
@@ -137,8 +153,8 @@ void ModelBuilder::add_coaxial_contacts() {
       add_contact(k, fmt::format("{}_{}_axis", solids_[t.shaft].name, solids_[t.bore].name), m);
       found(result_.data.contacts.back().name,
             fmt::format("concentric: a {:.2f} mm shaft in a {:.2f} mm bore, radial clearance "
-                        "{:.3f} mm, {:.1f} mm long",
-                        2 * cs.radius, 2 * cb.radius, t.clearance, t.overlap));
+                        "{:.3f} mm, {:.1f} mm long{}",
+                        2 * cs.radius, 2 * cb.radius, t.clearance, t.overlap, how));
       continue;
     }
     k.type = model::ContactType::kScrewed;
@@ -187,10 +203,10 @@ void ModelBuilder::add_coaxial_contacts() {
     add_contact(k, name_stem, m);
     found(result_.data.contacts.back().name,
           fmt::format("screwed: {} '{}' {} '{}', {:.1f} mm of thread engaged (radial clearance "
-                      "{:.3f} mm){}",
+                      "{:.3f} mm){}{}",
                       nut ? "nut" : "screw", solids_[turner].name, nut ? "on" : "in",
                       solids_[other].name, t.overlap, t.clearance,
-                      pitch_note.empty() ? "" : ", " + pitch_note));
+                      pitch_note.empty() ? "" : ", " + pitch_note, how));
   }
 }
 

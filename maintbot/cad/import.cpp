@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 
 #include <BRepBuilderAPI_Transform.hxx>
+#include <cctype>
 
 #include "maintbot/cad/detail/assembly_builder.hpp"
+#include "maintbot/cad/detail/mesh_import.hpp"
+#include "maintbot/cad/detail/mesh_reader.hpp"
 #include "maintbot/cad/detail/occt_reader.hpp"
 #include "maintbot/cad/detail/solid_geometry.hpp"
 #include "maintbot/cad/detail/touches.hpp"
@@ -32,19 +35,35 @@ double metres_per(LengthUnit unit) {
   return 1.0;
 }
 
+namespace {
+
+std::string lower_extension(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace
+
 ImportResult import_cad(const std::filesystem::path& file, const ImportOptions& options) {
-  internal::CadFile cad = internal::read_cad_file(file);
+  if (options.density_kg_m3 && !(*options.density_kg_m3 > 0.0)) {
+    throw InputError({file.string(), 0, 0}, "--density must be positive");
+  }
+  const bool mesh = internal::is_mesh_extension(lower_extension(file));
+  internal::MeshImport mesh_import;
+  if (mesh) mesh_import = internal::read_mesh_import(file, options);
+  internal::CadFile cad = mesh ? std::move(mesh_import.cad) : internal::read_cad_file(file);
   ImportReport report;
   report.file = file.string();
   report.format = cad.format;
   report.file_units = cad.file_units;
   report.metres_per_file_unit = cad.mm_per_file_unit * 1e-3;
-  if (options.density_kg_m3 && !(*options.density_kg_m3 > 0.0)) {
-    throw InputError({file.string(), 0, 0}, "--density must be positive");
-  }
+  report.found = std::move(mesh_import.found);
+  report.guessed = std::move(mesh_import.guessed);
 
-  // --units: the file's numbers read in another unit than it declares.
-  if (options.units) {
+  // --units: the file's numbers read in another unit than it declares (a mesh's are scaled as
+  // they are read).
+  if (options.units && !mesh) {
     const double scale = metres_per(*options.units) * 1e3 / cad.mm_per_file_unit;
     if (std::abs(scale - 1.0) > 1e-12) {
       gp_Trsf scaling;
@@ -74,6 +93,10 @@ ImportResult import_cad(const std::filesystem::path& file, const ImportOptions& 
   for (std::size_t i = 0; i < cad.solids.size(); ++i) {
     shapes.push_back(cad.solids[i].solid);
     geometry.push_back(internal::analyse_solid(shapes.back(), faces[i]));
+    if (mesh) {
+      internal::add_mesh_features(geometry.back(), faces[i], mesh_import.cylinders[i],
+                                  mesh_import.triangles[i]);
+    }
     if (!(geometry.back().volume > 0.0)) {
       throw InputError({file.string(), 0, 0},
                        fmt::format("solid '{}' has no volume", cad.solids[i].path), unique[i]);

@@ -1,9 +1,11 @@
-// CAD in (issue 19): a STEP or IGES assembly read through Open CASCADE becomes the relational
-// model of model/assembly.hpp. Every solid instance is a component with its exact volume, centre
-// of mass and inertia; contacts are extracted from the B-rep (coplanar opposite faces, coaxial
-// cylinders, threads, touching edges); fasteners are recognised by shape, name and ISO 261.
-// The report says what was found, what was guessed and what is left to the user.
-// Tolerances and rules: docs/cad-import.md. Open CASCADE stays behind this header.
+// CAD in (issue 19): a STEP or IGES assembly read through Open CASCADE, or an STL, OBJ or glTF
+// mesh read through assimp, becomes the relational model of model/assembly.hpp. Every solid
+// instance is a component with its exact volume, centre of mass and inertia; contacts are
+// extracted from the B-rep (coplanar opposite faces, coaxial cylinders, threads, touching edges);
+// fasteners are recognised by shape, name and ISO 261. A mesh goes through the same analysis:
+// coplanar triangles merged into planar faces, cylinders fitted to strips of facets. The report
+// says what was found, what was guessed and what is left to the user. Tolerances and rules:
+// docs/cad-import.md. OCCT and assimp stay behind this header.
 #pragma once
 
 #include <filesystem>
@@ -25,7 +27,8 @@ enum class LengthUnit { kMillimetre, kMetre, kInch };
 struct ImportOptions {
   // kg/m³ for every solid, instead of the per-material default (steel, 7850, without one).
   std::optional<double> density_kg_m3;
-  // Reinterprets the file's lengths in this unit instead of the one the file declares.
+  // Reinterprets the file's lengths in this unit instead of the one the file declares; the unit
+  // of a mesh format that declares none (STL, OBJ; millimetres without it).
   std::optional<LengthUnit> units;
   Overrides overrides;
 };
@@ -43,7 +46,9 @@ struct SolidReport {
   std::string shape_note;             // how the model's shape approximates the B-rep
   int bspline_planes = 0;             // B-spline faces recognised as planes
   int bspline_cylinders = 0;          // B-spline faces recognised as cylinders (fit)
-  double worst_cylinder_fit_m = 0.0;  // largest residual of those fits
+  int mesh_triangles = 0;             // a mesh solid: its triangles (0 for a B-rep)
+  int mesh_cylinders = 0;             // a mesh solid: cylinders fitted to its facets
+  double worst_cylinder_fit_m = 0.0;  // largest residual of the B-spline and mesh fits
 };
 
 // What the geometry says about one extracted contact (0 where it does not apply).
@@ -55,6 +60,8 @@ struct ContactReport {
   double axial_overlap_m = 0.0;           // concentric, screwed: length the cylinders share
   Vector3 direction_A = Vector3::Zero();  // planar: a's outward normal; axes: the axis
   bool from_bspline = false;              // a feature came from a B-spline face
+  bool from_mesh = false;       // inferred from mesh facets (planes merged, cylinders fit)
+  double fit_residual_m = 0.0;  // from_mesh: the worst of its features' fit residuals
 };
 
 // One line of the report: a finding, a guess or a question for the user, with its subject.
@@ -65,8 +72,9 @@ struct ReportItem {
 
 struct ImportReport {
   std::string file;
-  std::string format;      // "STEP" or "IGES"
-  std::string file_units;  // as the file declares them ("MILLIMETRE", "INCH", ...)
+  std::string format;      // "STEP", "IGES", "STL", "OBJ" or "glTF"
+  std::string file_units;  // as the file declares them ("MILLIMETRE", "INCH", ...; glTF "METRE"),
+                           // "" when it declares none (STL, OBJ: see guessed)
   double metres_per_file_unit = 0.001;
   std::vector<SolidReport> solids;
   std::vector<ContactReport> contacts;
@@ -82,7 +90,8 @@ struct ImportResult {
 };
 
 // Throws InputError naming the file for anything that is not a readable CAD assembly of closed
-// solids (an unknown extension, a file the reader rejects, no solid, an open shell).
+// solids (an unknown extension, a file the reader rejects, no solid, an open shell, an empty
+// scene, a mesh that is not watertight).
 [[nodiscard]] ImportResult import_cad(const std::filesystem::path& file,
                                       const ImportOptions& options = {});
 

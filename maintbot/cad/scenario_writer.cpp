@@ -138,6 +138,8 @@ nlohmann::json report_json(const ImportResult& result) {
                       {"shape", s.shape_note},
                       {"bspline_planes", s.bspline_planes},
                       {"bspline_cylinders", s.bspline_cylinders},
+                      {"mesh_triangles", s.mesh_triangles},
+                      {"mesh_cylinders", s.mesh_cylinders},
                       {"worst_cylinder_fit_m", s.worst_cylinder_fit_m}});
   }
   nlohmann::json contacts = nlohmann::json::array();
@@ -156,6 +158,8 @@ nlohmann::json report_json(const ImportResult& result) {
       const Vector3& d = m.direction_A;
       c["direction"] = {d.x(), d.y(), d.z()};
       c["from_bspline"] = m.from_bspline;
+      c["from_mesh"] = m.from_mesh;
+      if (m.from_mesh) c["fit_residual_m"] = m.fit_residual_m;
       if (k.type == model::ContactType::kPlanar) c["overlap_area_m2"] = m.overlap_area_m2;
       if (k.type == model::ContactType::kConcentric || k.type == model::ContactType::kScrewed) {
         c["clearance_m"] = m.clearance_m;
@@ -194,6 +198,13 @@ std::string report_text(const ImportResult& result) {
           "  {:<20} {} B-spline faces taken as planes, {} as cylinders (fit within "
           "{:.2g} mm)\n",
           "", s.bspline_planes, s.bspline_cylinders, s.worst_cylinder_fit_m * 1e3);
+    }
+    if (s.mesh_triangles > 0) {
+      t += fmt::format("  {:<20} a mesh of {} triangles, {} cylinders fitted to its facets{}\n", "",
+                       s.mesh_triangles, s.mesh_cylinders,
+                       s.mesh_cylinders > 0
+                           ? fmt::format(" (within {:.2g} mm)", s.worst_cylinder_fit_m * 1e3)
+                           : "");
     }
   }
   for (const auto& [title, list] : {std::pair{"found", &r.found}, std::pair{"guessed", &r.guessed},

@@ -174,10 +174,9 @@ CadFile read_cad_file(const fs::path& file) {
   const bool step = ext == ".step" || ext == ".stp";
   const bool iges = ext == ".iges" || ext == ".igs";
   if (!step && !iges) {
-    const bool mesh = ext == ".stl" || ext == ".obj" || ext == ".gltf" || ext == ".glb";
-    fail(file, fmt::format("unsupported format '{}' (maintbot imports .step, .stp, .iges, .igs{})",
-                           ext.empty() ? "no extension" : ext,
-                           mesh ? "; mesh import is not implemented yet" : ""));
+    fail(file, fmt::format("unsupported format '{}' (maintbot imports .step, .stp, .iges, .igs, "
+                           ".stl, .obj, .gltf, .glb)",
+                           ext.empty() ? "no extension" : ext));
   }
 
   std::error_code ec;

@@ -36,6 +36,8 @@ struct PlanarFace {
   double area = 0.0;                  // mm²
   double tolerance = 0.0;             // the face's own B-rep tolerance (mm)
   bool from_bspline = false;
+  bool from_mesh = false;     // merged from coplanar mesh triangles
+  double fit_residual = 0.0;  // mm: a mesh plane's flatness (largest vertex distance)
 };
 
 struct CylinderFeature {
@@ -47,6 +49,7 @@ struct CylinderFeature {
   double t_min = 0.0, t_max = 0.0;  // axial extent, along direction from point
   double coverage = 0.0;            // fraction of the full turn the faces cover
   bool from_bspline = false;
+  bool from_mesh = false;     // fitted to a strip of mesh facets (fit_mesh_cylinders)
   double fit_residual = 0.0;  // mm, 0 for analytic cylinders
 
   [[nodiscard]] Vector3 at(double t) const { return point + t * direction; }
@@ -61,8 +64,9 @@ struct SolidGeometry {
   std::optional<std::pair<Vector3, Vector3>> axis;  // point, direction: every cylinder coaxial
   Vector3 box_min = Vector3::Zero(), box_max = Vector3::Zero();  // file frame
   int bspline_planes = 0, bspline_cylinders = 0;
-  double worst_fit = 0.0;  // mm
-  bool inverted = false;   // the file's solid was inside out (negative volume)
+  int mesh_triangles = 0, mesh_cylinders = 0;  // a solid read from a mesh
+  double worst_fit = 0.0;                      // mm, of the B-spline and mesh cylinder fits
+  bool inverted = false;                       // the file's solid was inside out (negative volume)
 };
 
 // Whether points lie in a face: projected to its parameters (analytically on a plane) and tested

@@ -44,8 +44,7 @@ TEST(CadImportInput, BadFilesAreRefusedNamingTheFile) {
                                      "ENDSEC;\nEND-ISO-10303-21;\n")),
               HasSubstr("empty assembly"));
   EXPECT_THAT(import_error(text_file("part.dwg", "x")), HasSubstr("unsupported format '.dwg'"));
-  EXPECT_THAT(import_error(text_file("part.stl", "solid x\nendsolid x\n")),
-              HasSubstr("mesh import is not implemented yet"));
+  EXPECT_THAT(import_error(text_file("part.dwg", "x")), HasSubstr(".stl, .obj, .gltf, .glb"));
   EXPECT_THAT(import_error(temp_dir() / "missing.step"), HasSubstr("cannot read the file"));
 }
 
