@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -94,10 +95,9 @@ TEST_P(MeshHousingLid, PlanarContactFoundAndLidLiftedOff) {
   EXPECT_TRUE(c.from_mesh);
   EXPECT_LT(c.fit_residual_m, 1e-9);          // flat to float precision
   EXPECT_NEAR(c.direction_A.z(), 1.0, 1e-9);  // the housing's top faces up
-  // The lid's bottom, a rectangle, lies wholly in the housing's top: the quadrature's samples sum
-  // to its area up to the cells cut by its edges (40 × 40 grid on a plane whose axes are those of
-  // one merged triangle: 3 % bounds it).
-  EXPECT_NEAR(c.overlap_area_m2, 4800e-6, 0.03 * 4800e-6);
+  // The lid's bottom, a rectangle, lies wholly in the housing's top. The merged face's plane has
+  // the box's axes, so the 40 × 40 quadrature grid covers it exactly (float coordinates: 1e-6).
+  EXPECT_NEAR(c.overlap_area_m2, 4800e-6, 1e-6 * 4800e-6);
   EXPECT_TRUE(has_item(r.report.found, "inferred from the mesh"));
 
   const planning::TaskPlan plan = planning::TaskPlanner().plan(a);
@@ -111,6 +111,33 @@ INSTANTIATE_TEST_SUITE_P(Resolutions, MeshHousingLid,
                          ::testing::Combine(::testing::Values(Format::kStl, Format::kObj,
                                                               Format::kGltf),
                                             ::testing::Values(1, 3, 8)));
+
+// The housing and lid turned 25° about (1, 2, 3) and moved: the triangles' planes now come from
+// float coordinates that are not round, and must still merge (within kMeshPlaneTolerance). The
+// quadrature grid no longer has the lid's axes: cells cut by its edges bound the error (1 %).
+TEST(MeshHousingLid, TiltedAssemblyKeepsItsPlanarContact) {
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(25 * std::numbers::pi / 180, Vector3(1, 2, 3).normalized())
+          .toRotationMatrix();
+  std::vector<Mesh> meshes{test::box("housing", {0, 0, 0}, {100, 80, 50}, 4),
+                           test::box("lid", {10, 10, 50}, {90, 70, 60}, 4)};
+  for (Mesh& m : meshes) {
+    for (Vector3& p : m.v) p = R * p + Vector3(12.5, -7.25, 3.0);
+  }
+  const auto [r, a] = import_mesh(write_mesh("tilted", Format::kStl, meshes));
+  ASSERT_EQ(a.contacts().size(), 1u);
+  const ContactReport& c = measured(r, "housing_lid_plane");
+  EXPECT_NEAR(c.overlap_area_m2, 4800e-6, 0.01 * 4800e-6);  // 0.25 % measured
+  EXPECT_NEAR(c.direction_A.dot(R.col(2)), 1.0, 1e-9);
+  // Flat to float precision: half an ulp at 128 mm is 3.8e-6 mm per coordinate, and the merged
+  // face's plane is one triangle's, tilted by its corners' rounding.
+  EXPECT_LT(c.fit_residual_m, 3e-8);
+  EXPECT_NEAR(r.report.solids[*a.find_component("lid")].volume_m3, 4.8e-5, 1e-6 * 4.8e-5);
+  const planning::TaskPlan plan = planning::TaskPlanner().plan(a);
+  // The lid leaves along its own up (the planner's sampled directions: within 3°).
+  const Vector3 up_W = a.X_WA().linear() * R.col(2);
+  EXPECT_GT(step_of(a, plan.disassembly, "lid").direction_W.dot(up_W), std::cos(0.05));
+}
 
 // A shaft r = 10 mm, 80 mm long, in a 60 × 60 × 40 mm block with a bore r = 10.2 mm, both regular
 // polygons of n sides with their vertices on the circles (in phase, so the shaft's corners stay
