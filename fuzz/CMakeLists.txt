@@ -1,4 +1,4 @@
-# libFuzzer harnesses for the assembly and scenario loaders (docs/fuzzing.md). A separate project
+# libFuzzer harnesses for the assembly, scenario, URDF and mesh readers (docs/fuzzing.md). A separate project
 # so the normal build never needs clang: `cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++`.
 cmake_minimum_required(VERSION 3.22)
 project(maintbot_fuzz LANGUAGES CXX)
@@ -54,3 +54,17 @@ add_executable(urdf_fuzz urdf_fuzz.cpp)
 target_link_libraries(urdf_fuzz PRIVATE maintbot_fuzz_urdf)
 target_compile_options(urdf_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
 target_link_options(urdf_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
+
+# The mesh reader's maintbot side (issue 19): scene walk, weld, shells, closedness, cylinder fit.
+# assimp comes from Debian (libassimp-dev), uninstrumented; OCCT is not part of it.
+find_package(assimp REQUIRED CONFIG)
+add_library(maintbot_fuzz_mesh STATIC ${MAINTBOT_ROOT}/maintbot/cad/detail/mesh_reader.cpp
+            ${MAINTBOT_ROOT}/maintbot/cad/detail/triangle_mesh.cpp
+            ${MAINTBOT_ROOT}/maintbot/cad/detail/mesh_cylinders.cpp)
+target_include_directories(maintbot_fuzz_mesh PUBLIC ${MAINTBOT_ROOT})
+target_link_libraries(maintbot_fuzz_mesh PUBLIC maintbot_fuzz_loader PRIVATE assimp::assimp)
+target_compile_options(maintbot_fuzz_mesh PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})
+add_executable(mesh_fuzz mesh_fuzz.cpp)
+target_link_libraries(mesh_fuzz PRIVATE maintbot_fuzz_mesh)
+target_compile_options(mesh_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
+target_link_options(mesh_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
