@@ -1,5 +1,6 @@
-// `maintbot import`: a STEP or IGES assembly to a scenario folder (assembly.yaml, the import
-// report, an overrides template); prints the report as text or as one JSON document.
+// `maintbot import`: a STEP or IGES assembly, or an STL, OBJ or glTF mesh, to a scenario folder
+// (assembly.yaml, the import report, an overrides template); prints the report as text or as one
+// JSON document.
 #include <fmt/format.h>
 
 #include <ostream>

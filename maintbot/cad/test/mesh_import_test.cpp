@@ -66,9 +66,9 @@ const planning::PlanStep& step_of(const model::Assembly& a, const planning::Plan
 // A housing 100 × 80 × 50 mm and a lid 80 × 60 × 10 mm centred on it, every face of both cut into
 // k × k squares (2 k² triangles): the lid's bottom lies on the housing's top, 80 × 60 = 4800 mm²,
 // and nothing else touches. Same in STL and OBJ (mm) and glTF (metres, +Y up).
-class MeshHousingLid : public ::testing::TestWithParam<std::tuple<Format, int>> {};
+class CadMeshHousingLid : public ::testing::TestWithParam<std::tuple<Format, int>> {};
 
-TEST_P(MeshHousingLid, PlanarContactFoundAndLidLiftedOff) {
+TEST_P(CadMeshHousingLid, PlanarContactFoundAndLidLiftedOff) {
   const auto [format, k] = GetParam();
   const std::vector<Mesh> meshes{test::box("housing", {0, 0, 0}, {100, 80, 50}, k),
                                  test::box("lid", {10, 10, 50}, {90, 70, 60}, k)};
@@ -107,7 +107,7 @@ TEST_P(MeshHousingLid, PlanarContactFoundAndLidLiftedOff) {
   EXPECT_NE(off.mp, planning::Mp::kTwist);
 }
 
-INSTANTIATE_TEST_SUITE_P(Resolutions, MeshHousingLid,
+INSTANTIATE_TEST_SUITE_P(Resolutions, CadMeshHousingLid,
                          ::testing::Combine(::testing::Values(Format::kStl, Format::kObj,
                                                               Format::kGltf),
                                             ::testing::Values(1, 3, 8)));
@@ -115,7 +115,7 @@ INSTANTIATE_TEST_SUITE_P(Resolutions, MeshHousingLid,
 // The housing and lid turned 25° about (1, 2, 3) and moved: the triangles' planes now come from
 // float coordinates that are not round, and must still merge (within kMeshPlaneTolerance). The
 // quadrature grid no longer has the lid's axes: cells cut by its edges bound the error (1 %).
-TEST(MeshHousingLid, TiltedAssemblyKeepsItsPlanarContact) {
+TEST(CadMeshHousingLid, TiltedAssemblyKeepsItsPlanarContact) {
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(25 * std::numbers::pi / 180, Vector3(1, 2, 3).normalized())
           .toRotationMatrix();
@@ -143,9 +143,9 @@ TEST(MeshHousingLid, TiltedAssemblyKeepsItsPlanarContact) {
 // polygons of n sides with their vertices on the circles (in phase, so the shaft's corners stay
 // clear of the bore's facets: 10.2 cos(π/n) > 10 for n ≥ 16): the fit must give the vertex circles'
 // radii, hence the clearance 0.2 mm and the 40 mm the two share, to float precision (1e-4 mm).
-class MeshShaftInBore : public ::testing::TestWithParam<std::tuple<Format, int>> {};
+class CadMeshShaftInBore : public ::testing::TestWithParam<std::tuple<Format, int>> {};
 
-TEST_P(MeshShaftInBore, CylindersFittedAndConcentricContactFound) {
+TEST_P(CadMeshShaftInBore, CylindersFittedAndConcentricContactFound) {
   const auto [format, n] = GetParam();
   const std::vector<Mesh> meshes{test::bored_block("block", 60, 40, 10.2, n),
                                  test::cylinder("shaft", 0, 0, 10, -20, 60, n, 2)};
@@ -183,11 +183,11 @@ TEST_P(MeshShaftInBore, CylindersFittedAndConcentricContactFound) {
   EXPECT_NEAR(std::abs(out.direction_W.z()), 1.0, 1e-9);
 }
 
-INSTANTIATE_TEST_SUITE_P(Resolutions, MeshShaftInBore,
+INSTANTIATE_TEST_SUITE_P(Resolutions, CadMeshShaftInBore,
                          ::testing::Combine(::testing::Values(Format::kStl, Format::kObj),
                                             ::testing::Values(16, 24, 48, 96)));
 
-TEST(MeshShaftInBore, GltfInMetresGivesTheSameFit) {
+TEST(CadMeshShaftInBore, GltfInMetresGivesTheSameFit) {
   const auto [r, a] = import_mesh(write_mesh("shaft_bore_gltf", Format::kGltf,
                                              {test::bored_block("block", 60, 40, 10.2, 48),
                                               test::cylinder("shaft", 0, 0, 10, -20, 60, 48, 1)}));
@@ -202,7 +202,7 @@ TEST(MeshShaftInBore, GltfInMetresGivesTheSameFit) {
 
 // Eight sides (45° between facets) is too coarse to call a cylinder: nothing is fitted, and the
 // shaft, clear of the bore everywhere, has no contact at all.
-TEST(MeshShaftInBore, CoarseMeshIsNoCylinder) {
+TEST(CadMeshShaftInBore, CoarseMeshIsNoCylinder) {
   const auto [r, a] = import_mesh(write_mesh("shaft_bore_coarse", Format::kStl,
                                              {test::bored_block("block", 60, 40, 10.2, 8),
                                               test::cylinder("shaft", 0, 0, 10, -20, 60, 8, 1)}));
@@ -212,7 +212,7 @@ TEST(MeshShaftInBore, CoarseMeshIsNoCylinder) {
 
 // An elliptic shaft (10 × 11 mm semi-axes, 96 sides) is no cylinder: its vertices miss any circle
 // by about 0.5 mm, far beyond the tolerance.
-TEST(MeshShaftInBore, EllipseIsNoCylinder) {
+TEST(CadMeshShaftInBore, EllipseIsNoCylinder) {
   Mesh shaft = test::cylinder("shaft", 0, 0, 10, -20, 60, 96, 1);
   for (Vector3& p : shaft.v) p.y() *= 1.1;
   const auto [r, a] = import_mesh(
@@ -238,7 +238,7 @@ std::filesystem::path text_file(const std::string& name, const std::string& text
   return file;
 }
 
-TEST(MeshImportInput, BadMeshesAreRefusedNamingTheFile) {
+TEST(CadMeshInput, BadMeshesAreRefusedNamingTheFile) {
   EXPECT_THAT(import_error(text_file("words.stl", "this is not a mesh at all\n")),
               HasSubstr("not a readable STL file"));
   EXPECT_THAT(import_error(text_file("words.gltf", "{\"not\": \"gltf\"}\n")),
@@ -264,7 +264,7 @@ TEST(MeshImportInput, BadMeshesAreRefusedNamingTheFile) {
 
 // STL and OBJ carry no unit: millimetres, said to be a guess; --units in scales every length by
 // 25.4 and the report says the unit came from the flag.
-TEST(MeshImportInput, UnitsOfStlAreAssumedOrGiven) {
+TEST(CadMeshInput, UnitsOfStlAreAssumedOrGiven) {
   const auto file =
       write_mesh("cube", Format::kStl, {test::box("cube", {0, 0, 0}, {10, 10, 10}, 1)});
   const ImportResult mm = import_cad(file);
@@ -284,7 +284,7 @@ TEST(MeshImportInput, UnitsOfStlAreAssumedOrGiven) {
 
 // A mesh whose triangles all face inward is turned outward (positive volume, the lid's planar
 // contact as before) and the report says so.
-TEST(MeshImportInput, InwardMeshIsTurnedOutward) {
+TEST(CadMeshInput, InwardMeshIsTurnedOutward) {
   Mesh lid = test::box("lid", {10, 10, 50}, {90, 70, 60}, 1);
   for (auto& t : lid.t) std::swap(t[1], t[2]);
   const auto [r, a] = import_mesh(
