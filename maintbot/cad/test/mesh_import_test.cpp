@@ -24,15 +24,19 @@ using test::Mesh;
 using test::temp_dir;
 using ::testing::HasSubstr;
 
-enum class Format { kStl, kObj, kGltf };
+enum class Format { kStl, kObj, kGltf, kGlb };
 
 std::filesystem::path write_mesh(const std::string& name, Format format,
                                  const std::vector<Mesh>& meshes) {
-  const char* ext = format == Format::kStl ? ".stl" : format == Format::kObj ? ".obj" : ".gltf";
+  const char* ext = format == Format::kStl   ? ".stl"
+                    : format == Format::kObj ? ".obj"
+                    : format == Format::kGlb ? ".glb"
+                                             : ".gltf";
   const std::filesystem::path file = temp_dir() / (name + ext);
   if (format == Format::kStl) test::write_stl(file, meshes);
   if (format == Format::kObj) test::write_obj(file, meshes);
   if (format == Format::kGltf) test::write_gltf(file, meshes);
+  if (format == Format::kGlb) test::write_glb(file, meshes);
   return file;
 }
 
@@ -65,7 +69,7 @@ const planning::PlanStep& step_of(const model::Assembly& a, const planning::Plan
 
 // A housing 100 × 80 × 50 mm and a lid 80 × 60 × 10 mm centred on it, every face of both cut into
 // k × k squares (2 k² triangles): the lid's bottom lies on the housing's top, 80 × 60 = 4800 mm²,
-// and nothing else touches. Same in STL and OBJ (mm) and glTF (metres, +Y up).
+// and nothing else touches. Same in STL and OBJ (mm) and glTF and GLB (metres, +Y up).
 class CadMeshHousingLid : public ::testing::TestWithParam<std::tuple<Format, int>> {};
 
 TEST_P(CadMeshHousingLid, PlanarContactFoundAndLidLiftedOff) {
@@ -109,7 +113,7 @@ TEST_P(CadMeshHousingLid, PlanarContactFoundAndLidLiftedOff) {
 
 INSTANTIATE_TEST_SUITE_P(Resolutions, CadMeshHousingLid,
                          ::testing::Combine(::testing::Values(Format::kStl, Format::kObj,
-                                                              Format::kGltf),
+                                                              Format::kGltf, Format::kGlb),
                                             ::testing::Values(1, 3, 8)));
 
 // The housing and lid turned 25° about (1, 2, 3) and moved: the triangles' planes now come from

@@ -1,6 +1,7 @@
 // Triangle meshes the mesh import tests write themselves (mm, counter-clockwise seen from outside):
 // boxes with every face cut into k × k squares, cylinders and square blocks with a bore as
-// regular polygons of n sides, written as ASCII STL, OBJ or glTF (metres, +Y up, a .bin buffer).
+// regular polygons of n sides, written as ASCII STL, OBJ or glTF (metres, +Y up; .gltf with a
+// .bin buffer, or .glb).
 #pragma once
 
 #include <array>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "maintbot/core/pose.hpp"
@@ -141,8 +143,9 @@ inline void write_obj(const std::filesystem::path& file, const std::vector<Mesh>
 }
 
 // glTF 2.0: one node and mesh per part, float positions in metres with +Y up (the model's z is
-// glTF's y), uint32 indices, all in one .bin beside the .gltf.
-inline void write_gltf(const std::filesystem::path& file, const std::vector<Mesh>& meshes) {
+// glTF's y), uint32 indices, all in one buffer: the JSON (its buffer's uri left to the caller) and
+// the buffer's bytes.
+inline std::pair<nlohmann::json, std::vector<char>> gltf_of(const std::vector<Mesh>& meshes) {
   std::vector<char> bin;
   const auto put = [&](const void* data, std::size_t size) {
     const char* c = static_cast<const char*>(data);
@@ -190,19 +193,40 @@ inline void write_gltf(const std::filesystem::path& file, const std::vector<Mesh
          {"primitives",
           {{{"attributes", {{"POSITION", accessor}}}, {"indices", accessor + 1}, {"mode", 4}}}}});
   }
+  const nlohmann::json gltf{{"asset", {{"version", "2.0"}}},
+                            {"scene", 0},
+                            {"scenes", {{{"nodes", scene_nodes}}}},
+                            {"nodes", nodes},
+                            {"meshes", gl_meshes},
+                            {"accessors", accessors},
+                            {"bufferViews", views},
+                            {"buffers", {{{"byteLength", bin.size()}}}}};
+  return {gltf, bin};
+}
+
+// .gltf with the buffer in a .bin beside it.
+inline void write_gltf(const std::filesystem::path& file, const std::vector<Mesh>& meshes) {
+  auto [gltf, bin] = gltf_of(meshes);
   const std::filesystem::path bin_file = std::filesystem::path(file).replace_extension(".bin");
   std::ofstream(bin_file, std::ios::binary)
       .write(bin.data(), static_cast<std::streamsize>(bin.size()));
-  const nlohmann::json gltf{
-      {"asset", {{"version", "2.0"}}},
-      {"scene", 0},
-      {"scenes", {{{"nodes", scene_nodes}}}},
-      {"nodes", nodes},
-      {"meshes", gl_meshes},
-      {"accessors", accessors},
-      {"bufferViews", views},
-      {"buffers", {{{"byteLength", bin.size()}, {"uri", bin_file.filename().string()}}}}};
+  gltf["buffers"][0]["uri"] = bin_file.filename().string();
   std::ofstream(file) << gltf.dump(1);
+}
+
+// .glb: the header, the JSON chunk and the BIN chunk, each padded to 4 bytes.
+inline void write_glb(const std::filesystem::path& file, const std::vector<Mesh>& meshes) {
+  auto [gltf, bin] = gltf_of(meshes);
+  std::string json = gltf.dump();
+  json.resize((json.size() + 3) / 4 * 4, ' ');
+  bin.resize((bin.size() + 3) / 4 * 4, '\0');
+  std::ofstream out(file, std::ios::binary);
+  const auto u32 = [&](std::uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+  u32(0x46546C67), u32(2), u32(static_cast<std::uint32_t>(12 + 8 + json.size() + 8 + bin.size()));
+  u32(static_cast<std::uint32_t>(json.size())), u32(0x4E4F534A);  // "JSON"
+  out.write(json.data(), static_cast<std::streamsize>(json.size()));
+  u32(static_cast<std::uint32_t>(bin.size())), u32(0x004E4942);  // "BIN\0"
+  out.write(bin.data(), static_cast<std::streamsize>(bin.size()));
 }
 
 }  // namespace maintbot::cad::test
