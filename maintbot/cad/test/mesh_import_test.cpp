@@ -225,6 +225,43 @@ TEST(CadMeshShaftInBore, EllipseIsNoCylinder) {
   EXPECT_EQ(r.report.solids[*a.find_component("block")].mesh_cylinders, 1);
 }
 
+// An M5 screw as a mesh, named by number only: a 16 mm shank r 2.5 through a 10 mm block's hole of
+// the same radius (a thread modelled at its nominal diameter) and a 5 mm head r 4.25 on the block,
+// both 32-gons in phase. By shape (a head wider than 1.2 shanks, ISO 261 M5, the thread engaged)
+// it is a screw: screwed contact, pitch 0.8 mm (ISO coarse), 10 mm of thread, twisted out upward.
+TEST(CadMeshScrew, MeshedScrewIsFoundByShapeAndTwistedOut) {
+  constexpr int n = 32;
+  const Mesh screw =
+      test::revolved("1001", {{0, -6}, {2.5, -6}, {2.5, 10}, {4.25, 10}, {4.25, 15}, {0, 15}}, n);
+  const auto [r, a] = import_mesh(
+      write_mesh("screw", Format::kStl, {test::bored_block("block", 30, 10, 2.5, n), screw}));
+  ASSERT_EQ(a.components().size(), 2u);
+  const std::size_t s = *a.find_component("1001");
+  EXPECT_EQ(a.component(s).kind, model::ComponentKind::kScrew);
+  EXPECT_EQ(r.report.solids[s].mesh_cylinders, 2);  // shank and head
+  ASSERT_EQ(count_type(a, model::ContactType::kScrewed), 1u);
+  const model::Contact& thread =
+      *std::find_if(a.contacts().begin(), a.contacts().end(),
+                    [](const model::Contact& k) { return k.type == model::ContactType::kScrewed; });
+  EXPECT_EQ(thread.component_a, s);
+  EXPECT_DOUBLE_EQ(thread.pitch, 0.0008);
+  EXPECT_NEAR(thread.thread_length, 0.010, 1e-7);
+  EXPECT_TRUE(measured(r, "1001_thread").from_mesh);
+  EXPECT_NEAR(measured(r, "1001_thread").clearance_m, 0.0, 1e-7);
+  // The head's underside on the block: the annulus between the two 32-gons, n/2 sin(2π/n)
+  // (4.25² − 2.5²) = 36.87 mm², a quadrature on a ring (0.06 % measured, 1 % allowed).
+  ASSERT_EQ(count_type(a, model::ContactType::kPlanar), 1u);
+  const double annulus = 0.5 * n * std::sin(2 * std::numbers::pi / n) * (4.25 * 4.25 - 2.5 * 2.5);
+  EXPECT_NEAR(measured(r, "block_1001_plane").overlap_area_m2, annulus * 1e-6,
+              0.01 * annulus * 1e-6);
+  const planning::TaskPlan plan = planning::TaskPlanner().plan(a);
+  const planning::PlanStep& out = step_of(a, plan.disassembly, "1001");
+  EXPECT_EQ(out.mp, planning::Mp::kTwist);
+  EXPECT_EQ(out.tool, model::ToolKind::kScrewdriver);
+  EXPECT_NEAR(out.direction_W.z(), 1.0, 1e-9);
+  EXPECT_NEAR(out.travel, 0.010, 1e-7);
+}
+
 std::string import_error(const std::filesystem::path& file) {
   try {
     static_cast<void>(import_cad(file));

@@ -87,6 +87,37 @@ inline Mesh cylinder(const std::string& name, double cx, double cy, double r, do
   return m;
 }
 
+// A solid of revolution about the z axis through (0, 0): the profile (r, z) runs from a point on
+// the axis up the outside to another point on the axis, its inner points become rings of n vertices
+// and the two ends fans; a shaft with a head is {(0, z0), (r, z0), (r, z1), (R, z1), (R, z2), (0,
+// z2)}.
+inline Mesh revolved(const std::string& name, const std::vector<std::pair<double, double>>& profile,
+                     int n) {
+  Mesh m{name, {}, {}};
+  const int rings = static_cast<int>(profile.size()) - 2;
+  std::vector<std::vector<int>> ring(static_cast<std::size_t>(rings));
+  for (int k = 0; k < rings; ++k) {
+    const auto [r, z] = profile[static_cast<std::size_t>(k) + 1];
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * std::numbers::pi * i / n;
+      ring[static_cast<std::size_t>(k)].push_back(m.add({r * std::cos(a), r * std::sin(a), z}));
+    }
+  }
+  const auto at = [&](int k, int i) {
+    return ring[static_cast<std::size_t>(k)][static_cast<std::size_t>((i + n) % n)];
+  };
+  for (int k = 0; k + 1 < rings; ++k) {
+    for (int i = 0; i < n; ++i) m.quad(at(k, i), at(k, i + 1), at(k + 1, i + 1), at(k + 1, i));
+  }
+  const int bottom = m.add({0, 0, profile.front().second});
+  const int top = m.add({0, 0, profile.back().second});
+  for (int i = 0; i < n; ++i) {
+    m.t.push_back({bottom, at(0, i + 1), at(0, i)});
+    m.t.push_back({top, at(rings - 1, i), at(rings - 1, i + 1)});
+  }
+  return m;
+}
+
 // A square block (side `side`, centred on the z axis, z from 0 to h) with a through bore of
 // radius r on the z axis, n sides (n a multiple of 4: the rays at 45° meet the block's corners).
 inline Mesh bored_block(const std::string& name, double side, double h, double r, int n) {
