@@ -190,10 +190,13 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   resume->add_option("--out", out_dir, "folder for report.json and report.html");
   resume->add_flag("--json", json, "print the report JSON on stdout");
   CLI::App* import = app.add_subcommand(
-      "import", "a STEP or IGES assembly to a scenario folder with an import report");
+      "import",
+      "a STEP or IGES assembly, or an STL, OBJ or glTF mesh, to a scenario folder with an import "
+      "report");
   internal::ImportRequest import_request;
   double density = 0.0;
-  import->add_option("file", import_request.file, "the CAD file (.step, .stp, .iges, .igs)")
+  import->add_option("file", import_request.file,
+                     "the CAD file (.step, .stp, .iges, .igs) or mesh (.stl, .obj, .gltf, .glb)")
       ->required();
   import->add_option("--out", import_request.out_dir,
                      "the scenario folder to write (default out/<file name>)");
@@ -201,7 +204,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                                            "steel 7850 without one)")
       ->check(CLI::PositiveNumber);
   import->add_option("--units", import_request.units,
-                     "read the file's lengths in mm, m or in instead of its declared unit")
+                     "read the file's lengths in mm, m or in instead of its declared unit (STL "
+                     "and OBJ declare none: mm is assumed)")
       ->check(CLI::IsMember({"mm", "m", "in"}));
   import->add_flag("--json", json, "print the import report as one JSON document on stdout");
   plan->add_option("scenario", file, "scenario name or folder, or an assembly.yaml")->required();
