@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nanoflann.hpp>
 #include <numeric>
 #include <optional>
@@ -66,8 +67,9 @@ bool faces_a_camera(const Vector3& p_W, const Vector3& n_W, std::span<const Vect
 }
 
 // Gauss-Newton step of the point-to-plane objective sum (n·(p - q))^2 about the centre c, with
-// p' = c + R(w)(p - c) + t; returns [t; w].
-Vector6 point_to_plane_step(const std::vector<Pair>& pairs, const Vector3& c) {
+// p' = c + R(w)(p - c) + t; returns [t; w]. `planar`: only t_x, t_y and w_z move (a component
+// standing on the table).
+Vector6 point_to_plane_step(const std::vector<Pair>& pairs, const Vector3& c, bool planar) {
   Matrix6 A = Matrix6::Zero();
   Vector6 b = Vector6::Zero();
   for (const Pair& pr : pairs) {
@@ -80,6 +82,14 @@ Vector6 point_to_plane_step(const std::vector<Pair>& pairs, const Vector3& c) {
   }
   // Damping keeps unobservable directions (a cylinder's spin) where they are.
   A.diagonal().array() += 1e-9 * std::max(A.trace(), 1e-12) + 1e-12;
+  if (planar) {
+    for (const Eigen::Index k : {2, 3, 4}) {  // t_z, w_x, w_y held
+      A.row(k).setZero();
+      A.col(k).setZero();
+      A(k, k) = 1.0;
+      b(k) = 0.0;
+    }
+  }
   return A.ldlt().solve(b);
 }
 
@@ -131,7 +141,7 @@ SurfaceSamples Localizer::samples_for(const model::Shape& shape) const {
 ShapeFit Localizer::register_shape(const SurfaceSamples& samples, const Pose& X_WC_initial,
                                    std::span<const Vector3> target_W,
                                    std::span<const Vector3> target_normals_W,
-                                   std::span<const Vector3> origins_W) const {
+                                   std::span<const Vector3> origins_W, bool planar) const {
   ShapeFit fit;
   fit.X_WC = X_WC_initial;
   if (target_W.empty() || samples.points_C.empty()) return fit;
@@ -172,7 +182,7 @@ ShapeFit Localizer::register_shape(const SurfaceSamples& samples, const Pose& X_
       }
       ++fit.iterations;
       if (pairs.size() < 6) break;
-      const Vector6 step = point_to_plane_step(pairs, X.translation());
+      const Vector6 step = point_to_plane_step(pairs, X.translation(), planar);
       fit.X_WC = apply_step(X, step, X.translation());
       if (step.head<3>().norm() < 1e-6 && step.tail<3>().norm() < 1e-5) break;
     }
@@ -306,6 +316,16 @@ Pose start_pose(const model::Assembly& prior, std::size_t c,
 std::vector<Observation> Localizer::localize(const model::Assembly& prior,
                                              const Scene& scene) const {
   const std::size_t n = prior.components().size();
+  // What stands on the table in the prior: its lowest point within a millimetre of the lowest of
+  // all (the table top the assembly stands on).
+  std::vector<double> lowest(n, 0.0);
+  for (std::size_t c = 0; c < n; ++c) {
+    const SurfaceSamples s = samples_for(prior.component(c).shape);
+    double z = std::numeric_limits<double>::infinity();
+    for (const Vector3& p : s.points_C) z = std::min(z, (prior.X_WC(c) * p).z());
+    lowest[c] = z;
+  }
+  const double table_z = n > 0 ? *std::min_element(lowest.begin(), lowest.end()) : 0.0;
   std::vector<Observation> observations(n);
   // Largest first: their surfaces explain the points smaller neighbours must not use.
   std::vector<std::size_t> order(n);
@@ -376,6 +396,15 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
       }
       Attempt a;
       a.fit = register_shape(samples, X_WC_start, target, target_normals, scene.origins_W);
+      // A component standing on the table cannot tilt off it: a fit that tilts it by more than
+      // max_axis_tilt (a base whose top is covered, seen by its sides only, slid and tipped by
+      // 9 mm and 5 degrees) is made again in the table's plane, x, y and the turn about z.
+      const Eigen::Matrix3d R_turn = a.fit.X_WC.linear() * X_WC_start.linear().transpose();
+      const double tilt = std::acos(std::clamp(R_turn(2, 2), -1.0, 1.0));
+      if (lowest[c] < table_z + 1e-3 && tilt > options_.max_axis_tilt) {
+        a.fit = register_shape(samples, X_WC_start, target, target_normals, scene.origins_W,
+                               true);
+      }
       std::size_t expected_start = 0;
       std::size_t expected_fit = 0;
       const double at_start =

@@ -76,7 +76,9 @@ struct LocalizerOptions {
   // deeper fit is refused (it slid onto that neighbour's surface).
   double max_sink = 0.001;
   // rad a fit may tilt a component's axis off a registered neighbour's it sits in (screwed or
-  // concentric contact); a larger tilt is refused (a pose the thread or bore cannot hold).
+  // concentric contact); a larger tilt is refused (a pose the thread or bore cannot hold). A
+  // component standing on the table that a fit tilts further is fitted again in the table's
+  // plane (x, y and the turn about z).
   double max_axis_tilt = 0.07;
   double displaced_angle = 0.07;      // rad (4 degrees); the model's is 2 degrees
   DepthToCloudOptions cloud;
@@ -118,11 +120,13 @@ class Localizer {
                                                   const Scene& scene) const;
 
   // ICP of one shape from X_WC_initial against `target_W` (points and normals, zero normal =
-  // unknown), the samples' visibility judged from `origins_W`.
+  // unknown), the samples' visibility judged from `origins_W`. `planar`: the shape moves only
+  // in the world's xy plane and turns only about z (it stands on the table).
   [[nodiscard]] ShapeFit register_shape(const SurfaceSamples& samples, const Pose& X_WC_initial,
                                         std::span<const Vector3> target_W,
                                         std::span<const Vector3> target_normals_W,
-                                        std::span<const Vector3> origins_W) const;
+                                        std::span<const Vector3> origins_W,
+                                        bool planar = false) const;
 
   // Depth-image test of the expected surface at X_WC: inliers / expected samples. Samples within
   // explained_distance of an `explained` surface (a face in contact with a registered neighbour)
