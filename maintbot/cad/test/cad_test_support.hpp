@@ -6,10 +6,12 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 
 #include "maintbot/cad/import.hpp"
+#include "maintbot/core/error.hpp"
 #include "maintbot/cad/samples.hpp"
 #include "maintbot/cad/scenario_writer.hpp"
 #include "maintbot/model/loader.hpp"
@@ -58,6 +60,26 @@ inline std::size_t count_type(const model::Assembly& a, model::ContactType type)
   std::size_t n = 0;
   for (const model::Contact& k : a.contacts()) n += k.type == type ? 1 : 0;
   return n;
+}
+
+// The message of the InputError importing `file` gives, which must name the file ("" and a
+// failure when there is none).
+inline std::string import_error(const std::filesystem::path& file) {
+  try {
+    static_cast<void>(import_cad(file));
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, file.string());
+    return e.what();
+  }
+  ADD_FAILURE() << "no error for " << file;
+  return {};
+}
+
+// `text` written to `name` in the tests' folder.
+inline std::filesystem::path text_file(const std::string& name, const std::string& text) {
+  const auto file = temp_dir() / name;
+  std::ofstream(file) << text;
+  return file;
 }
 
 }  // namespace maintbot::cad::test

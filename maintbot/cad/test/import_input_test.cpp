@@ -12,25 +12,10 @@ namespace maintbot::cad {
 namespace {
 
 using test::import_and_load;
+using test::import_error;
 using test::temp_dir;
+using test::text_file;
 using ::testing::HasSubstr;
-
-std::string import_error(const std::filesystem::path& file) {
-  try {
-    static_cast<void>(import_cad(file));
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where().file, file.string());
-    return e.what();
-  }
-  ADD_FAILURE() << "no error for " << file;
-  return {};
-}
-
-std::filesystem::path text_file(const std::string& name, const std::string& text) {
-  const auto file = temp_dir() / name;
-  std::ofstream(file) << text;
-  return file;
-}
 
 TEST(CadImportInput, BadFilesAreRefusedNamingTheFile) {
   EXPECT_THAT(import_error(test::sample_file(Sample::kOpenShell, "open")),

@@ -19,9 +19,11 @@ namespace maintbot::cad {
 namespace {
 
 using test::count_type;
+using test::import_error;
 using test::measured;
 using test::Mesh;
 using test::temp_dir;
+using test::text_file;
 using ::testing::HasSubstr;
 
 enum class Format { kStl, kObj, kGltf, kGlb };
@@ -260,23 +262,6 @@ TEST(CadMeshScrew, MeshedScrewIsFoundByShapeAndTwistedOut) {
   EXPECT_EQ(out.tool, model::ToolKind::kScrewdriver);
   EXPECT_NEAR(out.direction_W.z(), 1.0, 1e-9);
   EXPECT_NEAR(out.travel, 0.010, 1e-7);
-}
-
-std::string import_error(const std::filesystem::path& file) {
-  try {
-    static_cast<void>(import_cad(file));
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where().file, file.string());
-    return e.what();
-  }
-  ADD_FAILURE() << "no error for " << file;
-  return {};
-}
-
-std::filesystem::path text_file(const std::string& name, const std::string& text) {
-  const auto file = temp_dir() / name;
-  std::ofstream(file) << text;
-  return file;
 }
 
 TEST(CadMeshInput, BadMeshesAreRefusedNamingTheFile) {

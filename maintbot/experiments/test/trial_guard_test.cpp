@@ -52,15 +52,20 @@ TEST(TrialGuard, ThrowsOnTheFirstStepPastTheLimitWithoutProgress) {
 // A trial whose guard allows 2 s without a primitive starting or ending (the first transfer
 // takes longer) ends as a device failure of the run stage, naming the guard, in the simulated
 // time of that transfer (seeds 1 and 2).
+// A peg trial (noise-model perception) whose guard allows 2 s without progress.
+TrialOptions stuck_options(std::uint64_t seed) {
+  TrialOptions options;
+  options.seed = seed;
+  options.arm_mjcf = sim::default_arm_mjcf_path();
+  options.perception = PerceptionMode::kNoiseModel;
+  options.guard.no_progress_s = 2.0;
+  return options;
+}
+
 TEST(TrialGuard, AStuckTrialEndsAsADeviceFailure) {
   for (const std::uint64_t seed : {1u, 2u}) {
     SCOPED_TRACE(seed);
-    TrialOptions options;
-    options.seed = seed;
-    options.arm_mjcf = sim::default_arm_mjcf_path();
-    options.perception = PerceptionMode::kNoiseModel;
-    options.guard.no_progress_s = 2.0;
-    const TrialRecord r = run_trial(scenario("peg_in_hole"), options);
+    const TrialRecord r = run_trial(scenario("peg_in_hole"), stuck_options(seed));
     EXPECT_FALSE(r.success);
     EXPECT_EQ(r.failure_cause, "device");
     EXPECT_EQ(r.reason.rfind("run: no progress", 0), 0u) << r.reason;
@@ -72,11 +77,7 @@ TEST(TrialGuard, AStuckTrialEndsAsADeviceFailure) {
 TEST(TrialGuard, AStuckRemoteTrialEndsAsADeviceFailure) {
   for (const std::uint64_t seed : {1u, 2u}) {
     SCOPED_TRACE(seed);
-    TrialOptions options;
-    options.seed = seed;
-    options.arm_mjcf = sim::default_arm_mjcf_path();
-    options.perception = PerceptionMode::kNoiseModel;
-    options.guard.no_progress_s = 2.0;
+    const TrialOptions options = stuck_options(seed);
     const model::Assembly prior = scenario("peg_in_hole");
     CellTrial cell(prior, options);
     const RemoteCell remote{cell.robot(), cell.tool_offsets(), [&cell] { return cell.score(); }};
