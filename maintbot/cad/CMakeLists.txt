@@ -2,20 +2,8 @@
 # contact and fastener extraction, and the scenario writer. OCCT and assimp stay private to this
 # module (no header of theirs in a public header), and the module is not part of the installed
 # package (NO_EXPORT), so consumers never need either.
-find_package(OpenCASCADE REQUIRED CONFIG)
+include(${PROJECT_SOURCE_DIR}/cmake/OcctToolkits.cmake)
 find_package(assimp REQUIRED CONFIG)
-# OpenCASCADE_LIBRARIES lists Draw toolkits that are absent without libocct-draw-dev, and the
-# imported toolkit targets name libtbb.so, absent without libtbb-dev: the toolkits this module
-# uses, as files (each shared library carries its own dependencies).
-set(occt_toolkits TKXDESTEP TKXDEIGES TKSTEP TKSTEPBase TKIGES TKXSBase TKXCAF TKCAF
-                           TKLCAF TKCDF TKVCAF TKMesh TKSTL TKBO TKBool TKPrim TKShHealing
-                           TKTopAlgo TKGeomAlgo TKBRep TKGeomBase TKG3d TKG2d TKMath TKernel)
-set(MAINTBOT_OCCT_TOOLKITS)
-foreach(toolkit IN LISTS occt_toolkits)
-  find_library(MAINTBOT_OCCT_${toolkit} ${toolkit} PATHS ${OpenCASCADE_LIBRARY_DIR} NO_DEFAULT_PATH
-               REQUIRED)
-  list(APPEND MAINTBOT_OCCT_TOOLKITS ${MAINTBOT_OCCT_${toolkit}})
-endforeach()
 
 maintbot_module(cad
   SOURCES import.cpp fasteners.cpp overrides.cpp assembly_builder.cpp contact_builder.cpp

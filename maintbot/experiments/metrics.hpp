@@ -146,7 +146,8 @@ struct TrialRecord {
   skills::ModeTimes times;  // t_path, t_vsc, t_ftc, t_n (t_n with t_compute in it)
   double t_exe = 0.0;       // s, all of them
   // s, the wall time the robot stands still computing (issue 17): task planning and replanning,
-  // the survey's perception, the looks' localization, the path queries. Inside t_n and t_exe; the
+  // the survey's perception (rendering, map, views, localization), the looks' view choice, frames
+  // and localization, the path queries. Inside t_n and t_exe; the
   // one wall-time figure there (the rest is the robot's clock), so checks of determinism compare
   // t_exe − t_compute (report::without_wall_times).
   double t_compute = 0.0;

@@ -68,7 +68,8 @@ std::string table_ii(const CampaignResult& c) {
         "<td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.2f}</td><td>{}</td>"
         "<td class={}>{:.2f}</td><td>{} / {} / {}</td><td rowspan=2>{}</td><td>{}</td></tr>\n",
         esc(m.name), m.t_exe.mean, m.t_path.mean, m.t_vsc.mean, m.t_ftc.mean, m.t_n.mean,
-        m.t_compute.mean, m.t_exe.std, m.mp_count, m.success_rate >= 0.95 ? "ok" : "bad", m.success_rate,
+        m.t_compute.mean, m.t_exe.std, m.mp_count, m.success_rate >= 0.95 ? "ok" : "bad",
+        m.success_rate,
         m.failures_planning, m.failures_sense_and_control, m.failures_device,
         bound > 0.0 ? fmt::format("{:.1f}", bound) : "—", ratio(m.t_exe.mean));
     if (const auto* p = experiments::paper_row(m.name)) {
@@ -244,7 +245,8 @@ std::string trials_table(const ScenarioMetrics& m) {
       "<th>t_path</th><th>t_vsc</th><th>t_ftc</th><th>t_n</th><th>of it t_compute</th>"
       "<th>APs</th><th>worst final "
       "error [mm]</th><th>perception: frames, ms, worst error [mm / °]</th>"
-      "<th>looks: reason, frames, status</th><th>path queries, t_plan [ms]</th><th class=l>events</th><th class=l>faults</th>"
+      "<th>looks: reason, frames, status</th><th>path queries, t_plan [ms]</th>"
+      "<th class=l>events</th><th class=l>faults</th>"
       "<th class=l>safety</th></tr>\n",
       m.fault == "none" ? esc(m.name) : esc(m.name) + " with " + esc(m.fault));
   for (const TrialRecord& t : m.trials) {

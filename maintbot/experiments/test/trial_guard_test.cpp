@@ -49,9 +49,6 @@ TEST(TrialGuard, ThrowsOnTheFirstStepPastTheLimitWithoutProgress) {
   });
 }
 
-// A trial whose guard allows 2 s without a primitive starting or ending (the first transfer
-// takes longer) ends as a device failure of the run stage, naming the guard, in the simulated
-// time of that transfer (seeds 1 and 2).
 // A peg trial (noise-model perception) whose guard allows 2 s without progress.
 TrialOptions stuck_options(std::uint64_t seed) {
   TrialOptions options;
@@ -62,6 +59,9 @@ TrialOptions stuck_options(std::uint64_t seed) {
   return options;
 }
 
+// A trial whose guard allows 2 s without a primitive starting or ending (the first transfer
+// takes longer) ends as a device failure of the run stage, naming the guard, in the simulated
+// time of that transfer (seeds 1 and 2).
 TEST(TrialGuard, AStuckTrialEndsAsADeviceFailure) {
   for (const std::uint64_t seed : {1u, 2u}) {
     SCOPED_TRACE(seed);
