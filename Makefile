@@ -31,14 +31,17 @@ run: build
 bench: build
 	@scripts/run-benchmarks $(BUILD_DIR)
 
-# libFuzzer (clang, ASan + UBSan) on the assembly, scenario, URDF and mesh readers; docs/fuzzing.md.
+# libFuzzer (clang, ASan + UBSan) on the assembly, scenario, URDF, mesh and STEP readers;
+# docs/fuzzing.md.
 FUZZ_SECONDS ?= 600
 FUZZ_SCENARIO_SECONDS ?= 120
 FUZZ_URDF_SECONDS ?= 60
 FUZZ_MESH_SECONDS ?= 60
+FUZZ_STEP_SECONDS ?= 60
 
 fuzz:
-	@scripts/run-fuzz $(FUZZ_SECONDS) $(FUZZ_SCENARIO_SECONDS) $(FUZZ_URDF_SECONDS) $(FUZZ_MESH_SECONDS)
+	@scripts/run-fuzz $(FUZZ_SECONDS) $(FUZZ_SCENARIO_SECONDS) $(FUZZ_URDF_SECONDS) $(FUZZ_MESH_SECONDS) \
+	  $(FUZZ_STEP_SECONDS)
 
 format:
 	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

@@ -1,5 +1,5 @@
-# libFuzzer harnesses for the assembly, scenario, URDF and mesh readers (docs/fuzzing.md). A separate project
-# so the normal build never needs clang: `cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++`.
+# libFuzzer harnesses for the assembly, scenario, URDF, mesh and STEP readers (docs/fuzzing.md). A
+# separate project so the normal build never needs clang: `cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++`.
 cmake_minimum_required(VERSION 3.22)
 project(maintbot_fuzz LANGUAGES CXX)
 
@@ -68,3 +68,22 @@ add_executable(mesh_fuzz mesh_fuzz.cpp)
 target_link_libraries(mesh_fuzz PRIVATE maintbot_fuzz_mesh)
 target_compile_options(mesh_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
 target_link_options(mesh_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
+
+# The STEP reader's maintbot side (issue 19): the whole import, OCCT's reading included. The cad
+# module's sources are instrumented; OCCT (libocct-*-dev) and assimp are Debian's, uninstrumented.
+include(${MAINTBOT_ROOT}/cmake/OcctToolkits.cmake)
+find_package(nlohmann_json REQUIRED)
+file(GLOB cad_sources CONFIGURE_DEPENDS ${MAINTBOT_ROOT}/maintbot/cad/*.cpp
+     ${MAINTBOT_ROOT}/maintbot/cad/detail/*.cpp)
+list(FILTER cad_sources EXCLUDE REGEX "sample_main\\.cpp$")
+add_library(maintbot_fuzz_cad STATIC ${cad_sources})
+target_include_directories(maintbot_fuzz_cad PUBLIC ${MAINTBOT_ROOT})
+target_include_directories(maintbot_fuzz_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_compile_definitions(maintbot_fuzz_cad PRIVATE OCC_CONVERT_SIGNALS)
+target_link_libraries(maintbot_fuzz_cad PUBLIC maintbot_fuzz_loader nlohmann_json::nlohmann_json
+                      PRIVATE ${MAINTBOT_OCCT_TOOLKITS} assimp::assimp yaml-cpp)
+target_compile_options(maintbot_fuzz_cad PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})
+add_executable(step_fuzz step_fuzz.cpp)
+target_link_libraries(step_fuzz PRIVATE maintbot_fuzz_cad)
+target_compile_options(step_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
+target_link_options(step_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})

@@ -15,6 +15,8 @@ maintbot_module(cad
   PRIVATE_DEPS ${MAINTBOT_OCCT_TOOLKITS} assimp::assimp yaml-cpp fmt::fmt
   NO_EXPORT)
 target_include_directories(maintbot_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+# As Debian built OCCT: OCC_CATCH_SIGNALS turns a fault inside its readers into its exception.
+target_compile_definitions(maintbot_cad PRIVATE OCC_CONVERT_SIGNALS)
 maintbot_module_tests(cad DEPS maintbot::planning fmt::fmt)
 
 # Writes the sample assemblies the tests use to STEP files (the README's import example).

@@ -32,8 +32,10 @@ ModelBuilder::ModelBuilder(const std::vector<MeasuredSolid>& solids, const Touch
   result_.report = std::move(report);
   parts_.resize(solids.size());
   for (const auto& [name, o] : options.overrides.components) {
+    // clang 14 (the fuzz build) captures no structured binding.
+    const std::string& wanted = name;
     const bool known = std::any_of(solids.begin(), solids.end(),
-                                   [&](const MeasuredSolid& s) { return s.name == name; });
+                                   [&](const MeasuredSolid& s) { return s.name == wanted; });
     if (!known) {
       to_decide("", fmt::format("{}: the override for '{}' names no component of this import "
                                 "(ignored)",

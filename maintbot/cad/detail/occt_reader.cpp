@@ -12,6 +12,8 @@
 #include <Message_PrinterOStream.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <STEPControl_Reader.hxx>
+#include <OSD.hxx>
+#include <Standard_ErrorHandler.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
 #include <TDF_LabelSequence.hxx>
@@ -28,7 +30,9 @@
 #include <XCAFDoc_Material.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <csignal>
 
 #include "maintbot/core/error.hpp"
 
@@ -160,6 +164,30 @@ double mm_per_unit(std::string units) {
   return 1.0;
 }
 
+// While it lives, a fault inside OCCT's readers (SIGSEGV on a null entity of a malformed file,
+// found by step_fuzz) is OCCT's own exception at the nearest OCC_CATCH_SIGNALS (Debian's OCCT is
+// built with OCC_CONVERT_SIGNALS, and so is this file): OCCT's signal handlers in, and whatever
+// handlers were there before (the default, or a sanitizer's) back afterwards.
+class OcctSignalsAsExceptions {
+ public:
+  // Every standard signal's handler is kept (OSD::SetSignal sets several, SIGINT among them).
+  OcctSignalsAsExceptions() {
+    for (int sig = 1; sig < kSignals; ++sig) sigaction(sig, nullptr, &saved_[sig]);
+    OSD::SetSignal(OSD_SignalMode_Set, false);
+  }
+  ~OcctSignalsAsExceptions() {
+    for (int sig = 1; sig < kSignals; ++sig) {
+      if (sig != SIGKILL && sig != SIGSTOP) sigaction(sig, &saved_[sig], nullptr);
+    }
+  }
+  OcctSignalsAsExceptions(const OcctSignalsAsExceptions&) = delete;
+  OcctSignalsAsExceptions& operator=(const OcctSignalsAsExceptions&) = delete;
+
+ private:
+  static constexpr int kSignals = 32;  // the standard ones, 1-31
+  std::array<struct sigaction, kSignals> saved_{};
+};
+
 std::string lower_extension(const fs::path& file) {
   std::string ext = file.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -185,7 +213,9 @@ CadFile read_cad_file(const fs::path& file) {
   out.format = step ? "STEP" : "IGES";
   Handle(TDocStd_Document) doc;
   XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
+  const OcctSignalsAsExceptions signals;
   try {
+    OCC_CATCH_SIGNALS
     if (step) {
       STEPCAFControl_Reader reader;
       reader.SetNameMode(true);
@@ -212,7 +242,8 @@ CadFile read_cad_file(const fs::path& file) {
       if (!reader.Transfer(doc)) fail(file, "empty assembly: the IGES file holds no shape");
     }
   } catch (const Standard_Failure& e) {
-    fail(file, fmt::format("the CAD reader failed: {}", e.GetMessageString()));
+    fail(file, fmt::format("the CAD reader failed ({}): {}", e.DynamicType()->Name(),
+                           e.GetMessageString()));
   }
   out.mm_per_file_unit = mm_per_unit(out.file_units);
 

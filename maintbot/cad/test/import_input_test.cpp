@@ -17,6 +17,18 @@ using test::temp_dir;
 using test::text_file;
 using ::testing::HasSubstr;
 
+// A STEP file that step_fuzz made (fuzz/corpus/step/occt_fault_null_direction.step): OCCT's STEP
+// translator dereferences a null DIRECTION in it (SIGSEGV in StepGeom_Direction::
+// NbDirectionRatios, maintbot import ended with 139). With OCCT's signals turned into its
+// exceptions while reading, the bad entity is dropped and the import refuses the file, exit 2.
+TEST(CadImportInput, AFileThatFaultsInsideOcctIsRefusedNotACrash) {
+  const std::filesystem::path file = std::filesystem::path(MAINTBOT_SOURCE_DIR) / "fuzz" /
+                                     "corpus" / "step" / "occt_fault_null_direction.step";
+  EXPECT_THAT(import_error(file), HasSubstr("not a closed solid"));
+  // Reading it twice works as once: the handlers go back after each read.
+  EXPECT_THAT(import_error(file), HasSubstr("not a closed solid"));
+}
+
 TEST(CadImportInput, BadFilesAreRefusedNamingTheFile) {
   EXPECT_THAT(import_error(test::sample_file(Sample::kOpenShell, "open")),
               HasSubstr("open shell, not a closed solid"));
