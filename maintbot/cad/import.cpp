@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <BRepBuilderAPI_Transform.hxx>
-#include <cctype>
 
 #include "maintbot/cad/detail/assembly_builder.hpp"
 #include "maintbot/cad/detail/mesh_import.hpp"
@@ -35,21 +34,11 @@ double metres_per(LengthUnit unit) {
   return 1.0;
 }
 
-namespace {
-
-std::string lower_extension(const std::filesystem::path& file) {
-  std::string ext = file.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
-}  // namespace
-
 ImportResult import_cad(const std::filesystem::path& file, const ImportOptions& options) {
   if (options.density_kg_m3 && !(*options.density_kg_m3 > 0.0)) {
     throw InputError({file.string(), 0, 0}, "--density must be positive");
   }
-  const bool mesh = internal::is_mesh_extension(lower_extension(file));
+  const bool mesh = internal::is_mesh_extension(internal::lower_extension(file));
   internal::MeshImport mesh_import;
   if (mesh) mesh_import = internal::read_mesh_import(file, options);
   internal::CadFile cad = mesh ? std::move(mesh_import.cad) : internal::read_cad_file(file);

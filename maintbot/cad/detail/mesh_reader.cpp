@@ -141,9 +141,14 @@ bool is_mesh_extension(std::string_view ext) {
   return ext == ".stl" || ext == ".obj" || ext == ".gltf" || ext == ".glb";
 }
 
-MeshFile read_mesh_file(const std::filesystem::path& file) {
+std::string lower_extension(const std::filesystem::path& file) {
   std::string ext = file.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+MeshFile read_mesh_file(const std::filesystem::path& file) {
+  const std::string ext = lower_extension(file);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) fail(file.string(), "cannot read the file");
   if (std::filesystem::file_size(file, ec) == 0)

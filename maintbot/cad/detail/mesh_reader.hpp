@@ -33,6 +33,9 @@ struct MeshFile {
 // .stl, .obj, .gltf, .glb (any case).
 [[nodiscard]] bool is_mesh_extension(std::string_view lower_extension);
 
+// The file's extension in lower case (".STEP" is ".step"), as the readers choose by it.
+[[nodiscard]] std::string lower_extension(const std::filesystem::path& file);
+
 // Throws InputError naming the file: one assimp cannot read, or a scene without a triangle.
 [[nodiscard]] MeshFile read_mesh_file(const std::filesystem::path& file);
 

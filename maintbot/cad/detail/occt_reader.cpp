@@ -34,6 +34,7 @@
 #include <cctype>
 #include <csignal>
 
+#include "maintbot/cad/detail/mesh_reader.hpp"
 #include "maintbot/core/error.hpp"
 
 namespace maintbot::cad::internal {
@@ -187,12 +188,6 @@ class OcctSignalsAsExceptions {
   static constexpr int kSignals = 32;  // the standard ones, 1-31
   std::array<struct sigaction, kSignals> saved_{};
 };
-
-std::string lower_extension(const fs::path& file) {
-  std::string ext = file.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 }  // namespace
 
