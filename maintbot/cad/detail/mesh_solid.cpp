@@ -33,10 +33,6 @@ bool closed(const TopoDS_Shape& solid) {
   return any;
 }
 
-}  // namespace
-
-namespace {
-
 TopoDS_Shape build(const TriangleMesh& mesh) {
   BRep_Builder builder;
   std::vector<TopoDS_Vertex> vertices(mesh.vertices.size());
