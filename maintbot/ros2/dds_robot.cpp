@@ -376,10 +376,10 @@ bool DdsRobot::take_state(std::uint64_t step) {
 nlohmann::json DdsRobot::request_score(const nlohmann::json& request) {
   StringMsg m = string_message(request.dump());
   write(wire_->score_request, &m, "the score request");
-  if (!wire_->wait_until(after(options_.reply_timeout_s),
+  if (!wire_->wait_until(after(options_.score_timeout_s),
                          [&] { return wire_->score.has_value(); })) {
     throw DeviceError(fmt::format("ros2: the cell on '{}' sent no score within {:.0f} s",
-                                  options_.ns, options_.reply_timeout_s));
+                                  options_.ns, options_.score_timeout_s));
   }
   const std::lock_guard lock(wire_->mutex);
   nlohmann::json score = nlohmann::json::parse(*wire_->score, nullptr, false);

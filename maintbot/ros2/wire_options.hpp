@@ -12,6 +12,9 @@ struct WireOptions {
   std::string interface_address;      // IPv4 address of the interface to use; empty: 127.0.0.1 only
   double discovery_timeout_s = 10.0;  // DdsRobot: no cell on the namespace within this → error
   double reply_timeout_s = 5.0;       // no answer from the peer within this: it is gone
+  // DdsRobot: the score the cell sends once the run is over. Nothing waits on it in real time,
+  // and a loaded machine's cell took longer than reply_timeout_s once (Ros2Cli in .ci/run).
+  double score_timeout_s = 30.0;
   // DdsRobot: with no state for this long after a step was requested, it commands zero velocity
   // (once per such period). 0: one control period.
   double watchdog_s = 0.0;

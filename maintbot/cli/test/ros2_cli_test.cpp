@@ -105,7 +105,8 @@ TEST_F(Ros2Cli, PegInHoleOverDdsMatchesTheInProcessRun) {
     over_dds.insert(over_dds.end(),
                     {"--robot", "ros2:" + name, "--out", (dir_ / ("dds" + seed)).string()});
     const test::Result dds = test::run(over_dds);
-    ASSERT_EQ(dds.code, 0) << dds.err;
+    ASSERT_EQ(dds.code, 0) << dds.err << "\ncell: "
+                           << test::read_text(dir_ / ("cell" + seed + ".err"));
     EXPECT_EQ(cell.wait_exit(), 0) << test::read_text(dir_ / ("cell" + seed + ".err"));
     std::vector<std::string> in_process = common;
     in_process.insert(in_process.end(), {"--out", (dir_ / ("local" + seed)).string()});
