@@ -34,12 +34,16 @@ target_link_libraries(maintbot_fuzz_loader PUBLIC Eigen3::Eigen fmt::fmt PRIVATE
                                                    spdlog::spdlog)
 target_compile_options(maintbot_fuzz_loader PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})
 
-foreach(harness assembly_fuzz scenario_fuzz)
-  add_executable(${harness} ${harness}.cpp)
-  target_link_libraries(${harness} PRIVATE maintbot_fuzz_loader)
-  target_compile_options(${harness} PRIVATE -fsanitize=fuzzer ${sanitizers})
-  target_link_options(${harness} PRIVATE -fsanitize=fuzzer ${sanitizers})
-endforeach()
+# A harness: fuzz/<name>.cpp linked with libFuzzer against the instrumented library `lib`.
+function(maintbot_fuzz_harness name lib)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${lib})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${sanitizers})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer ${sanitizers})
+endfunction()
+
+maintbot_fuzz_harness(assembly_fuzz maintbot_fuzz_loader)
+maintbot_fuzz_harness(scenario_fuzz maintbot_fuzz_loader)
 
 # The URDF reader (issue 20) with the chain types it fills; urdfdom, console_bridge and TinyXML
 # come from Debian (liburdfdom-dev), uninstrumented.
@@ -50,10 +54,7 @@ add_library(maintbot_fuzz_urdf STATIC ${MAINTBOT_ROOT}/maintbot/robot/urdf_reade
 target_include_directories(maintbot_fuzz_urdf PUBLIC ${MAINTBOT_ROOT})
 target_link_libraries(maintbot_fuzz_urdf PUBLIC maintbot_fuzz_loader PRIVATE urdfdom::urdfdom_model)
 target_compile_options(maintbot_fuzz_urdf PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})
-add_executable(urdf_fuzz urdf_fuzz.cpp)
-target_link_libraries(urdf_fuzz PRIVATE maintbot_fuzz_urdf)
-target_compile_options(urdf_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
-target_link_options(urdf_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
+maintbot_fuzz_harness(urdf_fuzz maintbot_fuzz_urdf)
 
 # The mesh reader's maintbot side (issue 19): scene walk, weld, shells, closedness, cylinder fit.
 # assimp comes from Debian (libassimp-dev), uninstrumented; OCCT is not part of it.
@@ -64,10 +65,7 @@ add_library(maintbot_fuzz_mesh STATIC ${MAINTBOT_ROOT}/maintbot/cad/detail/mesh_
 target_include_directories(maintbot_fuzz_mesh PUBLIC ${MAINTBOT_ROOT})
 target_link_libraries(maintbot_fuzz_mesh PUBLIC maintbot_fuzz_loader PRIVATE assimp::assimp)
 target_compile_options(maintbot_fuzz_mesh PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})
-add_executable(mesh_fuzz mesh_fuzz.cpp)
-target_link_libraries(mesh_fuzz PRIVATE maintbot_fuzz_mesh)
-target_compile_options(mesh_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
-target_link_options(mesh_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
+maintbot_fuzz_harness(mesh_fuzz maintbot_fuzz_mesh)
 
 # The STEP reader's maintbot side (issue 19): the whole import, OCCT's reading included. The cad
 # module's sources are instrumented; OCCT (libocct-*-dev) and assimp are Debian's, uninstrumented.
@@ -83,7 +81,4 @@ target_compile_definitions(maintbot_fuzz_cad PRIVATE OCC_CONVERT_SIGNALS)
 target_link_libraries(maintbot_fuzz_cad PUBLIC maintbot_fuzz_loader nlohmann_json::nlohmann_json
                       PRIVATE ${MAINTBOT_OCCT_TOOLKITS} assimp::assimp yaml-cpp)
 target_compile_options(maintbot_fuzz_cad PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})
-add_executable(step_fuzz step_fuzz.cpp)
-target_link_libraries(step_fuzz PRIVATE maintbot_fuzz_cad)
-target_compile_options(step_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
-target_link_options(step_fuzz PRIVATE -fsanitize=fuzzer ${sanitizers})
+maintbot_fuzz_harness(step_fuzz maintbot_fuzz_cad)
