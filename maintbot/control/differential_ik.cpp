@@ -18,6 +18,8 @@ void DifferentialIk::configure(const DifferentialIkParams& params, const JointLi
                              "singular_value_threshold");
   internal::require_non_negative(params.max_damping, kComponent, "max_damping");
   internal::require_non_negative(params.joint_limit_margin, kComponent, "joint_limit_margin");
+  internal::require_non_negative(params.null_space.posture, kComponent, "null_space.posture");
+  internal::require_non_negative(params.null_space.limits, kComponent, "null_space.limits");
   const double smallest_range = (limits.position_max - limits.position_min).minCoeff();
   if (2.0 * params.joint_limit_margin >= smallest_range) {
     internal::throw_config_error(kComponent, "joint_limit_margin leaves no joint range");
@@ -101,14 +103,25 @@ ControlStatus DifferentialIk::update(const JointMatrix& J, const JointVector& q,
       ratio < 1.0 ? params_.max_damping * params_.max_damping * (1.0 - ratio * ratio) : 0.0;
   damping_ = std::sqrt(lambda2);
 
+  // A redundant arm's secondary motion, inside the braking box (one component per joint).
+  secondary_.setZero(n);
+  if (n > 6) {
+    const JointVector middle;  // empty: the middle of the ranges
+    posture_motion(limits_.position_min, limits_.position_max, middle, q, params_.null_space,
+                   secondary_);
+    secondary_ = secondary_.cwiseMax(lo).cwiseMin(hi);
+  }
+
   std::array<bool, kMaxJoints> free{};
   free.fill(true);
   JointMatrix J_free = J;
   JointVector fixed = JointVector::Zero(n);  // velocities of the saturated joints
+  JointVector offset = secondary_;           // qd_0 of the free joints
   JointVector x;
   for (Eigen::Index iteration = 0; iteration < n; ++iteration) {
-    const Twist residual = V_WT - J * fixed;
+    const Twist residual = V_WT - J * fixed - J_free * offset;
     solve(J_free, static_cast<int>(n - iteration), residual, lambda2, x);
+    x += offset;
     // The free joint furthest outside its box, measured as how far it must be scaled back.
     int worst = -1;
     double worst_excess = 1.0;
@@ -126,6 +139,7 @@ ControlStatus DifferentialIk::update(const JointMatrix& J, const JointVector& q,
     fixed(worst) = std::clamp(x(worst), lo(worst), hi(worst));
     free[static_cast<std::size_t>(worst)] = false;
     J_free.col(worst).setZero();
+    offset(worst) = 0.0;
     x(worst) = 0.0;
     ++saturated_;
   }

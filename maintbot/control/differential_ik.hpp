@@ -1,5 +1,7 @@
-// Differential inverse kinematics for the 6-DoF arm: a Cartesian twist to joint velocities by
-// damped least squares with adaptive damping, within joint velocity and position limits.
+// Differential inverse kinematics: a Cartesian twist to joint velocities by damped least squares
+// with adaptive damping, within joint velocity and position limits; an arm of more than six
+// joints also moves in the null space of its Jacobian, towards the middle of its joint ranges and
+// away from its limits (core/redundancy.hpp, the one IK's secondary task).
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -8,6 +10,7 @@
 
 #include "maintbot/control/control_status.hpp"
 #include "maintbot/control/limits.hpp"
+#include "maintbot/core/redundancy.hpp"
 
 namespace maintbot::control {
 
@@ -18,6 +21,9 @@ struct DifferentialIkParams {
   double singular_value_threshold = 0.04;  // ε (J mixes m/rad and rad/rad: a 4 cm lever)
   double max_damping = 0.04;               // λ_max
   double joint_limit_margin = 0.05;        // rad kept free in front of every position limit
+  // The null-space motion of a redundant arm, as a velocity: k_p in 1/s, k_l in rad/s. Zero
+  // gains leave a redundant arm at the minimum-norm solution.
+  PostureGains null_space{0.5, 0.2};
 };
 
 class DifferentialIk {
@@ -26,14 +32,14 @@ class DifferentialIk {
   // or margin, or a margin that leaves no room between the limits.
   void configure(const DifferentialIkParams& params, const JointLimits& limits, double period);
 
-  // Joint velocities qd with J·qd ≈ V_WT, where J is the 6×6 geometric Jacobian of the tool
-  // frame T (V_WT = J·q̇: [velocity of T's origin; angular velocity], both in W). Each joint stays
-  // inside a box from its speed limit and its braking distance to the position limits (minus the
-  // margin): a non-redundant arm has no null space to steer away from a limit with, so the joint
-  // that leaves its box the most is held at the box edge and the remaining twist
-  // V − J_sat·qd_sat is solved again by the free joints (saturation in the null space,
-  // Flacco et al. 2012), until every joint is inside. Returns kLimited when a joint saturated,
-  // kStoppedNonFinite (qd = 0) for non-finite inputs.
+  // Joint velocities qd with J·qd ≈ V_WT, where J is the 6×n geometric Jacobian of the tool
+  // frame T (V_WT = J·q̇: [velocity of T's origin; angular velocity], both in W). With n > 6,
+  // qd = qd_0 + J⁺(V_WT − J·qd_0): the task exactly (where undamped) plus the null-space part of
+  // the secondary motion qd_0. Each joint stays inside a box from its speed limit and its braking
+  // distance to the position limits (minus the margin): the joint that leaves its box the most is
+  // held at the box edge and the remaining twist V − J_sat·qd_sat is solved again by the free
+  // joints (saturation in the null space, Flacco et al. 2012), until every joint is inside.
+  // Returns kLimited when a joint saturated, kStoppedNonFinite (qd = 0) for non-finite inputs.
   [[nodiscard]] ControlStatus update(const JointMatrix& J, const JointVector& q, const Twist& V_WT,
                                      JointVector& qd) noexcept;
 
@@ -41,6 +47,8 @@ class DifferentialIk {
   [[nodiscard]] double damping() const noexcept { return damping_; }
   [[nodiscard]] double min_singular_value() const noexcept { return min_singular_value_; }
   [[nodiscard]] int saturated_joints() const noexcept { return saturated_; }
+  // The secondary motion qd_0 of the last update (zero for six joints or fewer).
+  [[nodiscard]] const JointVector& secondary_motion() const noexcept { return secondary_; }
 
  private:
   using JointGram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
@@ -65,6 +73,7 @@ class DifferentialIk {
   Eigen::SelfAdjointEigenSolver<JointGram> column_eigen_;
   Eigen::LLT<Matrix6> row_llt_;
   Eigen::LLT<JointGram> column_llt_;
+  JointVector secondary_;
   double damping_ = 0.0;
   double min_singular_value_ = 0.0;
   int saturated_ = 0;

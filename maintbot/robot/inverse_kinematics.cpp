@@ -3,24 +3,18 @@
 #include <Eigen/SVD>
 #include <algorithm>
 
+#include "maintbot/core/redundancy.hpp"
+
 namespace maintbot::robot {
 namespace {
 
-// dq_0 of IkStep's null-space motion at q.
+// dq_0 of IkStep's null-space motion at q (core/redundancy.hpp).
 VectorX secondary_motion(const JointLimits& limits, const IkStep& step, const VectorX& q) {
-  const VectorX range = limits.upper - limits.lower;
-  const VectorX q_p = std::ssize(step.preferred_q) == q.size()
-                          ? VectorX(Eigen::Map<const VectorX>(step.preferred_q.data(), q.size()))
-                          : VectorX(0.5 * (limits.upper + limits.lower));
-  const VectorX weight = (0.5 * range).cwiseAbs2().cwiseInverse();
-  VectorX dq0 = step.posture_gain * (weight / weight.maxCoeff()).cwiseProduct(q_p - q);
-  for (Eigen::Index i = 0; i < q.size(); ++i) {
-    const double to_upper = std::max(limits.upper[i] - q[i], 1e-9);
-    const double to_lower = std::max(q[i] - limits.lower[i], 1e-9);
-    const double grad = range[i] * range[i] * (2.0 * q[i] - limits.upper[i] - limits.lower[i]) /
-                        (4.0 * to_upper * to_upper * to_lower * to_lower);
-    dq0[i] -= step.limit_gain * std::clamp(grad, -1.0, 1.0);
-  }
+  VectorX dq0(q.size());
+  const Eigen::Map<const VectorX> preferred(step.preferred_q.data(),
+                                            static_cast<Eigen::Index>(step.preferred_q.size()));
+  posture_motion(limits.lower, limits.upper, preferred, q, {step.posture_gain, step.limit_gain},
+                 dq0);
   return dq0;
 }
 

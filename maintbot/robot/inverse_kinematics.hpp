@@ -22,11 +22,9 @@ struct IkStep {
   bool clamp_to_limits = true;  // every iterate inside the joint limits
   // Redundancy, for chains of more than six joints only (a six-axis arm has no null space to
   // use, and its solutions stay as they were): each step adds a motion in the null space of J,
-  //   dq += (I - J^+ J) dq_0,  dq_0 = k_p W (q_p - q) - k_l grad H(q),
-  // that draws q towards the preferred posture q_p (the middle of the joint ranges when empty;
-  // W = diag(1 / half range^2), normalised to 1 for the narrowest joint) and away from the limits
-  // with the Chan-Dubey criterion H = sum range^2 / (4 (upper - q)(q - lower)), whose gradient is
-  // cut to 1 per joint.
+  //   dq += (I - J^+ J) dq_0,  dq_0 = k_p W (q_p - q) - k_l grad H(q)  (core/redundancy.hpp),
+  // that draws q towards the preferred posture q_p (the middle of the joint ranges when empty)
+  // and away from the limits (the Chan-Dubey criterion H).
   // Once `done` holds, a redundant chain goes on moving in the null space for up to this many
   // steps while `done` keeps holding (and ends at the last iterate where it did).
   int settling_iterations = 30;

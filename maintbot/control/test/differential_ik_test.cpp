@@ -201,6 +201,62 @@ TEST(DifferentialIk, SaturatedJointLeavesTheRestOfTheTaskToTheOthers) {
   EXPECT_LT((J * qd - V).norm(), (J * scaled - V).norm());
 }
 
+// A 7-joint arm: a random 6×7 Jacobian (full rank, well conditioned) and ±2.5 rad limits.
+JointLimits seven_joint_limits() {
+  JointLimits limits;
+  limits.position_min = JointVector::Constant(7, -2.5);
+  limits.position_max = JointVector::Constant(7, 2.5);
+  limits.position_max(3) = -0.1;  // an elbow-like joint whose middle is not 0
+  limits.velocity_max = JointVector::Constant(7, 2.0);
+  limits.acceleration_max = JointVector::Constant(7, 4.0);
+  return limits;
+}
+
+TEST(DifferentialIk, ARedundantArmDoesTheTaskExactlyAndMovesTowardsTheMiddleInTheNullSpace) {
+  // Unsaturated and undamped: qd = J⁺V + (I − J⁺J) qd_0, the task to round-off and the
+  // secondary motion's null-space part, which can only lower the posture cost (qd_0ᵀ P qd_0 ≥ 0).
+  const JointLimits limits = seven_joint_limits();
+  for (const unsigned seed : {1U, 2U, 3U, 4U, 5U}) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    JointMatrix J(6, 7);
+    for (int r = 0; r < 6; ++r) {
+      for (int c = 0; c < 7; ++c) J(r, c) = unit(rng);
+    }
+    J.leftCols(6) += 2.0 * Eigen::Matrix<double, 6, 6>::Identity();  // well conditioned
+    JointVector q(7);
+    for (int i = 0; i < 7; ++i) q(i) = 0.5 * unit(rng);
+    q(3) = -2.0;  // far from the elbow's middle (-1.3)
+    Twist V;
+    for (int k = 0; k < 6; ++k) V(k) = 0.02 * unit(rng);
+    DifferentialIk ik = make_ik(limits);
+    JointVector qd(7);
+    ASSERT_EQ(ik.update(J, q, V, qd), ControlStatus::kOk) << "seed " << seed;
+    ASSERT_EQ(ik.damping(), 0.0);
+    EXPECT_LT((J * qd - V).norm(), 1e-10) << "seed " << seed;
+
+    const Eigen::MatrixXd Jd = J;
+    const Eigen::MatrixXd pinv = Jd.completeOrthogonalDecomposition().pseudoInverse();
+    const Eigen::VectorXd qd0 = ik.secondary_motion();
+    const Eigen::VectorXd null_part = qd0 - pinv * (Jd * qd0);
+    const Eigen::VectorXd expected = pinv * V + null_part;
+    EXPECT_LT((Eigen::VectorXd(qd) - expected).norm(), 1e-10) << "seed " << seed;
+    EXPECT_GT(qd0.dot(null_part), 0.0) << "seed " << seed;
+    // The elbow's secondary motion points to the middle of its range.
+    EXPECT_GT(qd0(3), 0.0);
+  }
+}
+
+TEST(DifferentialIk, ASixJointArmHasNoSecondaryMotion) {
+  const ArmKinematics arm;
+  DifferentialIk ik = make_ik();
+  const JointVector q = well_conditioned_q();
+  JointVector qd(kNumJoints);
+  ASSERT_EQ(ik.update(arm.jacobian(q), q, Twist::Zero(), qd), ControlStatus::kOk);
+  EXPECT_TRUE(ik.secondary_motion().isZero());
+  EXPECT_TRUE(qd.isZero());
+}
+
 TEST(DifferentialIk, RejectsNonFiniteInputsAndBadParameters) {
   const ArmKinematics arm;
   DifferentialIk ik = make_ik();
