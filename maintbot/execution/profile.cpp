@@ -81,8 +81,11 @@ control::JointLimits arm_joint_limits(const robot::Kinematics& kinematics,
   limits.position_min = arm.lower;
   limits.position_max = arm.upper;
   limits.velocity_max = arm.velocity;
-  limits.acceleration_max =
-      control::JointVector::Constant(n, profile.controller.joints.acceleration_max.maxCoeff());
+  // The arm's own acceleration limits where it states them (a drives file), else the profile's.
+  limits.acceleration_max = arm.acceleration.size() == n
+                                ? control::JointVector(arm.acceleration)
+                                : control::JointVector::Constant(
+                                      n, profile.controller.joints.acceleration_max.maxCoeff());
   return limits;
 }
 

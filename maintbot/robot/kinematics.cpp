@@ -37,8 +37,12 @@ SerialChain::SerialChain(Pose X_WB, std::vector<ChainJoint> joints, JointLimits 
     }
   }
   if (limits_.lower.size() != n || limits_.upper.size() != n || limits_.velocity.size() != n ||
-      limits_.effort.size() != n) {
+      limits_.effort.size() != n ||
+      (limits_.acceleration.size() != 0 && limits_.acceleration.size() != n)) {
     throw InputError({}, "joint limits do not match the number of joints");
+  }
+  if (limits_.acceleration.size() != 0 && !(limits_.acceleration.array() > 0.0).all()) {
+    throw InputError({}, "joint acceleration limits must be positive");
   }
 }
 

@@ -21,6 +21,8 @@ struct JointLimits {
   VectorX upper;     // rad
   VectorX velocity;  // rad/s
   VectorX effort;    // N m
+  // rad/s², where the arm states it (its drives file; a URDF has none); empty: not stated.
+  VectorX acceleration = VectorX();
 };
 
 // Frames fixed on the last link L of the arm that everyone needs.

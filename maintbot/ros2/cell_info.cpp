@@ -76,6 +76,7 @@ nlohmann::json cell_info_to_json(const CellInfo& info) {
         {"upper", vector_to_json(c.limits().upper)},
         {"velocity", vector_to_json(c.limits().velocity)},
         {"effort", vector_to_json(c.limits().effort)},
+        {"acceleration", vector_to_json(c.limits().acceleration)},
         {"X_LFlange", pose_to_json(c.frame_on_last_link(robot::ArmFrame::kFlange))},
         {"X_LCamera", pose_to_json(c.frame_on_last_link(robot::ArmFrame::kCamera))},
         {"X_LForceTorque", pose_to_json(c.frame_on_last_link(robot::ArmFrame::kForceTorque))}};
@@ -115,7 +116,8 @@ CellInfo cell_info_from_json(const nlohmann::json& j) {
     joints.push_back(cj);
   }
   robot::JointLimits limits{vector_from_json(c, "lower"), vector_from_json(c, "upper"),
-                            vector_from_json(c, "velocity"), vector_from_json(c, "effort")};
+                            vector_from_json(c, "velocity"), vector_from_json(c, "effort"),
+                            vector_from_json(c, "acceleration")};
   info.chain.emplace(pose_from_json(at(c, "X_WB")), std::move(joints), std::move(limits),
                      pose_from_json(at(c, "X_LFlange")), pose_from_json(at(c, "X_LCamera")),
                      pose_from_json(at(c, "X_LForceTorque")));

@@ -64,7 +64,10 @@ ArmDrives read_arm_drives(const std::string& arm_path, int dof) {
 
 void apply_arm_drives(const ArmDrives& drives, SimConfig& config) {
   if (drives.velocity_bandwidth) config.velocity_bandwidth = *drives.velocity_bandwidth;
-  if (drives.max_acceleration) config.max_acceleration = *drives.max_acceleration;
+  if (drives.max_acceleration) {
+    config.max_acceleration = *drives.max_acceleration;
+    config.acceleration_stated = true;
+  }
   if (drives.gains) config.cascade_gains = drives.gains;
 }
 

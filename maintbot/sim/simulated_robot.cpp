@@ -162,6 +162,15 @@ SimulatedRobot::SimulatedRobot(const CellDescription& cell, SimConfig config)
   s.config = std::move(config);
   s.model = compile_mjcf(cell.mjcf, cell.layout.name + "/cell.xml");
   s.chain = std::make_unique<robot::SerialChain>(arm_chain_from_model(s.model.get()));
+  if (s.config.acceleration_stated) {
+    const robot::SerialChain& c = *s.chain;
+    robot::JointLimits limits = c.limits();
+    limits.acceleration = robot::VectorX::Constant(c.dof(), s.config.max_acceleration);
+    s.chain = std::make_unique<robot::SerialChain>(
+        c.base(), c.joints(), std::move(limits), c.frame_on_last_link(robot::ArmFrame::kFlange),
+        c.frame_on_last_link(robot::ArmFrame::kCamera),
+        c.frame_on_last_link(robot::ArmFrame::kForceTorque));
+  }
   s.dt = s.model->opt.timestep;
   // Pinhole intrinsics from the scenario: MuJoCo renders with a vertical field of view.
   const int cam = require_id(s.model.get(), mjOBJ_CAMERA, kWristCamera);

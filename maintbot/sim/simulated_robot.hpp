@@ -59,6 +59,9 @@ struct SimConfig {
   // joint's inertia and velocity_bandwidth.
   std::optional<CascadeGains> cascade_gains;
   double max_acceleration = 10.0;    // rad/s^2 ramp of commanded joint velocities
+  // The arm's drives file states max_acceleration: the arm's kinematics then report it as every
+  // joint's acceleration limit (robot::JointLimits::acceleration), which the controller obeys.
+  bool acceleration_stated = false;
   // The F/T sensor's own low-pass (first order, on every physics step; industrial sensors filter
   // in their electronics at a few hundred Hz): rigid contacts in the simulation ring for a single
   // step with impulses a real, compliant sensor never reports. 0 turns it off.

@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 
 #include "maintbot/core/error.hpp"
+#include "maintbot/sim/cell.hpp"
 #include "sim_test_support.hpp"
 
 namespace maintbot::sim {
@@ -51,6 +53,27 @@ TEST(ArmDrives, TheSideFilesValuesReachTheConfiguration) {
   ASSERT_TRUE(config.cascade_gains);
   EXPECT_DOUBLE_EQ(config.cascade_gains->kp_position[5], 6.0);
   EXPECT_DOUBLE_EQ(config.cascade_gains->ki_velocity[0], 0.5);
+}
+
+// A stated ramp is the arm's acceleration limit in its kinematics (the controller obeys it); an
+// arm whose drives state none reports none.
+TEST(ArmDrives, AStatedAccelerationIsEveryJointsLimitInTheKinematics) {
+  for (const auto& [tag, drives, expected] :
+       {std::tuple<std::string, std::string, double>{"accel", "max_acceleration: 6.5\n", 6.5},
+        {"no_accel", "velocity_bandwidth: 40\n", 0.0}}) {
+    const std::string arm = arm_with_drives(tag, drives);
+    SimConfig config;
+    apply_arm_drives(read_arm_drives(arm, 6), config);
+    config.initial_tool = "gripper";
+    const SimulatedRobot robot(build_cell(test::scenario("peg_in_hole"), arm), config);
+    const robot::VectorX& a = robot.kinematics().limits().acceleration;
+    if (expected > 0.0) {
+      ASSERT_EQ(a.size(), 6) << tag;
+      EXPECT_TRUE((a.array() == expected).all()) << tag;
+    } else {
+      EXPECT_EQ(a.size(), 0) << tag;
+    }
+  }
 }
 
 // Each bad file is refused at the line and column of what is wrong.
