@@ -1,5 +1,7 @@
 // RobotExecutor's transfer routing: via points above the cell, the tool-symmetry turn and the
 // wrist range, inverse kinematics for joint-space transfers, and the legs that follow a path.
+#include <spdlog/spdlog.h>
+
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -14,6 +16,10 @@ using skills::Predicate;
 using skills::PredicateKind;
 using skills::SkillPrimitive;
 using Signal = skills::ApResult::Signal;
+
+namespace {
+constexpr double kTurnInJointSpace = 1.0;  // rad of tool turn above which a leg is a transfer
+}  // namespace
 
 std::vector<Pose> RobotExecutor::via_points(const Pose& X_WT, const Pose& X_WG) const {
   std::vector<Pose> via;
@@ -133,14 +139,22 @@ Signal RobotExecutor::follow(const SkillPrimitive& ap, control::Setpoint hm,
   Signal signal = Signal::kNone;
   for (std::size_t k = 0; k < path.size() && signal == Signal::kNone; ++k) {
     const bool last = k + 1 == path.size();
-    const Vector3 from = robot_.tcp_pose().translation();
-    const bool transfer = (path[k].translation() - from).head<2>().norm() > 0.03;
+    const Pose X_WT = robot_.tcp_pose();
+    // Across the cell, or a large turn of the tool in place (the tool's other symmetry turn): a
+    // Cartesian leg would turn the wrist's last joints along a straight rotation that a 7-axis
+    // wrist may not be able to follow; a joint-space transfer gets there whatever the posture.
+    const bool across = (path[k].translation() - X_WT.translation()).head<2>().norm() > 0.03;
+    const double turn = Eigen::AngleAxisd(X_WT.linear().transpose() * path[k].linear()).angle();
+    const bool transfer = across || turn > kTurnInJointSpace;
     if (transfer) {
       const std::optional<robot::VectorX> q = solve_ik(path[k]);
       if (q) {
         signal = run_transfer(*q, deadline, times, detail);
         continue;
       }
+      const Vector3 g = path[k].translation();
+      spdlog::debug("transfer: no IK to ({:.3f}, {:.3f}, {:.3f}); a Cartesian leg instead", g.x(),
+                    g.y(), g.z());
     }
     hm.X_WG = path[k];
     const Predicate reached{PredicateKind::kPoseReached, 2, 0.0,
