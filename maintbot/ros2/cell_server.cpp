@@ -283,6 +283,13 @@ void CellServer::serve(const std::function<nlohmann::json(const nlohmann::json&)
       const nlohmann::json j = nlohmann::json::parse(s->json, nullptr, false);
       StringMsg m = string_message(score(j).dump());
       write(wire_->score, &m, "the score");
+      // The score is the session's last word and the process ends after it: a reliable sample
+      // still unacknowledged when the writer goes is lost (a loaded machine lost it). Wait until
+      // the robot has it, or the reply time-out.
+      if (!wait_acknowledged(wire_->score, options_.reply_timeout_s)) {
+        spdlog::warn("ros2 cell: the robot did not acknowledge the score within {:.0f} s",
+                     options_.reply_timeout_s);
+      }
       return;
     }
   }

@@ -177,5 +177,10 @@ void write(dds::DataWriter* writer, void* message, const char* what) {
   if (!writer->write(message)) throw DeviceError(fmt::format("DDS: could not send {}", what));
 }
 
+bool wait_acknowledged(dds::DataWriter* writer, double seconds) {
+  return writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds)) ==
+         ReturnCode_t::RETCODE_OK;
+}
+
 }  // namespace detail
 }  // namespace maintbot::ros2

@@ -81,4 +81,7 @@ class Participant {
 // Writes `message`; throws DeviceError naming `what` when DDS refuses.
 void write(dds::DataWriter* writer, void* message, const char* what);
 
+// Whether every matched reader acknowledged everything `writer` sent, waiting up to `seconds`.
+[[nodiscard]] bool wait_acknowledged(dds::DataWriter* writer, double seconds);
+
 }  // namespace maintbot::ros2::detail
