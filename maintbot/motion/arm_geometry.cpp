@@ -1,5 +1,7 @@
 #include "maintbot/motion/arm_geometry.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace maintbot::motion {
@@ -89,6 +91,22 @@ void link_poses(const robot::SerialChain& chain, const robot::VectorX& q, std::v
     X_WP = X_WP * joints[i].X_PJ * motion;
     X_WL[i] = X_WP;
   }
+}
+
+double lowest_point_z(const LinkShape& shape, const Pose& X_WS) {
+  const Eigen::Matrix3d& R = X_WS.linear();
+  const double centre = X_WS.translation().z();
+  if (shape.kind == ShapeKind::kBox) {
+    double half_height = 0.0;
+    for (int k = 0; k < 3; ++k) half_height += 0.5 * std::abs(R(2, k)) * shape.box_size[k];
+    return centre - half_height;
+  }
+  const double axis_z = std::abs(R(2, 2));
+  // A capsule's caps are spheres; a cylinder's rim reaches down by r sin(tilt).
+  const double across = shape.kind == ShapeKind::kCapsule
+                            ? shape.radius
+                            : shape.radius * std::sqrt(std::max(0.0, 1.0 - axis_z * axis_z));
+  return centre - 0.5 * shape.length * axis_z - across;
 }
 
 }  // namespace maintbot::motion

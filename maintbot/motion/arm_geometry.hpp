@@ -38,4 +38,7 @@ struct LinkShape {
 // X_WL of every link 1..dof at q (index 0 is link 1).
 void link_poses(const robot::SerialChain& chain, const robot::VectorX& q, std::vector<Pose>& X_WL);
 
+// The height (world z) of the lowest point of `shape` placed at X_WS (its axis along its z).
+[[nodiscard]] double lowest_point_z(const LinkShape& shape, const Pose& X_WS);
+
 }  // namespace maintbot::motion

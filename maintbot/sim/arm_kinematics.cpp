@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "maintbot/core/data_dir.hpp"
@@ -240,18 +242,64 @@ robot::VectorX home_configuration(const std::string& arm_path) {
   const ModelPtr m = compile_arm(arm_path);
   const robot::SerialChain chain = arm_chain_from_model(m.get());
   const robot::JointLimits& limits = chain.limits();
+  const Pose& X_LF = chain.frame_on_last_link(robot::ArmFrame::kFlange);
+  const auto solve = [&](const robot::VectorX& seed) {
+    return robot::solve_pose_ik(chain, X_LF, flange_home_W(), seed, kHomeTolerance,
+                                home_ik_step());
+  };
   robot::VectorX seed = numeric(m.get(), kHomeSeed, chain.dof());
-  if (seed.size() == 0) seed = 0.5 * (limits.lower + limits.upper);
-  const robot::IkResult home =
-      robot::solve_pose_ik(chain, chain.frame_on_last_link(robot::ArmFrame::kFlange),
-                           flange_home_W(), seed, kHomeTolerance, home_ik_step());
-  if (!home.converged) {
-    throw InputError(
-        {arm_path},
-        "the arm cannot point its flange straight down at (0.45, 0, 0.355) m (the home "
-        "configuration's IK did not converge from its home seed)");
+  if (seed.size() != 0) {  // the file's own seed (the LWA4p's old constant home)
+    const robot::IkResult home = solve(seed);
+    if (home.converged) return home.q;
+  } else {
+    // From the middle of the ranges, unless that solution takes a link down to the table (the
+    // UR5's, all of whose ranges are centred on its stretched pose, reached over with its upper
+    // arm on the table, and every transfer from there started in collision): then from seeds
+    // with the shoulder and the elbow turned, the solution whose links stay highest.
+    const std::vector<motion::LinkShape> shapes = arm_link_shapes(arm_path);
+    std::vector<Pose> X_WL;
+    const auto clearance = [&](const robot::VectorX& q) {
+      motion::link_poses(chain, q, X_WL);
+      double lowest = std::numeric_limits<double>::infinity();
+      for (const motion::LinkShape& s : shapes) {
+        if (s.link < 2) continue;  // link 1 only turns in place on its base
+        lowest = std::min(
+            lowest, motion::lowest_point_z(s, X_WL[static_cast<std::size_t>(s.link - 1)] * s.X_LS));
+      }
+      return lowest - chain.base().translation().z();
+    };
+    const robot::VectorX mid = 0.5 * (limits.lower + limits.upper);
+    std::optional<robot::VectorX> best;
+    double best_clearance = -std::numeric_limits<double>::infinity();
+    const robot::IkResult from_mid = solve(mid);
+    if (from_mid.converged) {
+      best_clearance = clearance(from_mid.q);
+      best = from_mid.q;
+    }
+    constexpr double kTableClearance = 0.05;  // m between the table and the lowest link
+    constexpr double kQuarter = 0.5 * std::numbers::pi;
+    if (best_clearance < kTableClearance && chain.dof() >= 3) {
+      for (const double shoulder : {-kQuarter, -0.5 * kQuarter, 0.5 * kQuarter, kQuarter}) {
+        for (const double elbow : {-kQuarter, 0.0, kQuarter}) {
+          robot::VectorX s = mid;
+          s[1] += shoulder;
+          s[2] += elbow;
+          s = s.cwiseMax(limits.lower).cwiseMin(limits.upper);
+          const robot::IkResult home = solve(s);
+          if (!home.converged) continue;
+          const double c = clearance(home.q);
+          if (c > best_clearance + 1e-6) {
+            best_clearance = c;
+            best = home.q;
+          }
+        }
+      }
+    }
+    if (best) return *best;
   }
-  return home.q;
+  throw InputError({arm_path},
+                   "the arm cannot point its flange straight down at (0.45, 0, 0.355) m (the home "
+                   "configuration's IK did not converge from its home seed)");
 }
 
 }  // namespace maintbot::sim

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <random>
+#include <vector>
 
+#include "maintbot/motion/arm_geometry.hpp"
 #include "maintbot/robot/urdf_reader.hpp"
 #include "maintbot/sim/arm_kinematics.hpp"
 #include "maintbot/sim/cell.hpp"
@@ -76,6 +78,26 @@ TEST(ArmFiles, HomeLooksStraightDownForEveryArm) {
     EXPECT_NEAR(X_WF.translation().z(), 0.355, 0.01) << file;
     const Pose X_WC = chain.forward(q, robot::ArmFrame::kCamera);
     EXPECT_GT(X_WC.linear().col(2).dot(-Vector3::UnitZ()), 0.9999) << file;
+  }
+}
+
+// Home keeps every moving link from link 2 on at least 5 cm above the table (the base's plane):
+// the UR5's ranges are all centred on its stretched pose, and the IK from there reached over with
+// its upper arm on the table, where every transfer started in collision and its cap's and
+// valve's surveys ended with the simulation diverging.
+TEST(ArmFiles, HomeKeepsEveryLinkAboveTheTable) {
+  for (const std::string& file : {kPanda, kUr5}) {
+    const robot::SerialChain chain = load_arm_kinematics(file);
+    const robot::VectorX q = home_configuration(file);
+    std::vector<Pose> X_WL;
+    motion::link_poses(chain, q, X_WL);
+    double lowest = 1e9;
+    for (const motion::LinkShape& s : arm_link_shapes(file)) {
+      if (s.link < 2) continue;
+      lowest = std::min(lowest, motion::lowest_point_z(
+                                    s, X_WL[static_cast<std::size_t>(s.link - 1)] * s.X_LS));
+    }
+    EXPECT_GT(lowest - chain.base().translation().z(), 0.05) << file;
   }
 }
 
