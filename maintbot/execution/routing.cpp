@@ -1,5 +1,6 @@
 // RobotExecutor's transfer routing: via points above the cell, the tool-symmetry turn and the
 // wrist range, inverse kinematics for joint-space transfers, and the legs that follow a path.
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <Eigen/SVD>
@@ -153,8 +154,15 @@ Signal RobotExecutor::follow(const SkillPrimitive& ap, control::Setpoint hm,
         continue;
       }
       const Vector3 g = path[k].translation();
-      spdlog::debug("transfer: no IK to ({:.3f}, {:.3f}, {:.3f}); a Cartesian leg instead", g.x(),
-                    g.y(), g.z());
+      if (across) {
+        // Out of the arm's reach (or its joint limits): a Cartesian leg towards it stalled for
+        // the primitive's whole time-out, and every retry again. The plan has to change.
+        detail = fmt::format("no joint configuration reaches ({:.3f}, {:.3f}, {:.3f}) m", g.x(),
+                             g.y(), g.z());
+        return Signal::kNoPath;
+      }
+      spdlog::debug("transfer: no IK to turn the tool at ({:.3f}, {:.3f}, {:.3f}); a Cartesian leg",
+                    g.x(), g.y(), g.z());
     }
     hm.X_WG = path[k];
     const Predicate reached{PredicateKind::kPoseReached, 2, 0.0,
