@@ -255,7 +255,8 @@ robot::VectorX home_configuration(const std::string& arm_path) {
     // From the middle of the ranges, unless that solution takes a link down to the table (the
     // UR5's, all of whose ranges are centred on its stretched pose, reached over with its upper
     // arm on the table, and every transfer from there started in collision): then from seeds
-    // with the shoulder and the elbow turned, the solution whose links stay highest.
+    // with the second and third joints turned (a UR-type arm's shoulder and elbow), the solution
+    // whose links stay highest.
     const std::vector<motion::LinkShape> shapes = arm_link_shapes(arm_path);
     std::vector<Pose> X_WL;
     const auto clearance = [&](const robot::VectorX& q) {

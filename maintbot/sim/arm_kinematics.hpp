@@ -54,7 +54,7 @@ inline constexpr robot::PoseTolerance kHomeTolerance{0.01, 0.01};
 // Where the wrist camera looks straight down over the work area (docs/sim.md), found by the one
 // IK from the arm's home seed; when the file gives none, from the middle of the joint ranges, or,
 // if that solution takes a link (from link 2 on) within 5 cm of the table, from seeds with the
-// shoulder and elbow turned, keeping the solution whose links stay highest.
+// second and third joints turned, keeping the solution whose links stay highest.
 [[nodiscard]] robot::VectorX home_configuration(const std::string& arm_path);
 
 }  // namespace maintbot::sim
