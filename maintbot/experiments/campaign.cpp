@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <numbers>
 #include <random>
 #include <thread>
 
@@ -271,7 +272,7 @@ std::vector<IbvsRun> ibvs_experiment(const control::IbvsParams& params, std::uin
   // Four markers 0.15 m apart, seen from 0.4 m at the goal (the paper's Fig. 6 set-up).
   const std::vector<Vector3> p_W{
       {0.075, 0.075, 0.0}, {-0.075, 0.075, 0.0}, {-0.075, -0.075, 0.0}, {0.075, -0.075, 0.0}};
-  const Pose X_WG = pose_from_xyz_rpy(Vector3(0.0, 0.0, 0.4), Vector3(M_PI, 0.0, 0.0));
+  const Pose X_WG = pose_from_xyz_rpy(Vector3(0.0, 0.0, 0.4), Vector3(std::numbers::pi, 0.0, 0.0));
   const std::vector<Vector3> starts{{0.05, 0.0, 0.0},
                                     {0.0, -0.05, 0.0},
                                     {0.0, 0.0, 0.05},

@@ -18,14 +18,22 @@
 
 namespace maintbot::cad::test {
 
+// The folder of this test process, removed with everything in it when the process ends.
 inline std::filesystem::path temp_dir() {
-  static const std::filesystem::path dir = [] {
+  struct Folder {
+    std::filesystem::path path;
+    ~Folder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Folder dir{[] {
     const auto d = std::filesystem::temp_directory_path() /
                    ("maintbot_cad_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
-  }();
-  return dir;
+  }()};
+  return dir.path;
 }
 
 inline std::filesystem::path sample_file(Sample sample, const std::string& name) {
