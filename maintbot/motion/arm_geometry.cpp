@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace maintbot::motion {
@@ -107,6 +108,19 @@ double lowest_point_z(const LinkShape& shape, const Pose& X_WS) {
                             ? shape.radius
                             : shape.radius * std::sqrt(std::max(0.0, 1.0 - axis_z * axis_z));
   return centre - 0.5 * shape.length * axis_z - across;
+}
+
+double lowest_link_clearance(const robot::SerialChain& chain, std::span<const LinkShape> shapes,
+                             const robot::VectorX& q) {
+  std::vector<Pose> X_WL;
+  link_poses(chain, q, X_WL);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const LinkShape& s : shapes) {
+    if (s.link < 2) continue;
+    lowest = std::min(lowest,
+                      lowest_point_z(s, X_WL[static_cast<std::size_t>(s.link - 1)] * s.X_LS));
+  }
+  return lowest - chain.base().translation().z();
 }
 
 }  // namespace maintbot::motion

@@ -3,6 +3,7 @@
 // the MJCF bodies link1..link6); shapes held by the arm (tool, part) sit on the last link.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "maintbot/core/pose.hpp"
@@ -40,5 +41,11 @@ void link_poses(const robot::SerialChain& chain, const robot::VectorX& q, std::v
 
 // The height (world z) of the lowest point of `shape` placed at X_WS (its axis along its z).
 [[nodiscard]] double lowest_point_z(const LinkShape& shape, const Pose& X_WS);
+
+// The height above the arm's base of the lowest point of its link shapes from link 2 on (link 1
+// only turns in place on its base) at q.
+[[nodiscard]] double lowest_link_clearance(const robot::SerialChain& chain,
+                                           std::span<const LinkShape> shapes,
+                                           const robot::VectorX& q);
 
 }  // namespace maintbot::motion

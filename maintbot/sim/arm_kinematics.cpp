@@ -258,16 +258,8 @@ robot::VectorX home_configuration(const std::string& arm_path) {
     // with the second and third joints turned (a UR-type arm's shoulder and elbow), the solution
     // whose links stay highest.
     const std::vector<motion::LinkShape> shapes = arm_link_shapes(arm_path);
-    std::vector<Pose> X_WL;
     const auto clearance = [&](const robot::VectorX& q) {
-      motion::link_poses(chain, q, X_WL);
-      double lowest = std::numeric_limits<double>::infinity();
-      for (const motion::LinkShape& s : shapes) {
-        if (s.link < 2) continue;  // link 1 only turns in place on its base
-        lowest = std::min(
-            lowest, motion::lowest_point_z(s, X_WL[static_cast<std::size_t>(s.link - 1)] * s.X_LS));
-      }
-      return lowest - chain.base().translation().z();
+      return motion::lowest_link_clearance(chain, shapes, q);
     };
     const robot::VectorX mid = 0.5 * (limits.lower + limits.upper);
     std::optional<robot::VectorX> best;

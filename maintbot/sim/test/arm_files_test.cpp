@@ -89,15 +89,7 @@ TEST(ArmFiles, HomeKeepsEveryLinkAboveTheTable) {
   for (const std::string& file : {kPanda, kUr5}) {
     const robot::SerialChain chain = load_arm_kinematics(file);
     const robot::VectorX q = home_configuration(file);
-    std::vector<Pose> X_WL;
-    motion::link_poses(chain, q, X_WL);
-    double lowest = 1e9;
-    for (const motion::LinkShape& s : arm_link_shapes(file)) {
-      if (s.link < 2) continue;
-      lowest = std::min(lowest, motion::lowest_point_z(
-                                    s, X_WL[static_cast<std::size_t>(s.link - 1)] * s.X_LS));
-    }
-    EXPECT_GT(lowest - chain.base().translation().z(), 0.05) << file;
+    EXPECT_GT(motion::lowest_link_clearance(chain, arm_link_shapes(file), q), 0.05) << file;
   }
 }
 
