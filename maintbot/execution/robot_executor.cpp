@@ -284,16 +284,19 @@ Signal RobotExecutor::run_at_place(const SkillPrimitive& ap, control::Setpoint& 
   }
   const bool turning = ap.tau.cmd == ToolCmd::kUnscrew || ap.tau.cmd == ToolCmd::kScrew;
   const bool wrist_stroke = ap.tau.cmd == ToolCmd::kTurnOut || ap.tau.cmd == ToolCmd::kTurnIn;
-  bool seated = false;
+  bool stroke_done = false;
   if (signal == Signal::kNone) {
     if (wrist_stroke) {
-      signal = run_wrist_stroke(ap, hm, X_WT0, deadline, result.times, detail, seated);
+      signal = run_wrist_stroke(ap, hm, X_WT0, deadline, result.times, detail, stroke_done,
+                                result.turned);
     } else {
       if (ap.name == "rotate_back") {
         // The wrist turns back for the next stroke as far as its range allows.
-        hm.X_WG = within_wrist_range(X_WT0, hm.X_WG);
-      }
-      if (ap.name == "approach") {
+        bool stopped_short = false;
+        double turned_back = 0.0;
+        signal = run_wrist_turn(ap, hm, X_WT0, success, ap.lambda.failure, deadline,
+                                result.times, detail, stopped_short, turned_back);
+      } else if (ap.name == "approach") {
         // Come in along the tool axis: first across it at the current height.
         const Vector3 up = -hm.X_WG.linear().col(2);
         const double along = (X_WT0.translation() - hm.X_WG.translation()).dot(up);
@@ -316,7 +319,7 @@ Signal RobotExecutor::run_at_place(const SkillPrimitive& ap, control::Setpoint& 
         controller_.set_move(hm);
       }
       const bool wait_tool = tool_only || turning || !tool_success.empty();
-      if (signal == Signal::kNone) {
+      if (signal == Signal::kNone && ap.name != "rotate_back") {
         signal = run_move(ap, hm, success, ap.lambda.all_of, ap.lambda.failure, deadline,
                           wait_tool && success.empty(), result.times, detail);
       }
@@ -345,7 +348,7 @@ Signal RobotExecutor::run_at_place(const SkillPrimitive& ap, control::Setpoint& 
         thread_angle = 2.0 * std::numbers::pi * c.thread_length / c.pitch;
       }
     }
-    result.process_done = seated || turned_ >= thread_angle - 0.05;
+    result.process_done = stroke_done || turned_ >= thread_angle - 0.05;
     if (result.process_done) turned_ = 0.0;
   }
   in_contact_ = signal == Signal::kNone && force_axes && ap.kind != ApKind::kPutObj &&
@@ -355,25 +358,28 @@ Signal RobotExecutor::run_at_place(const SkillPrimitive& ap, control::Setpoint& 
 
 Signal RobotExecutor::run_wrist_stroke(const SkillPrimitive& ap, control::Setpoint& hm,
                                        const Pose& X_WT0, double deadline, skills::ModeTimes& times,
-                                       std::string& detail, bool& seated) {
-  // Gripper turning stroke: the wrist turns to the AP's goal, or as far as its last joint goes;
+                                       std::string& detail, bool& done, double& turned) {
+  // Gripper turning stroke: the wrist turns by the AP's turn, or as far as its last joint goes;
   // the thread follows.
-  hm.X_WG = within_wrist_range(X_WT0, hm.X_WG);
   const Predicate reached{PredicateKind::kPoseReached, 2, 0.0, 0.002, 0.01};
   std::vector<Predicate> until{reached};
   for (const Predicate& p : ap.lambda.success) {
-    if (p.kind == PredicateKind::kForceAbove) until.push_back(p);  // e.g. seated
+    // Seated (a torque), or free of the thread (the part moved off its line).
+    if (p.kind == PredicateKind::kForceAbove || p.kind == PredicateKind::kTravelled) {
+      until.push_back(p);
+    }
   }
   std::vector<Predicate> guard;  // the wrist's torque limit
   for (const Predicate& p : ap.lambda.failure) {
     if (p.kind == PredicateKind::kForceAbove) guard.push_back(p);
   }
-  const Signal signal = run_move(ap, hm, until, false, guard, deadline, false, times, detail);
-  turned_ += std::abs(ap.tau.value) > 0 ? rotation_angle(X_WT0, robot_.tcp_pose()) : 0.0;
-  // Ended by a force condition short of its turn: the part met its seat.
-  const Pose X_WT = robot_.tcp_pose();
-  const double turn_left = std::abs(X_WT.linear().col(2).dot(pose_error(X_WT, hm.X_WG).tail<3>()));
-  seated = signal == Signal::kNone && until.size() > 1 && turn_left > reached.angle_tolerance;
+  bool stopped_short = false;
+  const Signal signal =
+      run_wrist_turn(ap, hm, X_WT0, until, guard, deadline, times, detail, stopped_short, turned);
+  turned = std::abs(turned);
+  if (std::abs(ap.tau.value) > 0) turned_ += turned;
+  // Ended by one of those short of its turn: the part met its seat or came free.
+  done = stopped_short && until.size() > 1;
   return signal;
 }
 

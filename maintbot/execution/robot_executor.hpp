@@ -51,6 +51,12 @@ struct CycleSample {
 [[nodiscard]] std::vector<Pose> camera_in_tool_frames(const robot::RobotInterface& robot,
                                                       const std::vector<Pose>& X_KT);
 
+// The gripper turning stroke for SkillParameters::turn_stroke: what the arm's last joint allows
+// (its range less a margin at each end), at most what a friction grasp turns before it has to
+// regrip (3 rad, routing.cpp): a wrist of ±90° turns 2.9 rad per stroke, the LWA4p's ±120°,
+// the Panda's ±166° and the UR5's ±360° turn 3 rad.
+[[nodiscard]] double wrist_stroke(const robot::Kinematics& kinematics);
+
 class RobotExecutor final : public skills::Executor {
  public:
   // `tool_coupling_offsets` gives, per tool of the assembly, the TCP in the coupling frame
@@ -152,11 +158,24 @@ class RobotExecutor final : public skills::Executor {
                                         const Pose& X_WT0, const Pose& X_TC,
                                         const skills::WorldState& world, double deadline,
                                         skills::ApResult& result, std::string& detail);
-  // A gripper turning stroke; `seated`: it ended on a force condition short of its turn.
+  // A gripper turning stroke; `done`: it ended short of its turn because the part met its
+  // seat or came free of its thread; `turned`: rad the part turned with the TCP.
   skills::ApResult::Signal run_wrist_stroke(const skills::SkillPrimitive& ap, control::Setpoint& hm,
                                             const Pose& X_WT0, double deadline,
                                             skills::ModeTimes& times, std::string& detail,
-                                            bool& seated);
+                                            bool& done, double& turned);
+  // A wrist turn from X_WT0 by the AP's turn (hm.turn, else the shortest way to hm.X_WG) cut
+  // to the last joint's range, through goals less than π apart; it ends on `until` (its pose
+  // condition loosened on the goals before the last) or on `guard`. `stopped_short`: a
+  // condition other than the pose ended it before the turn was done; `turned`: rad the TCP
+  // turned about its z (signed).
+  skills::ApResult::Signal run_wrist_turn(const skills::SkillPrimitive& ap, control::Setpoint& hm,
+                                          const Pose& X_WT0,
+                                          const std::vector<skills::Predicate>& until,
+                                          const std::vector<skills::Predicate>& guard,
+                                          double deadline, skills::ModeTimes& times,
+                                          std::string& detail, bool& stopped_short,
+                                          double& turned);
   // After a failure that leaves the belief about a component wrong (see RelocalizationOptions).
   void relocalize_after(const skills::SkillPrimitive& ap, skills::ApResult& result);
   // The component looked for in new views (or the last look's, if the arm has not moved since);
@@ -218,9 +237,9 @@ class RobotExecutor final : public skills::Executor {
   [[nodiscard]] double choose_tool_symmetry(const Pose& X_WG) const;
   // The mounted tool's TCP on the arm's last link (the flange without a tool).
   [[nodiscard]] Pose tcp_on_last_link() const;
-  // A wrist turn from X_WT0 towards X_WG (the same pose turned about its own z) cut to what the
-  // last joint's range allows, with a margin: a gripper turning stroke or its way back.
-  [[nodiscard]] Pose within_wrist_range(const Pose& X_WT0, const Pose& X_WG) const;
+  // A wrist turn of `wanted` rad about the TCP's own z from X_WT0 cut to what the last joint's
+  // range allows, with a margin: a gripper turning stroke or its way back.
+  [[nodiscard]] double wrist_turn_within_range(const Pose& X_WT0, double wanted) const;
   // Joint configuration at X_WG (robot::solve_pose_ik) from the current one or the start-up one,
   // whichever lies deeper inside the limits; nullopt when out of reach within the limits.
   [[nodiscard]] std::optional<robot::VectorX> solve_ik(const Pose& X_WG) const;

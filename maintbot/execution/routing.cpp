@@ -20,6 +20,12 @@ using Signal = skills::ApResult::Signal;
 
 namespace {
 constexpr double kTurnInJointSpace = 1.0;  // rad of tool turn above which a leg is a transfer
+constexpr double kWristMargin = 0.1;       // rad a wrist turn keeps from the last joint's limits
+// rad a gripper turns a part before it regrips. Longer strokes were measured on the Panda
+// (5.6 rad) and the UR5 (up to 12.4 rad): the friction grasp winds up (20–50 N across the axis
+// and up to 8 N·m of tilt by the stroke's end, which standing still does not relieve) and the
+// arm springs into the part when the fingers open; the cap failed 2 of 3 on each arm.
+constexpr double kMaxGripperStroke = 3.0;
 }  // namespace
 
 std::vector<Pose> RobotExecutor::via_points(const Pose& X_WT, const Pose& X_WG) const {
@@ -64,24 +70,74 @@ Pose RobotExecutor::tcp_on_last_link() const {
          robot_.tool_status().X_FT;
 }
 
-Pose RobotExecutor::within_wrist_range(const Pose& X_WT0, const Pose& X_WG) const {
-  constexpr double kMargin = 0.1;  // rad kept from the last joint's limits
+double wrist_stroke(const robot::Kinematics& kinematics) {
+  const robot::JointLimits& limits = kinematics.limits();
+  const Eigen::Index last = limits.lower.size() - 1;
+  return std::min(limits.upper(last) - limits.lower(last) - 2.0 * kWristMargin, kMaxGripperStroke);
+}
+
+double RobotExecutor::wrist_turn_within_range(const Pose& X_WT0, double wanted) const {
   const robot::Kinematics& kin = robot_.kinematics();
   const robot::JointLimits& limits = kin.limits();
   const Eigen::Index last = joints_.q.size() - 1;
-  const Pose X_LT = tcp_on_last_link();
   robot::Matrix6X J(6, joints_.q.size());
-  kin.jacobian(joints_.q, X_LT, J);
+  kin.jacobian(joints_.q, tcp_on_last_link(), J);
   // How far the TCP turns about its own z per radian of the last joint (±1 when they align).
   const double gain = J.block<3, 1>(3, last).dot(X_WT0.linear().col(2));
-  if (std::abs(gain) < 0.9) return X_WG;  // the last joint does not turn the tool axis
-  const Eigen::Matrix3d R = X_WT0.linear().transpose() * X_WG.linear();
-  const double wanted = std::atan2(R(1, 0), R(0, 0));
-  const double q_end = std::clamp(joints_.q(last) + wanted / gain, limits.lower(last) + kMargin,
-                                  limits.upper(last) - kMargin);
-  Pose X = rotated_about_own_z(X_WT0, gain * (q_end - joints_.q(last)));
-  X.translation() = X_WG.translation();
-  return X;
+  if (std::abs(gain) < 0.9) return wanted;  // the last joint does not turn the tool axis
+  const double q_end = std::clamp(joints_.q(last) + wanted / gain,
+                                  limits.lower(last) + kWristMargin,
+                                  limits.upper(last) - kWristMargin);
+  return gain * (q_end - joints_.q(last));
+}
+
+Signal RobotExecutor::run_wrist_turn(const SkillPrimitive& ap, control::Setpoint& hm,
+                                     const Pose& X_WT0, const std::vector<Predicate>& until,
+                                     const std::vector<Predicate>& guard, double deadline,
+                                     skills::ModeTimes& times, std::string& detail,
+                                     bool& stopped_short, double& turned) {
+  constexpr double kMaxLeg = 3.0;           // rad per goal: the rotation error stays below π
+  constexpr double kLegAngleTolerance = 0.3;  // rad: a leg hands over before it slows down
+  const double wanted = ap.hm.turn != 0.0 ? ap.hm.turn : [&] {
+    const Eigen::Matrix3d R = X_WT0.linear().transpose() * hm.X_WG.linear();
+    return std::atan2(R(1, 0), R(0, 0));
+  }();
+  const double angle = wrist_turn_within_range(X_WT0, wanted);
+  const Vector3 p_goal = hm.X_WG.translation();
+  double end_tolerance = 0.01;  // rad: the last leg's, as the stop condition gives it
+  for (const Predicate& p : until) {
+    if (p.kind == PredicateKind::kPoseReached) end_tolerance = p.angle_tolerance;
+  }
+  const int legs = std::max(1, static_cast<int>(std::ceil(std::abs(angle) / kMaxLeg)));
+  spdlog::debug("wrist turn: {:.2f} rad asked, {:.2f} within the last joint's range, {} goal(s)",
+                wanted, angle, legs);
+  stopped_short = false;
+  turned = 0.0;
+  Signal signal = Signal::kNone;
+  for (int leg = 1; leg <= legs && signal == Signal::kNone && !stopped_short; ++leg) {
+    const double fraction = static_cast<double>(leg) / legs;
+    hm.X_WG = rotated_about_own_z(X_WT0, fraction * angle);
+    hm.X_WG.translation() = X_WT0.translation() + fraction * (p_goal - X_WT0.translation());
+    std::vector<Predicate> stop = until;
+    if (leg < legs) {
+      for (Predicate& p : stop) {
+        if (p.kind == PredicateKind::kPoseReached) p.angle_tolerance = kLegAngleTolerance;
+      }
+    }
+    const Pose X_WT_leg = robot_.tcp_pose();
+    signal = run_move(ap, hm, stop, false, guard, deadline, false, times, detail);
+    // The turn as the TCP made it (on a redundant arm other joints than the last one share it),
+    // leg by leg: each is less than π.
+    const Pose X_WT = robot_.tcp_pose();
+    const Eigen::Matrix3d R = X_WT_leg.linear().transpose() * X_WT.linear();
+    turned += std::atan2(R(1, 0), R(0, 0));
+    // Ended by a force condition short of its leg (e.g. the part met its seat).
+    const double turn_left =
+        std::abs(X_WT.linear().col(2).dot(pose_error(X_WT, hm.X_WG).tail<3>()));
+    stopped_short =
+        signal == Signal::kNone && turn_left > (leg < legs ? kLegAngleTolerance : end_tolerance);
+  }
+  return signal;
 }
 
 std::optional<robot::VectorX> RobotExecutor::solve_ik(const Pose& X_WG) const {

@@ -52,12 +52,14 @@ model::Assembly model_as_found(const model::Assembly& prior,
 
 namespace {
 
-// The profile with what only the robot can tell: the home pose and the camera in each tool's
-// TCP frame.
+// The profile with what only the robot can tell: the home pose, the camera in each tool's
+// TCP frame and how far and how fast its wrist turns a gripped part per stroke.
 ExecutionProfile with_robot(ExecutionProfile profile, const robot::RobotInterface& robot,
                             const std::vector<Pose>& X_KT) {
   profile.skills.X_WT_home = robot.tcp_pose();
   profile.skills.X_TCam_per_tool = camera_in_tool_frames(robot, X_KT);
+  profile.skills.turn_stroke = wrist_stroke(robot.kinematics());
+  profile.skills.wrist_rate = profile.controller.position.max_angular_velocity;
   return profile;
 }
 

@@ -35,7 +35,8 @@ ApResult NominalExecutor::execute(const SkillPrimitive& ap, const WorldState& wo
 
   // The motion: every goal is reached.
   const double distance = translation_distance(world.robot.X_WT, ap.hm.X_WG);
-  const double angle = rotation_angle(world.robot.X_WT, ap.hm.X_WG);
+  const double angle =
+      ap.hm.turn != 0.0 ? std::abs(ap.hm.turn) : rotation_angle(world.robot.X_WT, ap.hm.X_WG);
   if (moves(ap.hm.control)) {
     r.X_WT = ap.hm.X_WG;
     if (uses_mode(ap.hm.control, ControlMode::kVsc)) {
@@ -67,6 +68,7 @@ ApResult NominalExecutor::execute(const SkillPrimitive& ap, const WorldState& wo
     case ToolCmd::kTurnIn: {
       // The thread lets go (or seats) once the strokes add up to its length in turns.
       turned_angle_ += angle;
+      r.turned = angle;
       r.times.ftc = angle / timing_.wrist_rate + 0.2;
       const double thread_angle = ap.component ? thread_turns(assembly_, *ap.component) * 2.0 * std::numbers::pi : 0.0;
       r.process_done = turned_angle_ >= thread_angle - 1e-6;

@@ -63,6 +63,9 @@ struct ApResult {
   // The AP's component came free of its thread or bore (unscrewing, pulling), or was seated
   // (screwing in, inserting): the process step reached its goal.
   bool process_done = false;
+  // rad the wrist turned the held part about the tool axis (a gripper turning stroke), as its
+  // last joint measured it: it may exceed π, and it stops short where the wrist's range ends.
+  double turned = 0.0;
   // s of `times` the executor spent looking for a component again after the signal (a
   // re-localization's side trip): the failure was seen that long before the AP ended.
   double look_s = 0.0;

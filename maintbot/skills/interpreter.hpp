@@ -42,7 +42,10 @@ struct SkillParameters {
   double feature_tolerance = 1.0;      // px, finePos stop
   double screw_torque_fraction = 0.8;  // first try at this fraction of the tool's max torque
   double torque_boost = 1.25;          // per retry, bounded by the tool's max torque
-  double turn_stroke = 3.0;            // rad per gripper turning stroke (< π; wrist ±120°)
+  double turn_stroke = 3.0;            // rad per gripper turning stroke: the arm's wrist range
+                                       // (execution sets it from the last joint's limits)
+  double wrist_rate = 1.0;             // rad/s a turning stroke turns at (its time-out grows
+                                       // with its angle)
   double seat_torque = 1.5;            // N·m about the axis: a part turned in by the gripper is
                                        // seated (above running friction, below the wrench guard)
   double turn_rate = 2.0 * 3.14159265358979;  // rad/s of the screwdriver spindle

@@ -55,6 +55,10 @@ struct HybridMove {
   std::vector<Eigen::Vector2d> features_des;
   std::optional<std::size_t> vsc_component;  // whose markers are servoed
   double speed = 0.0;                        // m/s cap for pos motion (0: the executor's default)
+  // rad the TCP turns about its own z on the way to X_WG, where that may exceed ±π (a wrist
+  // stroke or its way back: a pose cannot tell a turn of 4 rad from one of −2.28 rad); 0: the
+  // shortest way.
+  double turn = 0.0;
   // ftc axes along which the TCP is held by a rigid constraint (a grasped part in its thread or
   // bore, a bit in a screw head): the executor runs them with its in-contact admittance, which
   // stays stable against a stiff environment where the free-space law would ring.

@@ -8,6 +8,12 @@
 #include "maintbot/skills/session_internal.hpp"
 
 namespace maintbot::skills::internal {
+namespace {
+
+// m a part turned out moves beyond its thread's rise once it is free of the thread.
+constexpr double kFreeTravel = 0.004;
+
+}  // namespace
 
 bool Session::process(const PlanStep& step, std::size_t tool, std::optional<StepFailure>& failure) {
   const std::size_t c = step.component;
@@ -137,6 +143,7 @@ bool Session::turn_strokes(const PlanStep& step, std::size_t tool, ToolCmd cmd, 
     follow_thread(turn);  // the part turns about its own axis, not the TCP's
     turn.hm.F_des[kZ] = params_.follow_force;
     turn.hm.X_WG = rotated_about_own_z(translated(world_.robot.X_WT, out * rise), wrist_angle);
+    turn.hm.turn = wrist_angle;  // may exceed π on a wrist that turns that far
     turn.tau = {tool, cmd, sign * params_.turn_stroke, false, 0.0};
     turn.lambda.success = {tool_done()};
     // Turning in, the part is seated where the turn meets its seat: the torque about the axis
@@ -144,6 +151,12 @@ bool Session::turn_strokes(const PlanStep& step, std::size_t tool, ToolCmd cmd, 
     // thread caught lower than its start).
     if (cmd == ToolCmd::kTurnIn)
       turn.lambda.success.push_back(force_above(kRz, params_.seat_torque));
+    // Turning out, the part is free where it leaves the line its thread holds it to: the held
+    // axes then give way (the thread runs out where it ends, which may come before the turn the
+    // model gives when the part was found partly out).
+    if (cmd == ToolCmd::kTurnOut) {
+      turn.lambda.success.push_back(travelled(std::abs(rise) + kFreeTravel));
+    }
     turn.lambda.failure = {tool_fault()};
     // Turning out, the wrist is held to the tool's torque as a screwdriver's clutch is: a
     // thread that holds beyond it (seized) stops the stroke as a torque limit.
@@ -151,11 +164,10 @@ bool Session::turn_strokes(const PlanStep& step, std::size_t tool, ToolCmd cmd, 
     if (cmd == ToolCmd::kTurnOut && max_torque > 0.0) {
       turn.lambda.failure.push_back(force_above(kRz, torque_this_try(max_torque)));
     }
-    turn.lambda.timeout = params_.timeout_contact;
-    const Pose X_before = world_.robot.X_WT;
+    turn.lambda.timeout = params_.timeout_contact + angle / params_.wrist_rate;
     if (!exec(turn, Phase::kProcess, failure)) return false;
     if (result_.log.back().result.process_done) return true;
-    turned += rotation_angle(X_before, world_.robot.X_WT);
+    turned += result_.log.back().result.turned;
     // Regrip: open, turn the wrist back, close again.
     if (!exec(tool_only("open", tool, ToolCmd::kOpen, c, rule), Phase::kProcess, failure)) {
       return false;
@@ -165,6 +177,8 @@ bool Session::turn_strokes(const PlanStep& step, std::size_t tool, ToolCmd cmd, 
     SkillPrimitive back =
         stroke("rotate_back", rotated_about_own_z(world_.robot.X_WT, back_angle), c, rule);
     back.hm.frame = TaskFrame::kTool;
+    back.hm.turn = back_angle;
+    back.lambda.timeout += params_.turn_stroke / params_.wrist_rate;
     if (!exec(back, Phase::kProcess, failure)) return false;
     if (!exec(tool_only("grasp", tool, ToolCmd::kClose, c, rule), Phase::kProcess, failure)) {
       return false;

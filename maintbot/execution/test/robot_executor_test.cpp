@@ -101,6 +101,55 @@ TEST(RobotExecutor, FetchesTheScrewdriverTransfersAboveTheScrewAndParksTheTool) 
   EXPECT_LT((p_tip - cell.assembly.tools()[screwdriver].X_WR.translation()).norm(), 0.001);
 }
 
+// A wrist turn about the tool axis the way its AP asks, beyond ±π (where its goal pose alone
+// would read as the short way round), cut to the last joint's range less 0.1 rad.
+skills::SkillPrimitive wrist_turn(const Pose& X_WT, double turn) {
+  skills::SkillPrimitive ap;
+  ap.kind = skills::ApKind::kProcess;
+  ap.name = "rotate_back";
+  ap.hm.frame = skills::TaskFrame::kTcp;
+  ap.hm.control = skills::all_axes(skills::ControlMode::kPos);
+  ap.hm.X_WG = rotated_about_own_z(X_WT, turn);
+  ap.hm.turn = turn;
+  ap.lambda.success = {{skills::PredicateKind::kPoseReached, 2, 0.0, 5e-4, 0.01}};
+  ap.lambda.timeout = 20.0;
+  return ap;
+}
+
+TEST(RobotExecutor, TurnsTheWristTheWayAskedBeyondPiAndStopsShortOfItsLimit) {
+  Cell cell = valve_cell();
+  sim::SimulatedRobot robot(cell.description);
+  RobotExecutor executor(cell.assembly, robot, make_profile("fast"), cell.X_KT);
+  const skills::WorldState world = skills::WorldState::nominal(cell.assembly, robot.tcp_pose());
+  const robot::JointLimits& limits = robot.kinematics().limits();
+  const Eigen::Index last = limits.lower.size() - 1;
+  const double lowest = limits.lower(last) + 0.1;  // the LWA4p's wrist: ±2.094 rad
+  const double highest = limits.upper(last) - 0.1;
+  const auto q_last = [&] {
+    robot::JointState joints;
+    robot.read_joint_state(joints);
+    return joints.q(last);
+  };
+  const auto turn = [&](double angle) {
+    const skills::ApResult r = executor.execute(wrist_turn(robot.tcp_pose(), angle), world);
+    EXPECT_EQ(r.outcome, skills::ApOutcome::kSuccess) << r.detail;
+  };
+  for (const double sign : {1.0, -1.0}) {
+    // To one end of the range: asked for more, the turn stops 0.1 rad short of the limit.
+    turn(-sign * 3.0);
+    EXPECT_NEAR(q_last(), sign > 0 ? lowest : highest, 0.02);
+    // 3.6 rad back the other way, through the goal a shortest-way reading would miss by 2π.
+    const double q0 = q_last();
+    turn(sign * 3.6);
+    EXPECT_NEAR(q_last() - q0, sign * 3.6, 0.02);
+    // Asked 3.6 rad more, it ends at the other end of the range.
+    turn(sign * 3.6);
+    EXPECT_NEAR(q_last(), sign > 0 ? highest : lowest, 0.02);
+  }
+  // The LWA4p's range less the margins bounds its gripper stroke below the friction grasp's 3 rad.
+  EXPECT_NEAR(wrist_stroke(robot.kinematics()), std::min(highest - lowest, 3.0), 1e-9);
+}
+
 TEST(Profiles, PaperProfileUsesThePapersRatesAndGains) {
   const ExecutionProfile paper = make_profile("paper");
   EXPECT_DOUBLE_EQ(paper.control_period, 0.02);  // 50 Hz main controller
