@@ -1,6 +1,7 @@
 # Application 3: the screwed cap of a cooling-lubricant tank. The 70 mm cap runs on a coarse
-# thread (pitch 3 mm, 6 mm engaged: two turns). The wrist turns at most ±120°, so the gripper
-# unscrews it in repeated grasp-turn-release strokes.
+# thread (pitch 3 mm, 6 mm engaged: two turns). A friction grasp turns it at most 3 rad at a time
+# (less on a wrist with a narrower range), so the gripper unscrews it in repeated
+# grasp-turn-release strokes.
 name: cooling_lubricant
 description: screwed cap on a cooling-lubricant tank
 assembly_pose: {xyz: [0.45, 0.0, 0.0]}
