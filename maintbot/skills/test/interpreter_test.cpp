@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -222,6 +224,50 @@ TEST(Interpreter, CapIsUnscrewedInRepeatedGripperStrokes) {
   EXPECT_EQ(count(r, "turn"), 5);
   EXPECT_EQ(count(r, "rotate_back"), 4);
   EXPECT_EQ(bench.world.objects[*a.find_component("cap")].status, ObjectStatus::kStored);
+}
+
+TEST(Interpreter, AWiderWristTurnsFewerStrokesEachAskedBeyondPiAndEndingWhereThePartComesFree) {
+  // A wrist whose strokes are 5.6 rad (the Panda's ±2.9 rad less the margins): 12.57 rad in
+  // 5.6 + 5.6 + 1.37, with two regrips. Each stroke and each way back carries its signed turn,
+  // since its goal pose alone reads 5.6 rad as −0.68 rad.
+  const model::Assembly a = load("cooling_lubricant");
+  SkillParameters parameters = home_parameters();
+  parameters.turn_stroke = 5.6;
+  parameters.wrist_rate = 1.4;
+  const Interpreter interpreter(a, parameters);
+  NominalExecutor executor(a);
+  WorldState world = WorldState::nominal(a, home());
+  const RunResult r = interpreter.run(
+      {PlanSense::kDisassembly,
+       {step(a, Mp::kTwist, "cap", model::ToolKind::kGripper, 0.006, 0.003)}},
+      executor, world);
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(count(r, "turn"), 3);
+  EXPECT_EQ(count(r, "rotate_back"), 2);
+  std::vector<double> turns, backs;
+  for (const ApRecord& rec : r.log) {
+    if (rec.ap.name == "rotate_back") backs.push_back(rec.ap.hm.turn);
+    if (rec.ap.name != "turn") continue;
+    turns.push_back(rec.ap.hm.turn);
+    // Its time-out grows with its angle at the wrist's rate.
+    EXPECT_NEAR(rec.ap.lambda.timeout, parameters.timeout_contact + std::abs(rec.ap.hm.turn) / 1.4,
+                1e-9);
+    // It ends where the part has moved 4 mm beyond its thread's rise: it came free.
+    const double rise = std::abs(rec.ap.hm.turn) / (2.0 * std::numbers::pi) * 0.003;
+    bool free_travel = false;
+    for (const Predicate& p : rec.ap.lambda.success) {
+      free_travel = free_travel ||
+                    (p.kind == PredicateKind::kTravelled && std::abs(p.tolerance - rise - 0.004) < 1e-9);
+    }
+    EXPECT_TRUE(free_travel);
+  }
+  ASSERT_EQ(turns.size(), 3u);
+  ASSERT_EQ(backs.size(), 2u);
+  EXPECT_NEAR(std::abs(turns[0]), 5.6, 1e-9);
+  EXPECT_NEAR(std::abs(turns[1]), 5.6, 1e-9);
+  EXPECT_NEAR(std::abs(turns[2]), 4.0 * std::numbers::pi - 11.2, 1e-9);
+  for (double t : turns) EXPECT_GT(t * turns[0], 0.0);  // every stroke the same way round
+  for (double b : backs) EXPECT_NEAR(b, -std::copysign(5.6, turns[0]), 1e-9);
 }
 
 TEST(Interpreter, FailedFinePositioningIsRetriedAfterReLocalization) {
