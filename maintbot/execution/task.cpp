@@ -58,8 +58,10 @@ ExecutionProfile with_robot(ExecutionProfile profile, const robot::RobotInterfac
                             const std::vector<Pose>& X_KT) {
   profile.skills.X_WT_home = robot.tcp_pose();
   profile.skills.X_TCam_per_tool = camera_in_tool_frames(robot, X_KT);
+  const robot::JointLimits& limits = robot.kinematics().limits();
   profile.skills.turn_stroke = wrist_stroke(robot.kinematics());
-  profile.skills.wrist_rate = profile.controller.position.max_angular_velocity;
+  profile.skills.wrist_rate = std::min(profile.controller.position.max_angular_velocity,
+                                       limits.velocity(limits.velocity.size() - 1));
   return profile;
 }
 

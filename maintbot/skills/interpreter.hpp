@@ -45,7 +45,8 @@ struct SkillParameters {
   double turn_stroke = 3.0;            // rad per gripper turning stroke: the arm's wrist range
                                        // (execution sets it from the last joint's limits)
   double wrist_rate = 1.0;             // rad/s a turning stroke turns at (its time-out grows
-                                       // with its angle)
+                                       // with its angle): execution sets it from the profile's
+                                       // angular speed and the last joint's velocity limit
   double seat_torque = 1.5;            // N·m about the axis: a part turned in by the gripper is
                                        // seated (above running friction, below the wrench guard)
   double turn_rate = 2.0 * 3.14159265358979;  // rad/s of the screwdriver spindle
