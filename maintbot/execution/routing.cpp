@@ -22,9 +22,10 @@ namespace {
 constexpr double kTurnInJointSpace = 1.0;  // rad of tool turn above which a leg is a transfer
 constexpr double kWristMargin = 0.1;       // rad a wrist turn keeps from the last joint's limits
 // rad a gripper turns a part before it regrips. Longer strokes were measured on the Panda
-// (5.6 rad) and the UR5 (up to 12.4 rad): the friction grasp winds up (20–50 N across the axis
-// and up to 8 N·m of tilt by the stroke's end, which standing still does not relieve) and the
-// arm springs into the part when the fingers open; the cap failed 2 of 3 on each arm.
+// (5.6 rad) and the UR5 (up to 12.4 rad): the load across the axis grows with the time the held
+// turn lasts (20–50 N and up to 8 N·m of tilt by the stroke's end, which standing still does not
+// relieve) and the arm springs into the part when the fingers open; the cap failed 2 of 3 on each
+// arm (docs/control.md).
 constexpr double kMaxGripperStroke = 3.0;
 }  // namespace
 
