@@ -289,14 +289,14 @@ Signal RobotExecutor::run_at_place(const SkillPrimitive& ap, control::Setpoint& 
     if (wrist_stroke) {
       signal = run_wrist_stroke(ap, hm, X_WT0, deadline, result.times, detail, stroke_done,
                                 result.turned);
+    } else if (ap.name == "rotate_back") {
+      // The wrist turns back for the next stroke as far as its range allows.
+      bool stopped_short = false;
+      double turned_back = 0.0;
+      signal = run_wrist_turn(ap, hm, X_WT0, success, ap.lambda.failure, deadline, result.times,
+                              detail, stopped_short, turned_back);
     } else {
-      if (ap.name == "rotate_back") {
-        // The wrist turns back for the next stroke as far as its range allows.
-        bool stopped_short = false;
-        double turned_back = 0.0;
-        signal = run_wrist_turn(ap, hm, X_WT0, success, ap.lambda.failure, deadline,
-                                result.times, detail, stopped_short, turned_back);
-      } else if (ap.name == "approach") {
+      if (ap.name == "approach") {
         // Come in along the tool axis: first across it at the current height.
         const Vector3 up = -hm.X_WG.linear().col(2);
         const double along = (X_WT0.translation() - hm.X_WG.translation()).dot(up);
@@ -319,7 +319,7 @@ Signal RobotExecutor::run_at_place(const SkillPrimitive& ap, control::Setpoint& 
         controller_.set_move(hm);
       }
       const bool wait_tool = tool_only || turning || !tool_success.empty();
-      if (signal == Signal::kNone && ap.name != "rotate_back") {
+      if (signal == Signal::kNone) {
         signal = run_move(ap, hm, success, ap.lambda.all_of, ap.lambda.failure, deadline,
                           wait_tool && success.empty(), result.times, detail);
       }

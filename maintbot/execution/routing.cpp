@@ -27,6 +27,12 @@ constexpr double kWristMargin = 0.1;       // rad a wrist turn keeps from the la
 // relieve) and the arm springs into the part when the fingers open; the cap failed 2 of 3 on each
 // arm (docs/control.md).
 constexpr double kMaxGripperStroke = 3.0;
+
+// rad X_B is turned from X_A about X_A's own z (signed, within ±π).
+double turn_about_own_z(const Pose& X_A, const Pose& X_B) {
+  const Eigen::Matrix3d R = X_A.linear().transpose() * X_B.linear();
+  return std::atan2(R(1, 0), R(0, 0));
+}
 }  // namespace
 
 std::vector<Pose> RobotExecutor::via_points(const Pose& X_WT, const Pose& X_WG) const {
@@ -99,10 +105,7 @@ Signal RobotExecutor::run_wrist_turn(const SkillPrimitive& ap, control::Setpoint
                                      bool& stopped_short, double& turned) {
   constexpr double kMaxLeg = 3.0;           // rad per goal: the rotation error stays below π
   constexpr double kLegAngleTolerance = 0.3;  // rad: a leg hands over before it slows down
-  const double wanted = ap.hm.turn != 0.0 ? ap.hm.turn : [&] {
-    const Eigen::Matrix3d R = X_WT0.linear().transpose() * hm.X_WG.linear();
-    return std::atan2(R(1, 0), R(0, 0));
-  }();
+  const double wanted = ap.hm.turn != 0.0 ? ap.hm.turn : turn_about_own_z(X_WT0, hm.X_WG);
   const double angle = wrist_turn_within_range(X_WT0, wanted);
   const Vector3 p_goal = hm.X_WG.translation();
   double end_tolerance = 0.01;  // rad: the last leg's, as the stop condition gives it
@@ -130,8 +133,7 @@ Signal RobotExecutor::run_wrist_turn(const SkillPrimitive& ap, control::Setpoint
     // The turn as the TCP made it (on a redundant arm other joints than the last one share it),
     // leg by leg: each is less than π.
     const Pose X_WT = robot_.tcp_pose();
-    const Eigen::Matrix3d R = X_WT_leg.linear().transpose() * X_WT.linear();
-    turned += std::atan2(R(1, 0), R(0, 0));
+    turned += turn_about_own_z(X_WT_leg, X_WT);
     // Ended by a force condition short of its leg (e.g. the part met its seat).
     const double turn_left =
         std::abs(X_WT.linear().col(2).dot(pose_error(X_WT, hm.X_WG).tail<3>()));

@@ -122,8 +122,7 @@ skills::ApResult LowerBoundExecutor::execute(const skills::SkillPrimitive& ap,
       // turns back before the next one, so the arm is charged as staying where it is.
       const Eigen::Index last = q_.size() - 1;
       robot::VectorX q_end = q_;
-      q_end[last] += ap.hm.turn != 0.0 ? std::abs(ap.hm.turn)
-                                       : rotation_angle(world.robot.X_WT, ap.hm.X_WG);
+      q_end[last] += skills::turn_angle(ap.hm, world.robot.X_WT);
       motion =
           motion::rest_to_rest_time(q_, q_end, limits_.joint_velocity, limits_.joint_acceleration);
     } else {

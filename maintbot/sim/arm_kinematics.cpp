@@ -180,15 +180,17 @@ robot::SerialChain load_arm_kinematics(const std::string& arm_path) {
   return arm_chain_from_model(m.get());
 }
 
-std::vector<motion::LinkShape> arm_link_shapes(const std::string& arm_path) {
-  const ModelPtr m = compile_arm(arm_path);
-  DataPtr d(mj_makeData(m.get()));
-  mj_kinematics(m.get(), d.get());
-  const int n = arm_dof(m.get());
+namespace {
+
+// The collision shapes of a compiled arm model, on the links they move with.
+std::vector<motion::LinkShape> link_shapes_of(const mjModel* m) {
+  DataPtr d(mj_makeData(m));
+  mj_kinematics(m, d.get());
+  const int n = arm_dof(m);
   // The arm link (1..N) each body moves with: its own joint's, or its nearest jointed parent's.
   std::vector<int> link_of(static_cast<std::size_t>(m->nbody), 0);
   for (int k = 1; k <= n; ++k) {
-    const int j = require_id(m.get(), mjOBJ_JOINT, fmt::format("j{}", k));
+    const int j = require_id(m, mjOBJ_JOINT, fmt::format("j{}", k));
     link_of[static_cast<std::size_t>(m->jnt_bodyid[j])] = k;
   }
   for (int b = 1; b < m->nbody; ++b) {
@@ -236,6 +238,12 @@ std::vector<motion::LinkShape> arm_link_shapes(const std::string& arm_path) {
   return shapes;
 }
 
+}  // namespace
+
+std::vector<motion::LinkShape> arm_link_shapes(const std::string& arm_path) {
+  return link_shapes_of(compile_arm(arm_path).get());
+}
+
 std::string default_arm_mjcf_path() { return default_arm_file().string(); }
 
 robot::VectorX home_configuration(const std::string& arm_path) {
@@ -257,7 +265,7 @@ robot::VectorX home_configuration(const std::string& arm_path) {
     // arm on the table, and every transfer from there started in collision): then from seeds
     // with the second and third joints turned (a UR-type arm's shoulder and elbow), the solution
     // whose links stay highest.
-    const std::vector<motion::LinkShape> shapes = arm_link_shapes(arm_path);
+    const std::vector<motion::LinkShape> shapes = link_shapes_of(m.get());
     const auto clearance = [&](const robot::VectorX& q) {
       return motion::lowest_link_clearance(chain, shapes, q);
     };

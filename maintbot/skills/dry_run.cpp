@@ -35,8 +35,7 @@ ApResult NominalExecutor::execute(const SkillPrimitive& ap, const WorldState& wo
 
   // The motion: every goal is reached.
   const double distance = translation_distance(world.robot.X_WT, ap.hm.X_WG);
-  const double angle =
-      ap.hm.turn != 0.0 ? std::abs(ap.hm.turn) : rotation_angle(world.robot.X_WT, ap.hm.X_WG);
+  const double angle = turn_angle(ap.hm, world.robot.X_WT);
   if (moves(ap.hm.control)) {
     r.X_WT = ap.hm.X_WG;
     if (uses_mode(ap.hm.control, ControlMode::kVsc)) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "maintbot/core/enum_names.hpp"
 
@@ -80,6 +81,10 @@ bool uses_mode(const AxisModes& modes, ControlMode mode) {
 bool moves(const AxisModes& modes) {
   return std::any_of(modes.begin(), modes.end(),
                      [](ControlMode m) { return m != ControlMode::kNone; });
+}
+
+double turn_angle(const HybridMove& hm, const Pose& X_WT) {
+  return hm.turn != 0.0 ? std::abs(hm.turn) : rotation_angle(X_WT, hm.X_WG);
 }
 
 }  // namespace maintbot::skills

@@ -139,6 +139,10 @@ struct SkillPrimitive {
 [[nodiscard]] bool uses_mode(const AxisModes& modes, ControlMode mode);
 [[nodiscard]] bool moves(const AxisModes& modes);
 
+// rad the TCP turns from X_WT to the move's goal: its `turn` where it gives one (beyond π for a
+// wrist stroke), else the rotation between the two poses.
+[[nodiscard]] double turn_angle(const HybridMove& hm, const Pose& X_WT);
+
 inline AxisModes all_axes(ControlMode mode) { return {mode, mode, mode, mode, mode, mode}; }
 
 }  // namespace maintbot::skills
