@@ -9,6 +9,7 @@
 
 #include "maintbot/core/enum_names.hpp"
 #include "maintbot/core/error.hpp"
+#include "maintbot/perception/work_piece_offset.hpp"
 
 namespace maintbot::perception {
 namespace {
@@ -196,6 +197,12 @@ ShapeFit Localizer::register_shape(const SurfaceSamples& samples, const Pose& X_
     const double r = pr.n.dot(pr.p - pr.q);
     sum_sq += r * r;
   }
+  for (const Pair& pr : pairs) {
+    Vector6 J;
+    J.head<3>() = pr.n;
+    J.tail<3>() = pr.p.cross(pr.n);
+    fit.information.noalias() += J * J.transpose();
+  }
   fit.correspondences = pairs.size();
   fit.rms_m = pairs.empty() ? 0.0 : std::sqrt(sum_sq / static_cast<double>(pairs.size()));
   return fit;
@@ -314,6 +321,19 @@ Pose start_pose(const model::Assembly& prior, std::size_t c,
   return *found[*best] * prior.X_WC(*best).inverse() * prior.X_WC(c);
 }
 
+// Whether a registered pose is beyond the displacement thresholds from the prior. A cylinder's
+// turn about its own axis is neither observable nor a displacement.
+bool moved_from_prior(const model::Shape& shape, const Observation& obs,
+                      const LocalizerOptions& options) {
+  const double turned =
+      shape.type == model::ShapeType::kCylinder
+          ? std::acos(std::clamp(obs.X_WC.linear().col(2).dot(obs.X_WC_prior.linear().col(2)),
+                                 -1.0, 1.0))
+          : rotation_angle(obs.X_WC, obs.X_WC_prior);
+  return translation_distance(obs.X_WC, obs.X_WC_prior) > options.displaced_distance ||
+         turned > options.displaced_angle;
+}
+
 }  // namespace
 
 std::vector<Observation> Localizer::localize(const model::Assembly& prior,
@@ -339,6 +359,7 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
   std::vector<bool> explained(scene.points_W.size(), false);
   std::vector<PlacedShape> registered;
   std::vector<std::optional<Pose>> found(n);  // registered in place, by component
+  std::vector<Matrix6> information(n, Matrix6::Zero());
   std::vector<Vector3> target;
   std::vector<Vector3> target_normals;
   for (const std::size_t c : order) {
@@ -356,6 +377,9 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
       std::size_t expected = 0;
       std::size_t most_expected = 0;  // at the start or the fit
       ShapeFit fit;
+      // X_WC explains enough of the surface to say where the component is (the fit, or the
+      // start kept on the images' evidence), not a seed too thin to tell.
+      bool evidence = false;
     };
     const auto attempt = [&](const Pose& X_WC_start, double gain) {
       // Samples buried in a registered neighbour (a screw's shank in its block) cannot be seen;
@@ -425,6 +449,7 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
       a.X_WC = take_fit ? a.fit.X_WC : X_WC_start;
       a.inliers = take_fit ? at_fit : at_start;
       a.expected = take_fit ? expected_fit : expected_start;
+      a.evidence = a.expected >= options_.min_expected;
       return a;
     };
     // From the prior, and from where the largest registered removable neighbour it touches says
@@ -450,6 +475,9 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
         best = std::move(seeded);
       }
     }
+    // Evidence of the work piece's offset only where the images support the pose (the fit's
+    // information stands for how well they pin it there).
+    if (best.evidence) information[c] = best.fit.information;
     obs.rms_m = best.fit.rms_m;
     obs.correspondences = best.fit.correspondences;
     obs.iterations = best.fit.iterations;
@@ -464,16 +492,8 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
       continue;
     }
     obs.X_WC = best.X_WC;
-    // A cylinder's turn about its own axis is neither observable nor a displacement.
-    const double turned =
-        component.shape.type == model::ShapeType::kCylinder
-            ? std::acos(std::clamp(obs.X_WC.linear().col(2).dot(obs.X_WC_prior.linear().col(2)),
-                                   -1.0, 1.0))
-            : rotation_angle(obs.X_WC, obs.X_WC_prior);
-    const bool moved =
-        translation_distance(obs.X_WC, obs.X_WC_prior) > options_.displaced_distance ||
-        turned > options_.displaced_angle;
-    obs.status = moved ? ComponentStatus::kDisplaced : ComponentStatus::kPresent;
+    obs.status = moved_from_prior(component.shape, obs, options_) ? ComponentStatus::kDisplaced
+                                                                  : ComponentStatus::kPresent;
     registered.push_back({component.shape, obs.X_WC});
     found[c] = obs.X_WC;
     const Pose X_CW = obs.X_WC.inverse();
@@ -484,7 +504,44 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
       }
     }
   }
+  refine_bases(prior, observations, information);
   return observations;
+}
+
+void Localizer::refine_bases(const model::Assembly& prior, std::vector<Observation>& observations,
+                             std::span<const Matrix6> information) const {
+  for (Observation& base : observations) {
+    const bool registered =
+        base.status == ComponentStatus::kPresent || base.status == ComponentStatus::kDisplaced;
+    if (!prior.component(base.component).is_base() || !registered) continue;
+    // The components found in place that rest on the base through components found in place: a
+    // hose in a displaced valve moved with the valve, within the thresholds that would make it
+    // displaced itself, and says nothing about the base.
+    std::vector<bool> reached(observations.size(), false);
+    std::vector<std::size_t> frontier{base.component};
+    reached[base.component] = true;
+    std::vector<OffsetEstimate> in_place;
+    while (!frontier.empty()) {
+      const std::size_t c = frontier.back();
+      frontier.pop_back();
+      for (const std::size_t k : prior.contacts_of(c)) {
+        const std::size_t other = prior.contact(k).other(c);
+        const Observation& o = observations[other];
+        if (reached[other] || o.status != ComponentStatus::kPresent ||
+            prior.component(other).is_base()) {
+          continue;
+        }
+        reached[other] = true;
+        frontier.push_back(other);
+        in_place.push_back({o.X_WC * o.X_WC_prior.inverse(), information[other]});
+      }
+    }
+    const OffsetEstimate own{base.X_WC * base.X_WC_prior.inverse(), information[base.component]};
+    base.X_WC = fuse_offsets(own, in_place, base.X_WC_prior.translation()) * base.X_WC_prior;
+    base.status = moved_from_prior(prior.component(base.component).shape, base, options_)
+                      ? ComponentStatus::kDisplaced
+                      : ComponentStatus::kPresent;
+  }
 }
 
 }  // namespace maintbot::perception

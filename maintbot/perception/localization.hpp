@@ -90,6 +90,10 @@ struct ShapeFit {
   double rms_m = 0.0;
   std::size_t correspondences = 0;
   int iterations = 0;
+  // Sum of J J^T over the final correspondences, J = [n; p x n] (W's origin): how well the
+  // observations pin each direction of a small motion [t; w] of the shape (per unit residual
+  // variance). A box seen on its top and one side pins the other side's direction weakly.
+  Matrix6 information = Matrix6::Zero();
 };
 
 // A registered shape, whose surface explains the observed points on it.
@@ -140,6 +144,15 @@ class Localizer {
   [[nodiscard]] SurfaceSamples samples_for(const model::Shape& shape) const;
 
  private:
+  // Each base's pose from its own fit and from the fits of the non-base components found in
+  // place on it (in contact with it through components found in place): all of them share the
+  // work piece's offset from its prior (a part that moved on its own is displaced and left
+  // out), each counting by its fit's information (work_piece_offset.hpp). A manifold seen on
+  // its top and long sides pins its length weakly (its ends seen edge-on or not at all); fitted
+  // alone, it slid 4-12 mm along it, where the valve and the screws on it pin that direction.
+  void refine_bases(const model::Assembly& prior, std::vector<Observation>& observations,
+                    std::span<const Matrix6> information) const;
+
   LocalizerOptions options_;
 };
 

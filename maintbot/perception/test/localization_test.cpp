@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -122,6 +123,36 @@ TEST(Localization, PanelHousingUnderItsPlateWithinTwoMillimetresAndOneDegree) {
   EXPECT_NE(obs[housing].status, ComponentStatus::kAbsent);
   EXPECT_LT(e.position_m, kMaxPositionError);
   EXPECT_LT(e.angle_rad, kMaxAngleError);
+}
+
+// The valve's manifold, a 24 cm block, seen on its top and long sides only (the views of
+// render_scene stand inside its length): nothing of it pins its length but the edges of its
+// top, and fitted alone it slid 4-12 mm along it in the cell. The valve and the screws found in
+// place on it share the work piece's offset and pin that direction; with the whole work piece
+// off by its stated uncertainty, mostly along the block, the manifold must come out within
+// 1 mm and half a degree, over three offsets and noise seeds.
+TEST(Localization, ABlockSeenOnlyAlongItsLengthTakesThatDirectionFromThePartsOnIt) {
+  const model::Assembly truth = test::scenario("valve");
+  const std::size_t manifold = *truth.find_component("manifold");
+  const std::size_t valve = *truth.find_component("valve");
+  const std::array<Vector3, 3> offsets{Vector3(0.003, 0.001, 0.0), Vector3(-0.003, -0.0015, 0.0),
+                                       Vector3(0.0025, -0.002, 0.0)};
+  for (std::size_t k = 0; k < offsets.size(); ++k) {
+    const Scene scene = render_scene(truth, truth.X_WC(valve).translation(), 61 + 10 * k);
+    model::AssemblyData d = truth.data();
+    Pose X_off = Pose::Identity();
+    X_off.linear() =
+        Eigen::AngleAxisd((k % 2 == 0 ? 1.5 : -2.0) * kDeg, Vector3::UnitZ()).toRotationMatrix();
+    X_off.translation() = offsets[k];
+    d.X_WA = d.X_WA * X_off;
+    const std::vector<Observation> obs = Localizer().localize(model::Assembly(d), scene);
+    const Error e = error_of(obs[manifold], truth);
+    std::printf("offset %zu: manifold %.3f mm %.3f deg, valve %.3f mm\n", k, 1e3 * e.position_m,
+                e.angle_rad / kDeg, 1e3 * error_of(obs[valve], truth).position_m);
+    EXPECT_EQ(obs[manifold].status, ComponentStatus::kPresent);
+    EXPECT_LT(e.position_m, 0.001);
+    EXPECT_LT(e.angle_rad, 0.5 * kDeg);
+  }
 }
 
 TEST(Localization, RemovedScrewIsAbsentAndDroppedByFusion) {
