@@ -165,11 +165,8 @@ ShapeFit Localizer::register_shape(const SurfaceSamples& samples, const Pose& X_
         std::size_t j = 0;
         double d_sq = 0.0;
         if (!target.nearest(p, j, d_sq) || d_sq > gate_sq) continue;
-        // A point without a normal (no neighbour on its own surface in the depth image: at the
-        // image's border) pairs with nothing: let through, such points next to the manifold's
-        // silhouette pulled its hidden side face out onto them.
         const Vector3& n_obs = target_normals_W[j];
-        if (n_obs.dot(n) < cos_min) continue;
+        if (!n_obs.isZero() && n_obs.dot(n) < cos_min) continue;
         pairs.push_back({p, n, target_W[j]});
       }
       // Data to model: observed points near the surface.
@@ -181,7 +178,7 @@ ShapeFit Localizer::register_shape(const SurfaceSamples& samples, const Pose& X_
         if (!model.nearest(q_C, i, d_sq) || d_sq > gate_sq) continue;
         const Vector3 n = R * samples.normals_C[i];
         const Vector3& n_obs = target_normals_W[j];
-        if (n_obs.dot(n) < cos_min) continue;
+        if (!n_obs.isZero() && n_obs.dot(n) < cos_min) continue;
         pairs.push_back({X * samples.points_C[i], n, target_W[j]});
       }
       ++fit.iterations;

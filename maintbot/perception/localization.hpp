@@ -123,10 +123,9 @@ class Localizer {
   [[nodiscard]] std::vector<Observation> localize(const model::Assembly& prior,
                                                   const Scene& scene) const;
 
-  // ICP of one shape from X_WC_initial against `target_W` (points and normals; a point without
-  // a normal, zero, pairs with nothing), the samples' visibility judged from `origins_W`.
-  // `planar`: the shape moves only in the world's xy plane and turns only about z (it stands on
-  // the table).
+  // ICP of one shape from X_WC_initial against `target_W` (points and normals, zero normal =
+  // unknown), the samples' visibility judged from `origins_W`. `planar`: the shape moves only
+  // in the world's xy plane and turns only about z (it stands on the table).
   [[nodiscard]] ShapeFit register_shape(const SurfaceSamples& samples, const Pose& X_WC_initial,
                                         std::span<const Vector3> target_W,
                                         std::span<const Vector3> target_normals_W,

@@ -45,26 +45,17 @@ PointCloud depth_to_cloud(const robot::RgbdImage& image, const DepthToCloudOptio
       const double z = depth(u, v);
       if (!valid(z)) continue;
       const Vector3 p_C = back_project_pixel(K, u, v, z);
-      // The tangent along u (and v) from the neighbours on this pixel's own surface: central
-      // where both lie on it, one-sided where the other is across an edge. A table pixel beside
-      // a part's silhouette keeps the table's normal: without one, it passed every normal test
-      // and pulled the part's hidden side face out onto the table (the manifold by 12 mm).
-      const auto tangent = [&](int du, int dv, Vector3& t) {
-        const double zp = depth(u + du, v + dv);
-        const double zm = depth(u - du, v - dv);
-        const bool on_p = valid(zp) && std::abs(zp - z) < options.normal_max_jump;
-        const bool on_m = valid(zm) && std::abs(zm - z) < options.normal_max_jump;
-        if (!on_p && !on_m) return false;
-        const Vector3 a = on_p ? back_project_pixel(K, u + du, v + dv, zp) : p_C;
-        const Vector3 c = on_m ? back_project_pixel(K, u - du, v - dv, zm) : p_C;
-        t = a - c;
-        return true;
-      };
       Vector3 n_W = Vector3::Zero();
-      Vector3 t_u;
-      Vector3 t_v;
-      if (tangent(b, 0, t_u) && tangent(0, b, t_v)) {
-        Vector3 n_C = t_u.cross(t_v);
+      const double zr = depth(u + b, v);
+      const double zl = depth(u - b, v);
+      const double zd = depth(u, v + b);
+      const double zu = depth(u, v - b);
+      const double jump = options.normal_max_jump;
+      if (valid(zr) && valid(zl) && valid(zd) && valid(zu) && std::abs(zr - z) < jump &&
+          std::abs(zl - z) < jump && std::abs(zd - z) < jump && std::abs(zu - z) < jump) {
+        const Vector3 du = back_project_pixel(K, u + b, v, zr) - back_project_pixel(K, u - b, v, zl);
+        const Vector3 dv = back_project_pixel(K, u, v + b, zd) - back_project_pixel(K, u, v - b, zu);
+        Vector3 n_C = du.cross(dv);
         if (n_C.norm() > 1e-12) {
           n_C.normalize();
           if (n_C.dot(p_C) > 0.0) n_C = -n_C;  // face the camera

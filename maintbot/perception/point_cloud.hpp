@@ -15,9 +15,8 @@ struct DepthToCloudOptions {
   int stride = 1;           // take every stride-th pixel in u and v
   double min_range = 0.05;  // m of depth below which a pixel is ignored
   double max_range = 2.0;   // m of depth beyond which a pixel is ignored
-  // Normals from the cross product of tangents to neighbours normal_baseline pixels away; a
-  // neighbour whose depth differs by more than normal_max_jump (m) is across an edge and is left
-  // out of its tangent (one-sided then); with neither neighbour of a pair, no normal.
+  // Normals from the cross product of neighbours normal_baseline pixels away; a pair whose depths
+  // differ by more than normal_max_jump (m) straddles an edge and gives no normal.
   int normal_baseline = 3;
   double normal_max_jump = 0.01;
 };
