@@ -511,9 +511,18 @@ void Localizer::refine_bases(const model::Assembly& prior, std::vector<Observati
     const bool registered =
         base.status == ComponentStatus::kPresent || base.status == ComponentStatus::kDisplaced;
     if (!prior.component(base.component).is_base() || !registered) continue;
-    // The components found in place that rest on the base through components found in place: a
-    // hose in a displaced valve moved with the valve, within the thresholds that would make it
-    // displaced itself, and says nothing about the base.
+    // The components found in place that rest on the base through components found in place,
+    // none of whose neighbours moved or went missing: a hose in a displaced valve moved with the
+    // valve, within the thresholds that would make it displaced itself, and the screw the valve
+    // turned about (issue 8's variant) may have moved with it in its bore; they say nothing about
+    // the base.
+    const auto undisturbed = [&](std::size_t c) {
+      for (const std::size_t k : prior.contacts_of(c)) {
+        const ComponentStatus s = observations[prior.contact(k).other(c)].status;
+        if (s == ComponentStatus::kDisplaced || s == ComponentStatus::kAbsent) return false;
+      }
+      return true;
+    };
     std::vector<bool> reached(observations.size(), false);
     std::vector<std::size_t> frontier{base.component};
     reached[base.component] = true;
@@ -525,7 +534,7 @@ void Localizer::refine_bases(const model::Assembly& prior, std::vector<Observati
         const std::size_t other = prior.contact(k).other(c);
         const Observation& o = observations[other];
         if (reached[other] || o.status != ComponentStatus::kPresent ||
-            prior.component(other).is_base()) {
+            prior.component(other).is_base() || !undisturbed(other)) {
           continue;
         }
         reached[other] = true;

@@ -59,6 +59,7 @@ Pose fuse_offsets(const OffsetEstimate& own, std::span<const OffsetEstimate> oth
     A.noalias() += A_k;
     b.noalias() += A_k * dy_k;
   }
+  if (b.isZero()) return own.X_correction;  // nothing to move it by
   const Eigen::SelfAdjointEigenSolver<Matrix6> eigen(A);
   Vector6 dy = Vector6::Zero();
   for (Eigen::Index k = 0; k < 6; ++k) {

@@ -150,14 +150,11 @@ TEST(RunCli, TheValveIsExchangedAndItsHosePluggedBackIn) {
 // go back where they were found, not where the CAD prior has them, and the screw down on its
 // seat. The hose goes in right after the block, with the gripper still on: placed from the block's
 // believed pose, the plug meets its 0.5 mm latch, and rides along when screw_2 then draws the
-// block 0.7-0.8 mm (the grasp is by friction). Put in after the screw, it missed (seeds 1-4). The
-// latch takes 0.5 mm across the port, and the rendered frames put every box 0.3-0.4 mm off its
-// true pose (the same offset in every view; README, issue 20): of seeds 1-4 it missed on seed 4
-// alone, and since the depth image's normals stopped mixing surfaces across an edge on seeds 3
-// and 4 (not traced further). The honest result until a look after placing corrects the belief
-// (issue 17); at least two of four must latch.
+// block 0.7-0.8 mm (the grasp is by friction). Put in after the screw, it missed (seeds 1-4). Of
+// seeds 1-4 it now misses on seed 4 alone: the honest result until a look after placing corrects
+// the belief (issue 17).
 TEST(RunCli,
-     AValveWithAScrewMissingAndTheBlockTurnedIsDoneAsFoundTheHoseLatchingOnTwoSeedsOfFour) {
+     AValveWithAScrewMissingAndTheBlockTurnedIsDoneAsFoundTheHoseLatchingOnThreeSeedsOfFour) {
   const nlohmann::json trials = run_trials("valve", "missing_screw", "1", 4, kTaskFailed);
   ASSERT_EQ(trials.size(), 4u);
   int latched = 0;
@@ -177,7 +174,7 @@ TEST(RunCli,
       EXPECT_EQ(t["reason"], "a component is back but not fastened (screwed down or latched)");
     }
   }
-  EXPECT_GE(latched, 2);
+  EXPECT_EQ(latched, 3);
 }
 
 TEST(RunCli, UnknownProfileIsBadInput) {
