@@ -516,9 +516,12 @@ void Localizer::refine_bases(const model::Assembly& prior, std::vector<Observati
     // valve, within the thresholds that would make it displaced itself, and the screw the valve
     // turned about (issue 8's variant) may have moved with it in its bore; they say nothing about
     // the base.
+    // (A base's own status is not a neighbour's disturbance: its fit alone is what is in doubt.)
     const auto undisturbed = [&](std::size_t c) {
       for (const std::size_t k : prior.contacts_of(c)) {
-        const ComponentStatus s = observations[prior.contact(k).other(c)].status;
+        const std::size_t other = prior.contact(k).other(c);
+        const ComponentStatus s = observations[other].status;
+        if (prior.component(other).is_base()) continue;
         if (s == ComponentStatus::kDisplaced || s == ComponentStatus::kAbsent) return false;
       }
       return true;

@@ -11,6 +11,9 @@
 // and observed points a registered surface explains are withheld from the smaller ones, so a
 // screw head is not fitted to the block top it sits on.
 //
+// A base's pose is then fused with the fits of the parts found in place on it (they share the
+// work piece's offset; refine_bases below).
+//
 // Fit quality is the depth-image test of the expected surface: a visible model sample is an
 // inlier when the measured depth at its pixel agrees within a tolerance; a sample behind a nearer
 // measured surface is occluded and does not count; one whose pixel sees farther (or nothing) is
@@ -144,11 +147,12 @@ class Localizer {
 
  private:
   // Each base's pose from its own fit and from the fits of the non-base components found in
-  // place on it (in contact with it through components found in place): all of them share the
-  // work piece's offset from its prior (a part that moved on its own is displaced and left
-  // out), each counting by its fit's information (work_piece_offset.hpp). A manifold seen on
-  // its top and long sides pins its length weakly (its ends seen edge-on or not at all); fitted
-  // alone, it slid 4-12 mm along it, where the valve and the screws on it pin that direction.
+  // place on it (in contact with it through components found in place, none of their
+  // neighbours displaced or absent): all of them share the work piece's offset from its prior (a
+  // part that moved on its own is displaced and left out), each counting by its fit's
+  // information (work_piece_offset.hpp). A manifold seen on its top and long sides pins its
+  // length weakly (its ends seen edge-on or not at all); fitted alone, it slid 9-15 mm along it
+  // in the Panda's surveys, where the valve and the screws on it pin that direction.
   void refine_bases(const model::Assembly& prior, std::vector<Observation>& observations,
                     std::span<const Matrix6> information) const;
 

@@ -127,8 +127,8 @@ TEST(Localization, PanelHousingUnderItsPlateWithinTwoMillimetresAndOneDegree) {
 
 // The valve's manifold, a 24 cm block, seen on its top and long sides only (the views of
 // render_scene stand inside its length): nothing of it pins its length but the edges of its top
-// and the table points beside its silhouette, and fitted alone it slid 4-12 mm along it in the
-// cell (3.6-3.8 mm here). The valve and the screws found in place on it share the work piece's
+// and the table points beside its silhouette, and fitted alone it slid 9-15 mm along it in the
+// Panda's surveys (3.6-3.8 mm here). The valve and the screws found in place on it share the work piece's
 // offset and pin that direction. With the whole work piece off by its stated uncertainty, mostly
 // along the block, over three offsets and noise seeds, the fused manifold must be nearer its true
 // pose than the block fitted alone every time, and nearer by at least 1.5 times over the three
