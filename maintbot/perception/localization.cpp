@@ -95,13 +95,7 @@ Vector6 point_to_plane_step(const std::vector<Pair>& pairs, const Vector3& c, bo
 }
 
 Pose apply_step(const Pose& X, const Vector6& step, const Vector3& c) {
-  Pose T = Pose::Identity();
-  const double angle = step.tail<3>().norm();
-  if (angle > 0.0) {
-    T.linear() = Eigen::AngleAxisd(angle, step.tail<3>() / angle).toRotationMatrix();
-  }
-  T.translation() = c + step.head<3>() - T.linear() * c;
-  Pose out = T * X;
+  Pose out = motion_about(step, c) * X;
   // Re-orthonormalise against drift over many small steps.
   out.linear() = Eigen::Quaterniond(out.linear()).normalized().toRotationMatrix();
   return out;
@@ -193,8 +187,6 @@ ShapeFit Localizer::register_shape(const SurfaceSamples& samples, const Pose& X_
   for (const Pair& pr : pairs) {
     const double r = pr.n.dot(pr.p - pr.q);
     sum_sq += r * r;
-  }
-  for (const Pair& pr : pairs) {
     Vector6 J;
     J.head<3>() = pr.n;
     J.tail<3>() = pr.p.cross(pr.n);

@@ -68,7 +68,10 @@ Pose fuse_offsets(const OffsetEstimate& own, std::span<const OffsetEstimate> oth
     const Vector6 v = eigen.eigenvectors().col(k);
     dy += v * (v.dot(b) / lambda);
   }
-  const Vector6 x = (y_own + dy).cwiseQuotient(d);
+  return motion_about((y_own + dy).cwiseQuotient(d), c);
+}
+
+Pose motion_about(const Vector6& x, const Vector3& c) {
   Pose T = Pose::Identity();
   const double angle = x.tail<3>().norm();
   if (angle > 0.0) {
