@@ -69,6 +69,7 @@ int render_video(const Recording& recording, const VideoOptions& options,
   }
   m->vis.global.offwidth = options.width;
   m->vis.global.offheight = options.height;
+  m->vis.quality.offsamples = 4;  // the cell renders its depth camera single-sampled; videos smooth
   const DataPtr data(mj_makeData(m));
   mjData* d = data.get();
   const EglContext egl(options.width, options.height);

@@ -56,32 +56,55 @@ TEST(WristCamera, HidesOccludedMarkersAndInjectsNoiseAndDrops) {
   EXPECT_LT(seen, 4);
 }
 
-// Headless RGB-D: the depth image puts a known surface at its true distance. The manifold's top
-// (z = 0.04 m, beside the valve) seen from the home pose must be within 2 mm of the ray's true
-// z-depth in the camera frame (issue 6).
-TEST(RgbdRendering, DepthImagePutsAKnownSurfaceAtItsTrueDistance) {
-  SimulatedRobot robot(test::scenario_cell("valve"));
-  const std::optional<robot::RgbdImage> image = robot.capture_rgbd();
-  if (!image) GTEST_SKIP() << "EGL could not create a surfaceless OpenGL context on this machine";
-  const robot::CameraIntrinsics& K = image->intrinsics;
-  ASSERT_EQ(image->depth_m.size(), static_cast<std::size_t>(K.width * K.height));
-  const Vector3 p_W(0.45, 0.06, 0.04);  // on the manifold's top face, clear of the valve
-  const Vector3 p_C = image->X_WC.inverse() * p_W;
-  const int u = static_cast<int>(std::lround(K.fx * p_C.x() / p_C.z() + K.cx));
-  const int v = static_cast<int>(std::lround(K.fy * p_C.y() / p_C.z() + K.cy));
-  ASSERT_TRUE(u >= 0 && v >= 0 && u < K.width && v < K.height);
-  // The pixel centre's ray hits the plane z = 0.04 at a slightly different point: intersect it.
-  const Vector3 ray_C((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
-  const Vector3 ray_W = image->X_WC.linear() * ray_C;
-  const double s = (0.04 - image->X_WC.translation().z()) / ray_W.z();
-  const double expected_depth = s;  // ray_C has unit z
-  const double depth = image->depth_m[static_cast<std::size_t>(v * K.width + u)];
-  EXPECT_NEAR(depth, expected_depth, 0.002);
-  RecordProperty("depth_error_mm", std::to_string(1e3 * (depth - expected_depth)));
-  // Colour is rendered too (not all black).
-  long sum = 0;
-  for (const std::uint8_t c : image->rgb) sum += c;
-  EXPECT_GT(sum, 0);
+// Headless RGB-D: every pixel's depth is that of the surface its centre's ray meets, as MuJoCo's
+// own ray cast (mj_ray, the geoms the renderer draws) finds it. With the offscreen buffer's
+// default 4x multisampling the depth resolve kept one sample, (-1/8, -3/8) px off the centre: the
+// rms over the surfaces was 0.048 mm instead of 0.007 mm and 0.84 % of the pixels (silhouettes)
+// disagreed by more than 2 mm instead of 0.19 %, which put the valve's manifold 0.3-0.4 mm off
+// along its length in every survey.
+TEST(RgbdRendering, EveryPixelsDepthIsWhereItsCentresRayMeetsTheScene) {
+  for (const char* name : {"valve", "panel", "peg_in_hole"}) {
+    SimulatedRobot robot(test::scenario_cell(name));
+    const std::optional<robot::RgbdImage> image = robot.capture_rgbd();
+    if (!image) GTEST_SKIP() << "EGL could not create a surfaceless OpenGL context on this machine";
+    const robot::CameraIntrinsics& K = image->intrinsics;
+    ASSERT_EQ(image->depth_m.size(), static_cast<std::size_t>(K.width * K.height));
+    const mjModel* m = MujocoAccess::model(robot);
+    mjData* d = MujocoAccess::data(robot);
+    const int camera_body = m->geom_bodyid[mj_name2id(m, mjOBJ_GEOM, "camera_geom")];
+    mjtByte drawn[mjNGROUP] = {1, 1, 1, 0, 0, 0};  // mjv_defaultOption's visible groups
+    const Vector3 o_W = image->X_WC.translation();
+    int surface = 0;
+    int apart = 0;
+    double sum_squares = 0.0;
+    for (int v = 0; v < K.height; ++v) {
+      for (int u = 0; u < K.width; ++u) {
+        const double depth = image->depth_m[static_cast<std::size_t>(v * K.width + u)];
+        // The ray's direction has unit z in the camera frame: mj_ray's distance is the z-depth.
+        const Vector3 ray_W = image->X_WC.linear() * Vector3((u + 0.5 - K.cx) / K.fx,
+                                                       (v + 0.5 - K.cy) / K.fy, 1.0);
+        int geom = -1;
+        const double z = mj_ray(m, d, o_W.data(), ray_W.data(), drawn, 1, camera_body, &geom);
+        ASSERT_GT(z, 0.0) << name << ": the cell is closed by the table";
+        ASSERT_GT(depth, 0.0) << name << " pixel " << u << ", " << v;
+        if (std::abs(depth - z) > 2e-3) {
+          ++apart;
+        } else {
+          ++surface;
+          sum_squares += (depth - z) * (depth - z);
+        }
+      }
+    }
+    const double rms_mm = 1e3 * std::sqrt(sum_squares / surface);
+    const double apart_share = static_cast<double>(apart) / (K.width * K.height);
+    EXPECT_LT(rms_mm, 0.02) << name;
+    EXPECT_LT(apart_share, 0.004) << name;
+    RecordProperty(std::string(name) + "_depth_rms_mm", std::to_string(rms_mm));
+    RecordProperty(std::string(name) + "_pixels_apart", std::to_string(apart));
+    long sum = 0;  // colour is rendered too (not all black)
+    for (const std::uint8_t c : image->rgb) sum += c;
+    EXPECT_GT(sum, 0) << name;
+  }
 }
 
 }  // namespace
