@@ -17,7 +17,7 @@ namespace {
 
 using robot::VectorX;
 
-constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 5";
+constexpr std::string_view kSnapshotMagic = "maintbot-sim-snapshot 6";
 
 // Appends fields to a byte string; SnapshotReader reads them back in the same order.
 class SnapshotWriter {
@@ -220,6 +220,7 @@ void transfer_state(Archive& ar, S& s) {
     }
     ar.value(c.retained);
     ar.value(c.retention_armed);
+    ar.value(c.latched_at);
   }
 }
 

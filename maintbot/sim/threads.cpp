@@ -26,6 +26,9 @@ constexpr double kRetentionLateralTolerance = 0.0005;
 constexpr double kRetentionAxialTolerance = 0.001;
 constexpr double kRetentionAngleTolerance = 0.0524;
 constexpr double kRetentionRearm = 0.002;
+// A latch that clicked holds against any pull for this long (s): the weld's own settling into
+// the seat (its time constant is 4 ms).
+constexpr double kRetentionSettle = 0.02;
 
 }  // namespace
 
@@ -129,8 +132,14 @@ void SimulatedRobot::Impl::update_retention() noexcept {
           f[row++] = data->efc_force[r];
         }
       }
+      // The weld pulls its second body (the plug) by -f: f along the plug's axis out of the port
+      // is a pull on the plug, against the latch. A push in is borne by the plug's shoulder: a
+      // latch the insertion pushed on 0.4 N past its 15 N let go 21 ms after it clicked. While
+      // the weld draws the plug the last millimetre into its seat, its own pull is no load: it
+      // read 19.6 N 1 ms after the click.
       const Vector3 a_W = body_pose(c.retain_holder_body).linear() * a_H;
-      if (std::abs(f.dot(a_W)) > info.retention_force_n) {
+      const bool settled = data->time - c.latched_at >= kRetentionSettle;
+      if (settled && f.dot(a_W) > info.retention_force_n) {
         set_weld(c.eq_retain, false, nullptr);
         c.retained = false;
         c.retention_armed = false;
@@ -146,6 +155,7 @@ void SimulatedRobot::Impl::update_retention() noexcept {
           std::abs(axial) < kRetentionAxialTolerance && angle < kRetentionAngleTolerance) {
         set_weld(c.eq_retain, true, &c.X_HC_seated);  // clicks into its seat
         c.retained = true;
+        c.latched_at = data->time;
       }
     }
   }

@@ -148,33 +148,23 @@ TEST(RunCli, TheValveIsExchangedAndItsHosePluggedBackIn) {
 // Issue 8's variant: screw_1 gone and the block turned 6 degrees about screw_2. Perception finds
 // the screw absent and the block displaced; the plan leaves the screw out; the block and its hose
 // go back where they were found, not where the CAD prior has them, and the screw down on its
-// seat. The hose goes in right after the block, with the gripper still on: placed from the block's
-// believed pose, the plug meets its 0.5 mm latch, and rides along when screw_2 then draws the
-// block 0.7-0.8 mm (the grasp is by friction). Put in after the screw, it missed (seeds 1-4). Of
-// seeds 1-4 it now misses on seed 4 alone: the honest result until a look after placing corrects
-// the belief (issue 17).
-TEST(RunCli,
-     AValveWithAScrewMissingAndTheBlockTurnedIsDoneAsFoundTheHoseLatchingOnThreeSeedsOfFour) {
-  const nlohmann::json trials = run_trials("valve", "missing_screw", "1", 4, kTaskFailed);
+// seat. The hose goes in right after the block, with the gripper still on; it latches, and stays
+// latched while screw_2 then draws the block on. It latched on none of seeds 1-4 while the cell's
+// latch let go under any axial load over its 15 N, the insertion's push included, and on three
+// of them while the depth frames were 0.3-0.4 mm off.
+TEST(RunCli, AValveWithAScrewMissingAndTheBlockTurnedIsDoneAsFoundTheHoseLatchingOnEachSeed) {
+  const nlohmann::json trials = run_trials("valve", "missing_screw", "1", 4, kSuccess);
   ASSERT_EQ(trials.size(), 4u);
-  int latched = 0;
   for (const auto& t : trials) {
+    EXPECT_TRUE(t["success"].get<bool>()) << t["seed"] << ": " << t["reason"];
     EXPECT_EQ(t["plan"], nlohmann::json({"hose", "screw_2", "valve"}));
     expect_all_back(t, false);
-    bool hose_latched = false;
     for (const auto& c : t["final_state"]) {
-      if (c["component"] == "screw_2") {
-        EXPECT_TRUE(c["fastened"].get<bool>()) << c.dump();
+      if (c["component"] == "screw_2" || c["component"] == "hose") {
+        EXPECT_TRUE(c["fastened"].get<bool>()) << t["seed"] << ": " << c.dump();
       }
-      if (c["component"] == "hose") hose_latched = c["fastened"].get<bool>();
-    }
-    latched += hose_latched;
-    EXPECT_EQ(t["success"].get<bool>(), hose_latched) << t["seed"] << ": " << t["reason"];
-    if (!hose_latched) {
-      EXPECT_EQ(t["reason"], "a component is back but not fastened (screwed down or latched)");
     }
   }
-  EXPECT_EQ(latched, 3);
 }
 
 TEST(RunCli, UnknownProfileIsBadInput) {

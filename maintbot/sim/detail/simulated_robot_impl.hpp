@@ -87,6 +87,7 @@ struct SimulatedRobot::Impl {
     Pose X_HC_seated = Pose::Identity();  // in the holder's frame
     bool retained = false;
     bool retention_armed = false;
+    double latched_at = -1.0;  // simulated time the latch last clicked (s); -1: in the model
   };
   struct Tool {
     ToolLayout layout;

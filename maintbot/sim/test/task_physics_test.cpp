@@ -272,9 +272,58 @@ TEST(Hose, NeedsAPullAboveItsRetention) {
     if (robot.truth().retained(hose)) peak_pull = std::max(peak_pull, -(test::force_W(robot) - f0).z());
   }
   EXPECT_FALSE(robot.truth().retained(hose));
+  // One latch, of the model's 15 N (15.3 N measured): with a weld from each side of the contact
+  // the pull rose to 30.2 N, the 0.5 kg valve held to the hose by the second.
   EXPECT_GT(peak_pull, 15.0 * 0.9);
+  EXPECT_LT(peak_pull, 15.0 * 1.3);
   EXPECT_GT(robot.truth().component_pose(hose).translation().z() - X_WG.translation().z(), 0.01);
+  const int valve = robot.truth().component_index("valve");
+  EXPECT_LT((robot.truth().component_pose(valve).translation() -
+             assembly.X_WC(static_cast<std::size_t>(valve)).translation()).norm(),
+            5e-4);
   RecordProperty("peak_pull_N", std::to_string(peak_pull));
+}
+
+// A plug pulled out and pushed back clicks in, and stays latched when pushed on harder than its
+// retention: the push is borne by its shoulder on the port, as a push-in fitting's is. When the
+// latch took any axial load, the weld's own draw into the seat let it go again 1 ms after the
+// click (19.6 N), and in a trial the insertion's push did (15.4 N, 21 ms after).
+TEST(Hose, ClicksBackInAndStaysLatchedWhenPushedOnHarderThanItsRetention) {
+  const model::Assembly assembly = test::scenario("valve");
+  SimConfig config;
+  config.initial_tool = "gripper";
+  SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()), config);
+  const int hose = robot.truth().component_index("hose");
+  const Pose X_WG = robot.truth().component_pose(hose) *
+                    assembly.component(static_cast<std::size_t>(hose)).grasps.front().X_CG;
+  ASSERT_LT(test::move_tcp(robot, X_WG * Pose(Eigen::Translation3d(0, 0, -0.05)), 3.0), 1e-3);
+  ASSERT_LT(test::move_tcp(robot, X_WG, 2.0), 1e-3);
+  ASSERT_EQ(robot.command_tool(robot::tool_command(ToolAction::kCloseGripper)),
+            robot::CommandResult::kAccepted);
+  robot.run_for(0.5);
+  ASSERT_TRUE(robot.truth().retained(hose));
+  const Vector3 f0 = test::force_W(robot);
+  const double z0 = robot.truth().component_pose(hose).translation().z();
+  for (int i = 0; i < 3000 && robot.truth().component_pose(hose).translation().z() < z0 + 0.004;
+       ++i) {
+    test::command_tcp_twist(robot, (Twist() << 0, 0, 0.01, 0, 0, 0).finished());
+    robot.step();
+  }
+  ASSERT_FALSE(robot.truth().retained(hose));
+  double peak_push = 0.0;
+  bool clicked = false;
+  for (int i = 0; i < 6000 && peak_push < 40.0; ++i) {
+    test::command_tcp_twist(robot, (Twist() << 0, 0, -0.005, 0, 0, 0).finished());
+    robot.step();
+    clicked = clicked || robot.truth().retained(hose);
+    if (clicked) {
+      peak_push = std::max(peak_push, (test::force_W(robot) - f0).z());
+      ASSERT_TRUE(robot.truth().retained(hose)) << "let go at a push of " << peak_push << " N";
+    }
+  }
+  EXPECT_TRUE(clicked);
+  EXPECT_GT(peak_push, 2.0 * 15.0);
+  RecordProperty("peak_push_N", std::to_string(peak_push));
 }
 
 }  // namespace
