@@ -277,12 +277,14 @@ std::string storage_holder(const Component& c) {
 }
 
 // The wrist camera renders single-sampled (offsamples 0): a multisampled depth buffer resolves to
-// one of its samples, off the pixel's centre, and every depth image came out shifted by it.
+// one of its samples, off the pixel's centre, and every depth image came out shifted by it. And
+// cylinders in 128 slices: MuJoCo's 28 put the flats of the 0.12 m tank 0.75 mm inside its
+// radius, and the tank was fitted 0.57 mm off (0.04 mm now).
 std::string header(const std::string& name, const robot::CameraIntrinsics& cam) {
   return fmt::format(
       R"(<mujoco model="{}"><include file="arm.xml"/>)"
       R"(<size nconmax="400" njmax="1200"/><option jacobian="sparse" cone="elliptic" noslip_iterations="10"/>)"
-      R"(<visual><global offwidth="{}" offheight="{}"/><map znear="0.01" zfar="20"/><quality shadowsize="0" offsamples="0"/></visual>)"
+      R"(<visual><global offwidth="{}" offheight="{}"/><map znear="0.01" zfar="20"/><quality shadowsize="0" offsamples="0" numslices="128"/></visual>)"
       R"(<default><default class="cell"><geom contype="1" conaffinity="3" solref="0.004 1" solimp="0.95 0.99 0.001" rgba="0.7 0.65 0.5 1"/></default></default>)"
       R"(<asset><texture name="sky" type="skybox" builtin="flat" rgb1="0.9 0.9 0.9" rgb2="0.9 0.9 0.9" width="8" height="8"/></asset>)"
       "\n",

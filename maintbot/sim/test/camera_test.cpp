@@ -59,9 +59,10 @@ TEST(WristCamera, HidesOccludedMarkersAndInjectsNoiseAndDrops) {
 // Headless RGB-D: every pixel's depth is that of the surface its centre's ray meets, as MuJoCo's
 // own ray cast (mj_ray, the geoms the renderer draws) finds it. With the offscreen buffer's
 // default 4x multisampling the depth resolve kept one sample, (-1/8, -3/8) px off the centre: the
-// rms over the surfaces was 0.048 mm instead of 0.007 mm and 0.84 % of the pixels (silhouettes)
-// disagreed by more than 2 mm instead of 0.19 %, which put the valve's manifold 0.3-0.4 mm off
-// along its length in every survey.
+// rms over the surfaces was 0.048 mm and 0.84 % of the pixels (silhouettes) disagreed by more
+// than 2 mm, which put the valve's manifold 0.3-0.4 mm off along its length in every survey.
+// Single-sampled, 0.007 mm and 0.19 %; with cylinders drawn in 128 slices instead of 28 (whose
+// flats lay 0.75 mm inside the cooling lubricant's 0.12 m tank), 0.0006-0.003 mm and 0.0-0.19 %.
 TEST(RgbdRendering, EveryPixelsDepthIsWhereItsCentresRayMeetsTheScene) {
   for (const char* name : {"valve", "panel", "peg_in_hole"}) {
     SimulatedRobot robot(test::scenario_cell(name));
