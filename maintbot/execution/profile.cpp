@@ -46,8 +46,8 @@ ExecutionProfile make_profile(std::string_view name) {
     c.safety.max_angular_velocity = 1.8;
     c.safety.max_joint_state_age = 0.01;
     c.safety.max_wrench_age = 0.01;
-    p.screwdriver_speed = 12.0;
-    p.skills.turn_rate = 12.0;
+    p.screwdriver_speed = 20.0;  // the spindle's rated speed
+    p.skills.turn_rate = 20.0;
     // Held axes: about a damper (0.2 mm/s per N, 4 ms lag); with the 80 rad/s joint velocity
     // loop and the F/T filter the loop through a 2e4–3e5 N/m chain keeps its poles left of
     // −4 1/s, where m = 1, d = 60, c = 200 grows (docs/control.md).
