@@ -247,22 +247,41 @@ TEST(PegAtRest, DoesNotTurnInItsBore) {
   RecordProperty("turn_deg", std::to_string(turn_deg));
 }
 
+// The valve's cell with the gripper closed on the hose's sleeve where it stands in its port.
+struct HoseInHand {
+  model::Assembly assembly = test::scenario("valve");
+  SimulatedRobot robot{build_cell(assembly, default_arm_mjcf_path()), gripper_config()};
+  int hose = robot.truth().component_index("hose");
+  Pose X_WG = robot.truth().component_pose(hose) *
+              assembly.component(static_cast<std::size_t>(hose)).grasps.front().X_CG;
+
+  static SimConfig gripper_config() {
+    SimConfig config;
+    config.initial_tool = "gripper";
+    return config;
+  }
+  // Whether the arm got there and the fingers closed on it.
+  bool grasp() {
+    if (test::move_tcp(robot, X_WG * Pose(Eigen::Translation3d(0, 0, -0.05)), 3.0) >= 1e-3 ||
+        test::move_tcp(robot, X_WG, 2.0) >= 1e-3 ||
+        robot.command_tool(robot::tool_command(ToolAction::kCloseGripper)) !=
+            robot::CommandResult::kAccepted) {
+      return false;
+    }
+    robot.run_for(0.5);
+    return robot.truth().held_component() == hose;
+  }
+};
+
 // Hose retention: pulling the plug straight out, the F/T must see the pull rise past the 15 N
 // retention before the plug lets go; after that it comes out.
 TEST(Hose, NeedsAPullAboveItsRetention) {
-  const model::Assembly assembly = test::scenario("valve");
-  SimConfig config;
-  config.initial_tool = "gripper";
-  SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()), config);
-  const int hose = robot.truth().component_index("hose");
-  const Pose X_WG = robot.truth().component_pose(hose) *
-                    assembly.component(static_cast<std::size_t>(hose)).grasps.front().X_CG;
-  ASSERT_LT(test::move_tcp(robot, X_WG * Pose(Eigen::Translation3d(0, 0, -0.05)), 3.0), 1e-3);
-  ASSERT_LT(test::move_tcp(robot, X_WG, 2.0), 1e-3);
-  ASSERT_EQ(robot.command_tool(robot::tool_command(ToolAction::kCloseGripper)),
-            robot::CommandResult::kAccepted);
-  robot.run_for(0.5);
-  ASSERT_EQ(robot.truth().held_component(), hose);
+  HoseInHand h;
+  ASSERT_TRUE(h.grasp());
+  SimulatedRobot& robot = h.robot;
+  const model::Assembly& assembly = h.assembly;
+  const int hose = h.hose;
+  const Pose X_WG = h.X_WG;
   ASSERT_TRUE(robot.truth().retained(hose));
   const Vector3 f0 = test::force_W(robot);
   double peak_pull = 0.0;
@@ -289,18 +308,10 @@ TEST(Hose, NeedsAPullAboveItsRetention) {
 // latch took any axial load, the weld's own draw into the seat let it go again 1 ms after the
 // click (19.6 N), and in a trial the insertion's push did (15.4 N, 21 ms after).
 TEST(Hose, ClicksBackInAndStaysLatchedWhenPushedOnHarderThanItsRetention) {
-  const model::Assembly assembly = test::scenario("valve");
-  SimConfig config;
-  config.initial_tool = "gripper";
-  SimulatedRobot robot(build_cell(assembly, default_arm_mjcf_path()), config);
-  const int hose = robot.truth().component_index("hose");
-  const Pose X_WG = robot.truth().component_pose(hose) *
-                    assembly.component(static_cast<std::size_t>(hose)).grasps.front().X_CG;
-  ASSERT_LT(test::move_tcp(robot, X_WG * Pose(Eigen::Translation3d(0, 0, -0.05)), 3.0), 1e-3);
-  ASSERT_LT(test::move_tcp(robot, X_WG, 2.0), 1e-3);
-  ASSERT_EQ(robot.command_tool(robot::tool_command(ToolAction::kCloseGripper)),
-            robot::CommandResult::kAccepted);
-  robot.run_for(0.5);
+  HoseInHand h;
+  ASSERT_TRUE(h.grasp());
+  SimulatedRobot& robot = h.robot;
+  const int hose = h.hose;
   ASSERT_TRUE(robot.truth().retained(hose));
   const Vector3 f0 = test::force_W(robot);
   const double z0 = robot.truth().component_pose(hose).translation().z();
