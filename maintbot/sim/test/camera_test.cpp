@@ -82,8 +82,8 @@ TEST(RgbdRendering, EveryPixelsDepthIsWhereItsCentresRayMeetsTheScene) {
       for (int u = 0; u < K.width; ++u) {
         const double depth = image->depth_m[static_cast<std::size_t>(v * K.width + u)];
         // The ray's direction has unit z in the camera frame: mj_ray's distance is the z-depth.
-        const Vector3 ray_W = image->X_WC.linear() * Vector3((u + 0.5 - K.cx) / K.fx,
-                                                       (v + 0.5 - K.cy) / K.fy, 1.0);
+        const Vector3 ray_C((u + 0.5 - K.cx) / K.fx, (v + 0.5 - K.cy) / K.fy, 1.0);
+        const Vector3 ray_W = image->X_WC.linear() * ray_C;
         int geom = -1;
         const double z = mj_ray(m, d, o_W.data(), ray_W.data(), drawn, 1, camera_body, &geom);
         ASSERT_GT(z, 0.0) << name << ": the cell is closed by the table";
