@@ -19,15 +19,15 @@ struct OffsetEstimate {
   Matrix6 information = Matrix6::Zero();
 };
 
+// The rigid motion [t; w] about c: p' = c + R(w)(p - c) + t (w a rotation vector). The ICP's
+// steps and the fused offset are both in this form.
+[[nodiscard]] Pose motion_about(const Vector6& x, const Vector3& c);
+
 // The offset the estimates share, as a correction applied in W (X_WC = X_correction X_WC_prior):
 // from `own` (the base's fit), moved by the information-weighted mean of the other estimates'
 // differences from it (the [t; w] about c minimizing sum_k (x - x_k)^T A_k (x - x_k)), in the
 // directions they pin. A direction nothing pins stays at `own`; an estimate away from `own` in a
 // direction `own` pins well by itself is a part that moved on its own and is left out.
-// The rigid motion [t; w] about c: p' = c + R(w)(p - c) + t (w a rotation vector). The ICP's
-// steps and the fused offset are both in this form.
-[[nodiscard]] Pose motion_about(const Vector6& x, const Vector3& c);
-
 [[nodiscard]] Pose fuse_offsets(const OffsetEstimate& own, std::span<const OffsetEstimate> others,
                                 const Vector3& c);
 
