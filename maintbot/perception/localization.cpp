@@ -197,11 +197,30 @@ ShapeFit Localizer::register_shape(const SurfaceSamples& samples, const Pose& X_
   return fit;
 }
 
-double Localizer::inlier_fraction(const SurfaceSamples& samples, const Pose& X_WC,
-                                  std::span<const robot::RgbdImage> images,
-                                  std::span<const PlacedShape> explained,
-                                  std::size_t& expected) const {
-  expected = 0;
+bool Localizer::fit_agrees_better(const DepthAgreement& fit, const DepthAgreement& start,
+                                  double gain) const {
+  if (gain > 0.0) return fit.inlier_fraction >= start.inlier_fraction + gain;
+  if (fit.residuals.size() != start.residuals.size() ||
+      fit.inlier_fraction < start.inlier_fraction - options_.fit_inlier_loss) {
+    return false;
+  }
+  double at_fit = 0.0;
+  double at_start = 0.0;
+  for (std::size_t i = 0; i < fit.residuals.size(); ++i) {
+    const float f = fit.residuals[i];
+    const float s = start.residuals[i];
+    if (f < 0.0F && s < 0.0F) continue;
+    at_fit += f < 0.0F ? 1.0 : f;
+    at_start += s < 0.0F ? 1.0 : s;
+  }
+  return at_fit <= at_start * (1.0 + options_.fit_tie_residual);
+}
+
+DepthAgreement Localizer::agreement(const SurfaceSamples& samples, const Pose& X_WC,
+                                    std::span<const robot::RgbdImage> images,
+                                    std::span<const PlacedShape> explained) const {
+  DepthAgreement a;
+  a.residuals.assign(images.size() * samples.points_C.size(), DepthAgreement::kNotExpected);
   std::size_t inliers = 0;
   const double tol = options_.depth_tolerance;
   std::vector<bool> distinct(samples.points_C.size(), true);
@@ -214,7 +233,8 @@ double Localizer::inlier_fraction(const SurfaceSamples& samples, const Pose& X_W
       }
     }
   }
-  for (const robot::RgbdImage& image : images) {
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    const robot::RgbdImage& image = images[k];
     const Pose X_CW = image.X_WC.inverse() * X_WC;     // component to camera
     const Vector3 o_C = X_CW.inverse().translation();  // camera origin in the component frame
     const robot::CameraIntrinsics& K = image.intrinsics;
@@ -228,11 +248,18 @@ double Localizer::inlier_fraction(const SurfaceSamples& samples, const Pose& X_W
           image.depth_m[static_cast<std::size_t>(v) * static_cast<std::size_t>(K.width) +
                         static_cast<std::size_t>(u)];
       if (measured > 0.0 && measured < p_C.z() - tol) continue;  // occluded by something nearer
-      ++expected;
-      if (measured > 0.0 && std::abs(measured - p_C.z()) <= tol) ++inliers;
+      ++a.expected;
+      const bool seen = measured > 0.0;
+      const double error = seen ? std::abs(measured - p_C.z()) : tol;
+      if (seen && error <= tol) ++inliers;
+      const double truncated = std::min(error, tol) / tol;
+      a.residuals[k * samples.points_C.size() + i] = static_cast<float>(truncated * truncated);
     }
   }
-  return expected == 0 ? 0.0 : static_cast<double>(inliers) / static_cast<double>(expected);
+  if (a.expected > 0) {
+    a.inlier_fraction = static_cast<double>(inliers) / static_cast<double>(a.expected);
+  }
+  return a;
 }
 
 namespace {
@@ -358,8 +385,9 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
     obs.name = component.name;
     obs.X_WC_prior = prior.X_WC(c);
     obs.X_WC = obs.X_WC_prior;
-    // Registration from one start: the fit replaces the start only when it explains at least
-    // `gain` more of the expected surface.
+    // Registration from one start: the fit replaces the start where the images agree with it
+    // at least as well (fit_agrees_better; from a seeded start, `gain` more of the expected
+    // surface).
     struct Attempt {
       Pose X_WC = Pose::Identity();
       double inliers = 0.0;
@@ -421,23 +449,22 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
         a.fit = register_shape(samples, X_WC_start, target, target_normals, scene.origins_W,
                                true);
       }
-      std::size_t expected_start = 0;
-      std::size_t expected_fit = 0;
-      const double at_start =
-          inlier_fraction(samples, X_WC_start, scene.images, registered, expected_start);
+      const DepthAgreement at_start = agreement(samples, X_WC_start, scene.images, registered);
       const bool fit_in_range =
           translation_distance(a.fit.X_WC, X_WC_start) <= options_.crop_margin;
-      const double at_fit = fit_in_range ? inlier_fraction(samples, a.fit.X_WC, scene.images,
-                                                           registered, expected_fit)
-                                         : 0.0;
-      a.most_expected = std::max(expected_start, expected_fit);
+      const DepthAgreement at_fit = fit_in_range
+                                        ? agreement(samples, a.fit.X_WC, scene.images, registered)
+                                        : DepthAgreement{};
+      a.most_expected = std::max(at_start.expected, at_fit.expected);
       // A pose that expects fewer than min_expected samples is no evidence either way.
-      const bool take_fit = expected_fit >= options_.min_expected && at_fit >= at_start + gain &&
+      const bool take_fit = at_fit.expected >= options_.min_expected &&
+                            fit_agrees_better(at_fit, at_start, gain) &&
                             !sinks_into_support(prior, c, a.fit.X_WC, found, options_.max_sink) &&
                             !tilts_off_axis(prior, c, a.fit.X_WC, found, options_.max_axis_tilt);
+      const DepthAgreement& kept = take_fit ? at_fit : at_start;
       a.X_WC = take_fit ? a.fit.X_WC : X_WC_start;
-      a.inliers = take_fit ? at_fit : at_start;
-      a.expected = take_fit ? expected_fit : expected_start;
+      a.inliers = kept.inlier_fraction;
+      a.expected = kept.expected;
       a.evidence = a.expected >= options_.min_expected;
       return a;
     };
@@ -449,7 +476,9 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
     // The seed is the better guess where its own view is no worse, or too thin to tell either
     // way: a valve screw's head seen past the block's top leaves a handful of samples, and the
     // prior start kept instead was 1.4 mm off, beyond the bit's reach. Its evidence of
-    // presence is then the prior start's.
+    // presence is then both starts' samples pooled: the prior start's alone, 2.9 mm off where
+    // the block had moved, saw 6 of 19 samples and called a screw absent whose 7 samples at the
+    // seed all agreed.
     Attempt best = attempt(obs.X_WC_prior, 0.0);
     const Pose X_WC_seed = start_pose(prior, c, found);
     if (!X_WC_seed.isApprox(obs.X_WC_prior)) {
@@ -457,8 +486,11 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
       const bool thin = seeded.expected < options_.min_expected;
       if (thin || seeded.inliers >= best.inliers) {
         if (thin) {
-          seeded.inliers = best.inliers;
-          seeded.expected = best.expected;
+          const double agreeing = seeded.inliers * static_cast<double>(seeded.expected) +
+                                  best.inliers * static_cast<double>(best.expected);
+          seeded.expected += best.expected;
+          seeded.inliers =
+              seeded.expected == 0 ? 0.0 : agreeing / static_cast<double>(seeded.expected);
         }
         seeded.most_expected = std::max(seeded.most_expected, best.most_expected);
         best = std::move(seeded);

@@ -56,6 +56,17 @@ struct Observation {
   int iterations = 0;
 };
 
+// How well the depth images agree with a shape's expected surface at a pose.
+struct DepthAgreement {
+  static constexpr float kNotExpected = -1.0F;
+  std::size_t expected = 0;      // visible, unoccluded samples
+  double inlier_fraction = 0.0;  // of them, measured within the depth tolerance
+  // Per image and sample (image-major): the truncated quadratic (MSAC) residual
+  // min(|depth error|, tolerance)^2 / tolerance^2 (1 where the pixel sees nothing), or
+  // kNotExpected (facing away, outside the image, occluded, explained by a neighbour).
+  std::vector<float> residuals;
+};
+
 struct LocalizerOptions {
   double sample_spacing = 0.002;                                  // m between surface samples ...
   std::size_t max_samples = 6000;                                 // ... coarsened for large shapes
@@ -73,6 +84,11 @@ struct LocalizerOptions {
   // neighbour's registration implies; its own fit replaces that start only when it raises the
   // inlier fraction by this much.
   double seeded_fit_gain = 0.1;
+  // A fit replaces its start unless its summed truncated residual is this fraction higher (ties
+  // go to the fit: ICP weighs the cloud both ways, the depth test only along the view rays), or
+  // its inlier fraction this much lower: it slid onto something else (fit_agrees_better).
+  double fit_tie_residual = 0.02;
+  double fit_inlier_loss = 0.1;
   std::size_t min_expected = 8;       // fewer expected samples: unobserved
   double displaced_distance = 0.008;  // m; the model's uncertainty is 3 mm per axis
   // m a fit may sink a component into a registered neighbour it rests on (planar contact); a
@@ -135,13 +151,27 @@ class Localizer {
                                         std::span<const Vector3> origins_W,
                                         bool planar = false) const;
 
-  // Depth-image test of the expected surface at X_WC: inliers / expected samples. Samples within
-  // explained_distance of an `explained` surface (a face in contact with a registered neighbour)
-  // cannot tell the component from that neighbour and are not expected.
-  [[nodiscard]] double inlier_fraction(const SurfaceSamples& samples, const Pose& X_WC,
-                                       std::span<const robot::RgbdImage> images,
-                                       std::span<const PlacedShape> explained,
-                                       std::size_t& expected) const;
+  // Depth-image test of the expected surface at X_WC. Samples within explained_distance of an
+  // `explained` surface (a face in contact with a registered neighbour) cannot tell the component
+  // from that neighbour and are not expected.
+  [[nodiscard]] DepthAgreement agreement(const SurfaceSamples& samples, const Pose& X_WC,
+                                         std::span<const robot::RgbdImage> images,
+                                         std::span<const PlacedShape> explained) const;
+
+  // Whether a fit agrees with the images at least as well as the pose it started from.
+  //  - With `gain` > 0 it must raise the inlier fraction by that much: a start seeded by a
+  //    neighbour is a good guess that a screw head's few points may drag off at no cost.
+  //  - Otherwise its truncated residuals, summed over the samples either pose expects (a sample
+  //    one pose does not expect costing it in full), must be no higher, within the ties above.
+  //    Inside the 3 mm depth tolerance the inlier fraction cannot tell poses a millimetre or two
+  //    apart, and it is lenient to a pose sunk into the true surface, whose samples the real
+  //    surface in front of them hides (occluded) instead of counting against it. A valve block
+  //    the prior put 1.59 mm off kept that start (inliers 0.959 against its fit's 0.953), its
+  //    samples occluded 2283 times against the fit's 568; summed, the start's residual was 3007
+  //    against the fit's 1664. A peg's block 2.3 mm off: inliers 0.926 at the start, 0.872 at
+  //    the fit, which expects 10 217 samples against the start's 6 935.
+  [[nodiscard]] bool fit_agrees_better(const DepthAgreement& fit, const DepthAgreement& start,
+                                       double gain) const;
 
   [[nodiscard]] SurfaceSamples samples_for(const model::Shape& shape) const;
 

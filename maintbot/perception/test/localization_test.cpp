@@ -172,6 +172,48 @@ TEST(Localization, ABlockSeenOnlyAlongItsLengthTakesThatDirectionFromThePartsOnI
   EXPECT_GT(sum_alone, 1.5 * sum_fused);
 }
 
+// A work piece a millimetre or three off its prior, as the survey finds it in the cell: every
+// component must be found where it is, not left at its start. Inside the 3 mm depth tolerance
+// the inlier fraction could not tell the fits from their starts, and the valve block stayed
+// 1.6 mm off, the peg's block 2.3 mm, beyond the bit's and the peg's reach. Over two scenarios,
+// three offsets each (along x, along y, skewed with a turn) and noise seeds: every removable
+// part within 0.5 mm and a quarter of its prior's error; every base within half of it (these two
+// views see the manifold's top and long sides only: 0.4-0.8 mm, against 0.02-0.06 mm in the
+// cell's survey).
+TEST(Localization, AWorkPieceAFewMillimetresOffIsFoundWhereItIs) {
+  const std::array<Vector3, 3> offsets{Vector3(0.0016, 0.0, 0.0), Vector3(0.0, -0.0023, 0.0),
+                                       Vector3(-0.0021, 0.0017, 0.0)};
+  for (const char* name : {"valve", "peg_in_hole"}) {
+    const model::Assembly truth = test::scenario(name);
+    const Vector3 p_WT = truth.X_WC(0).translation();
+    for (std::size_t k = 0; k < offsets.size(); ++k) {
+      const Scene scene = render_scene(truth, p_WT, 71 + 10 * k);
+      model::AssemblyData d = truth.data();
+      Pose X_off = Pose::Identity();
+      X_off.linear() =
+          Eigen::AngleAxisd((k == 2 ? 0.5 : 0.0) * kDeg, Vector3::UnitZ()).toRotationMatrix();
+      X_off.translation() = offsets[k];
+      d.X_WA = d.X_WA * X_off;
+      const model::Assembly prior(d);
+      const std::vector<Observation> obs = Localizer().localize(prior, scene);
+      for (const Observation& o : obs) {
+        if (o.status == ComponentStatus::kUnobserved) continue;
+        const double e = error_of(o, truth).position_m;
+        const double e_prior = translation_distance(o.X_WC_prior, truth.X_WC(o.component));
+        std::printf("%s offset %zu: %s %s %.3f mm (prior %.3f mm)\n", name, k, o.name.c_str(),
+                    std::string(to_string(o.status)).c_str(), 1e3 * e, 1e3 * e_prior);
+        EXPECT_EQ(o.status, ComponentStatus::kPresent) << name << " " << o.name;
+        if (truth.component(o.component).is_base()) {
+          EXPECT_LT(e, 0.5 * e_prior) << name << " " << o.name << " offset " << k;
+          continue;
+        }
+        EXPECT_LT(e, 0.0005) << name << " " << o.name << " offset " << k;
+        EXPECT_LT(e, 0.25 * e_prior) << name << " " << o.name << " offset " << k;
+      }
+    }
+  }
+}
+
 TEST(Localization, RemovedScrewIsAbsentAndDroppedByFusion) {
   const model::Assembly prior = test::scenario("valve");
   const model::Assembly scene_model = test::without(prior, "screw_1");
