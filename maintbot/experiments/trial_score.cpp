@@ -14,8 +14,9 @@ namespace {
 constexpr double kSeatTolerance = 0.0005;  // m
 
 // Whether component `c` of the assembly in the cell is fastened as the model has it: a part
-// screwed into another engaged in its thread down to its seat, a hose latched in its port;
-// nullopt for a part neither screwed nor retained.
+// screwed into another engaged in its thread down to its seat, a part a retaining contact
+// latches (a hose in its port, a retaining ring on its shaft) latched; nullopt for a part
+// neither screwed nor retained.
 std::optional<bool> fastened(const model::Assembly& assembly, std::size_t c,
                              const sim::GroundTruth& truth) {
   const model::Component& component = assembly.component(c);
@@ -26,9 +27,7 @@ std::optional<bool> fastened(const model::Assembly& assembly, std::size_t c,
         assembly.component(contact.other(c)).is_base()) {
       return truth.thread_engaged(index) && truth.thread_travel_m(index) <= kSeatTolerance;
     }
-    if (contact.retention_force > 0.0 && component.kind == model::ComponentKind::kHose) {
-      return truth.retained(index);
-    }
+    if (assembly.latched_part(k) == c) return truth.retained(index);
   }
   return std::nullopt;
 }

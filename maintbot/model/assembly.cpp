@@ -217,6 +217,12 @@ std::optional<std::size_t> Assembly::find_component(std::string_view name) const
   return std::nullopt;
 }
 
+std::optional<std::size_t> Assembly::latched_part(std::size_t contact_index) const {
+  const Contact& k = contact(contact_index);
+  if (k.retention_force <= 0.0) return std::nullopt;
+  return component(k.component_a).is_base() ? k.component_b : k.component_a;
+}
+
 std::optional<std::size_t> Assembly::find_tool(std::string_view name) const {
   for (std::size_t i = 0; i < data_.tools.size(); ++i) {
     if (data_.tools[i].name == name) return i;

@@ -162,6 +162,10 @@ class Assembly {
     return contacts_of_.at(component);
   }
 
+  // The part a retaining contact latches (the plug that clicks in and takes a pull to come
+  // out): its `a` side, or `b` when `a` is a base; nullopt for a contact without retention.
+  [[nodiscard]] std::optional<std::size_t> latched_part(std::size_t contact) const;
+
   // World pose of component i according to the model.
   [[nodiscard]] Pose X_WC(std::size_t i) const { return data_.X_WA * component(i).X_AC; }
   // Feature f of component c as a world point and a unit world direction.

@@ -131,16 +131,13 @@ struct Retention {
   Vector3 axis_C = Vector3::UnitZ();
 };
 
-// One latch per retaining contact, on the part its `a` side names (the plug), or on `b` when `a`
-// is a base. A weld from each side doubled the pull it took to get the plug out (30 N at the F/T
-// against the model's 15 N) and held the port's block to the hose.
+// One latch per retaining contact, on the part it latches (Assembly::latched_part). A weld
+// from each side doubled the pull it took to get the plug out (30 N at the F/T against the
+// model's 15 N) and held the port's block to the hose.
 std::optional<Retention> retention_of(const Assembly& a, std::size_t c) {
   for (const std::size_t k : a.contacts_of(c)) {
+    if (a.latched_part(k) != c) continue;
     const model::Contact& contact = a.contact(k);
-    if (contact.retention_force <= 0.0) continue;
-    const std::size_t latched =
-        a.component(contact.component_a).is_base() ? contact.component_b : contact.component_a;
-    if (latched != c) continue;
     const std::size_t feature = contact.component_a == c ? contact.feature_a : contact.feature_b;
     return Retention{contact.other(c), contact.retention_force,
                      a.component(c).features[feature].n_C};
