@@ -221,8 +221,8 @@ Observation relocalize(const Localizer& localizer, const RelocalizationQuery& qu
                                       ? localizer.agreement(samples, fit.X_WC, scene.images,
                                                             query.known)
                                       : DepthAgreement{};
-    const bool take_fit =
-        at_fit.expected >= options.min_expected && localizer.fit_agrees_better(at_fit, at_start, 0.0);
+    const bool take_fit = at_fit.expected >= options.min_expected &&
+                          localizer.fit_agrees_better(at_fit, at_start, 0.0);
     const double inliers = take_fit ? at_fit.inlier_fraction : at_start.inlier_fraction;
     const std::size_t expected = take_fit ? at_fit.expected : at_start.expected;
     most_expected = std::max({most_expected, at_start.expected, at_fit.expected});
