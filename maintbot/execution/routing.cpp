@@ -25,7 +25,10 @@ constexpr double kWristMargin = 0.1;       // rad a wrist turn keeps from the la
 // (5.6 rad) and the UR5 (up to 12.4 rad): the load across the axis grows with the time the held
 // turn lasts (20–50 N and up to 8 N·m of tilt by the stroke's end, which standing still does not
 // relieve) and the arm springs into the part when the fingers open; the cap failed 2 of 3 on each
-// arm (docs/control.md).
+// arm. Since the depth camera and the localizer were fixed, the UR5 (12.4 rad) and the LWA4p
+// (4.0 rad) turn it in 10 of 10 and the Panda fails 10 of 10 at 5.6 rad, 2 of 10 at 4.0 rad:
+// the limit belongs to the arm, and until it comes with the arm this one holds for all
+// (docs/control.md).
 constexpr double kMaxGripperStroke = 3.0;
 
 // rad X_B is turned from X_A about X_A's own z (signed, within ±π).
