@@ -216,6 +216,20 @@ bool Localizer::fit_agrees_better(const DepthAgreement& fit, const DepthAgreemen
   return at_fit <= at_start * (1.0 + options_.fit_tie_residual);
 }
 
+FitJudgement Localizer::judge_fit(const SurfaceSamples& samples, const Pose& X_WC_start,
+                                  const Pose& X_WC_fit, std::span<const robot::RgbdImage> images,
+                                  std::span<const PlacedShape> explained, double gain) const {
+  FitJudgement j;
+  j.at_start = agreement(samples, X_WC_start, images, explained);
+  if (translation_distance(X_WC_fit, X_WC_start) <= options_.crop_margin) {
+    j.at_fit = agreement(samples, X_WC_fit, images, explained);
+  }
+  // A pose that expects fewer than min_expected samples is no evidence either way.
+  j.take_fit = j.at_fit.expected >= options_.min_expected &&
+               fit_agrees_better(j.at_fit, j.at_start, gain);
+  return j;
+}
+
 DepthAgreement Localizer::agreement(const SurfaceSamples& samples, const Pose& X_WC,
                                     std::span<const robot::RgbdImage> images,
                                     std::span<const PlacedShape> explained) const {
@@ -449,19 +463,14 @@ std::vector<Observation> Localizer::localize(const model::Assembly& prior,
         a.fit = register_shape(samples, X_WC_start, target, target_normals, scene.origins_W,
                                true);
       }
-      const DepthAgreement at_start = agreement(samples, X_WC_start, scene.images, registered);
-      const bool fit_in_range =
-          translation_distance(a.fit.X_WC, X_WC_start) <= options_.crop_margin;
-      const DepthAgreement at_fit = fit_in_range
-                                        ? agreement(samples, a.fit.X_WC, scene.images, registered)
-                                        : DepthAgreement{};
-      a.most_expected = std::max(at_start.expected, at_fit.expected);
-      // A pose that expects fewer than min_expected samples is no evidence either way.
-      const bool take_fit = at_fit.expected >= options_.min_expected &&
-                            fit_agrees_better(at_fit, at_start, gain) &&
-                            !sinks_into_support(prior, c, a.fit.X_WC, found, options_.max_sink) &&
-                            !tilts_off_axis(prior, c, a.fit.X_WC, found, options_.max_axis_tilt);
-      const DepthAgreement& kept = take_fit ? at_fit : at_start;
+      const FitJudgement judged =
+          judge_fit(samples, X_WC_start, a.fit.X_WC, scene.images, registered, gain);
+      a.most_expected = std::max(judged.at_start.expected, judged.at_fit.expected);
+      const bool take_fit =
+          judged.take_fit &&
+          !sinks_into_support(prior, c, a.fit.X_WC, found, options_.max_sink) &&
+          !tilts_off_axis(prior, c, a.fit.X_WC, found, options_.max_axis_tilt);
+      const DepthAgreement& kept = take_fit ? judged.at_fit : judged.at_start;
       a.X_WC = take_fit ? a.fit.X_WC : X_WC_start;
       a.inliers = kept.inlier_fraction;
       a.expected = kept.expected;

@@ -67,6 +67,14 @@ struct DepthAgreement {
   std::vector<float> residuals;
 };
 
+// A fit against the pose it started from: the depth test at both (none at a fit that moved
+// beyond crop_margin: it slid onto something else), and whether the fit replaces the start.
+struct FitJudgement {
+  DepthAgreement at_start;
+  DepthAgreement at_fit;
+  bool take_fit = false;
+};
+
 struct LocalizerOptions {
   double sample_spacing = 0.002;                                  // m between surface samples ...
   std::size_t max_samples = 6000;                                 // ... coarsened for large shapes
@@ -172,6 +180,14 @@ class Localizer {
   //    the fit, which expects 10 217 samples against the start's 6 935.
   [[nodiscard]] bool fit_agrees_better(const DepthAgreement& fit, const DepthAgreement& start,
                                        double gain) const;
+
+  // The depth test at X_WC_start and at its fit X_WC_fit, and whether the fit replaces the
+  // start: it moved no more than crop_margin, expects at least min_expected samples and agrees
+  // better (fit_agrees_better with `gain`).
+  [[nodiscard]] FitJudgement judge_fit(const SurfaceSamples& samples, const Pose& X_WC_start,
+                                       const Pose& X_WC_fit,
+                                       std::span<const robot::RgbdImage> images,
+                                       std::span<const PlacedShape> explained, double gain) const;
 
   [[nodiscard]] SurfaceSamples samples_for(const model::Shape& shape) const;
 

@@ -215,17 +215,13 @@ Observation relocalize(const Localizer& localizer, const RelocalizationQuery& qu
     }
     const ShapeFit fit =
         localizer.register_shape(samples, start, target, target_normals, scene.origins_W);
-    const DepthAgreement at_start = localizer.agreement(samples, start, scene.images, query.known);
-    const bool in_range = translation_distance(fit.X_WC, start) <= options.crop_margin;
-    const DepthAgreement at_fit = in_range
-                                      ? localizer.agreement(samples, fit.X_WC, scene.images,
-                                                            query.known)
-                                      : DepthAgreement{};
-    const bool take_fit = at_fit.expected >= options.min_expected &&
-                          localizer.fit_agrees_better(at_fit, at_start, 0.0);
-    const double inliers = take_fit ? at_fit.inlier_fraction : at_start.inlier_fraction;
-    const std::size_t expected = take_fit ? at_fit.expected : at_start.expected;
-    most_expected = std::max({most_expected, at_start.expected, at_fit.expected});
+    const FitJudgement judged =
+        localizer.judge_fit(samples, start, fit.X_WC, scene.images, query.known, 0.0);
+    const bool take_fit = judged.take_fit;
+    const DepthAgreement& kept = take_fit ? judged.at_fit : judged.at_start;
+    const double inliers = kept.inlier_fraction;
+    const std::size_t expected = kept.expected;
+    most_expected = std::max({most_expected, judged.at_start.expected, judged.at_fit.expected});
     // The most of its surface explained wins: a fraction of a few samples (a sliver of another
     // part that a lying start fits) is not more evidence than most of a well-seen surface.
     const double explained = inliers * static_cast<double>(expected);
